@@ -1,0 +1,59 @@
+"""glsl_fixedfunc: OpenGL's fixed-function lighting, reproduced in GLSL, rendered headless."""
+
+from .errors import (
+    ContextError,
+    FixedFuncError,
+    MeshError,
+    OutputError,
+    RenderError,
+    SceneError,
+    SceneFileError,
+)
+from .scene import (
+    Camera,
+    Fog,
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Output,
+    Primitive,
+    Scene,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Camera",
+    "ContextError",
+    "FixedFuncError",
+    "Fog",
+    "Image",
+    "Light",
+    "LightModel",
+    "Material",
+    "MeshError",
+    "Object",
+    "Output",
+    "OutputError",
+    "Primitive",
+    "RenderError",
+    "Renderer",
+    "Scene",
+    "SceneError",
+    "SceneFileError",
+    "load_scene",
+]
+
+
+def __getattr__(name: str):
+    # The renderer and the loader pull in moderngl and trimesh; load them on first use.
+    if name in ("Renderer", "Image"):
+        from . import renderer
+
+        return getattr(renderer, name)
+    if name == "load_scene":
+        from .loader import load_scene
+
+        return load_scene
+    raise AttributeError(name)

@@ -1,0 +1,103 @@
+"""One error hierarchy for everything the package raises on purpose.
+
+Every message is meant to be read by a person: it names the file (where there
+is one), the key path (``lights[2].spot_cutoff``), what was expected and what
+was found.
+"""
+
+from __future__ import annotations
+
+
+class FixedFuncError(Exception):
+    """Base class of every error glsl_fixedfunc raises deliberately."""
+
+
+class SceneError(FixedFuncError, ValueError):
+    """A scene (from a file or built in Python) breaks the format or OpenGL's ranges.
+
+    ``file`` is the scene file (``None`` for scenes built in Python), ``key`` the
+    key path inside it, ``expected`` what the format allows and ``got`` what was
+    found.
+    """
+
+    def __init__(
+        self,
+        key: str,
+        expected: str,
+        got: object = None,
+        *,
+        file: str | None = None,
+        detail: str | None = None,
+    ) -> None:
+        self.key = key
+        self.expected = expected
+        self.got = got
+        self.file = file
+        self.detail = detail
+        super().__init__(self._message())
+
+    def _message(self) -> str:
+        where = f"{self.file}: " if self.file else ""
+        key = f"{self.key}: " if self.key else ""
+        text = f"{where}{key}expected {self.expected}"
+        if self.got is not None:
+            text += f", got {_show(self.got)}"
+        if self.detail:
+            text += f" ({self.detail})"
+        return text
+
+    def located(self, file: str | None, prefix: str = "") -> SceneError:
+        """The same error with the file and a key-path prefix filled in."""
+        key = self.key
+        if prefix:
+            if not key:
+                key = prefix
+            elif key.startswith("["):
+                key = prefix + key
+            else:
+                key = f"{prefix}.{key}"
+        err = type(self)(
+            key, self.expected, self.got, file=file or self.file, detail=self.detail
+        )
+        return err
+
+
+class SceneFileError(SceneError):
+    """The scene file itself cannot be read or parsed (missing, unreadable, bad syntax)."""
+
+    def _message(self) -> str:
+        where = f"{self.file}: " if self.file else ""
+        text = f"{where}{self.expected}"
+        if self.detail:
+            text += f": {self.detail}"
+        return text
+
+
+class MeshError(SceneError):
+    """A mesh file or primitive cannot be turned into triangles."""
+
+
+class ContextError(FixedFuncError, RuntimeError):
+    """No OpenGL context could be created (driver or library missing)."""
+
+
+class RenderError(FixedFuncError, RuntimeError):
+    """The GPU side failed: a shader did not compile, a size is beyond the limits."""
+
+
+class OutputError(FixedFuncError, OSError):
+    """An output file cannot be written; any existing file is left as it was."""
+
+
+def _show(value: object) -> str:
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "a table"
+    return repr(value)

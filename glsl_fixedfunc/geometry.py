@@ -1,0 +1,218 @@
+"""Triangles and normals for an object: primitives, mesh files, vertex normals.
+
+Vertex normals follow the seed's algorithm (slide "Vertex normals"): a unit
+normal per triangle, summed over the triangles around each vertex, then
+normalized. Faceted normals give each triangle its own three vertices carrying
+the triangle's normal. The result is what every renderer here draws: the GLSL
+renderer, the legacy-GL oracle and the reference rasterizer.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .errors import MeshError
+from .scene import Object, Primitive
+
+# trimesh logs a traceback when scipy is missing and it falls back to a slower
+# normal computation; the fallback is fine, the noise is not.
+logging.getLogger("trimesh").setLevel(logging.ERROR)
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """Vertex arrays ready to draw: float32 positions and normals (N, 3) and
+    uint32 triangle indices (F, 3), counter-clockwise as stored."""
+
+    positions: np.ndarray
+    normals: np.ndarray
+    indices: np.ndarray
+
+    @property
+    def triangle_count(self) -> int:
+        return int(self.indices.shape[0])
+
+
+@dataclass(frozen=True, eq=False)
+class Triangles:
+    """Vertices (float64, (V, 3)) and faces (int, (F, 3)) as built or loaded, with
+    the stored vertex normals where the source had them."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    vertex_normals: np.ndarray | None = None
+    source: object = None  # the trimesh.Trimesh, for normals computed on demand
+
+    def stored_normals(self) -> np.ndarray:
+        """The normals as stored in the mesh (trimesh's vertex normals where the
+        source has none)."""
+        if self.vertex_normals is not None:
+            return self.vertex_normals
+        if self.source is not None:
+            vn = np.asarray(self.source.vertex_normals, np.float64)  # type: ignore[attr-defined]
+            if vn.shape == self.vertices.shape:
+                return np.where(np.isfinite(vn), vn, 0.0)
+        return smooth_normals(self.vertices, self.faces)
+
+
+def plane(size: float, subdivisions: int) -> Triangles:
+    """The scene format's plane: a square of side ``size`` in z = 0 facing +z, cut
+    into subdivisions x subdivisions cells of two CCW triangles each."""
+    n = subdivisions
+    coords = -size / 2.0 + np.arange(n + 1) * (size / n)
+    # vertex (i, j) has index i * (n + 1) + j, at x = coords[i], y = coords[j]
+    xs, ys = np.meshgrid(coords, coords, indexing="ij")
+    vertices = np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1)
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+
+    def v(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return a * (n + 1) + b
+
+    t1 = np.stack([v(i, j), v(i + 1, j), v(i + 1, j + 1)], axis=1)
+    t2 = np.stack([v(i, j), v(i + 1, j + 1), v(i, j + 1)], axis=1)
+    faces = np.stack([t1, t2], axis=1).reshape(-1, 3)
+    normals = np.tile([0.0, 0.0, 1.0], (vertices.shape[0], 1))
+    return Triangles(vertices, faces, normals)
+
+
+@lru_cache(maxsize=64)
+def primitive_triangles(primitive: Primitive) -> Triangles:
+    """The triangles of a primitive, exactly as trimesh.creation builds them."""
+    import trimesh.creation as creation
+
+    p = dict(primitive.params)
+    kind = primitive.kind
+    if kind == "plane":
+        return plane(p["size"], p["subdivisions"])
+    if kind == "icosphere":
+        m = creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
+    elif kind == "uv_sphere":
+        m = creation.uv_sphere(radius=p["radius"], count=[p["rings"], p["segments"]])
+    elif kind == "box":
+        m = creation.box(extents=list(p["extents"]))
+    elif kind == "torus":
+        m = creation.torus(
+            p["major_radius"], p["minor_radius"], p["major_segments"], p["minor_segments"]
+        )
+    elif kind == "cylinder":
+        m = creation.cylinder(radius=p["radius"], height=p["height"], sections=p["segments"])
+    else:  # pragma: no cover - Primitive validates the kind
+        raise MeshError("primitive.kind", "a known primitive kind", kind)
+    return Triangles(np.asarray(m.vertices, np.float64), np.asarray(m.faces, np.int64), None, m)
+
+
+def load_mesh_file(path: str) -> Triangles:
+    """A mesh file as stored: ``trimesh.load(path, force="mesh", process=False)``."""
+    stat = _stat(path)
+    return _load_mesh_cached(path, stat.st_mtime_ns, stat.st_size)
+
+
+def _stat(path: str) -> os.stat_result:
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise MeshError("mesh", "an existing mesh file", path, detail="no such file") from None
+    except OSError as e:
+        raise MeshError("mesh", "a readable mesh file", path, detail=e.strerror) from None
+    if not os.path.isfile(path):
+        raise MeshError("mesh", "a mesh file", path, detail="not a regular file")
+    if not os.access(path, os.R_OK):
+        raise MeshError("mesh", "a readable mesh file", path, detail="permission denied")
+    return st
+
+
+@lru_cache(maxsize=16)
+def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
+    import trimesh
+
+    try:
+        m = trimesh.load(path, force="mesh", process=False)
+    except Exception as e:  # trimesh raises many kinds of errors for bad files
+        raise MeshError(
+            "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
+        ) from None
+    vertices = np.asarray(getattr(m, "vertices", np.zeros((0, 3))), np.float64)
+    faces = np.asarray(getattr(m, "faces", np.zeros((0, 3))), np.int64)
+    if vertices.ndim != 2 or faces.ndim != 2 or len(faces) == 0:
+        raise MeshError("mesh", "a mesh with at least one triangle", path)
+    if not np.isfinite(vertices).all():
+        bad = int(np.argwhere(~np.isfinite(vertices).all(axis=1))[0][0])
+        raise MeshError(
+            "mesh", "finite vertex coordinates", path, detail=f"vertex {bad} is NaN or infinite"
+        )
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        raise MeshError("mesh", "faces that index existing vertices", path)
+    return Triangles(vertices, faces, None, m)
+
+
+def face_unit_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The unit normal of each triangle (right-handed, CCW front); zero for a
+    triangle of zero area, which has no normal."""
+    v = vertices[faces]
+    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        unit = np.where(length > 0.0, n / np.where(length > 0.0, length, 1.0), 0.0)
+    return unit
+
+
+def smooth_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Per vertex: the sum of the unit normals of the faces around it, normalized
+    (zero where that sum is zero)."""
+    fn = face_unit_normals(vertices, faces)
+    acc = np.zeros_like(vertices, dtype=np.float64)
+    for k in range(3):
+        np.add.at(acc, faces[:, k], fn)
+    length = np.linalg.norm(acc, axis=1, keepdims=True)
+    return np.where(length > 0.0, acc / np.where(length > 0.0, length, 1.0), 0.0)
+
+
+def object_triangles(obj: Object) -> Triangles:
+    if obj.primitive is not None:
+        return primitive_triangles(obj.primitive)
+    assert obj.mesh is not None
+    return load_mesh_file(obj.mesh)
+
+
+def build_mesh(obj: Object, shading: str) -> Mesh:
+    """The vertex arrays an object is drawn with, for its effective shading mode."""
+    tri = object_triangles(obj)
+    return _build(tri, obj.normal_source(shading))
+
+
+_mesh_cache: dict[tuple[int, str], tuple[Triangles, Mesh]] = {}
+
+
+def _build(tri: Triangles, source: str) -> Mesh:
+    key = (id(tri), source)
+    hit = _mesh_cache.get(key)
+    if hit is not None and hit[0] is tri:
+        return hit[1]
+    vertices, faces = tri.vertices, tri.faces
+    if source == "faceted":
+        fn = face_unit_normals(vertices, faces)
+        positions = vertices[faces].reshape(-1, 3)
+        normals = np.repeat(fn, 3, axis=0)
+        indices = np.arange(positions.shape[0], dtype=np.uint32).reshape(-1, 3)
+    else:
+        if source == "mesh":
+            normals = tri.stored_normals()
+        else:
+            normals = smooth_normals(vertices, faces)
+        positions = vertices
+        indices = faces.astype(np.uint32)
+    mesh = Mesh(
+        np.ascontiguousarray(positions, dtype=np.float32),
+        np.ascontiguousarray(normals, dtype=np.float32),
+        np.ascontiguousarray(indices, dtype=np.uint32),
+    )
+    if len(_mesh_cache) > 128:
+        _mesh_cache.clear()
+    _mesh_cache[key] = (tri, mesh)
+    return mesh

@@ -1,0 +1,142 @@
+"""Matrices as OpenGL's matrix calls build them (OpenGL 2.1 section 2.11.2, GLU 1.3).
+
+All matrices are numpy float64 arrays in row-major mathematical layout
+(``M @ v`` transforms the column vector ``v``); :func:`gl_float32` gives the
+column-major float32 bytes OpenGL's uniform and ``glLoadMatrixf`` take.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def identity() -> np.ndarray:
+    return np.eye(4)
+
+
+def translate(x: float, y: float, z: float) -> np.ndarray:
+    """glTranslate."""
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def scale(x: float, y: float, z: float) -> np.ndarray:
+    """glScale."""
+    return np.diag([x, y, z, 1.0])
+
+
+def rotate(angle_deg: float, x: float, y: float, z: float) -> np.ndarray:
+    """glRotate: ``angle_deg`` degrees counter-clockwise about the axis (x, y, z)."""
+    n = math.sqrt(x * x + y * y + z * z)
+    if n == 0.0:
+        raise ValueError("rotation axis must not be zero")
+    x, y, z = x / n, y / n, z / n
+    a = math.radians(angle_deg)
+    c, s = math.cos(a), math.sin(a)
+    t = 1.0 - c
+    m = np.eye(4)
+    m[:3, :3] = (
+        (x * x * t + c, x * y * t - z * s, x * z * t + y * s),
+        (y * x * t + z * s, y * y * t + c, y * z * t - x * s),
+        (z * x * t - y * s, z * y * t + x * s, z * z * t + c),
+    )
+    return m
+
+
+def look_at(eye: Sequence[float], target: Sequence[float], up: Sequence[float]) -> np.ndarray:
+    """gluLookAt: the viewing transform with the eye at the origin looking down -z."""
+    e = np.asarray(eye, dtype=np.float64)
+    f = np.asarray(target, dtype=np.float64) - e
+    f /= np.linalg.norm(f)
+    u = np.asarray(up, dtype=np.float64)
+    s = np.cross(f, u)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3] = s
+    m[1, :3] = u
+    m[2, :3] = -f
+    return m @ translate(-e[0], -e[1], -e[2])
+
+
+def perspective(fovy_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """gluPerspective."""
+    f = 1.0 / math.tan(math.radians(fovy_deg) / 2.0)
+    m = np.zeros((4, 4))
+    m[0, 0] = f / aspect
+    m[1, 1] = f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2.0 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def ortho(
+    left: float, right: float, bottom: float, top: float, near: float, far: float
+) -> np.ndarray:
+    """glOrtho."""
+    m = np.eye(4)
+    m[0, 0] = 2.0 / (right - left)
+    m[1, 1] = 2.0 / (top - bottom)
+    m[2, 2] = -2.0 / (far - near)
+    m[0, 3] = -(right + left) / (right - left)
+    m[1, 3] = -(top + bottom) / (top - bottom)
+    m[2, 3] = -(far + near) / (far - near)
+    return m
+
+
+def gl_float32(m: np.ndarray) -> np.ndarray:
+    """The column-major float32 array OpenGL takes for a 4x4 (or 3x3) matrix."""
+    return np.ascontiguousarray(np.asarray(m, dtype=np.float32).T)
+
+
+def mul_f32(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` in float32 with each element summed left to right, without fused
+    multiply-adds: the product OpenGL implementations form on the CPU for the
+    combined modelview-projection matrix. Using the same product keeps clip
+    coordinates, and so coverage, bit-identical to the fixed-function path."""
+    a = np.asarray(a, dtype=np.float32)
+    b = np.asarray(b, dtype=np.float32)
+    out = np.empty((4, 4), dtype=np.float32)
+    for i in range(4):
+        for j in range(4):
+            acc = np.float32(a[i, 0] * b[0, j])
+            for k in range(1, 4):
+                acc = np.float32(acc + np.float32(a[i, k] * b[k, j]))
+            out[i, j] = acc
+    return out
+
+
+def normal_matrix(modelview: np.ndarray) -> np.ndarray:
+    """The inverse transpose of the modelview's upper-left 3x3 (section 2.11.3)."""
+    return np.linalg.inv(np.asarray(modelview, dtype=np.float64)[:3, :3]).T
+
+
+def rescale_factor(modelview: np.ndarray) -> float:
+    """GL_RESCALE_NORMAL's f = 1 / sqrt(m31^2 + m32^2 + m33^2), m the inverse modelview
+    (OpenGL 2.1 section 2.11.3, equation 2.1)."""
+    inv = np.linalg.inv(np.asarray(modelview, dtype=np.float64))
+    s = float(inv[2, 0] ** 2 + inv[2, 1] ** 2 + inv[2, 2] ** 2)
+    return 1.0 / math.sqrt(s) if s > 0.0 else 1.0
+
+
+def view_matrix(camera) -> np.ndarray:  # noqa: ANN001 - scene.Camera
+    """The camera's viewing transform (gluLookAt)."""
+    return look_at(camera.eye, camera.target, camera.up)
+
+
+def projection_matrix(camera, width: int, height: int) -> np.ndarray:  # noqa: ANN001
+    """gluPerspective with aspect width/height, or glOrtho with the camera's box."""
+    if camera.projection == "perspective":
+        return perspective(camera.fovy, width / height, camera.near, camera.far)
+    left, right, bottom, top = camera.ortho
+    return ortho(left, right, bottom, top, camera.near, camera.far)
+
+
+def model_matrix(obj) -> np.ndarray:  # noqa: ANN001 - scene.Object
+    """The object's row-major model matrix as float64."""
+    return np.asarray(obj.matrix, dtype=np.float64)

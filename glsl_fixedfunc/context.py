@@ -1,0 +1,246 @@
+"""Headless OpenGL contexts: EGL by default, OSMesa as the fallback.
+
+EGL is moderngl's own standalone backend: Mesa's llvmpipe on a machine
+without a GPU, the GPU's driver where there is one. OSMesa renders in memory
+through libOSMesa, loaded with ctypes; moderngl attaches to the current
+OSMesa context through a function loader. Either way the result is a
+:class:`GLContext` holding a moderngl context of at least OpenGL 3.3.
+
+When no context can be made the error names the EGL error (``EGL_NOT_INITIALIZED``,
+not ``0x3001``) and the Debian packages that provide what is missing.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import re
+from dataclasses import dataclass, field
+
+import moderngl
+
+from .errors import ContextError
+
+BACKENDS = ("egl", "osmesa")
+
+EGL_ERRORS = {
+    0x3000: "EGL_SUCCESS",
+    0x3001: "EGL_NOT_INITIALIZED",
+    0x3002: "EGL_BAD_ACCESS",
+    0x3003: "EGL_BAD_ALLOC",
+    0x3004: "EGL_BAD_ATTRIBUTE",
+    0x3005: "EGL_BAD_CONFIG",
+    0x3006: "EGL_BAD_CONTEXT",
+    0x3007: "EGL_BAD_CURRENT_SURFACE",
+    0x3008: "EGL_BAD_DISPLAY",
+    0x3009: "EGL_BAD_MATCH",
+    0x300A: "EGL_BAD_NATIVE_PIXMAP",
+    0x300B: "EGL_BAD_NATIVE_WINDOW",
+    0x300C: "EGL_BAD_PARAMETER",
+    0x300D: "EGL_BAD_SURFACE",
+    0x300E: "EGL_CONTEXT_LOST",
+}
+
+EGL_PACKAGES = "libegl1 libegl-mesa0 libgl1-mesa-dri"
+OSMESA_PACKAGES = "libosmesa6"
+
+
+def egl_error_name(code: int) -> str:
+    return EGL_ERRORS.get(code, f"unknown EGL error 0x{code:04X}")
+
+
+def _name_egl_codes(text: str) -> str:
+    """Replace EGL error numbers in a message by their names."""
+
+    def repl(m: re.Match[str]) -> str:
+        code = int(m.group(0), 16)
+        return egl_error_name(code) if code in EGL_ERRORS else m.group(0)
+
+    return re.sub(r"0x30[0-9A-Fa-f]{2}", repl, text)
+
+
+@dataclass
+class GLContext:
+    """A current, headless OpenGL context and what it is."""
+
+    ctx: moderngl.Context
+    backend: str
+    _keep: list = field(default_factory=list, repr=False)
+    _release: object = field(default=None, repr=False)
+
+    @property
+    def renderer(self) -> str:
+        return str(self.ctx.info["GL_RENDERER"])
+
+    @property
+    def version(self) -> str:
+        return str(self.ctx.info["GL_VERSION"])
+
+    @property
+    def max_size(self) -> int:
+        """The largest width or height a framebuffer may have here."""
+        return int(
+            min(self.ctx.info["GL_MAX_RENDERBUFFER_SIZE"], self.ctx.info["GL_MAX_VIEWPORT_DIMS"][0])
+        )
+
+    @property
+    def max_samples(self) -> int:
+        return int(self.ctx.info.get("GL_MAX_SAMPLES", 0) or 0)
+
+    def make_current(self) -> None:
+        if self.backend == "egl":
+            self.ctx.__enter__()
+        elif callable(self._release):
+            pass  # OSMesa: one context per process thread, made current at creation
+
+    def release(self) -> None:
+        try:
+            self.ctx.release()
+        finally:
+            if callable(self._release):
+                self._release()
+            self._release = None
+            self._keep.clear()
+
+
+def create_context(backend: str = "egl") -> GLContext:
+    """A new headless context on ``backend`` ("egl" or "osmesa")."""
+    if backend == "egl":
+        return _create_egl()
+    if backend == "osmesa":
+        return _create_osmesa()
+    raise ContextError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
+
+
+def _create_egl() -> GLContext:
+    try:
+        ctx = moderngl.create_standalone_context(backend="egl", require=330)
+    except Exception as e:  # glcontext raises plain Exceptions with EGL codes in them
+        text = _name_egl_codes(str(e)) or type(e).__name__
+        code = _egl_get_error()
+        if code is not None and code != 0x3000 and egl_error_name(code) not in text:
+            text += f" ({egl_error_name(code)})"
+        raise ContextError(
+            f"cannot create an EGL context: {text}. Install Mesa's EGL libraries "
+            f"(Debian: apt-get install {EGL_PACKAGES}) or try --backend osmesa "
+            f"(apt-get install {OSMESA_PACKAGES})"
+        ) from None
+    return GLContext(ctx, "egl")
+
+
+def _egl_get_error() -> int | None:
+    name = ctypes.util.find_library("EGL")
+    if not name:
+        return None
+    try:
+        lib = ctypes.CDLL(name)
+        lib.eglGetError.restype = ctypes.c_int
+        return int(lib.eglGetError())
+    except (OSError, AttributeError):
+        return None
+
+
+# OSMesa constants (GL/osmesa.h)
+_OSMESA_RGBA = 0x1908
+_OSMESA_FORMAT = 0x22
+_OSMESA_DEPTH_BITS = 0x30
+_OSMESA_STENCIL_BITS = 0x31
+_OSMESA_ACCUM_BITS = 0x32
+_OSMESA_PROFILE = 0x33
+_OSMESA_CORE_PROFILE = 0x34
+_OSMESA_CONTEXT_MAJOR_VERSION = 0x36
+_OSMESA_CONTEXT_MINOR_VERSION = 0x37
+_GL_UNSIGNED_BYTE = 0x1401
+
+
+def _load_osmesa() -> ctypes.CDLL:
+    candidates = [ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so"]
+    for name in candidates:
+        if not name:
+            continue
+        try:
+            return ctypes.CDLL(name)
+        except OSError:
+            continue
+    raise ContextError(
+        "cannot create an OSMesa context: libOSMesa is not installed "
+        f"(Debian: apt-get install {OSMESA_PACKAGES}); the default backend is egl"
+    )
+
+
+class _OSMesaLoader:
+    """moderngl's function loader interface over OSMesaGetProcAddress."""
+
+    def __init__(self, lib: ctypes.CDLL) -> None:
+        self._proc = lib.OSMesaGetProcAddress
+        self._proc.restype = ctypes.c_void_p
+        self._proc.argtypes = [ctypes.c_char_p]
+
+    def load_opengl_function(self, name: str) -> int:
+        return self._proc(name.encode()) or 0
+
+    def release(self) -> None:
+        pass
+
+
+def _create_osmesa() -> GLContext:
+    lib = _load_osmesa()
+    lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
+    lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
+    lib.OSMesaMakeCurrent.restype = ctypes.c_ubyte
+    lib.OSMesaMakeCurrent.argtypes = [
+        ctypes.c_void_p,
+        ctypes.c_void_p,
+        ctypes.c_uint,
+        ctypes.c_int,
+        ctypes.c_int,
+    ]
+    lib.OSMesaDestroyContext.argtypes = [ctypes.c_void_p]
+    attrs = (ctypes.c_int * 15)(
+        _OSMESA_FORMAT, _OSMESA_RGBA,
+        _OSMESA_DEPTH_BITS, 24,
+        _OSMESA_STENCIL_BITS, 0,
+        _OSMESA_ACCUM_BITS, 0,
+        _OSMESA_PROFILE, _OSMESA_CORE_PROFILE,
+        _OSMESA_CONTEXT_MAJOR_VERSION, 3,
+        _OSMESA_CONTEXT_MINOR_VERSION, 3,
+        0,
+    )  # fmt: skip
+    handle = lib.OSMesaCreateContextAttribs(attrs, None)
+    if not handle:
+        raise ContextError("cannot create an OSMesa context: OSMesaCreateContextAttribs failed")
+    # OSMesa needs a color buffer to make the context current; drawing goes to
+    # framebuffer objects, so one pixel is enough.
+    pixel = (ctypes.c_ubyte * 4)()
+    if not lib.OSMesaMakeCurrent(handle, ctypes.addressof(pixel), _GL_UNSIGNED_BYTE, 1, 1):
+        lib.OSMesaDestroyContext(handle)
+        raise ContextError("cannot create an OSMesa context: OSMesaMakeCurrent failed")
+    try:
+        ctx = _attach(_OSMesaLoader(lib))
+    except Exception as e:
+        lib.OSMesaDestroyContext(handle)
+        raise ContextError(f"cannot attach moderngl to the OSMesa context: {e}") from None
+
+    def destroy() -> None:
+        lib.OSMesaDestroyContext(handle)
+
+    return GLContext(ctx, "osmesa", _keep=[pixel], _release=destroy)
+
+
+def _attach(loader: object) -> moderngl.Context:
+    """A moderngl Context over the context current in this thread, through ``loader``."""
+    from collections import deque
+
+    ctx = moderngl.Context.__new__(moderngl.Context)
+    ctx.mglo, ctx.version_code = moderngl.mgl.create_context(context=loader)
+    ctx._info = None
+    ctx._extensions = None
+    ctx.extra = None
+    ctx._gc_mode = None
+    ctx._objects = deque()
+    ctx._screen = ctx.detect_framebuffer(0)
+    ctx.fbo = ctx.detect_framebuffer()
+    ctx.mglo.fbo = ctx.fbo.mglo
+    if ctx.version_code < 330:
+        raise ContextError(f"OpenGL 3.3 is needed, the context has {ctx.version_code}")
+    return ctx

@@ -1,0 +1,347 @@
+"""Read a scene file into a :class:`~glsl_fixedfunc.scene.Scene`.
+
+The format is the contract in ``docs/SCENE_FORMAT.md``: TOML, or JSON with the
+same structure when the file name ends in ``.json``. The loader checks the
+file's shape (which keys exist, which values are tables or lists), resolves
+material names, mesh paths and transforms, and leaves the type and range of
+every value to the scene model's dataclasses. Every error, the model's
+included, is a :class:`~glsl_fixedfunc.errors.SceneError` naming the file, the
+full key path (``lights[2].spot_cutoff``), what was expected and what was got.
+
+An unknown key is reported in one wording everywhere::
+
+    scene.toml: lights[0].colour: expected a key of lights[0]: enabled, space, ..., got 'colour'
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import tomllib
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import numpy as np
+
+from .errors import MeshError, SceneError, SceneFileError
+from .scene import (
+    PRIMITIVE_DEFAULTS,
+    Camera,
+    Fog,
+    Light,
+    LightModel,
+    Material,
+    Matrix4,
+    Object,
+    Output,
+    Primitive,
+    Scene,
+    check_vector,
+    field_names,
+)
+from .transforms import rotate, scale, translate
+
+__all__ = ["FORMAT_VERSION", "load_scene", "parse_scene"]
+
+FORMAT_VERSION = 1
+"""The only value ``format`` may have."""
+
+TOP_KEYS = (
+    "format",
+    "output",
+    "camera",
+    "light_model",
+    "fog",
+    "lights",
+    "materials",
+    "objects",
+    "shading",
+)
+SECTIONS: dict[str, type] = {
+    "output": Output,
+    "camera": Camera,
+    "light_model": LightModel,
+    "fog": Fog,
+}
+"""Top-level tables that map one to one onto a dataclass (absent: its default; fog: off)."""
+
+OBJECT_KEYS = tuple(k for k in field_names(Object) if k != "matrix") + ("transform", "matrix")
+TRANSFORM_STEPS: dict[str, tuple[int, Callable[..., np.ndarray]]] = {
+    "translate": (3, translate),
+    "rotate": (4, rotate),
+    "scale": (3, scale),
+}
+"""Each transform step's name, its number of arguments and the GL call it stands for."""
+
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
+class _Shown:
+    """A stand-in value that error messages show as its text (JSON's null, a missing key)."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+NULL = _Shown("null")
+MISSING = _Shown("nothing")
+
+
+# --------------------------------------------------------------------------
+# Public functions
+# --------------------------------------------------------------------------
+
+
+def load_scene(path: str | os.PathLike[str]) -> Scene:
+    """Read the scene file at ``path``: JSON if its name ends in ``.json``, else TOML.
+
+    Mesh paths in the file are relative to the file's directory. ``Scene.source``
+    is ``path`` as given, and so is the file every error message names.
+
+    Raises:
+        SceneFileError: the file cannot be read, is not valid TOML/JSON, or its
+            top level is not a table.
+        SceneError: the content breaks the format (MeshError for a mesh file
+            that does not exist or cannot be read).
+    """
+    source = os.fsdecode(path)
+    is_json = source.lower().endswith(".json")
+    try:
+        with open(source, "rb") as f:
+            raw = f.read()
+    except (OSError, ValueError) as e:
+        detail = getattr(e, "strerror", None) or str(e)
+        raise SceneFileError("", "cannot read the scene file", file=source, detail=detail) from None
+    try:
+        text = raw.decode("utf-8")
+        data = json.loads(text, object_pairs_hook=_json_object) if is_json else tomllib.loads(text)
+    except ValueError as e:  # UnicodeDecodeError, TOMLDecodeError, JSONDecodeError, duplicates
+        kind = "JSON" if is_json else "TOML"
+        raise SceneFileError("", f"invalid {kind}", file=source, detail=_syntax_detail(e)) from None
+    base_dir = os.path.dirname(os.path.abspath(source))
+    return parse_scene(data, source=source, base_dir=base_dir)
+
+
+def parse_scene(
+    data: dict[str, Any], *, source: str | None = None, base_dir: str | None = None
+) -> Scene:
+    """Build a scene from an already parsed scene file.
+
+    ``source`` is the file named in error messages and stored in ``Scene.source``;
+    mesh paths are resolved against ``base_dir`` (the current directory if None).
+    JSON's ``null`` (Python's ``None``) is not a value of the format and is
+    reported as ``got null`` wherever it appears.
+    """
+    if not isinstance(data, dict):
+        raise SceneFileError(
+            "",
+            "not a scene",
+            file=source,
+            detail=f"the top level must be an object (a table), got {_json_kind(data)}",
+        )
+    try:
+        return _scene(_nulls(data), source, base_dir or os.getcwd())
+    except SceneError as e:
+        raise e.located(source) from None
+
+
+# --------------------------------------------------------------------------
+# One function per kind of table
+# --------------------------------------------------------------------------
+
+
+def _scene(data: dict[str, Any], source: str | None, base_dir: str) -> Scene:
+    _check_keys(data, TOP_KEYS, "")
+    if "format" in data:
+        fmt = data["format"]
+        if isinstance(fmt, bool) or not isinstance(fmt, int) or fmt != FORMAT_VERSION:
+            raise SceneError("format", f"{FORMAT_VERSION} (the only format version)", fmt)
+    kwargs: dict[str, Any] = {
+        name: _build(cls, data[name], name) for name, cls in SECTIONS.items() if name in data
+    }
+    if "lights" in data:
+        tables = _list(data["lights"], "lights", "a list of tables ([[lights]])")
+        kwargs["lights"] = tuple(_build(Light, t, f"lights[{i}]") for i, t in enumerate(tables))
+    materials = {
+        name: _build(Material, t, _join("materials", name))
+        for name, t in _table(data.get("materials", {}), "materials").items()
+    }
+    if "objects" in data:
+        tables = _list(data["objects"], "objects", "a list of tables ([[objects]])")
+        kwargs["objects"] = tuple(
+            _object(t, f"objects[{i}]", materials, base_dir) for i, t in enumerate(tables)
+        )
+    if "shading" in data:
+        kwargs["shading"] = data["shading"]
+    return Scene(**kwargs, source=source)
+
+
+def _object(value: Any, path: str, materials: dict[str, Material], base_dir: str) -> Object:
+    table = dict(_table(value, path))
+    _check_keys(table, OBJECT_KEYS, path)
+    if ("mesh" in table) == ("primitive" in table):
+        given = "both given" if "mesh" in table else "neither given"
+        raise SceneError(path, "exactly one of `mesh` and `primitive`", detail=given)
+    if "transform" in table and "matrix" in table:
+        raise SceneError(path, "at most one of `transform` and `matrix`", detail="both given")
+    if "mesh" in table:
+        table["mesh"] = _mesh_path(table["mesh"], f"{path}.mesh", base_dir)
+    else:
+        table["primitive"] = _primitive(table["primitive"], f"{path}.primitive")
+    for key in ("material", "back_material"):
+        if key in table:
+            table[key] = _material_ref(table[key], f"{path}.{key}", materials)
+    if "transform" in table:
+        table["matrix"] = _transform(table.pop("transform"), f"{path}.transform")
+    return _make(path, Object, **table)
+
+
+def _primitive(value: Any, path: str) -> Primitive:
+    table = _table(value, path)
+    kind = table.get("kind", MISSING)
+    if isinstance(kind, str) and kind in PRIMITIVE_DEFAULTS:
+        _check_keys(table, ("kind", *PRIMITIVE_DEFAULTS[kind]), path)
+    params = tuple((k, v) for k, v in table.items() if k != "kind")
+    return _make(path, Primitive, kind, params)
+
+
+def _material_ref(value: Any, path: str, materials: dict[str, Material]) -> Material:
+    if isinstance(value, dict):
+        return _build(Material, value, path)
+    if isinstance(value, str) and value in materials:
+        return materials[value]
+    names = ", ".join(f'"{n}"' for n in materials) or "none defined"
+    raise SceneError(path, f"a name from [materials] ({names}) or an inline table", value)
+
+
+def _mesh_path(value: Any, path: str, base_dir: str) -> str:
+    if not isinstance(value, str):
+        raise SceneError(path, "a path (string)", value)
+    full = os.path.abspath(os.path.join(base_dir, value))
+    if not os.path.exists(full):
+        problem = "no such file"
+    elif not os.path.isfile(full):
+        problem = "not a regular file"
+    elif not os.access(full, os.R_OK):
+        problem = "permission denied"
+    else:
+        return full
+    raise MeshError(path, "a readable mesh file", value, detail=f"{full}: {problem}")
+
+
+def _transform(value: Any, path: str) -> Matrix4:
+    steps = _list(value, path, "a list of single-key tables such as { translate = [x, y, z] }")
+    m = np.eye(4)
+    for k, step in enumerate(steps):
+        spath = f"{path}[{k}]"
+        table = _table(step, spath)
+        _check_keys(table, tuple(TRANSFORM_STEPS), spath)
+        if len(table) != 1:
+            expected = "exactly one of " + ", ".join(TRANSFORM_STEPS)
+            raise SceneError(spath, expected, detail=f"{len(table)} given")
+        ((name, args),) = table.items()
+        count, gl_call = TRANSFORM_STEPS[name]
+        numbers = check_vector(f"{spath}.{name}", args, count)
+        try:
+            m = m @ gl_call(*numbers)
+        except ValueError:  # glRotate with a zero axis
+            raise SceneError(
+                f"{spath}.{name}", "[angle, x, y, z] with a non-zero axis", args
+            ) from None
+    return tuple(tuple(float(x) for x in row) for row in m)  # type: ignore[return-value]
+
+
+# --------------------------------------------------------------------------
+# Generic helpers
+# --------------------------------------------------------------------------
+
+
+def _build(cls: type, value: Any, path: str) -> Any:
+    """A dataclass from a table whose keys are exactly (a subset of) its fields."""
+    table = _table(value, path)
+    _check_keys(table, field_names(cls), path)
+    return _make(path, cls, **table)
+
+
+def _make(path: str, cls: type, *args: Any, **kwargs: Any) -> Any:
+    """``cls(*args, **kwargs)`` with the model's errors relocated under ``path``."""
+    try:
+        return cls(*args, **kwargs)
+    except SceneError as e:
+        raise e.located(None, path) from None
+
+
+def _check_keys(table: dict[str, Any], allowed: Iterable[str], path: str) -> None:
+    """Raise for the first key of ``table`` that is not in ``allowed``."""
+    allowed = tuple(allowed)
+    for key in table:
+        if key not in allowed:
+            where = path or "the top level"
+            raise SceneError(_join(path, key), f"a key of {where}: {', '.join(allowed)}", key)
+
+
+def _table(value: Any, path: str) -> dict[str, Any]:
+    if not isinstance(value, dict):
+        raise SceneError(path, "a table", value)
+    return value
+
+
+def _list(value: Any, path: str, expected: str) -> list[Any]:
+    if not isinstance(value, (list, tuple)):
+        raise SceneError(path, expected, value)
+    return list(value)
+
+
+def _join(path: str, key: Any) -> str:
+    """``path.key``, the key quoted as TOML would need it."""
+    name = key if isinstance(key, str) and _BARE_KEY.fullmatch(key) else json.dumps(str(key))
+    return f"{path}.{name}" if path else name
+
+
+def _nulls(value: Any) -> Any:
+    """A copy of ``value`` with every None replaced by NULL, which messages show as null."""
+    if value is None:
+        return NULL
+    if isinstance(value, dict):
+        return {k: _nulls(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_nulls(v) for v in value]
+    return value
+
+
+def _json_object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """A JSON object, rejecting duplicate keys as TOML does."""
+    obj: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in obj:
+            raise ValueError(f"duplicate key {json.dumps(key)}")
+        obj[key] = value
+    return obj
+
+
+def _json_kind(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return "a number"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, (list, tuple)):
+        return "an array"
+    return type(value).__name__
+
+
+def _syntax_detail(e: ValueError) -> str:
+    if isinstance(e, json.JSONDecodeError):
+        return f"{e.msg} (at line {e.lineno}, column {e.colno})"
+    if isinstance(e, UnicodeDecodeError):
+        return f"not UTF-8 text ({e.reason} at byte {e.start})"
+    return str(e)

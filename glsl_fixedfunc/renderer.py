@@ -1,0 +1,327 @@
+"""The renderer: scene model -> uniform blocks and vertex buffers -> GPU -> image.
+
+A :class:`Renderer` owns one headless context and keeps what is expensive to
+make across frames: compiled programs (by :class:`ShaderKey`), vertex buffers
+and vertex arrays (by mesh), uniform buffers and framebuffers (by size).
+Rendering a scene then only uploads the uniform blocks and draws.
+"""
+
+from __future__ import annotations
+
+import os
+import weakref
+from dataclasses import dataclass, field
+
+import moderngl
+import numpy as np
+
+from . import std140, uniforms
+from .context import GLContext, create_context
+from .errors import RenderError, SceneError
+from .geometry import Mesh, build_mesh
+from .output import save_npy, save_png
+from .scene import Scene
+from .shader_key import ShaderKey
+from .shaders import SOURCE_NUMBERS, assemble
+from .transforms import projection_matrix, view_matrix
+
+
+@dataclass(frozen=True, eq=False)
+class Image:
+    """A rendered image: ``color`` (H, W, 4) uint8 RGBA and ``depth`` (H, W) float32
+    window depth in [0, 1], row 0 at the top; ``float_color`` (H, W, 4) float32
+    where a float render target was asked for."""
+
+    color: np.ndarray
+    depth: np.ndarray
+    float_color: np.ndarray | None = None
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return (int(self.color.shape[1]), int(self.color.shape[0]))
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write the color as a PNG, atomically."""
+        save_png(path, self.color)
+
+    def save_depth(self, path: str | os.PathLike) -> None:
+        save_npy(path, self.depth)
+
+    def save_float(self, path: str | os.PathLike) -> None:
+        if self.float_color is None:
+            raise ValueError("this image was rendered without a float target")
+        save_npy(path, self.float_color)
+
+
+@dataclass
+class _Target:
+    fbo: moderngl.Framebuffer
+    resolve: moderngl.Framebuffer | None
+    color: np.ndarray
+    depth: np.ndarray
+    dtype: str
+
+
+@dataclass
+class _GPUMesh:
+    mesh: Mesh
+    vbo: moderngl.Buffer
+    ibo: moderngl.Buffer
+    vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
+
+
+class Renderer:
+    """Renders :class:`~glsl_fixedfunc.scene.Scene` objects offscreen.
+
+    ``backend`` is "egl" (default) or "osmesa". Use as a context manager or call
+    :meth:`close`. One Renderer belongs to the thread that created it.
+    """
+
+    def __init__(self, backend: str = "egl", *, context: GLContext | None = None) -> None:
+        self._gl = context if context is not None else create_context(backend)
+        self._owns_context = context is None
+        self.ctx = self._gl.ctx
+        self.programs: dict[ShaderKey, moderngl.Program] = {}
+        self.compile_count = 0
+        self._meshes: dict[int, _GPUMesh] = {}
+        self._targets: dict[tuple[int, int, int, str], _Target] = {}
+        self._frame_ubos = {
+            name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
+            for name in ("Lights", "LightModel", "FogParams")
+        }
+        self._object_ubos: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
+        self._closed = False
+
+    # ----------------------------------------------------------------- public
+
+    @property
+    def backend(self) -> str:
+        return self._gl.backend
+
+    @property
+    def info(self) -> dict[str, str]:
+        return {
+            "backend": self._gl.backend,
+            "GL_RENDERER": self._gl.renderer,
+            "GL_VERSION": self._gl.version,
+        }
+
+    def render(self, scene: Scene, *, float_color: bool = False) -> Image:
+        """Draw ``scene`` and read it back; with ``float_color`` also into an RGBA
+        float32 target (the same image before 8-bit quantization)."""
+        self._check_open()
+        width, height = scene.output.size
+        self._check_size(scene)
+        self._gl.make_current()
+        color, depth = self._draw(scene, "f1")
+        float_img = None
+        if float_color:
+            float_img, _ = self._draw(scene, "f4")
+            float_img = float_img.copy()
+        return Image(color.copy(), depth.copy(), float_img)
+
+    def program(self, key: ShaderKey) -> moderngl.Program:
+        """The compiled program for ``key``, compiled on first use."""
+        prog = self.programs.get(key)
+        if prog is None:
+            vs, fs = assemble(key)
+            try:
+                prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
+            except moderngl.Error as e:
+                msg = str(e)
+                for n, name in SOURCE_NUMBERS.items():
+                    msg = msg.replace(f"{n}:", f"{name}:")
+                raise RenderError(f"shader variant {key} failed to compile: {msg}") from None
+            for name, binding in std140.BINDING.items():
+                if name in prog:
+                    prog[name].binding = binding
+            self.programs[key] = prog
+            self.compile_count += 1
+        return prog
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            for gm in self._meshes.values():
+                for vao in gm.vaos.values():
+                    vao.release()
+                gm.vbo.release()
+                gm.ibo.release()
+            for t in self._targets.values():
+                t.fbo.release()
+                if t.resolve is not None:
+                    t.resolve.release()
+            for p in self.programs.values():
+                p.release()
+            for b in self._frame_ubos.values():
+                b.release()
+            for a, b in self._object_ubos:
+                a.release()
+                b.release()
+        finally:
+            self._meshes.clear()
+            self._targets.clear()
+            self.programs.clear()
+            if self._owns_context:
+                self._gl.release()
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # --------------------------------------------------------------- internals
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RenderError("this Renderer is closed")
+
+    def _check_size(self, scene: Scene) -> None:
+        width, height = scene.output.size
+        limit = self._gl.max_size
+        if width > limit or height > limit:
+            raise SceneError(
+                "output.size",
+                f"a width and height of at most {limit} (this context's maximum)",
+                [width, height],
+                file=scene.source,
+            )
+        samples = scene.output.samples
+        if samples > self._gl.max_samples:
+            raise SceneError(
+                "output.samples",
+                f"at most {self._gl.max_samples} samples (this context's maximum)",
+                samples,
+                file=scene.source,
+            )
+
+    def _target(self, width: int, height: int, samples: int, dtype: str) -> _Target:
+        key = (width, height, samples, dtype)
+        t = self._targets.get(key)
+        if t is not None:
+            return t
+        ctx = self.ctx
+        size = (width, height)
+        if samples > 0:
+            fbo = ctx.framebuffer(
+                color_attachments=[ctx.renderbuffer(size, 4, samples=samples, dtype=dtype)],
+                depth_attachment=ctx.depth_renderbuffer(size, samples=samples),
+            )
+            resolve = ctx.framebuffer(
+                color_attachments=[ctx.renderbuffer(size, 4, dtype=dtype)],
+                depth_attachment=ctx.depth_texture(size),
+            )
+        else:
+            fbo = ctx.framebuffer(
+                color_attachments=[ctx.renderbuffer(size, 4, dtype=dtype)],
+                depth_attachment=ctx.depth_texture(size),
+            )
+            resolve = None
+        np_dtype = np.uint8 if dtype == "f1" else np.float32
+        t = _Target(
+            fbo,
+            resolve,
+            np.empty((height, width, 4), dtype=np_dtype),
+            np.empty((height, width), dtype=np.float32),
+            dtype,
+        )
+        self._targets[key] = t
+        return t
+
+    def _gpu_mesh(self, mesh: Mesh) -> _GPUMesh:
+        gm = self._meshes.get(id(mesh))
+        if gm is not None and gm.mesh is mesh:
+            return gm
+        if gm is not None:  # the id was reused by a new mesh
+            self._drop_mesh(id(mesh))
+        data = np.hstack([mesh.positions, mesh.normals]).astype(np.float32)
+        gm = _GPUMesh(
+            mesh,
+            self.ctx.buffer(data.tobytes()),
+            self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32).tobytes()),
+        )
+        self._meshes[id(mesh)] = gm
+        weakref.finalize(mesh, self._drop_mesh, id(mesh))
+        return gm
+
+    def _drop_mesh(self, mesh_id: int) -> None:
+        gm = self._meshes.pop(mesh_id, None)
+        if gm is None or self._closed:
+            return
+        for vao in gm.vaos.values():
+            vao.release()
+        gm.vbo.release()
+        gm.ibo.release()
+
+    def _vao(self, gm: _GPUMesh, key: ShaderKey, prog: moderngl.Program) -> moderngl.VertexArray:
+        vao = gm.vaos.get(key)
+        if vao is None:
+            attrs = [name for name in ("in_position", "in_normal") if name in prog]
+            if attrs == ["in_position", "in_normal"]:
+                content = [(gm.vbo, "3f 3f", "in_position", "in_normal")]
+            else:
+                content = [(gm.vbo, "3f 12x", "in_position")]
+            vao = self.ctx.vertex_array(prog, content, index_buffer=gm.ibo, index_element_size=4)
+            gm.vaos[key] = vao
+        return vao
+
+    def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, moderngl.Buffer]:
+        while len(self._object_ubos) <= i:
+            self._object_ubos.append(
+                (
+                    self.ctx.buffer(reserve=std140.TRANSFORM.size),
+                    self.ctx.buffer(reserve=std140.MATERIALS.size),
+                )
+            )
+        return self._object_ubos[i]
+
+    def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
+        ctx = self.ctx
+        width, height = scene.output.size
+        target = self._target(width, height, scene.output.samples, dtype)
+        view = view_matrix(scene.camera)
+        projection = projection_matrix(scene.camera, width, height)
+
+        self._frame_ubos["Lights"].write(uniforms.lights_block(scene, view))
+        self._frame_ubos["LightModel"].write(uniforms.light_model_block(scene.light_model))
+        self._frame_ubos["FogParams"].write(uniforms.fog_block(scene.fog))
+        for name, buf in self._frame_ubos.items():
+            buf.bind_to_uniform_block(std140.BINDING[name])
+
+        fbo = target.fbo
+        fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        fbo.clear(*scene.output.background, depth=1.0)
+
+        for i, obj in enumerate(scene.objects):
+            key = ShaderKey.for_object(scene, obj)
+            prog = self.program(key)
+            mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+            gm = self._gpu_mesh(mesh)
+            vao = self._vao(gm, key, prog)
+            matrices = uniforms.object_matrices(obj, view, projection)
+            transform_ubo, material_ubo = self._object_buffers(i)
+            transform_ubo.write(uniforms.transform_block(obj, matrices))
+            material_ubo.write(uniforms.materials_block(obj))
+            transform_ubo.bind_to_uniform_block(std140.BINDING["Transform"])
+            material_ubo.bind_to_uniform_block(std140.BINDING["Materials"])
+            ctx.front_face = obj.front_face
+            if obj.cull == "none":
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = obj.cull
+            vao.render(moderngl.TRIANGLES)
+
+        read_from = fbo
+        if target.resolve is not None:
+            ctx.copy_framebuffer(target.resolve, fbo)
+            read_from = target.resolve
+        read_from.read_into(target.color, components=4, dtype=dtype)
+        read_from.read_into(target.depth, components=1, attachment=-1, dtype="f4")
+        return target.color[::-1], target.depth[::-1]

@@ -1,0 +1,49 @@
+"""Shader assembly: the GLSL sources of ``shaders/`` plus a variant's #defines.
+
+Each stage is ``#version``, the key's defines, the uniform blocks, the one
+lighting source and the stage's own main(). The sources ship inside the wheel
+as ``glsl_fixedfunc/shaders``; in a source checkout they are read from the
+top-level ``shaders/`` folder.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+from .shader_key import ShaderKey
+
+GLSL_VERSION = "#version 330 core\n"
+
+
+def shader_dir() -> Path:
+    """Where the GLSL sources are: inside the installed package, else the checkout."""
+    packaged = resources.files("glsl_fixedfunc") / "shaders"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    return Path(__file__).resolve().parent.parent / "shaders"
+
+
+@lru_cache(maxsize=None)
+def source(name: str) -> str:
+    return (shader_dir() / name).read_text(encoding="utf-8")
+
+
+def assemble(key: ShaderKey) -> tuple[str, str]:
+    """The (vertex, fragment) source of the program for ``key``."""
+    common = (
+        GLSL_VERSION
+        + key.defines()
+        + "#line 1 1\n"
+        + source("blocks.glsl")
+        + "#line 1 2\n"
+        + source("lighting.glsl")
+    )
+    vertex = common + "#line 1 3\n" + source("vertex.glsl")
+    fragment = common + "#line 1 4\n" + source("fragment.glsl")
+    return vertex, fragment
+
+
+SOURCE_NUMBERS = {1: "blocks.glsl", 2: "lighting.glsl", 3: "vertex.glsl", 4: "fragment.glsl"}
+"""The #line source numbers in assembled shaders, for compiler messages."""

@@ -1,0 +1,50 @@
+// Uniform blocks, std140. The Python side packs them with the layouts in
+// glsl_fixedfunc/std140.py; a test checks both agree with the offsets GL reports.
+
+// GL_LIGHTi in eye coordinates (OpenGL 2.1 section 2.14.1, table 2.10).
+struct LightSource {
+    vec4 ambient;         // Acli
+    vec4 diffuse;         // Dcli
+    vec4 specular;        // Scli
+    vec4 position;        // Ppli: eye-space position divided by w; for w = 0 the unit direction
+    vec4 half_vector;     // directional light, infinite viewer: normalize(VPpli + (0, 0, 1))
+    vec4 spot_direction;  // xyz: unit eye-space Sdli; w: cos(Crli)
+    vec4 attenuation;     // k0i, k1i, k2i, Srli (spot exponent)
+};
+
+layout(std140) uniform Lights {
+    LightSource u_light[8];
+};
+
+// glMaterial for one face (OpenGL 2.1 table 2.11).
+struct MaterialParams {
+    vec4 emission;   // Ecm
+    vec4 ambient;    // Acm
+    vec4 diffuse;    // Dcm
+    vec4 specular;   // Scm
+    float shininess; // Srm
+};
+
+layout(std140) uniform Materials {
+    MaterialParams u_front;
+    MaterialParams u_back;
+};
+
+layout(std140) uniform LightModel {
+    vec4 u_scene_ambient;   // Acs, GL_LIGHT_MODEL_AMBIENT
+};
+
+layout(std140) uniform FogParams {
+    vec4 u_fog_color;
+    // x, y: linear fog as f = z * x + y (x = -1 / (end - start), y = end / (end - start));
+    // z: density / ln 2 (exp); w: density / sqrt(ln 2) (exp2).
+    vec4 u_fog;
+};
+
+layout(std140) uniform Transform {
+    mat4 u_mvp;            // projection * modelview, formed on the CPU as GL does
+    mat4 u_modelview;
+    mat4 u_normal_matrix;  // upper-left 3x3: inverse transpose of the modelview's
+    vec4 u_color;          // the current color: unlit color and color-material source
+    float u_normal_scale;  // GL_RESCALE_NORMAL's factor f
+};

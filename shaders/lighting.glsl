@@ -1,0 +1,129 @@
+// The lighting equations of OpenGL 2.1, section 2.14.1, in eye coordinates.
+// Used unchanged by every shading mode: the vertex stage calls shade() per
+// vertex for flat and Gouraud shading, the fragment stage per fragment for
+// Phong shading.
+//
+// The variant is chosen by #defines that glsl_fixedfunc/shader_key.py emits:
+//   FOR_EACH_LIGHT(X)   X(index, positional, spot, attenuated) per enabled light
+//   LOCAL_VIEWER        GL_LIGHT_MODEL_LOCAL_VIEWER
+//   SEPARATE_SPECULAR   GL_SEPARATE_SPECULAR_COLOR
+//   COLOR_MATERIAL      one of the CM_* values below (glColorMaterial)
+// Only booleans that change the program's shape are defines; every value is a
+// uniform (shaders/blocks.glsl).
+
+#define CM_NONE 0
+#define CM_AMBIENT_AND_DIFFUSE 1
+#define CM_AMBIENT 2
+#define CM_DIFFUSE 3
+#define CM_SPECULAR 4
+#define CM_EMISSION 5
+
+// glColorMaterial: the current color stands in for one or two material colors
+// (section 2.14.3), for front and back alike.
+MaterialParams color_material(MaterialParams m) {
+#if COLOR_MATERIAL == CM_AMBIENT_AND_DIFFUSE
+    m.ambient = u_color;
+    m.diffuse = u_color;
+#elif COLOR_MATERIAL == CM_AMBIENT
+    m.ambient = u_color;
+#elif COLOR_MATERIAL == CM_DIFFUSE
+    m.diffuse = u_color;
+#elif COLOR_MATERIAL == CM_SPECULAR
+    m.specular = u_color;
+#elif COLOR_MATERIAL == CM_EMISSION
+    m.emission = u_color;
+#endif
+    return m;
+}
+
+// (n . h)^Srm, where Srm = 0 gives 1 (GL's 0^0 = 1; GLSL's pow(0, 0) is undefined).
+float specular_power(float n_dot_h, float shininess) {
+    return shininess == 0.0 ? 1.0 : pow(max(n_dot_h, 0.0), shininess);
+}
+
+// One light's term of equation 2.2: att * spot * (ambient + diffuse + specular).
+// n: unit normal (or the normal as the normalize mode leaves it), V: eye-space
+// vertex position, eye_dir: the unit vector from V to the eye (local viewer).
+// The compile-time flags positional, spot and attenuated fold away the parts a
+// light does not need.
+void add_light(LightSource L, const bool positional, const bool spot, const bool attenuated,
+               vec3 n, vec3 V, vec3 eye_dir, MaterialParams m,
+               inout vec3 primary, inout vec3 secondary) {
+    vec3 VP;            // unit vector from the vertex to the light
+    float d = 0.0;      // distance from the vertex to the light
+    if (positional) {
+        vec3 to_light = L.position.xyz - V;
+        float d2 = dot(to_light, to_light);
+        float inv_d = d2 > 0.0 ? inversesqrt(d2) : 0.0;  // a light at the vertex: VP = 0
+        VP = to_light * inv_d;
+        d = d2 * inv_d;
+    } else {
+        VP = L.position.xyz;
+    }
+
+    float att = 1.0;
+    if (spot) {
+        // Spotlight (section 2.14.1): (-VP . s)^Srli inside the cone, 0 outside.
+        // The cone excludes its boundary, as Mesa does: inside means cos > cos(Crli).
+        float c = dot(-VP, L.spot_direction.xyz);
+        att = c > L.spot_direction.w ? pow(abs(c), L.attenuation.w) : 0.0;
+    }
+    if (positional && attenuated) {
+        att *= 1.0 / (L.attenuation.x + L.attenuation.y * d + L.attenuation.z * (d * d));
+    }
+
+    float n_dot_vp = dot(n, VP);
+    float diffuse = max(n_dot_vp, 0.0);
+    float specular = 0.0;
+    if (n_dot_vp > 0.0) {  // f_i = 0 where the light is behind the surface
+        vec3 h;
+#ifdef LOCAL_VIEWER
+        h = normalize(VP + eye_dir);
+#else
+        h = positional ? normalize(VP + vec3(0.0, 0.0, 1.0)) : L.half_vector.xyz;
+#endif
+        specular = specular_power(dot(n, h), m.shininess);
+    }
+
+    primary += att * (L.ambient.rgb * m.ambient.rgb);
+    primary += (att * diffuse) * (L.diffuse.rgb * m.diffuse.rgb);
+#ifdef SEPARATE_SPECULAR
+    secondary += (att * specular) * (L.specular.rgb * m.specular.rgb);
+#else
+    primary += (att * specular) * (L.specular.rgb * m.specular.rgb);
+#endif
+}
+
+#define ADD_LIGHT(i, positional, spot, attenuated) \
+    add_light(u_light[i], positional, spot, attenuated, n, V, eye_dir, m, primary, secondary);
+
+// Equation 2.2 for one face: the primary color (emission, ambient, diffuse and,
+// without GL_SEPARATE_SPECULAR_COLOR, specular) and the secondary color
+// (specular, with it). Alpha is the material's diffuse alpha. Not clamped.
+void shade(vec3 n, vec3 V, MaterialParams m, out vec4 primary_out, out vec4 secondary_out) {
+    m = color_material(m);
+    vec3 primary = m.emission.rgb + m.ambient.rgb * u_scene_ambient.rgb;
+    vec3 secondary = vec3(0.0);
+#ifdef LOCAL_VIEWER
+    float v2 = dot(V, V);
+    vec3 eye_dir = v2 > 0.0 ? -V * inversesqrt(v2) : vec3(0.0, 0.0, 1.0);
+#else
+    vec3 eye_dir = vec3(0.0, 0.0, 1.0);
+#endif
+    FOR_EACH_LIGHT(ADD_LIGHT)
+    primary_out = vec4(primary, m.diffuse.a);
+    secondary_out = vec4(secondary, 0.0);
+}
+
+// The normal in eye coordinates, as GL_NORMALIZE / GL_RESCALE_NORMAL leave it
+// (section 2.11.3).
+vec3 eye_normal(vec3 normal) {
+    vec3 n = mat3(u_normal_matrix) * normal;
+#if NORMALIZE == NORMALIZE_NORMALIZE
+    float n2 = dot(n, n);
+    n = n2 > 0.0 ? n * inversesqrt(n2) : n;
+#elif NORMALIZE == NORMALIZE_RESCALE
+    n = n * u_normal_scale;
+#endif
+    return n;
+}

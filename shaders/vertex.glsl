@@ -1,0 +1,73 @@
+// Vertex stage of every variant. Flat and Gouraud shading light here, once per
+// vertex; Phong shading passes the eye-space position and normal on.
+
+in vec3 in_position;
+in vec3 in_normal;
+
+#if SHADING == SHADING_FLAT
+#define VARYING flat out
+#else
+#define VARYING smooth out
+#endif
+
+#if defined(LIGHTING) && SHADING != SHADING_PHONG
+VARYING vec4 v_front_primary;
+#ifdef SEPARATE_SPECULAR
+VARYING vec4 v_front_secondary;
+#endif
+#ifdef TWO_SIDE
+VARYING vec4 v_back_primary;
+#ifdef SEPARATE_SPECULAR
+VARYING vec4 v_back_secondary;
+#endif
+#endif
+#endif
+
+#if defined(LIGHTING) && SHADING == SHADING_PHONG
+out vec3 v_eye_position;
+out vec3 v_normal;
+#if NORMALIZE != NORMALIZE_NORMALIZE
+out float v_normal_length;
+#endif
+#endif
+
+#if FOG != FOG_NONE
+out float v_fog_coord;
+#endif
+
+void main() {
+    vec4 p = vec4(in_position, 1.0);
+    gl_Position = u_mvp * p;
+#if defined(LIGHTING) || FOG != FOG_NONE
+    vec4 eye = u_modelview * p;
+#endif
+#if FOG != FOG_NONE
+    v_fog_coord = abs(eye.z);  // Mesa's default fog coordinate, |z_eye|
+#endif
+#ifdef LIGHTING
+    vec3 n = eye_normal(in_normal);
+#if SHADING == SHADING_PHONG
+    v_eye_position = eye.xyz;
+    v_normal = n;
+#if NORMALIZE != NORMALIZE_NORMALIZE
+    v_normal_length = length(n);
+#endif
+#else
+    vec4 primary, secondary;
+    shade(n, eye.xyz, u_front, primary, secondary);
+    // Colors are clamped to [0, 1] per vertex (section 2.14.6).
+    v_front_primary = clamp(primary, 0.0, 1.0);
+#ifdef SEPARATE_SPECULAR
+    v_front_secondary = clamp(secondary, 0.0, 1.0);
+#endif
+#ifdef TWO_SIDE
+    // Back faces: the back material with the normal negated (section 2.14.1).
+    shade(-n, eye.xyz, u_back, primary, secondary);
+    v_back_primary = clamp(primary, 0.0, 1.0);
+#ifdef SEPARATE_SPECULAR
+    v_back_secondary = clamp(secondary, 0.0, 1.0);
+#endif
+#endif
+#endif
+#endif
+}

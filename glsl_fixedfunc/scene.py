@@ -428,6 +428,8 @@ class Primitive:
             v = given.get(name, default)
             if name in _PRIMITIVE_LIMITS:
                 lo, hi = _PRIMITIVE_LIMITS[name]
+                if kind == "plane" and name == "subdivisions":
+                    lo, hi = 1, 4096
                 v = check_int(name, v, lo, hi)
             elif name == "extents":
                 v = check_vector(name, v, 3)

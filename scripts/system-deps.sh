@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs, through apt-get, the system libraries glsl_fixedfunc needs where they
+# are missing: Mesa's EGL and llvmpipe (the renderer and the legacy-GL oracle),
+# libOSMesa (the fallback backend), libGL/libOpenGL (PyOpenGL), python3-venv.
+set -euo pipefail
+
+need=()
+have_lib() { ldconfig -p 2>/dev/null | grep -q "$1"; }
+have_lib 'libEGL.so.1'          || need+=(libegl1)
+have_lib 'libEGL_mesa.so.0'     || need+=(libegl-mesa0)
+ls /usr/lib/*/dri/swrast_dri.so >/dev/null 2>&1 || need+=(libgl1-mesa-dri)
+have_lib 'libOSMesa.so'         || need+=(libosmesa6)
+have_lib 'libGL.so.1'           || need+=(libgl1)
+have_lib 'libOpenGL.so.0'       || need+=(libopengl0)
+python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+
+if [ ${#need[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "installing system packages: ${need[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"

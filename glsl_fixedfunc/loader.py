@@ -66,7 +66,7 @@ SECTIONS: dict[str, type] = {
 }
 """Top-level tables that map one to one onto a dataclass (absent: its default; fog: off)."""
 
-OBJECT_KEYS = tuple(k for k in field_names(Object) if k != "matrix") + ("transform", "matrix")
+OBJECT_KEYS = (*(k for k in field_names(Object) if k != "matrix"), "transform", "matrix")
 TRANSFORM_STEPS: dict[str, tuple[int, Callable[..., np.ndarray]]] = {
     "translate": (3, translate),
     "rotate": (4, rotate),

@@ -547,7 +547,7 @@ class Scene:
             raise SceneError("lights", "a list of lights", self.lights)
         if len(self.lights) > MAX_LIGHTS:
             raise SceneError(
-                "lights", f"at most {MAX_LIGHTS} lights (GL_MAX_LIGHTS)", f"{len(self.lights)} lights"
+                "lights", f"at most {MAX_LIGHTS} lights (GL_MAX_LIGHTS)", len(self.lights)
             )
         for i, light in enumerate(self.lights):
             if not isinstance(light, Light):

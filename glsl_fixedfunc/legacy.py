@@ -1,0 +1,581 @@
+"""The legacy-GL oracle: a scene drawn by Mesa's own fixed-function pipeline.
+
+:class:`LegacyRenderer` renders a :class:`~glsl_fixedfunc.scene.Scene` the way
+an OpenGL 2.1 program would: ``glMatrixMode``/``glLoadMatrixf``, ``glLight``,
+``glLightModel``, ``glMaterial``, ``glColorMaterial``, ``glShadeModel``,
+``glFog`` and client-side vertex arrays, in a compatibility-profile context of
+its own (EGL, Mesa's llvmpipe on a machine without a GPU). The result is an
+:class:`~glsl_fixedfunc.renderer.Image` of the same kind the GLSL
+:class:`~glsl_fixedfunc.renderer.Renderer` returns, so that the two can be
+compared pixel by pixel.
+
+Both pipelines are fed the same numbers: the arrays of
+:func:`~glsl_fixedfunc.geometry.build_mesh`, the projection of
+:func:`~glsl_fixedfunc.transforms.projection_matrix` and the modelview
+``view @ model`` formed in float64 and rounded to float32, as
+:func:`~glsl_fixedfunc.uniforms.object_matrices` forms it.
+
+The oracle's context is made current for each render and the context that was
+current before (the GLSL renderer's, say) is made current again afterwards, so
+that both renderers can be used in turn in one process and thread.
+
+Phong shading has no fixed-function equivalent: such objects are drawn with
+Gouraud shading (``GL_SMOOTH``) and the result's :attr:`LegacyImage.notes`
+says so.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .context import egl_error_name
+from .errors import ContextError, RenderError, SceneError
+from .geometry import build_mesh
+from .renderer import Image
+from .scene import MAX_LIGHTS, Light, Material, Object, Scene
+from .transforms import gl_float32, model_matrix, projection_matrix, view_matrix
+
+# PyOpenGL picks its platform once, when OpenGL is first imported.
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+
+try:
+    from OpenGL import EGL, GL
+    from OpenGL.EGL.EXT.platform_base import eglGetPlatformDisplayEXT
+    from OpenGL.error import GLError
+
+    _IMPORT_ERROR: Exception | None = None
+except Exception as e:  # PyOpenGL missing, or libEGL / libOpenGL missing
+    _IMPORT_ERROR = e
+
+_EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
+
+_FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
+_COLOR_MATERIAL_MODES = {
+    "ambient_and_diffuse": "GL_AMBIENT_AND_DIFFUSE",
+    "ambient": "GL_AMBIENT",
+    "diffuse": "GL_DIFFUSE",
+    "specular": "GL_SPECULAR",
+    "emission": "GL_EMISSION",
+}
+
+PHONG_NOTE = "phong has no fixed-function equivalent: drawn with Gouraud shading (GL_SMOOTH)"
+
+
+@dataclass(frozen=True, eq=False)
+class LegacyImage(Image):
+    """An :class:`~glsl_fixedfunc.renderer.Image` from the oracle, with ``notes``:
+    where the fixed-function pipeline could not draw the scene as asked (one line
+    per object drawn otherwise, e.g. Phong shading drawn as Gouraud)."""
+
+    notes: tuple[str, ...] = ()
+
+
+@dataclass
+class _Target:
+    """The framebuffer objects of one (width, height, samples)."""
+
+    fbo: int
+    renderbuffers: tuple[int, ...]
+    resolve: int | None  # single-sample framebuffer the MSAA one is blitted into
+
+
+def _f32(values: Any) -> np.ndarray:
+    return np.ascontiguousarray(values, dtype=np.float32)
+
+
+def _enum(name: str) -> int:
+    return int(getattr(GL, name))
+
+
+def _egl_code(e: Exception) -> int | None:
+    err = getattr(e, "err", None)
+    try:
+        return int(err) if err is not None else None
+    except (TypeError, ValueError):
+        return None
+
+
+class LegacyRenderer:
+    """Renders scenes through the fixed-function pipeline of a compatibility-profile
+    context (OpenGL 2.1 sections 2.11-2.14 and 3.10).
+
+    Use as a context manager or call :meth:`close`. One LegacyRenderer belongs to
+    the thread that created it. :attr:`last_notes` holds the notes of the last
+    render (also in the returned :class:`LegacyImage`).
+    """
+
+    def __init__(self) -> None:
+        if _IMPORT_ERROR is not None:
+            raise ContextError(
+                "cannot create the legacy OpenGL context: PyOpenGL with EGL is not "
+                f"available ({type(_IMPORT_ERROR).__name__}: {_IMPORT_ERROR}). "
+                "Install PyOpenGL (pip install 'glsl-fixedfunc[legacy]') and Mesa's EGL "
+                "libraries (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)"
+            )
+        self._closed = True
+        self._targets: dict[tuple[int, int, int], _Target] = {}
+        self.last_notes: tuple[str, ...] = ()
+        previous = _current_egl()
+        self._display, self._context = _create_compat_context()
+        self._closed = False
+        try:
+            self._make_current()
+            self._info = {
+                "GL_RENDERER": GL.glGetString(GL.GL_RENDERER).decode(),
+                "GL_VERSION": GL.glGetString(GL.GL_VERSION).decode(),
+            }
+            self._max_size = min(
+                int(GL.glGetIntegerv(GL.GL_MAX_RENDERBUFFER_SIZE)),
+                int(np.asarray(GL.glGetIntegerv(GL.GL_MAX_VIEWPORT_DIMS)).ravel()[0]),
+            )
+            self._max_samples = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+            mask = int(GL.glGetIntegerv(GL.GL_CONTEXT_PROFILE_MASK))
+            if mask & GL.GL_CONTEXT_CORE_PROFILE_BIT:
+                raise ContextError(
+                    "cannot create the legacy OpenGL context: EGL gave a core-profile "
+                    f"context ({self._info['GL_VERSION']}), which has no fixed-function "
+                    "pipeline"
+                )
+        except BaseException:
+            self.close()
+            raise
+        finally:
+            _restore_egl(previous, self._display)
+
+    # ----------------------------------------------------------------- public
+
+    def info(self) -> dict[str, str]:
+        """GL_RENDERER and GL_VERSION of the oracle's context."""
+        return dict(self._info)
+
+    def render(self, scene: Scene) -> LegacyImage:
+        """Draw ``scene`` with the fixed-function pipeline and read it back."""
+        if self._closed:
+            raise RenderError("this LegacyRenderer is closed")
+        self._check_size(scene)
+        previous = _current_egl()
+        try:
+            self._make_current()
+            color, depth, notes = self._draw(scene)
+        finally:
+            _restore_egl(previous, self._display)
+        self.last_notes = notes
+        return LegacyImage(color, depth, None, notes)
+
+    def close(self) -> None:
+        """Delete the framebuffers and destroy the context (the EGL display stays
+        initialized: other contexts of the process may share it)."""
+        if self._closed:
+            return
+        self._closed = True
+        previous = _current_egl()
+        try:
+            if self._targets:
+                self._make_current()
+                for t in self._targets.values():
+                    GL.glDeleteFramebuffers(1, [t.fbo])
+                    if t.resolve is not None:
+                        GL.glDeleteFramebuffers(1, [t.resolve])
+                    GL.glDeleteRenderbuffers(len(t.renderbuffers), list(t.renderbuffers))
+        finally:
+            self._targets.clear()
+            if _is_current(previous, self._context):
+                previous = None
+            _restore_egl(previous, self._display)
+            EGL.eglDestroyContext(self._display, self._context)
+
+    def __enter__(self) -> LegacyRenderer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # --------------------------------------------------------------- internals
+
+    def _make_current(self) -> None:
+        try:
+            ok = EGL.eglMakeCurrent(
+                self._display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, self._context
+            )
+        except GLError as e:
+            raise ContextError(
+                f"cannot make the legacy OpenGL context current: "
+                f"{egl_error_name(_egl_code(e) or 0)}"
+            ) from None
+        if not ok:
+            raise ContextError(
+                "cannot make the legacy OpenGL context current: "
+                f"{egl_error_name(int(EGL.eglGetError()))}"
+            )
+
+    def _check_size(self, scene: Scene) -> None:
+        width, height = scene.output.size
+        if width > self._max_size or height > self._max_size:
+            raise SceneError(
+                "output.size",
+                f"a width and height of at most {self._max_size} (this context's maximum)",
+                [width, height],
+                file=scene.source,
+            )
+        if scene.output.samples > self._max_samples:
+            raise SceneError(
+                "output.samples",
+                f"at most {self._max_samples} samples (this context's maximum)",
+                scene.output.samples,
+                file=scene.source,
+            )
+
+    def _target(self, width: int, height: int, samples: int) -> _Target:
+        """An FBO with an RGBA8 color and a 24-bit depth renderbuffer (multisampled
+        where ``samples`` > 0, with a single-sample FBO to resolve into)."""
+        key = (width, height, samples)
+        t = self._targets.get(key)
+        if t is not None:
+            return t
+        rbs: list[int] = []
+
+        def framebuffer(n_samples: int) -> int:
+            fbo = int(GL.glGenFramebuffers(1))
+            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fbo)
+            for fmt, attachment in (
+                (GL.GL_RGBA8, GL.GL_COLOR_ATTACHMENT0),
+                (GL.GL_DEPTH_COMPONENT24, GL.GL_DEPTH_ATTACHMENT),
+            ):
+                rb = int(GL.glGenRenderbuffers(1))
+                rbs.append(rb)
+                GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rb)
+                GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, n_samples, fmt, width, height)
+                GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, attachment, GL.GL_RENDERBUFFER, rb)
+            status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
+            if status != GL.GL_FRAMEBUFFER_COMPLETE:
+                raise RenderError(
+                    f"the legacy oracle's framebuffer ({width}x{height}, {n_samples} samples) "
+                    f"is incomplete: status 0x{int(status):04X}"
+                )
+            return fbo
+
+        resolve = framebuffer(0) if samples > 0 else None
+        fbo = framebuffer(samples)
+        t = _Target(fbo, tuple(rbs), resolve)
+        self._targets[key] = t
+        return t
+
+    def _draw(self, scene: Scene) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+        width, height = scene.output.size
+        target = self._target(width, height, scene.output.samples)
+        view = view_matrix(scene.camera)
+        projection = projection_matrix(scene.camera, width, height)
+
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target.fbo)
+        GL.glViewport(0, 0, width, height)
+        # Per-fragment operations (chapter 4): only the depth test, GL_LESS. Dithering
+        # is on by default in GL; the GLSL renderer does not dither, so neither does this.
+        GL.glDisable(GL.GL_DITHER)
+        GL.glDisable(GL.GL_BLEND)
+        GL.glEnable(GL.GL_DEPTH_TEST)
+        GL.glDepthFunc(GL.GL_LESS)
+        GL.glDepthMask(GL.GL_TRUE)
+        GL.glColorMask(GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE)
+        GL.glClearColor(*scene.output.background)
+        GL.glClearDepth(1.0)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+
+        # Section 2.11.2: the projection matrix.
+        GL.glMatrixMode(GL.GL_PROJECTION)
+        GL.glLoadMatrixf(gl_float32(projection))
+        GL.glMatrixMode(GL.GL_MODELVIEW)
+
+        self._set_lights(scene, view)
+        self._set_light_model(scene)
+        self._set_fog(scene)
+
+        notes: list[str] = []
+        for i, obj in enumerate(scene.objects):
+            shading = obj.shading_mode(scene.shading)
+            if shading == "phong":
+                notes.append(f"objects[{i}]: {PHONG_NOTE}")
+            self._draw_object(scene, obj, shading, view)
+
+        read_from = target.fbo
+        if target.resolve is not None:
+            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, target.fbo)
+            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, target.resolve)
+            GL.glBlitFramebuffer(
+                0,
+                0,
+                width,
+                height,
+                0,
+                0,
+                width,
+                height,
+                GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT,
+                GL.GL_NEAREST,
+            )
+            read_from = target.resolve
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, read_from)
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        color = np.empty((height, width, 4), dtype=np.uint8)
+        depth = np.empty((height, width), dtype=np.float32)
+        GL.glReadPixels(0, 0, width, height, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, color)
+        GL.glReadPixels(0, 0, width, height, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT, depth)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
+        # GL's row 0 is the bottom; the image's is the top.
+        return np.ascontiguousarray(color[::-1]), np.ascontiguousarray(depth[::-1]), tuple(notes)
+
+    def _set_lights(self, scene: Scene, view: np.ndarray) -> None:
+        """glLight for GL_LIGHT0 .. GL_LIGHTn-1 (section 2.14.1, table 2.10).
+
+        GL_POSITION and GL_SPOT_DIRECTION are transformed by the modelview in force
+        when they are given: the viewing matrix for "world" lights, the identity for
+        "eye" lights. Which lights are enabled is set per object."""
+        view32 = gl_float32(view)
+        for i in range(MAX_LIGHTS):
+            GL.glDisable(GL.GL_LIGHT0 + i)
+        for i, light in enumerate(scene.lights):
+            self._set_light(GL.GL_LIGHT0 + i, light, view32)
+
+    @staticmethod
+    def _set_light(gl_light: int, light: Light, view32: np.ndarray) -> None:
+        if light.space == "world":
+            GL.glLoadMatrixf(view32)
+        else:
+            GL.glLoadIdentity()
+        GL.glLightfv(gl_light, GL.GL_AMBIENT, _f32(light.ambient))
+        GL.glLightfv(gl_light, GL.GL_DIFFUSE, _f32(light.diffuse))
+        GL.glLightfv(gl_light, GL.GL_SPECULAR, _f32(light.specular))
+        GL.glLightfv(gl_light, GL.GL_POSITION, _f32(light.position))
+        GL.glLightfv(gl_light, GL.GL_SPOT_DIRECTION, _f32(light.spot_direction))
+        GL.glLightf(gl_light, GL.GL_SPOT_EXPONENT, light.spot_exponent)
+        GL.glLightf(gl_light, GL.GL_SPOT_CUTOFF, light.spot_cutoff)
+        GL.glLightf(gl_light, GL.GL_CONSTANT_ATTENUATION, light.constant_attenuation)
+        GL.glLightf(gl_light, GL.GL_LINEAR_ATTENUATION, light.linear_attenuation)
+        GL.glLightf(gl_light, GL.GL_QUADRATIC_ATTENUATION, light.quadratic_attenuation)
+
+    @staticmethod
+    def _set_light_model(scene: Scene) -> None:
+        """glLightModel (section 2.14.1, table 2.10)."""
+        model = scene.light_model
+        GL.glLightModelfv(GL.GL_LIGHT_MODEL_AMBIENT, _f32(model.ambient))
+        GL.glLightModeli(GL.GL_LIGHT_MODEL_LOCAL_VIEWER, int(model.local_viewer))
+        GL.glLightModeli(GL.GL_LIGHT_MODEL_TWO_SIDE, int(model.two_side))
+        GL.glLightModeli(
+            GL.GL_LIGHT_MODEL_COLOR_CONTROL,
+            GL.GL_SEPARATE_SPECULAR_COLOR if model.separate_specular else GL.GL_SINGLE_COLOR,
+        )
+
+    @staticmethod
+    def _set_fog(scene: Scene) -> None:
+        """glFog (section 3.10); the fog coordinate source and hint keep their
+        defaults (GL_FRAGMENT_DEPTH, GL_DONT_CARE)."""
+        fog = scene.fog
+        if fog is None:
+            GL.glDisable(GL.GL_FOG)
+            return
+        GL.glEnable(GL.GL_FOG)
+        GL.glFogi(GL.GL_FOG_MODE, _enum(_FOG_MODES[fog.mode]))
+        GL.glFogfv(GL.GL_FOG_COLOR, _f32(fog.color))
+        GL.glFogf(GL.GL_FOG_DENSITY, fog.density)
+        GL.glFogf(GL.GL_FOG_START, fog.start)
+        GL.glFogf(GL.GL_FOG_END, fog.end)
+
+    @staticmethod
+    def _set_material(face: int, m: Material) -> None:
+        """glMaterial for one face (section 2.14.2, table 2.11)."""
+        GL.glMaterialfv(face, GL.GL_EMISSION, _f32(m.emission))
+        GL.glMaterialfv(face, GL.GL_AMBIENT, _f32(m.ambient))
+        GL.glMaterialfv(face, GL.GL_DIFFUSE, _f32(m.diffuse))
+        GL.glMaterialfv(face, GL.GL_SPECULAR, _f32(m.specular))
+        GL.glMaterialf(face, GL.GL_SHININESS, m.shininess)
+
+    def _draw_object(self, scene: Scene, obj: Object, shading: str, view: np.ndarray) -> None:
+        # Section 2.14.7: flat shading takes the provoking (last) vertex's color.
+        GL.glShadeModel(GL.GL_FLAT if shading == "flat" else GL.GL_SMOOTH)
+
+        # Section 2.11.2: the modelview, formed exactly as uniforms.object_matrices
+        # forms it (float64 product, rounded to float32).
+        modelview = view @ model_matrix(obj)
+        GL.glMatrixMode(GL.GL_MODELVIEW)
+        GL.glLoadMatrixf(gl_float32(modelview))
+
+        # Section 2.14.1: lighting and the lights that light this object.
+        chosen = set(scene.object_lights(obj)) if obj.lighting else set()
+        for i in range(MAX_LIGHTS):
+            (GL.glEnable if i in chosen else GL.glDisable)(GL.GL_LIGHT0 + i)
+
+        # Sections 2.14.2-2.14.3: materials first, with color material off, so
+        # that glMaterial sets every parameter; then color tracking, then the
+        # current color, which the tracking copies into the material.
+        GL.glDisable(GL.GL_COLOR_MATERIAL)
+        self._set_material(GL.GL_FRONT, obj.material)
+        self._set_material(GL.GL_BACK, obj.back)
+        if obj.lighting and obj.color_material != "none":
+            GL.glColorMaterial(
+                GL.GL_FRONT_AND_BACK, _enum(_COLOR_MATERIAL_MODES[obj.color_material])
+            )
+            GL.glEnable(GL.GL_COLOR_MATERIAL)
+        (GL.glEnable if obj.lighting else GL.glDisable)(GL.GL_LIGHTING)
+        GL.glColor4f(*obj.color)
+
+        # Section 2.11.3: GL_NORMALIZE / GL_RESCALE_NORMAL.
+        (GL.glEnable if obj.normalize == "normalize" else GL.glDisable)(GL.GL_NORMALIZE)
+        (GL.glEnable if obj.normalize == "rescale" else GL.glDisable)(GL.GL_RESCALE_NORMAL)
+
+        # Section 2.14.6 (3.5.1 in the rasterization chapter): facing and culling.
+        GL.glFrontFace(GL.GL_CCW if obj.front_face == "ccw" else GL.GL_CW)
+        if obj.cull == "none":
+            GL.glDisable(GL.GL_CULL_FACE)
+        else:
+            GL.glEnable(GL.GL_CULL_FACE)
+            GL.glCullFace(GL.GL_BACK if obj.cull == "back" else GL.GL_FRONT)
+
+        # Section 2.8: client-side vertex arrays, no buffer objects bound.
+        mesh = build_mesh(obj, shading)
+        positions = np.ascontiguousarray(mesh.positions, dtype=np.float32)
+        normals = np.ascontiguousarray(mesh.normals, dtype=np.float32)
+        indices = np.ascontiguousarray(mesh.indices, dtype=np.uint32)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
+        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, 0)
+        GL.glDisableClientState(GL.GL_COLOR_ARRAY)
+        GL.glEnableClientState(GL.GL_VERTEX_ARRAY)
+        GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
+        GL.glVertexPointer(3, GL.GL_FLOAT, 0, positions)
+        GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
+        try:
+            GL.glDrawElements(GL.GL_TRIANGLES, int(indices.size), GL.GL_UNSIGNED_INT, indices)
+        finally:
+            GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
+            GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
+        # the arrays are referenced up to here, so they outlive the draw
+        del positions, normals, indices
+
+
+# ----------------------------------------------------------------- EGL helpers
+
+_Current = tuple[Any, Any, Any, Any]  # display, draw surface, read surface, context
+
+
+def _is_null(handle: Any) -> bool:
+    if handle is None:
+        return True
+    value = getattr(handle, "value", handle)
+    return not value
+
+
+def _current_egl() -> _Current | None:
+    """The EGL display, surfaces and context current in this thread, or None."""
+    ctx = EGL.eglGetCurrentContext()
+    if _is_null(ctx):
+        return None
+    return (
+        EGL.eglGetCurrentDisplay(),
+        EGL.eglGetCurrentSurface(EGL.EGL_DRAW),
+        EGL.eglGetCurrentSurface(EGL.EGL_READ),
+        ctx,
+    )
+
+
+def _is_current(current: _Current | None, context: Any) -> bool:
+    if current is None:
+        return False
+    return getattr(current[3], "value", current[3]) == getattr(context, "value", context)
+
+
+def _restore_egl(previous: _Current | None, own_display: Any) -> None:
+    """Make ``previous`` current again, or release the thread's context if there was
+    none (EGL 1.4 section 3.7.3: eglMakeCurrent)."""
+    if previous is None:
+        EGL.eglMakeCurrent(own_display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
+    else:
+        EGL.eglMakeCurrent(*previous)
+
+
+def _egl_failure(what: str, e: Exception | None = None) -> ContextError:
+    code = _egl_code(e) if e is not None else None
+    if code is None:
+        try:
+            code = int(EGL.eglGetError())
+        except Exception:  # noqa: BLE001 - no EGL to ask
+            code = None
+    name = egl_error_name(code) if code is not None else "no EGL error reported"
+    return ContextError(
+        f"cannot create the legacy OpenGL (compatibility profile) context: {what} failed "
+        f"({name}). Install Mesa's EGL libraries "
+        "(Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)"
+    )
+
+
+_display_cache: list[Any] = []
+
+
+def _egl_display() -> Any:
+    """Mesa's surfaceless EGL display (EGL_MESA_platform_surfaceless), initialized once
+    per process and never terminated: eglTerminate would end every context on it."""
+    if _display_cache:
+        return _display_cache[0]
+    dpy = None
+    try:
+        dpy = eglGetPlatformDisplayEXT(
+            _EGL_PLATFORM_SURFACELESS_MESA, EGL.EGL_DEFAULT_DISPLAY, None
+        )
+    except Exception:  # noqa: BLE001 - no EGL_EXT_platform_base: try the default display
+        dpy = None
+    if _is_null(dpy):
+        try:
+            dpy = EGL.eglGetDisplay(EGL.EGL_DEFAULT_DISPLAY)
+        except GLError as e:
+            raise _egl_failure("eglGetDisplay", e) from None
+        if _is_null(dpy):
+            raise _egl_failure("eglGetDisplay")
+    major, minor = EGL.EGLint(), EGL.EGLint()
+    try:
+        ok = EGL.eglInitialize(dpy, ctypes.pointer(major), ctypes.pointer(minor))
+    except GLError as e:
+        raise _egl_failure("eglInitialize", e) from None
+    if not ok:
+        raise _egl_failure("eglInitialize")
+    _display_cache.append(dpy)
+    return dpy
+
+
+def _create_compat_context() -> tuple[Any, Any]:
+    """An OpenGL (not ES) context with no profile attributes: EGL 1.5 section 3.7.1
+    makes that a compatibility-profile context where the driver has one."""
+    dpy = _egl_display()
+    try:
+        if not EGL.eglBindAPI(EGL.EGL_OPENGL_API):
+            raise _egl_failure("eglBindAPI(EGL_OPENGL_API)")
+    except GLError as e:
+        raise _egl_failure("eglBindAPI(EGL_OPENGL_API)", e) from None
+    config = EGL.EGLConfig()
+    count = EGL.EGLint()
+    for attrs in (
+        (EGL.EGL_SURFACE_TYPE, EGL.EGL_PBUFFER_BIT, EGL.EGL_RENDERABLE_TYPE, EGL.EGL_OPENGL_BIT),
+        (EGL.EGL_RENDERABLE_TYPE, EGL.EGL_OPENGL_BIT),
+    ):
+        attr_list = (EGL.EGLint * (len(attrs) + 1))(*attrs, EGL.EGL_NONE)
+        try:
+            ok = EGL.eglChooseConfig(
+                dpy, attr_list, ctypes.pointer(config), 1, ctypes.pointer(count)
+            )
+        except GLError as e:
+            raise _egl_failure("eglChooseConfig", e) from None
+        if ok and count.value > 0:
+            break
+    else:
+        raise ContextError(
+            "cannot create the legacy OpenGL (compatibility profile) context: EGL has no "
+            "config with EGL_OPENGL_BIT (no desktop OpenGL driver)"
+        )
+    try:
+        ctx = EGL.eglCreateContext(dpy, config, EGL.EGL_NO_CONTEXT, None)
+    except GLError as e:
+        raise _egl_failure("eglCreateContext", e) from None
+    if _is_null(ctx):
+        raise _egl_failure("eglCreateContext")
+    return dpy, ctx

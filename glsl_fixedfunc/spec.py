@@ -1,0 +1,175 @@
+"""OpenGL 2.1's lighting equations in float64 numpy, written from the specification
+independently of the GLSL source.
+
+Used by the reference rasterizer, the analytic ground truth and the tests as
+the definition of what a pixel should be. Section numbers are those of the
+OpenGL 2.1 specification.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .scene import Fog, Light, Material, Object, Scene
+
+
+@dataclass(frozen=True)
+class SpecLight:
+    """A light with its position and spot direction in eye coordinates (float64)."""
+
+    light: Light
+    position: np.ndarray  # homogeneous, as transformed by the modelview (section 2.14.1)
+    spot_direction: np.ndarray  # transformed by the modelview's upper-left 3x3
+
+    @classmethod
+    def from_light(cls, light: Light, view: np.ndarray) -> SpecLight:
+        m = view if light.space == "world" else np.eye(4)
+        p = m @ np.asarray(light.position, np.float64)
+        s = m[:3, :3] @ np.asarray(light.spot_direction, np.float64)
+        return cls(light, p, s)
+
+
+def eye_lights(scene: Scene, view: np.ndarray) -> list[SpecLight]:
+    return [SpecLight.from_light(l, view) for l in scene.lights]
+
+
+def effective_material(obj: Object, material: Material) -> Material:
+    """The material after glColorMaterial (section 2.14.3) substitutes the current color."""
+    c = obj.color
+    mode = obj.color_material
+    if mode == "ambient_and_diffuse":
+        return replace(material, ambient=c, diffuse=c)
+    if mode == "ambient":
+        return replace(material, ambient=c)
+    if mode == "diffuse":
+        return replace(material, diffuse=c)
+    if mode == "specular":
+        return replace(material, specular=c)
+    if mode == "emission":
+        return replace(material, emission=c)
+    return material
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+
+
+def _rgb(c: tuple[float, ...]) -> np.ndarray:
+    return np.asarray(c[:3], np.float64)
+
+
+def light_equation(
+    scene: Scene,
+    obj: Object,
+    lights: list[SpecLight],
+    material: Material,
+    V: np.ndarray,
+    n: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Equation 2.2 at eye-space points ``V`` (N, 3) with normals ``n`` (N, 3):
+    returns (primary RGBA, secondary RGBA), unclamped. Where the light model has
+    no separate specular color, the specular term is in the primary color and
+    the secondary is zero."""
+    m = effective_material(obj, material)
+    model = scene.light_model
+    N = V.shape[0]
+    primary = np.tile(_rgb(m.emission) + _rgb(m.ambient) * _rgb(model.ambient), (N, 1))
+    secondary = np.zeros((N, 3))
+    if model.local_viewer:
+        eye_dir = _unit(-V)
+    else:
+        eye_dir = np.tile([0.0, 0.0, 1.0], (N, 1))
+    for i in scene.object_lights(obj):
+        sl = lights[i]
+        L = sl.light
+        p = sl.position
+        if p[3] != 0.0:
+            to_light = p[:3] / p[3] - V
+            d = np.linalg.norm(to_light, axis=1)
+            VP = _unit(to_light)
+            att = 1.0 / (
+                L.constant_attenuation + L.linear_attenuation * d + L.quadratic_attenuation * d * d
+            )
+        else:
+            VP = np.tile(_unit(p[:3]), (N, 1))
+            att = np.ones(N)
+        if L.spot_cutoff != 180.0:
+            s = _unit(sl.spot_direction)
+            c = np.sum(-VP * s, axis=1)
+            cos_cut = math.cos(math.radians(L.spot_cutoff))
+            # The cone excludes its boundary (Mesa's comparison, documented in README)
+            spot = np.where(c > cos_cut, np.abs(c) ** L.spot_exponent, 0.0)
+        else:
+            spot = np.ones(N)
+        n_dot_vp = np.sum(n * VP, axis=1)
+        diffuse = np.maximum(n_dot_vp, 0.0)
+        h = _unit(VP + eye_dir)
+        n_dot_h = np.maximum(np.sum(n * h, axis=1), 0.0)
+        if m.shininess == 0.0:
+            power = np.ones(N)
+        else:
+            power = n_dot_h**m.shininess
+        spec = np.where(n_dot_vp > 0.0, power, 0.0)
+        k = (att * spot)[:, None]
+        amb = _rgb(L.ambient) * _rgb(m.ambient)
+        dif = _rgb(L.diffuse) * _rgb(m.diffuse)
+        spc = _rgb(L.specular) * _rgb(m.specular)
+        primary += k * (amb + diffuse[:, None] * dif)
+        if model.separate_specular:
+            secondary += k * spec[:, None] * spc
+        else:
+            primary += k * spec[:, None] * spc
+    alpha = np.full((N, 1), m.diffuse[3])
+    return np.hstack([primary, alpha]), np.hstack([secondary, np.zeros((N, 1))])
+
+
+def eye_normals(obj: Object, modelview: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Object normals to eye space by the inverse transpose of the modelview, then
+    GL_NORMALIZE or GL_RESCALE_NORMAL (section 2.11.3)."""
+    mv3 = np.asarray(modelview, np.float64)[:3, :3]
+    try:
+        inv = np.linalg.inv(mv3)
+    except np.linalg.LinAlgError:
+        return np.zeros_like(normals, dtype=np.float64)
+    n = np.asarray(normals, np.float64) @ inv  # (inv^T n)^T = n^T inv
+    if obj.normalize == "normalize":
+        n = _unit(n)
+    elif obj.normalize == "rescale":
+        inv4 = np.linalg.inv(np.asarray(modelview, np.float64))
+        f = 1.0 / math.sqrt(inv4[2, 0] ** 2 + inv4[2, 1] ** 2 + inv4[2, 2] ** 2)
+        n = n * f
+    return n
+
+
+def fog_factor(fog: Fog, z: np.ndarray) -> np.ndarray:
+    """Section 3.10's f for fog coordinate z = |z_eye|, clamped to [0, 1]."""
+    z = np.asarray(z, np.float64)
+    if fog.mode == "linear":
+        if fog.end == fog.start:
+            f = z - fog.end  # the division is undefined; Mesa's value (see uniforms.fog_params)
+        else:
+            f = (fog.end - z) / (fog.end - fog.start)
+    elif fog.mode == "exp":
+        f = np.exp(-fog.density * z)
+    else:
+        f = np.exp(-((fog.density * z) ** 2))
+    return np.clip(f, 0.0, 1.0)
+
+
+def apply_fog(fog: Fog | None, rgba: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """C = f C_r + (1 - f) C_f on RGB; alpha unchanged (section 3.10)."""
+    if fog is None:
+        return rgba
+    f = fog_factor(fog, z)[:, None]
+    out = rgba.copy()
+    out[:, :3] = f * rgba[:, :3] + (1.0 - f) * np.asarray(fog.color[:3])
+    return out
+
+
+def to_unorm8(rgba: np.ndarray) -> np.ndarray:
+    """Float color to 8-bit as GL converts to a fixed-point buffer (section 2.14.9)."""
+    return np.floor(np.clip(rgba, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)

@@ -1,0 +1,285 @@
+"""The legacy-GL oracle: Mesa's fixed-function pipeline against closed-form values
+and against the GLSL renderer, in one process."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+pytest.importorskip("OpenGL")
+
+from glsl_fixedfunc import legacy  # noqa: E402
+from glsl_fixedfunc.errors import ContextError, RenderError  # noqa: E402
+from glsl_fixedfunc.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
+from glsl_fixedfunc.renderer import Image, Renderer  # noqa: E402
+from glsl_fixedfunc.scene import (  # noqa: E402
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Output,
+    Primitive,
+    Scene,
+)
+
+BACKGROUND = (0.1, 0.2, 0.3, 1.0)
+
+QUAD_MATERIAL = Material(
+    emission=(0.05, 0.02, 0.0, 1.0),
+    ambient=(0.3, 0.2, 0.1, 1.0),
+    diffuse=(0.4, 0.35, 0.2, 0.75),
+    specular=(0.2, 0.25, 0.3, 1.0),
+    shininess=20.0,
+)
+QUAD_LIGHT = Light(
+    position=(0.0, 0.0, 1.0, 0.0),
+    ambient=(0.1, 0.1, 0.1, 1.0),
+    diffuse=(0.9, 0.8, 0.7, 1.0),
+    specular=(0.5, 0.6, 0.7, 1.0),
+)
+GOLD = Material(
+    ambient=(0.25, 0.20, 0.07, 1.0),
+    diffuse=(0.75, 0.61, 0.23, 1.0),
+    specular=(0.63, 0.56, 0.37, 1.0),
+    shininess=51.0,
+)
+
+
+def quad_scene(light: Light = QUAD_LIGHT, size: int = 64) -> Scene:
+    """A flat-shaded plane facing the camera, which looks straight at it."""
+    return Scene(
+        objects=(Object(primitive=Primitive("plane"), material=QUAD_MATERIAL, shading="flat"),),
+        lights=(light,),
+        light_model=LightModel(ambient=(0.2, 0.15, 0.1, 1.0)),
+        output=Output(size=(size, size), background=BACKGROUND),
+    )
+
+
+def gold_scene(shading: str, size: int = 128) -> Scene:
+    return Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("icosphere", subdivisions=3),
+                material=GOLD,
+                shading=shading,
+            ),
+        ),
+        lights=(Light(position=(1.0, 1.0, 1.0, 0.0)),),
+        output=Output(size=(size, size), background=BACKGROUND),
+    )
+
+
+@pytest.fixture(scope="module")
+def renderer() -> Iterator[Renderer]:
+    with Renderer() as r:
+        yield r
+
+
+@pytest.fixture(scope="module")
+def oracle(renderer: Renderer) -> Iterator[LegacyRenderer]:
+    # depends on `renderer` so that the GLSL renderer outlives the oracle and is
+    # closed after it: closing must leave the GLSL renderer's context usable
+    with LegacyRenderer() as o:
+        yield o
+
+
+def background_u8() -> np.ndarray:
+    return np.array([round(255 * c) for c in BACKGROUND], dtype=np.uint8)
+
+
+def coverage(img: Image) -> np.ndarray:
+    return np.any(img.color != background_u8(), axis=2)
+
+
+def lsb_diff(a: Image, b: Image) -> np.ndarray:
+    """Per pixel, the largest difference over R, G, B, A in 8-bit steps."""
+    return np.abs(a.color.astype(np.int16) - b.color.astype(np.int16)).max(axis=2)
+
+
+# --------------------------------------------------------------------------
+# The context
+# --------------------------------------------------------------------------
+
+
+def test_info_names_a_compatibility_context(oracle: LegacyRenderer) -> None:
+    info = oracle.info()
+    assert set(info) >= {"GL_RENDERER", "GL_VERSION"}
+    assert "Compatibility" in info["GL_VERSION"] or info["GL_VERSION"].startswith(
+        ("1.", "2.", "3.0", "3.1")
+    )
+    assert info["GL_RENDERER"]
+
+
+def test_egl_failures_name_the_egl_error() -> None:
+    class FakeEGLError(Exception):
+        err = 0x3001
+
+    err = legacy._egl_failure("eglInitialize", FakeEGLError())
+    assert isinstance(err, ContextError)
+    assert "EGL_NOT_INITIALIZED" in str(err) and "eglInitialize" in str(err)
+    assert "0x3001" not in str(err)
+
+
+def test_closed_oracle_refuses_to_render() -> None:
+    o = LegacyRenderer()
+    o.close()
+    o.close()  # closing twice is harmless
+    with pytest.raises(RenderError, match="closed"):
+        o.render(quad_scene())
+
+
+# --------------------------------------------------------------------------
+# 1. Closed form: equation 2.2 for a flat quad facing the camera
+# --------------------------------------------------------------------------
+
+
+def closed_form_quad(light: Light, model_ambient: tuple[float, ...]) -> np.ndarray:
+    """OpenGL 2.1 equation 2.2 in float64 for normal n = (0, 0, 1), a directional
+    light and the infinite viewer: emission + ambient * scene ambient + light ambient
+    * ambient + diffuse * (n . L) + specular * (n . h)^shininess; alpha = diffuse
+    alpha; quantized round(255 * clamp(v, 0, 1))."""
+    m = QUAD_MATERIAL
+    n = np.array([0.0, 0.0, 1.0])
+    L = np.asarray(light.position[:3], dtype=np.float64)
+    L /= np.linalg.norm(L)
+    h = L + np.array([0.0, 0.0, 1.0])
+    h /= np.linalg.norm(h)
+    n_dot_l = max(float(n @ L), 0.0)
+    spec = max(float(n @ h), 0.0) ** m.shininess if n_dot_l > 0.0 else 0.0
+
+    def c(v: tuple[float, ...] | None) -> np.ndarray:
+        assert v is not None
+        return np.asarray(v[:3], dtype=np.float64)
+
+    rgb = (
+        c(m.emission)
+        + c(m.ambient) * c(model_ambient)
+        + c(light.ambient) * c(m.ambient)
+        + c(light.diffuse) * c(m.diffuse) * n_dot_l
+        + c(light.specular) * c(m.specular) * spec
+    )
+    rgba = np.append(rgb, m.diffuse[3])
+    return np.round(255.0 * np.clip(rgba, 0.0, 1.0))
+
+
+@pytest.mark.parametrize(
+    "position",
+    [(0.0, 0.0, 1.0, 0.0), (1.0, 2.0, 2.0, 0.0)],
+    ids=["head-on", "oblique"],
+)
+def test_flat_quad_matches_the_closed_form(
+    oracle: LegacyRenderer, position: tuple[float, float, float, float]
+) -> None:
+    scene = quad_scene(replace(QUAD_LIGHT, position=position))
+    img = oracle.render(scene)
+    assert isinstance(img, LegacyImage)
+    assert img.color.shape == (64, 64, 4) and img.color.dtype == np.uint8
+    assert img.depth.shape == (64, 64) and img.depth.dtype == np.float32
+
+    covered = img.depth < 1.0
+    # the plane (side 2 at distance 3, fovy 45) covers the middle of the image only
+    assert 0.3 < covered.mean() < 0.9
+    assert covered[32, 32] and not covered[0, 0]
+    expected = closed_form_quad(scene.lights[0], scene.light_model.ambient)
+    diff = np.abs(img.color[covered].astype(np.float64) - expected)
+    assert diff.max() <= 1.0, (img.color[32, 32], expected)
+    assert (img.color[~covered] == background_u8()).all()
+    assert (coverage(img) == covered).all()
+
+
+def test_rows_run_top_down(oracle: LegacyRenderer) -> None:
+    """A plane pushed up: only the top rows of the image see it."""
+    up = ((1.0, 0, 0, 0), (0, 1.0, 0, 1.5), (0, 0, 1.0, 0), (0, 0, 0, 1.0))
+    scene = quad_scene()
+    scene = replace(scene, objects=(replace(scene.objects[0], matrix=up),))
+    covered = oracle.render(scene).depth < 1.0
+    assert covered[2, 32] and not covered[-3, 32]
+
+
+# --------------------------------------------------------------------------
+# 2. Both pipelines in one process, in turn
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("which", ["quad", "gold_gouraud"])
+def test_alternating_renders_agree_and_do_not_leak(
+    renderer: Renderer, oracle: LegacyRenderer, which: str
+) -> None:
+    scene = quad_scene() if which == "quad" else gold_scene("gouraud", 64)
+    first_glsl = renderer.render(scene)
+    first_oracle = oracle.render(scene)
+    second_glsl = renderer.render(scene)
+    second_oracle = oracle.render(scene)
+
+    for glsl, orc in ((first_glsl, first_oracle), (second_glsl, second_oracle)):
+        assert lsb_diff(glsl, orc).max() <= 1
+        assert (coverage(glsl) == coverage(orc)).all()
+        assert coverage(glsl).any()
+    for a, b in ((first_glsl, second_glsl), (first_oracle, second_oracle)):
+        assert np.array_equal(a.color, b.color)
+        assert np.array_equal(a.depth, b.depth)
+
+
+def test_renderer_made_after_the_oracle_still_works(oracle: LegacyRenderer) -> None:
+    scene = gold_scene("gouraud", 64)
+    before = oracle.render(scene)
+    with Renderer() as r:
+        glsl = r.render(scene)
+        again = oracle.render(scene)
+        glsl_again = r.render(scene)
+    assert np.array_equal(before.color, again.color)
+    assert np.array_equal(glsl.color, glsl_again.color)
+    assert lsb_diff(glsl, again).max() <= 1
+
+
+# --------------------------------------------------------------------------
+# 3. The gold sphere, Gouraud and flat
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shading", ["gouraud", "flat"])
+def test_gold_icosphere_agrees_with_glsl(
+    renderer: Renderer, oracle: LegacyRenderer, shading: str
+) -> None:
+    scene = gold_scene(shading)
+    glsl = renderer.render(scene)
+    orc = oracle.render(scene)
+    assert orc.notes == ()
+    cov = coverage(glsl)
+    assert 0.2 < cov.mean() < 0.8
+    assert (cov == coverage(orc)).all()
+    within = (lsb_diff(glsl, orc) <= 1).mean()
+    assert within >= 0.999, f"{within:.5f} of pixels within 1 LSB"
+    assert np.array_equal(glsl.depth < 1.0, orc.depth < 1.0)
+    assert np.abs(glsl.depth - orc.depth).max() <= 1e-6
+
+
+def test_msaa_resolves_like_the_glsl_renderer(renderer: Renderer, oracle: LegacyRenderer) -> None:
+    scene = gold_scene("gouraud", 64)
+    plain = oracle.render(scene)
+    msaa_scene = replace(scene, output=replace(scene.output, samples=4))
+    msaa = oracle.render(msaa_scene)
+    glsl = renderer.render(msaa_scene)
+    # edge pixels blend the sphere and the background: colors neither had alone
+    blended = coverage(msaa) & (lsb_diff(plain, msaa) > 8)
+    assert 0 < blended.sum() < 0.1 * blended.size
+    assert (coverage(glsl) == coverage(msaa)).all()
+    assert (lsb_diff(glsl, msaa) <= 1).mean() >= 0.999
+
+
+# --------------------------------------------------------------------------
+# 4. What the fixed-function pipeline cannot draw is noted
+# --------------------------------------------------------------------------
+
+
+def test_phong_is_drawn_gouraud_and_noted(oracle: LegacyRenderer) -> None:
+    phong = oracle.render(gold_scene("phong", 64))
+    gouraud = oracle.render(gold_scene("gouraud", 64))
+    assert len(phong.notes) == 1
+    assert "objects[0]" in phong.notes[0] and "Gouraud" in phong.notes[0]
+    assert PHONG_NOTE in phong.notes[0]
+    assert oracle.last_notes == ()  # the last render (Gouraud) needed no note
+    assert np.array_equal(phong.color, gouraud.color)

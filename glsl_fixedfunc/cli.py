@@ -63,11 +63,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--float", dest="float_out", metavar="OUT.npy", help="also write RGBA float32 color"
     )
     r.add_argument("--backend", choices=("egl", "osmesa"), default="egl")
-    r.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    r.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
     i = sub.add_parser("info", help="print the OpenGL backend, renderer and version")
     i.add_argument("--backend", choices=("egl", "osmesa"), default="egl")
-    i.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    i.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
     _add_optional_commands(sub)
     return p

@@ -117,9 +117,9 @@ def _create_egl() -> GLContext:
         ctx = moderngl.create_standalone_context(backend="egl", require=330)
     except Exception as e:  # glcontext raises plain Exceptions with EGL codes in them
         text = _name_egl_codes(str(e)) or type(e).__name__
-        code = _egl_get_error()
-        if code is not None and code != 0x3000 and egl_error_name(code) not in text:
-            text += f" ({egl_error_name(code)})"
+        diagnosis = egl_diagnose()
+        if diagnosis and diagnosis not in text:
+            text += f" ({diagnosis})"
         raise ContextError(
             f"cannot create an EGL context: {text}. Install Mesa's EGL libraries "
             f"(Debian: apt-get install {EGL_PACKAGES}) or try --backend osmesa "
@@ -128,16 +128,29 @@ def _create_egl() -> GLContext:
     return GLContext(ctx, "egl")
 
 
-def _egl_get_error() -> int | None:
-    name = ctypes.util.find_library("EGL")
-    if not name:
-        return None
+def egl_diagnose() -> str | None:
+    """Which EGL call fails, and with which error, on the default display: a short
+    text such as ``eglInitialize failed: EGL_NOT_INITIALIZED``; ``None`` where the
+    default display initializes (the failure is elsewhere)."""
+    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
     try:
         lib = ctypes.CDLL(name)
-        lib.eglGetError.restype = ctypes.c_int
-        return int(lib.eglGetError())
-    except (OSError, AttributeError):
-        return None
+    except OSError:
+        return "libEGL.so.1 cannot be loaded"
+    lib.eglGetError.restype = ctypes.c_int
+    lib.eglGetDisplay.restype = ctypes.c_void_p
+    lib.eglGetDisplay.argtypes = [ctypes.c_void_p]
+    lib.eglInitialize.restype = ctypes.c_uint
+    lib.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    lib.eglTerminate.argtypes = [ctypes.c_void_p]
+    dpy = lib.eglGetDisplay(None)
+    if not dpy:
+        return f"eglGetDisplay failed: {egl_error_name(lib.eglGetError())}"
+    major, minor = ctypes.c_int(), ctypes.c_int()
+    if not lib.eglInitialize(dpy, ctypes.byref(major), ctypes.byref(minor)):
+        return f"eglInitialize failed: {egl_error_name(lib.eglGetError())}"
+    lib.eglTerminate(dpy)
+    return None
 
 
 # OSMesa constants (GL/osmesa.h)

@@ -249,7 +249,9 @@ class LegacyRenderer:
                 rb = int(GL.glGenRenderbuffers(1))
                 rbs.append(rb)
                 GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rb)
-                GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, n_samples, fmt, width, height)
+                GL.glRenderbufferStorageMultisample(
+                    GL.GL_RENDERBUFFER, n_samples, fmt, width, height
+                )
                 GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, attachment, GL.GL_RENDERBUFFER, rb)
             status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
             if status != GL.GL_FRAMEBUFFER_COMPLETE:

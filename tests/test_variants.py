@@ -1,0 +1,99 @@
+"""The state key: only shape goes in it, values stay in uniforms; programs are
+cached by key; disabled lights and unused features are compiled out."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from glsl_fixedfunc.renderer import Renderer
+from glsl_fixedfunc.scene import Fog, Light, LightModel, Material, Object, Primitive, Scene
+from glsl_fixedfunc.shader_key import LightShape, ShaderKey
+from glsl_fixedfunc.shaders import assemble
+
+SPHERE = Primitive.make("icosphere", subdivisions=1)
+
+
+def scene(**kw) -> Scene:
+    base = dict(objects=(Object(primitive=SPHERE),), lights=(Light(),))
+    base.update(kw)
+    s = Scene(**base)
+    return s.with_size(32, 32)
+
+
+def test_values_do_not_change_the_key():
+    a = scene()
+    b = scene(
+        objects=(Object(primitive=SPHERE, material=Material(diffuse=(1, 0, 0, 1), shininess=90)),),
+        lights=(Light(position=(3, 2, 1, 0), diffuse=(0.2, 0.3, 0.4, 1)),),
+        light_model=LightModel(ambient=(0.5, 0.5, 0.5, 1)),
+    )
+    assert ShaderKey.for_object(a, a.objects[0]) == ShaderKey.for_object(b, b.objects[0])
+
+
+def test_shape_changes_the_key():
+    base = ShaderKey.for_object(scene(), scene().objects[0])
+    variants = [
+        scene(lights=(Light(position=(0, 0, 1, 1)),)),  # positional
+        scene(lights=(Light(spot_cutoff=45),)),  # spot
+        scene(lights=(Light(position=(0, 0, 1, 1), linear_attenuation=1),)),  # attenuated
+        scene(lights=(Light(), Light())),  # a second light
+        scene(light_model=LightModel(two_side=True)),
+        scene(light_model=LightModel(local_viewer=True)),
+        scene(light_model=LightModel(color_control="separate_specular_color")),
+        scene(fog=Fog(mode="linear")),
+        scene(objects=(Object(primitive=SPHERE, normalize="rescale"),)),
+        scene(objects=(Object(primitive=SPHERE, color_material="diffuse"),)),
+        scene(objects=(Object(primitive=SPHERE, shading="phong"),)),
+    ]
+    keys = {ShaderKey.for_object(s, s.objects[0]) for s in variants}
+    assert base not in keys and len(keys) == len(variants)
+
+
+def test_attenuation_of_a_directional_light_is_not_compiled_in():
+    s = scene(lights=(Light(position=(0, 0, 1, 0), linear_attenuation=2.0),))
+    key = ShaderKey.for_object(s, s.objects[0])
+    assert key.lights == (LightShape(0, positional=False, spot=False, attenuated=False),)
+
+
+def test_disabled_and_unselected_lights_are_compiled_out():
+    lights = tuple(Light(position=(i, 1, 1, 0)) for i in range(8))
+    lights = lights[:3] + (replace(lights[3], enabled=False),) + lights[4:]
+    obj = Object(primitive=SPHERE, lights=(1, 3, 5))
+    s = scene(lights=lights, objects=(obj,))
+    key = ShaderKey.for_object(s, obj)
+    assert [l.index for l in key.lights] == [1, 5]
+    vs, _ = assemble(key)
+    define = next(line for line in vs.splitlines() if line.startswith("#define FOR_EACH_LIGHT"))
+    assert "X(1," in define and "X(5," in define and "X(3," not in define
+    assert "X(0," not in define
+
+
+def test_unused_features_are_not_in_the_source():
+    key = ShaderKey(shading="gouraud", lights=(LightShape(0, False, False, False),))
+    vs, fs = assemble(key)
+    for flag in ("#define TWO_SIDE", "#define LOCAL_VIEWER", "#define SEPARATE_SPECULAR"):
+        assert flag not in vs
+    assert "#define FOG 0" in fs
+
+
+def test_unlit_objects_share_one_program_whatever_their_shading():
+    a = scene(objects=(Object(primitive=SPHERE, lighting=False, shading="flat"),))
+    b = scene(objects=(Object(primitive=SPHERE, lighting=False, shading="phong"),))
+    assert ShaderKey.for_object(a, a.objects[0]) == ShaderKey.for_object(b, b.objects[0])
+
+
+def test_programs_are_cached_by_key():
+    with Renderer() as r:
+        a = r.render(scene())
+        assert r.compile_count == 1
+        # different values: same program, different picture
+        b = r.render(scene(lights=(Light(diffuse=(1, 0, 0, 1)),)))
+        assert r.compile_count == 1
+        assert not np.array_equal(a.color, b.color)
+        r.render(scene(lights=(Light(spot_cutoff=30),)))
+        assert r.compile_count == 2
+        r.render(scene())
+        assert r.compile_count == 2
+        assert len(r.programs) == 2

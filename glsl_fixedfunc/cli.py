@@ -30,7 +30,9 @@ def _size(text: str) -> tuple[int, int]:
         w, h = text.lower().split("x")
         size = (int(w), int(h))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT (e.g. 512x512), got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT (e.g. 512x512), got {text!r}"
+        ) from None
     if size[0] < 1 or size[1] < 1:
         raise argparse.ArgumentTypeError(f"expected a width and height >= 1, got {text!r}")
     return size
@@ -63,11 +65,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--float", dest="float_out", metavar="OUT.npy", help="also write RGBA float32 color"
     )
     r.add_argument("--backend", choices=("egl", "osmesa"), default="egl")
-    r.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+    r.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+    )
 
     i = sub.add_parser("info", help="print the OpenGL backend, renderer and version")
     i.add_argument("--backend", choices=("egl", "osmesa"), default="egl")
-    i.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+    i.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+    )
 
     _add_optional_commands(sub)
     return p

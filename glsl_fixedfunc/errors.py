@@ -56,9 +56,7 @@ class SceneError(FixedFuncError, ValueError):
                 key = prefix + key
             else:
                 key = f"{prefix}.{key}"
-        err = type(self)(
-            key, self.expected, self.got, file=file or self.file, detail=self.detail
-        )
+        err = type(self)(key, self.expected, self.got, file=file or self.file, detail=self.detail)
         return err
 
 

@@ -416,6 +416,12 @@ class LegacyRenderer:
         GL.glDisable(GL.GL_COLOR_MATERIAL)
         self._set_material(GL.GL_FRONT, obj.material)
         self._set_material(GL.GL_BACK, obj.back)
+        # Mesa (22.3) keeps glMaterial values given outside Begin/End pending in its
+        # vbo module; applied only at the draw's flush, they overwrite what color
+        # tracking has set when the current color did not change (an object drawn
+        # after another with the same color). A glGet flushes them now, before
+        # tracking starts (see _flush_material).
+        _flush_material()
         if obj.lighting and obj.color_material != "none":
             GL.glColorMaterial(
                 GL.GL_FRONT_AND_BACK, _enum(_COLOR_MATERIAL_MODES[obj.color_material])
@@ -455,6 +461,20 @@ class LegacyRenderer:
             GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
         # the arrays are referenced up to here, so they outlive the draw
         del positions, normals, indices
+
+
+def _flush_material() -> None:
+    """Make pending glMaterial values take effect now.
+
+    OpenGL 2.1 section 2.14.3 says parameters under glColorMaterial always track
+    the current color. Mesa 22.3 applies glMaterial values set outside Begin/End
+    lazily, at the next flush of its current-attribute state; when that flush is the
+    draw's, after glEnable(GL_COLOR_MATERIAL) and a glColor equal to the current
+    color, the stale glMaterial value replaces the tracked one and the object is drawn
+    with its material instead of its color. Any glGet flushes first (Mesa's
+    FLUSH_VERTICES + FLUSH_CURRENT), so one here orders the updates as the
+    specification does."""
+    GL.glGetMaterialfv(GL.GL_FRONT, GL.GL_SHININESS)
 
 
 # ----------------------------------------------------------------- EGL helpers

@@ -146,8 +146,7 @@ def check_matrix(key: str, v: Any) -> Matrix4:
     ):
         raise SceneError(key, "a row-major 4x4 matrix: a list of 4 lists of 4 numbers", v)
     return tuple(
-        tuple(check_float(f"{key}[{i}][{j}]", x) for j, x in enumerate(r))
-        for i, r in enumerate(v)
+        tuple(check_float(f"{key}[{i}][{j}]", x) for j, x in enumerate(r)) for i, r in enumerate(v)
     )  # type: ignore[return-value]
 
 
@@ -198,12 +197,8 @@ class Light:
             _checked(self, "diffuse", check_color("diffuse", self.diffuse))
         if self.specular is not None:
             _checked(self, "specular", check_color("specular", self.specular))
-        _checked(
-            self, "spot_direction", check_vector("spot_direction", self.spot_direction, 3)
-        )
-        _checked(
-            self, "spot_exponent", check_range("spot_exponent", self.spot_exponent, 0, 128)
-        )
+        _checked(self, "spot_direction", check_vector("spot_direction", self.spot_direction, 3))
+        _checked(self, "spot_exponent", check_range("spot_exponent", self.spot_exponent, 0, 128))
         cutoff = check_float("spot_cutoff", self.spot_cutoff)
         if not (0.0 <= cutoff <= 90.0 or cutoff == 180.0):
             raise SceneError("spot_cutoff", "a number in [0, 90] or 180", self.spot_cutoff)
@@ -326,9 +321,7 @@ class Camera:
         _checked(self, "fovy", fovy)
         ortho = check_vector("ortho", self.ortho, 4)
         if ortho[0] == ortho[1] or ortho[2] == ortho[3]:
-            raise SceneError(
-                "ortho", "left != right and bottom != top", list(self.ortho)
-            )
+            raise SceneError("ortho", "left != right and bottom != top", list(self.ortho))
         _checked(self, "ortho", ortho)
         near = check_float("near", self.near)
         far = check_float("far", self.far)
@@ -344,12 +337,12 @@ class Camera:
         if self.eye == self.target:
             raise SceneError("target", "a point other than eye", list(self.target))
         # up must not be parallel to the viewing direction
-        d = [t - e for t, e in zip(self.target, self.eye)]
+        d = [t - e for t, e in zip(self.target, self.eye, strict=False)]
         u = self.up
         cross = (d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0])
-        if math.sqrt(sum(c * c for c in cross)) <= 1e-12 * math.sqrt(
-            sum(c * c for c in d)
-        ) * max(math.sqrt(sum(c * c for c in u)), 1e-300):
+        if math.sqrt(sum(c * c for c in cross)) <= 1e-12 * math.sqrt(sum(c * c for c in d)) * max(
+            math.sqrt(sum(c * c for c in u)), 1e-300
+        ):
             raise SceneError("up", "a vector not parallel to target - eye", list(self.up))
 
 
@@ -499,8 +492,7 @@ class Object:
             if not isinstance(self.lights, (list, tuple)):
                 raise SceneError("lights", "a list of light indices", self.lights)
             idx = tuple(
-                check_int(f"lights[{i}]", v, 0, MAX_LIGHTS - 1)
-                for i, v in enumerate(self.lights)
+                check_int(f"lights[{i}]", v, 0, MAX_LIGHTS - 1) for i, v in enumerate(self.lights)
             )
             _checked(self, "lights", idx)
         _checked(self, "lighting", check_bool("lighting", self.lighting))

@@ -8,7 +8,7 @@ top-level ``shaders/`` folder.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 from pathlib import Path
 
@@ -25,7 +25,7 @@ def shader_dir() -> Path:
     return Path(__file__).resolve().parent.parent / "shaders"
 
 
-@lru_cache(maxsize=None)
+@cache
 def source(name: str) -> str:
     return (shader_dir() / name).read_text(encoding="utf-8")
 

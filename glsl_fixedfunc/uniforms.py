@@ -128,9 +128,7 @@ def object_matrices(obj: Object, view: np.ndarray, projection: np.ndarray) -> Ob
         # a singular modelview (a zero scale) has no inverse: its normals are zero
         nm = np.zeros((3, 3))
         scale = 1.0
-    return ObjectMatrices(
-        modelview, mul_f32(projection, modelview.astype(np.float32)), nm, scale
-    )
+    return ObjectMatrices(modelview, mul_f32(projection, modelview.astype(np.float32)), nm, scale)
 
 
 def transform_block(obj: Object, m: ObjectMatrices) -> bytes:

@@ -125,7 +125,9 @@ def expected_gouraud(scene: Scene) -> np.ndarray:
     prim = np.einsum("hwk,kc->hwc", w, p)
     sec = np.einsum("hwk,kc->hwc", w, s)
     Vz = np.einsum("hwk,k->hw", w, V[:, 2])
-    out = final(prim.reshape(-1, 4), sec.reshape(-1, 4), np.c_[np.zeros((W * H, 2)), Vz.ravel()], scene)
+    out = final(
+        prim.reshape(-1, 4), sec.reshape(-1, 4), np.c_[np.zeros((W * H, 2)), Vz.ravel()], scene
+    )
     return out.reshape(H, W, 4)
 
 
@@ -187,7 +189,9 @@ FEATURES = {
     "two_lights": dict(
         lights=(
             Light(position=(1.0, 0.0, 1.0, 0.0), diffuse=(0.5, 0.1, 0.1, 1)),
-            Light(position=(-0.5, 0.5, 1.0, 1.0), diffuse=(0.1, 0.6, 0.2, 1), specular=(1, 1, 1, 1)),
+            Light(
+                position=(-0.5, 0.5, 1.0, 1.0), diffuse=(0.1, 0.6, 0.2, 1), specular=(1, 1, 1, 1)
+            ),
         )
     ),
     "eye_light": dict(
@@ -216,7 +220,9 @@ OBJECT_FEATURES = {
     "shininess_0": dict(material=replace(GOLD, shininess=0.0)),
     "shininess_128": dict(material=replace(GOLD, shininess=128.0)),
     "diffuse_alpha": dict(material=replace(GOLD, diffuse=(0.75, 0.61, 0.23, 0.4))),
-    "cm_ambient_and_diffuse": dict(color=(0.2, 0.7, 0.4, 1.0), color_material="ambient_and_diffuse"),
+    "cm_ambient_and_diffuse": dict(
+        color=(0.2, 0.7, 0.4, 1.0), color_material="ambient_and_diffuse"
+    ),
     "cm_ambient": dict(color=(0.9, 0.1, 0.4, 1.0), color_material="ambient"),
     "cm_diffuse": dict(color=(0.2, 0.3, 0.9, 0.5), color_material="diffuse"),
     "cm_specular": dict(color=(0.1, 0.9, 0.9, 1.0), color_material="specular"),
@@ -249,11 +255,14 @@ def test_object_feature_against_equations(renderer, shading, feature):
     assert_matches(image, expected, mask)
 
 
-@pytest.mark.parametrize("mode,kw", [
-    ("linear", dict(start=2.0, end=8.0)),
-    ("exp", dict(density=0.15)),
-    ("exp2", dict(density=0.15)),
-])
+@pytest.mark.parametrize(
+    "mode,kw",
+    [
+        ("linear", dict(start=2.0, end=8.0)),
+        ("exp", dict(density=0.15)),
+        ("exp2", dict(density=0.15)),
+    ],
+)
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
 def test_fog(renderer, mode, kw, shading):
     scene = square_scene(shading, fog=Fog(mode=mode, color=(0.2, 0.5, 0.9, 1.0), **kw))
@@ -304,9 +313,7 @@ def test_two_sided_back_face(renderer):
 
 
 def test_unlit_object_is_its_color(renderer):
-    scene = square_scene(
-        "gouraud", obj_kw=dict(lighting=False, color=(0.1, 0.6, 0.3, 0.8))
-    )
+    scene = square_scene("gouraud", obj_kw=dict(lighting=False, color=(0.1, 0.6, 0.3, 0.8)))
     image = renderer.render(scene)
     want = np.floor(np.array([0.1, 0.6, 0.3, 0.8]) * 255 + 0.5)
     assert np.abs(image.color[inside_mask()].astype(int) - want).max() <= 1
@@ -388,7 +395,13 @@ def test_perspective_sphere_center_pixel(renderer):
     """A sphere seen through a perspective camera: at the center pixel the
     surface point and normal are known (0, 0, r) and (0, 0, 1)."""
     scene = Scene(
-        objects=(Object(primitive=Primitive.make("icosphere", subdivisions=5), material=GOLD, shading="phong"),),
+        objects=(
+            Object(
+                primitive=Primitive.make("icosphere", subdivisions=5),
+                material=GOLD,
+                shading="phong",
+            ),
+        ),
         lights=(Light(position=(0.0, 0.0, 1.0, 0.0)),),
         output=Output(size=(65, 65)),
     )

@@ -1,0 +1,317 @@
+"""The comparison harness: our render of a scene against a reference render.
+
+References: ``legacy`` (Mesa's own fixed-function pipeline, through a
+compatibility-profile context), ``reference`` (the float64 software
+rasterizer) and ``analytic`` (ray-cast exact surfaces). The figures:
+
+- ``max_lsb``: the largest difference of any channel, in 8-bit steps (LSB);
+- ``share_over_1`` / ``share_over_2``: the share of pixels whose largest
+  channel difference exceeds 1 / 2 LSB;
+- ``mean_lsb``: the mean absolute difference over all channels and pixels;
+- ``psnr_db``: PSNR of the RGB channels (``inf`` for identical images);
+- ``coverage_diff``: pixels covered by an object in one image and background in
+  the other (from the depth buffers);
+- with float targets on both sides, ``float_mean_lsb`` and ``float_p99_lsb``:
+  the same errors before quantization, so that errors below 1 LSB show.
+
+A comparison passes when at most ``max_share`` of the pixels differ by more
+than ``tolerance`` LSB and at most ``max_share / 5`` by more than
+``tolerance + 1`` (the defaults, 1 LSB, 0.5 % and 0.1 %, are the acceptance
+bounds for flat and Gouraud shading against Mesa).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .renderer import Image, Renderer
+from .scene import Scene
+
+AGAINST = ("legacy", "reference", "analytic")
+
+
+@dataclass(frozen=True)
+class Figures:
+    max_lsb: int
+    share_over_1: float
+    share_over_2: float
+    mean_lsb: float
+    psnr_db: float
+    coverage_diff: int
+    pixels: int
+    float_mean_lsb: float | None = None
+    float_p99_lsb: float | None = None
+
+    def as_dict(self) -> dict[str, object]:
+        d = dict(self.__dict__)
+        if math.isinf(self.psnr_db):
+            d["psnr_db"] = "inf"
+        return d
+
+
+@dataclass(frozen=True)
+class Comparison:
+    scene: Scene
+    against: str
+    figures: Figures
+    ours: Image
+    reference: Image
+    notes: tuple[str, ...] = ()
+    tolerance: int = 1
+    max_share: float = 0.005
+    per_pixel: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    @property
+    def passed(self) -> bool:
+        return passes(self.per_pixel, self.tolerance, self.max_share)
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "scene": self.scene.source,
+            "against": self.against,
+            **self.figures.as_dict(),
+            "tolerance": self.tolerance,
+            "max_share": self.max_share,
+            "passed": self.passed,
+            "notes": list(self.notes),
+        }
+
+
+def per_pixel_lsb(ours: Image, ref: Image) -> np.ndarray:
+    """The largest channel difference of each pixel, in LSB."""
+    return np.abs(ours.color.astype(np.int16) - ref.color.astype(np.int16)).max(axis=2)
+
+
+def passes(per_pixel: np.ndarray, tolerance: int = 1, max_share: float = 0.005) -> bool:
+    return bool(
+        (per_pixel > tolerance).mean() <= max_share
+        and (per_pixel > tolerance + 1).mean() <= max_share / 5
+    )
+
+
+def figures(ours: Image, ref: Image) -> Figures:
+    if ours.color.shape != ref.color.shape:
+        raise ValueError(f"image sizes differ: {ours.color.shape} vs {ref.color.shape}")
+    diff = np.abs(ours.color.astype(np.int16) - ref.color.astype(np.int16))
+    per_pixel = diff.max(axis=2)
+    mse = float((diff[..., :3].astype(np.float64) ** 2).mean())
+    psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0**2 / mse)
+    coverage = int(((ours.depth < 1.0) != (ref.depth < 1.0)).sum())
+    f_mean = f_p99 = None
+    if ours.float_color is not None and ref.float_color is not None:
+        both = (ours.depth < 1.0) & (ref.depth < 1.0)
+        if both.any():
+            fd = (
+                np.abs(ours.float_color.astype(np.float64) - ref.float_color.astype(np.float64))[
+                    both
+                ]
+                * 255.0
+            )
+            f_mean = float(fd.mean())
+            f_p99 = float(np.percentile(fd.max(axis=1), 99))
+    return Figures(
+        max_lsb=int(per_pixel.max()),
+        share_over_1=float((per_pixel > 1).mean()),
+        share_over_2=float((per_pixel > 2).mean()),
+        mean_lsb=float(diff.mean()),
+        psnr_db=psnr,
+        coverage_diff=coverage,
+        pixels=int(per_pixel.size),
+        float_mean_lsb=f_mean,
+        float_p99_lsb=f_p99,
+    )
+
+
+def reference_renderer(against: str) -> object:
+    """A renderer object with ``render(scene)`` for ``against``."""
+    if against == "legacy":
+        from .legacy import LegacyRenderer
+
+        return LegacyRenderer()
+    if against == "reference":
+        from .reference import ReferenceRenderer
+
+        return ReferenceRenderer()
+    if against == "analytic":
+        from .analytic import AnalyticRenderer
+
+        return AnalyticRenderer()
+    raise ValueError(f"against must be one of {', '.join(AGAINST)}, got {against!r}")
+
+
+def compare(
+    scene: Scene,
+    against: str = "legacy",
+    *,
+    renderer: Renderer | None = None,
+    reference: object | None = None,
+    tolerance: int = 1,
+    max_share: float = 0.005,
+) -> Comparison:
+    """Render ``scene`` both ways and measure the difference."""
+    want_float = against != "legacy"
+    own_r = renderer is None
+    own_ref = reference is None
+    r = renderer if renderer is not None else Renderer()
+    ref = reference if reference is not None else reference_renderer(against)
+    try:
+        ours = r.render(scene, float_color=want_float)
+        theirs = ref.render(scene)  # type: ignore[attr-defined]
+    finally:
+        if own_r:
+            r.close()
+        if own_ref:
+            ref.close()  # type: ignore[attr-defined]
+    notes = tuple(getattr(theirs, "notes", ()) or getattr(ref, "last_notes", ()) or ())
+    if scene.output.samples and against != "legacy":
+        notes += (f"the {against} renderer samples once per pixel; ours used MSAA",)
+    return Comparison(
+        scene,
+        against,
+        figures(ours, theirs),
+        ours,
+        theirs,
+        notes,
+        tolerance,
+        max_share,
+        per_pixel_lsb(ours, theirs),
+    )
+
+
+# ---------------------------------------------------------------- the report
+
+
+def heatmap(cmp: Comparison, amplify: float = 32.0) -> np.ndarray:
+    """An RGB image of the difference: black where equal, through red to yellow as
+    the difference (times ``amplify``) grows; coverage differences in magenta."""
+    d = np.clip(cmp.per_pixel.astype(np.float64) * amplify / 255.0, 0.0, 1.0)
+    rgb = np.zeros(d.shape + (3,), dtype=np.float64)
+    rgb[..., 0] = np.clip(d * 2.0, 0.0, 1.0)
+    rgb[..., 1] = np.clip(d * 2.0 - 1.0, 0.0, 1.0)
+    cov = (cmp.ours.depth < 1.0) != (cmp.reference.depth < 1.0)
+    rgb[cov] = (1.0, 0.0, 1.0)
+    return (rgb * 255.0 + 0.5).astype(np.uint8)
+
+
+def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
+    """ours.png, reference.png, diff.png and report.html in ``out_dir``."""
+    from .output import save_png, save_text
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    save_png(out / "ours.png", cmp.ours.color)
+    save_png(out / "reference.png", cmp.reference.color)
+    save_png(out / "diff.png", heatmap(cmp))
+    rows = "".join(
+        f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(v))}</td></tr>"
+        for k, v in cmp.as_dict().items()
+        if k != "notes"
+    )
+    notes = "".join(f"<li>{html.escape(n)}</li>" for n in cmp.notes) or "<li>none</li>"
+    title = f"{cmp.scene.source or 'scene'}: ours against {cmp.against}"
+    page = f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
+<style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;margin:0 1em 1em 0}}
+img{{image-rendering:pixelated;border:1px solid #888;max-width:30vw}}
+td,th{{text-align:left;padding:2px 12px}} .pass{{color:#080}} .fail{{color:#b00}}</style></head>
+<body><h1>{html.escape(title)}</h1>
+<p class="{"pass" if cmp.passed else "fail"}">{"PASS" if cmp.passed else "FAIL"}:
+at most {cmp.max_share:.2%} of pixels over {cmp.tolerance} LSB and
+{cmp.max_share / 5:.2%} over {cmp.tolerance + 1} LSB</p>
+<figure><img src="ours.png"><figcaption>ours (GLSL)</figcaption></figure>
+<figure><img src="reference.png"><figcaption>{html.escape(cmp.against)}</figcaption></figure>
+<figure><img src="diff.png"><figcaption>difference x32 (magenta: coverage)</figcaption></figure>
+<table>{rows}</table><h2>Notes</h2><ul>{notes}</ul></body></html>
+"""
+    save_text(out / "report.html", page)
+    return out / "report.html"
+
+
+def _fmt(v: object) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+# ---------------------------------------------------------------- CLI
+
+
+def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
+    import argparse
+
+    p = sub.add_parser("compare", help="compare our render of a scene with a reference")
+    p.add_argument("scene", help="scene file (.toml or .json)")
+    p.add_argument("--against", choices=AGAINST, default="legacy")
+    p.add_argument(
+        "--out", metavar="DIR", help="write ours.png, reference.png, diff.png, report.html"
+    )
+    p.add_argument("--json", action="store_true", help="print the figures as one JSON object")
+    p.add_argument("--tolerance", type=int, default=1, metavar="LSB")
+    p.add_argument("--max-share", type=float, default=0.005, metavar="FRACTION")
+    p.add_argument("--size", type=_size_arg, help="override output.size, as WIDTHxHEIGHT")
+    p.add_argument("--shading", choices=("flat", "gouraud", "phong"))
+    p.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+    )
+    p.set_defaults(handler=_cmd_compare)
+
+
+def _size_arg(text: str) -> tuple[int, int]:
+    from .cli import _size
+
+    return _size(text)
+
+
+def _cmd_compare(args) -> int:  # noqa: ANN001
+    from .loader import load_scene
+
+    scene = load_scene(args.scene)
+    if args.size:
+        scene = scene.with_size(*args.size)
+    if args.shading:
+        scene = scene.with_shading(args.shading)
+    if args.out:
+        _check_dir(args.out)
+    cmp = compare(scene, args.against, tolerance=args.tolerance, max_share=args.max_share)
+    if args.out:
+        write_report(cmp, args.out)
+    if args.json:
+        print(json.dumps(cmp.as_dict()))
+    else:
+        print(format_text(cmp))
+    return 0 if cmp.passed else 1
+
+
+def _check_dir(path: str) -> None:
+    from .errors import OutputError
+
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OutputError(f"{p}: expected a folder for the report, got a file")
+    parent = p if p.exists() else p.parent
+    if str(parent) and parent.exists() and not os.access(parent, os.W_OK):
+        raise OutputError(f"{p}: the folder is not writable")
+
+
+def format_text(cmp: Comparison) -> str:
+    f = cmp.figures
+    lines = [
+        f"{cmp.scene.source or 'scene'} against {cmp.against}: {'PASS' if cmp.passed else 'FAIL'}",
+        f"  max difference      {f.max_lsb} LSB",
+        f"  pixels over 1 LSB   {f.share_over_1:.4%}",
+        f"  pixels over 2 LSB   {f.share_over_2:.4%}",
+        f"  mean difference     {f.mean_lsb:.4f} LSB",
+        f"  PSNR                {_fmt(f.psnr_db)} dB",
+        f"  coverage differs    {f.coverage_diff} of {f.pixels} pixels",
+    ]
+    if f.float_mean_lsb is not None:
+        lines.append(f"  float mean / p99    {f.float_mean_lsb:.4f} / {f.float_p99_lsb:.4f} LSB")
+    lines += [f"  note: {n}" for n in cmp.notes]
+    return "\n".join(lines)

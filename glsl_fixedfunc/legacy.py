@@ -44,7 +44,7 @@ from .transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
 try:
-    from OpenGL import EGL, GL
+    from OpenGL import EGL, GL, contextdata
     from OpenGL.EGL.EXT.platform_base import eglGetPlatformDisplayEXT
     from OpenGL.error import GLError
 
@@ -162,6 +162,11 @@ class LegacyRenderer:
         try:
             self._make_current()
             color, depth, notes = self._draw(scene)
+        except GLError as e:
+            raise RenderError(
+                f"the legacy oracle's {getattr(e, 'baseOperation', None)!r} failed: "
+                f"{getattr(e, 'description', None) or e}"
+            ) from None
         finally:
             _restore_egl(previous, self._display)
         self.last_notes = notes
@@ -175,13 +180,14 @@ class LegacyRenderer:
         self._closed = True
         previous = _current_egl()
         try:
-            if self._targets:
-                self._make_current()
-                for t in self._targets.values():
-                    GL.glDeleteFramebuffers(1, [t.fbo])
-                    if t.resolve is not None:
-                        GL.glDeleteFramebuffers(1, [t.resolve])
-                    GL.glDeleteRenderbuffers(len(t.renderbuffers), list(t.renderbuffers))
+            self._make_current()
+            for t in self._targets.values():
+                GL.glDeleteFramebuffers(1, [t.fbo])
+                if t.resolve is not None:
+                    GL.glDeleteFramebuffers(1, [t.resolve])
+                GL.glDeleteRenderbuffers(len(t.renderbuffers), list(t.renderbuffers))
+            # PyOpenGL keeps the client arrays it was given per context
+            contextdata.cleanupContext()
         finally:
             self._targets.clear()
             if _is_current(previous, self._context):
@@ -485,8 +491,7 @@ _Current = tuple[Any, Any, Any, Any]  # display, draw surface, read surface, con
 def _is_null(handle: Any) -> bool:
     if handle is None:
         return True
-    value = getattr(handle, "value", handle)
-    return not value
+    return not _handle(handle)
 
 
 def _current_egl() -> _Current | None:
@@ -502,10 +507,22 @@ def _current_egl() -> _Current | None:
     )
 
 
+def _handle(handle: Any) -> int | None:
+    """An EGL handle's address, None for a null handle (PyOpenGL hands handles out
+    as ctypes pointers to opaque structures)."""
+    if handle is None:
+        return None
+    try:
+        return ctypes.cast(handle, ctypes.c_void_p).value
+    except (TypeError, ctypes.ArgumentError):
+        value = getattr(handle, "value", handle)
+        return int(value) if value else None
+
+
 def _is_current(current: _Current | None, context: Any) -> bool:
     if current is None:
         return False
-    return getattr(current[3], "value", current[3]) == getattr(context, "value", context)
+    return _handle(current[3]) == _handle(context)
 
 
 def _restore_egl(previous: _Current | None, own_display: Any) -> None:

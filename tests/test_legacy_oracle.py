@@ -16,6 +16,7 @@ from glsl_fixedfunc.errors import ContextError, RenderError  # noqa: E402
 from glsl_fixedfunc.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
 from glsl_fixedfunc.renderer import Image, Renderer  # noqa: E402
 from glsl_fixedfunc.scene import (  # noqa: E402
+    Camera,
     Light,
     LightModel,
     Material,
@@ -223,6 +224,18 @@ def test_alternating_renders_agree_and_do_not_leak(
         assert np.array_equal(a.depth, b.depth)
 
 
+def test_render_leaves_the_previous_context_current(
+    renderer: Renderer, oracle: LegacyRenderer
+) -> None:
+    renderer.render(quad_scene())  # makes the GLSL renderer's context current
+    before = legacy._current_egl()
+    assert before is not None
+    oracle.render(quad_scene())
+    after = legacy._current_egl()
+    assert after is not None
+    assert [legacy._handle(h) for h in after] == [legacy._handle(h) for h in before]
+
+
 def test_renderer_made_after_the_oracle_still_works(oracle: LegacyRenderer) -> None:
     scene = gold_scene("gouraud", 64)
     before = oracle.render(scene)
@@ -268,6 +281,91 @@ def test_msaa_resolves_like_the_glsl_renderer(renderer: Renderer, oracle: Legacy
     assert 0 < blended.sum() < 0.1 * blended.size
     assert (coverage(glsl) == coverage(msaa)).all()
     assert (lsb_diff(glsl, msaa) <= 1).mean() >= 0.999
+
+
+def test_color_material_tracks_after_an_object_with_the_same_color(
+    renderer: Renderer, oracle: LegacyRenderer
+) -> None:
+    """Objects drawn in turn with and without glColorMaterial, all with the same
+    current color: each tracked object shows its color, the untracked its material
+    (Mesa applies glMaterial lazily; the oracle flushes it before tracking starts)."""
+    blue = (0.2, 0.6, 0.9, 1.0)
+
+    def at(x: float, **kw: object) -> Object:
+        m = ((0.5, 0, 0, x), (0, 0.5, 0, 0), (0, 0, 0.5, 0), (0, 0, 0, 1.0))
+        return Object(
+            primitive=Primitive("icosphere"), material=GOLD, color=blue, matrix=m,
+            normalize="normalize", **kw,
+        )  # fmt: skip
+
+    scene = replace(
+        gold_scene("gouraud", 96),
+        camera=Camera(eye=(0.0, 0.0, 5.0)),
+        objects=(
+            at(-1.2, color_material="diffuse"),
+            at(0.0),
+            at(1.2, color_material="ambient_and_diffuse"),
+        ),
+    )
+    for _ in range(2):
+        glsl = renderer.render(scene)
+        orc = oracle.render(scene)
+        assert (coverage(glsl) == coverage(orc)).all()
+        assert lsb_diff(glsl, orc).max() <= 1
+    # the middle sphere is gold, the outer ones blue
+    row = orc.color[48].astype(int)
+    left, middle, right = row[21], row[48], row[75]
+    assert left[2] > left[0] + 50 and right[2] > right[0] + 50, (left, right)
+    assert middle[0] > middle[2] + 50, middle
+
+
+@pytest.mark.parametrize(
+    "light",
+    [
+        Light(position=(0.3, 1.0, 1.2, 1.0), constant_attenuation=0.5, linear_attenuation=0.3,
+              quadratic_attenuation=0.1),
+        Light(position=(0.0, 0.0, 1.0, 0.0), spot_direction=(0.0, 0.0, -1.0), spot_cutoff=30.0),
+    ],
+    ids=["attenuated", "spot"],
+)  # fmt: skip
+def test_known_mesa_deviation_shininess_zero(oracle: LegacyRenderer, light: Light) -> None:
+    """A known deviation of the oracle, not of the GLSL renderer: with shininess 0 and
+    a light that has an attenuation factor (distance-attenuated or spot), Mesa's
+    fixed-function vertex program takes the specular factor as (n.L)^(n.L) where
+    OpenGL 2.1 equation 2.2 gives (n.h)^0 = 1 (ffvertex_prog.c feeds LIT with n.L in
+    every channel when shininess is 0). Comparisons against the oracle must skip
+    this combination."""
+    if "Mesa" not in oracle.info()["GL_VERSION"]:
+        pytest.skip("a property of Mesa's fixed-function vertex program")
+    m = Material(ambient=(0, 0, 0, 1), diffuse=(0.2, 0.2, 0.2, 1), specular=(0.6, 0.6, 0.6, 1))
+    scene = Scene(
+        objects=(Object(primitive=Primitive("plane"), material=m, shading="flat"),),
+        lights=(light,),
+        light_model=LightModel(ambient=(0, 0, 0, 1)),
+        output=Output(size=(64, 64), background=BACKGROUND),
+    )
+    img = oracle.render(scene)
+    # flat shading: the triangle (v00, v10, v11) takes vertex (1, 1, 0)'s color
+    vertex = np.array([1.0, 1.0, 0.0])
+    if light.directional:
+        L = np.asarray(light.position[:3], dtype=np.float64)
+        att = 1.0  # the spot factor: -L . s = 1 > cos 30, exponent 0
+    else:
+        L = np.asarray(light.position[:3], dtype=np.float64) - vertex
+        d = float(np.linalg.norm(L))
+        att = 1.0 / (
+            light.constant_attenuation
+            + light.linear_attenuation * d
+            + light.quadratic_attenuation * d * d
+        )
+    L /= np.linalg.norm(L)
+    n_dot_l = float(L[2])
+    mesa = round(255 * att * (0.2 * n_dot_l + 0.6 * n_dot_l**n_dot_l))
+    spec = round(255 * min(att * (0.2 * n_dot_l + 0.6), 1.0))
+    got = int(img.color[45, 40, 0])  # below the diagonal x = y: that triangle
+    assert abs(got - mesa) <= 1, (got, mesa, spec)
+    if n_dot_l < 1.0:
+        assert abs(got - spec) > 1
 
 
 # --------------------------------------------------------------------------

@@ -447,3 +447,14 @@ def test_light_space_world_vs_eye(renderer, space):
     other = replace(light, space="eye" if space == "world" else "world")
     moved = renderer.render(replace(scene, lights=(other,)))
     assert np.abs(moved.color.astype(int) - image.color.astype(int)).max() > 30
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+@pytest.mark.parametrize("feature", ["attenuation", "spot"])
+def test_shininess_zero_with_attenuation_and_spot(renderer, shading, feature):
+    """Shininess 0: the specular factor is 1 wherever n.L > 0, for attenuated and
+    spot lights too (where Mesa departs, see test_against_legacy.py)."""
+    scene = square_scene(
+        shading, obj_kw=dict(material=replace(GOLD, shininess=0.0)), **FEATURES[feature]
+    )
+    assert_matches(renderer.render(scene), EXPECTED[shading](scene))

@@ -1,0 +1,264 @@
+"""The feature matrix: every lighting feature toggled one at a time and in
+combinations, on one base scene. Used by the test suite (each configuration
+against Mesa's fixed-function pipeline) and by ``glsl-fixedfunc agreement``,
+which prints the table of measured agreement in the README.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import replace
+
+from .scene import (
+    Camera,
+    Fog,
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Output,
+    Primitive,
+    Scene,
+)
+from .transforms import rotate, scale, translate
+
+GOLD = Material(
+    ambient=(0.25, 0.20, 0.07, 1.0),
+    diffuse=(0.75, 0.61, 0.23, 1.0),
+    specular=(0.63, 0.56, 0.37, 1.0),
+    shininess=51.0,
+)
+JADE_BACK = Material(
+    ambient=(0.135, 0.2225, 0.1575, 1.0),
+    diffuse=(0.54, 0.89, 0.63, 1.0),
+    specular=(0.316, 0.316, 0.316, 1.0),
+    shininess=12.8,
+)
+
+
+def _m(a) -> tuple:  # noqa: ANN001
+    return tuple(tuple(float(x) for x in row) for row in a)
+
+
+def base_scene(size: int = 96) -> Scene:
+    """A gold sphere above a grey floor, one directional light, perspective camera."""
+    sphere = Object(
+        primitive=Primitive.make("icosphere", subdivisions=3, radius=0.8),
+        material=GOLD,
+        matrix=_m(translate(0.0, 0.0, 0.3)),
+    )
+    floor = Object(
+        primitive=Primitive.make("plane", size=4.0, subdivisions=12),
+        material=Material(
+            diffuse=(0.6, 0.6, 0.65, 1.0), specular=(0.3, 0.3, 0.3, 1.0), shininess=10
+        ),
+        matrix=_m(translate(0.0, 0.0, -0.5)),
+    )
+    return Scene(
+        objects=(sphere, floor),
+        lights=(Light(position=(0.5, 0.8, 1.0, 0.0), specular=(1, 1, 1, 1)),),
+        camera=Camera(eye=(0.4, -3.0, 2.0), target=(0.0, 0.0, 0.0), up=(0.0, 0.0, 1.0)),
+        output=Output(size=(size, size)),
+    )
+
+
+def _lights(s: Scene, *lights: Light) -> Scene:
+    return replace(s, lights=lights)
+
+
+def _objects(s: Scene, f: Callable[[Object], Object]) -> Scene:
+    return replace(s, objects=tuple(f(o) for o in s.objects))
+
+
+def _color_material(mode: str) -> Callable[[Scene], Scene]:
+    def make(s: Scene) -> Scene:
+        return _objects(s, lambda o: replace(o, color=(0.2, 0.6, 0.9, 0.8), color_material=mode))
+
+    return make
+
+
+POINT = Light(position=(1.0, -1.0, 1.5, 1.0), specular=(1, 1, 1, 1))
+ATTENUATED = replace(
+    POINT, constant_attenuation=0.3, linear_attenuation=0.4, quadratic_attenuation=0.2
+)
+SPOT = Light(
+    position=(0.0, -0.5, 2.5, 1.0),
+    spot_direction=(0.0, 0.2, -1.0),
+    spot_cutoff=30.0,
+    spot_exponent=10.0,
+    specular=(1, 1, 1, 1),
+)
+DIRECTIONAL_SPOT = Light(
+    position=(0.0, 0.0, 1.0, 0.0), spot_direction=(0.0, 0.0, -1.0), spot_cutoff=45.0
+)
+
+
+def _eight(s: Scene) -> Scene:
+    colors = [
+        (1, 0, 0),
+        (0, 1, 0),
+        (0, 0, 1),
+        (1, 1, 0),
+        (0, 1, 1),
+        (1, 0, 1),
+        (1, 1, 1),
+        (0.5, 0.5, 0.5),
+    ]
+    lights = []
+    for i, c in enumerate(colors):
+        rgba = (*(0.35 * x for x in c), 1.0)
+        kind = i % 4
+        if kind == 0:
+            l = Light(position=(i - 3.5, 1.0, 1.5, 0.0), diffuse=rgba, specular=rgba)
+        elif kind == 1:
+            l = Light(position=(i - 3.5, -1.5, 1.0, 1.0), diffuse=rgba, specular=rgba)
+        elif kind == 2:
+            l = Light(position=(0.5 * i - 2, -1.0, 1.2, 1.0), diffuse=rgba, linear_attenuation=0.5)
+        else:
+            l = Light(
+                position=(0.0, -1.0, 2.0, 1.0),
+                spot_direction=(0.1 * i - 0.4, 0.5, -1.0),
+                spot_cutoff=35.0,
+                spot_exponent=2.0,
+                diffuse=rgba,
+                specular=rgba,
+            )
+        lights.append(l)
+    return replace(s, lights=tuple(lights))
+
+
+SINGLE: dict[str, Callable[[Scene], Scene]] = {
+    "base (directional)": lambda s: s,
+    "point light": lambda s: _lights(s, POINT),
+    "point light w=2": lambda s: _lights(s, replace(POINT, position=(2.0, -2.0, 3.0, 2.0))),
+    "attenuation": lambda s: _lights(s, ATTENUATED),
+    "spot": lambda s: _lights(s, SPOT),
+    "spot exponent 0": lambda s: _lights(s, replace(SPOT, spot_exponent=0.0)),
+    "spot cutoff 90": lambda s: _lights(s, replace(SPOT, spot_cutoff=90.0)),
+    "directional spot": lambda s: _lights(s, DIRECTIONAL_SPOT),
+    "eye-space light": lambda s: _lights(s, Light(space="eye", position=(0.3, 0.5, 1.0, 0.0))),
+    "eye-space point light": lambda s: _lights(
+        s, Light(space="eye", position=(0.0, 0.0, 0.0, 1.0), specular=(1, 1, 1, 1))
+    ),
+    "light ambient": lambda s: _lights(
+        s, Light(position=(0.5, 0.8, 1.0, 0.0), ambient=(0.3, 0.2, 0.1, 1.0))
+    ),
+    "global ambient": lambda s: replace(s, light_model=LightModel(ambient=(0.5, 0.4, 0.6, 1))),
+    "local viewer": lambda s: replace(s, light_model=LightModel(local_viewer=True)),
+    "two-sided": lambda s: _objects(
+        replace(s, light_model=LightModel(two_side=True)),
+        lambda o: replace(o, back_material=JADE_BACK),
+    ),
+    "separate specular": lambda s: replace(
+        s, light_model=LightModel(color_control="separate_specular_color")
+    ),
+    "eight lights": _eight,
+    "no lights": lambda s: replace(s, lights=()),
+    "disabled light": lambda s: _lights(s, replace(POINT, enabled=False)),
+    "light subset": lambda s: replace(
+        _lights(s, POINT, SPOT),
+        objects=(replace(s.objects[0], lights=(0,)), replace(s.objects[1], lights=(1,))),
+    ),
+    "emission": lambda s: _objects(
+        s, lambda o: replace(o, material=replace(o.material, emission=(0.2, 0.05, 0.1, 1)))
+    ),
+    "shininess 0": lambda s: _objects(
+        s, lambda o: replace(o, material=replace(o.material, shininess=0.0))
+    ),
+    "shininess 128": lambda s: _objects(
+        s, lambda o: replace(o, material=replace(o.material, shininess=128.0))
+    ),
+    "material alpha": lambda s: _objects(
+        s, lambda o: replace(o, material=replace(o.material, diffuse=(0.7, 0.5, 0.3, 0.5)))
+    ),
+    **{
+        f"color material {mode}": _color_material(mode)
+        for mode in ("ambient_and_diffuse", "ambient", "diffuse", "specular", "emission")
+    },
+    "unlit": lambda s: _objects(s, lambda o: replace(o, lighting=False, color=(0.3, 0.7, 0.2, 1))),
+    "uniform scale, no normalize": lambda s: _scaled(s, (0.6, 0.6, 0.6), "none"),
+    "uniform scale, normalize": lambda s: _scaled(s, (0.6, 0.6, 0.6), "normalize"),
+    "uniform scale, rescale": lambda s: _scaled(s, (0.6, 0.6, 0.6), "rescale"),
+    "non-uniform scale, no normalize": lambda s: _scaled(s, (1.2, 0.7, 0.5), "none"),
+    "non-uniform scale, normalize": lambda s: _scaled(s, (1.2, 0.7, 0.5), "normalize"),
+    "non-uniform scale, rescale": lambda s: _scaled(s, (1.2, 0.7, 0.5), "rescale"),
+    "rotated objects": lambda s: _objects(
+        s, lambda o: replace(o, matrix=_m(rotate(40.0, 1.0, 1.0, 0.0) @ _arr(o.matrix)))
+    ),
+    "fog linear": lambda s: replace(
+        s, fog=Fog(mode="linear", color=(0.5, 0.6, 0.7, 1), start=2, end=5)
+    ),
+    "fog exp": lambda s: replace(s, fog=Fog(mode="exp", color=(0.5, 0.6, 0.7, 1), density=0.3)),
+    "fog exp2": lambda s: replace(s, fog=Fog(mode="exp2", color=(0.5, 0.6, 0.7, 1), density=0.3)),
+    "cull back": lambda s: _objects(s, lambda o: replace(o, cull="back")),
+    "cull front": lambda s: _objects(s, lambda o: replace(o, cull="front")),
+    "front face cw": lambda s: _objects(
+        replace(s, light_model=LightModel(two_side=True)),
+        lambda o: replace(o, front_face="cw", back_material=JADE_BACK),
+    ),
+    "ortho camera": lambda s: replace(
+        s,
+        camera=replace(
+            s.camera, projection="ortho", ortho=(-2.0, 2.0, -2.0, 2.0), near=0.5, far=10
+        ),
+    ),
+    "msaa 4": lambda s: replace(s, output=replace(s.output, samples=4)),
+    "smooth normals on flat": lambda s: _objects(s, lambda o: replace(o, normals="smooth")),
+}
+
+COMBINED: dict[str, tuple[str, ...]] = {
+    "spot + attenuation": ("spot",),  # built below: a spot with attenuation
+    "two-sided + separate specular + local viewer": (
+        "two-sided",
+        "separate specular",
+        "local viewer",
+    ),
+    "eight lights + fog exp2": ("eight lights", "fog exp2"),
+    "color material + rescale + fog linear": (
+        "color material ambient_and_diffuse",
+        "uniform scale, rescale",
+        "fog linear",
+    ),
+    "eye light + local viewer + shininess 128": (
+        "eye-space point light",
+        "local viewer",
+        "shininess 128",
+    ),
+    "eight lights + two-sided + separate specular": (
+        "eight lights",
+        "two-sided",
+        "separate specular",
+    ),
+    "non-uniform normalize + spot + fog exp": (
+        "non-uniform scale, normalize",
+        "spot",
+        "fog exp",
+    ),
+    "ortho + cull back + msaa": ("ortho camera", "cull back", "msaa 4"),
+}
+
+
+def _arr(m):  # noqa: ANN001, ANN202
+    import numpy as np
+
+    return np.asarray(m, dtype=np.float64)
+
+
+def _scaled(s: Scene, k: tuple[float, float, float], normalize: str) -> Scene:
+    return _objects(
+        s, lambda o: replace(o, normalize=normalize, matrix=_m(_arr(o.matrix) @ scale(*k)))
+    )
+
+
+def configurations(size: int = 96) -> Iterator[tuple[str, Scene]]:
+    """(name, scene) for every single feature and every combination."""
+    base = base_scene(size)
+    for name, make in SINGLE.items():
+        yield name, make(base)
+    for name, parts in COMBINED.items():
+        s = base
+        for part in parts:
+            s = SINGLE[part](s)
+        if name == "spot + attenuation":
+            s = _lights(s, replace(SPOT, linear_attenuation=0.3, quadratic_attenuation=0.2))
+        yield name, s

@@ -527,11 +527,18 @@ def _is_current(current: _Current | None, context: Any) -> bool:
 
 def _restore_egl(previous: _Current | None, own_display: Any) -> None:
     """Make ``previous`` current again, or release the thread's context if there was
-    none (EGL 1.4 section 3.7.3: eglMakeCurrent)."""
-    if previous is None:
-        EGL.eglMakeCurrent(own_display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
-    else:
-        EGL.eglMakeCurrent(*previous)
+    none (EGL 1.4 section 3.7.3: eglMakeCurrent).
+
+    A context that was destroyed while current stays current until released; once
+    the oracle's context has replaced it, it is gone, and making it current again
+    fails (EGL_BAD_CONTEXT). The thread is then left with no current context."""
+    if previous is not None:
+        try:
+            if EGL.eglMakeCurrent(*previous):
+                return
+        except GLError:
+            pass
+    EGL.eglMakeCurrent(own_display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
 
 
 def _egl_failure(what: str, e: Exception | None = None) -> ContextError:
@@ -539,7 +546,7 @@ def _egl_failure(what: str, e: Exception | None = None) -> ContextError:
     if code is None:
         try:
             code = int(EGL.eglGetError())
-        except Exception:  # noqa: BLE001 - no EGL to ask
+        except Exception:  # no EGL to ask
             code = None
     name = egl_error_name(code) if code is not None else "no EGL error reported"
     return ContextError(
@@ -562,7 +569,7 @@ def _egl_display() -> Any:
         dpy = eglGetPlatformDisplayEXT(
             _EGL_PLATFORM_SURFACELESS_MESA, EGL.EGL_DEFAULT_DISPLAY, None
         )
-    except Exception:  # noqa: BLE001 - no EGL_EXT_platform_base: try the default display
+    except Exception:  # no EGL_EXT_platform_base: try the default display
         dpy = None
     if _is_null(dpy):
         try:

@@ -3,7 +3,6 @@ and against the GLSL renderer, in one process."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import replace
 
 import numpy as np
@@ -71,20 +70,6 @@ def gold_scene(shading: str, size: int = 128) -> Scene:
         lights=(Light(position=(1.0, 1.0, 1.0, 0.0)),),
         output=Output(size=(size, size), background=BACKGROUND),
     )
-
-
-@pytest.fixture(scope="module")
-def renderer() -> Iterator[Renderer]:
-    with Renderer() as r:
-        yield r
-
-
-@pytest.fixture(scope="module")
-def oracle(renderer: Renderer) -> Iterator[LegacyRenderer]:
-    # depends on `renderer` so that the GLSL renderer outlives the oracle and is
-    # closed after it: closing must leave the GLSL renderer's context usable
-    with LegacyRenderer() as o:
-        yield o
 
 
 def background_u8() -> np.ndarray:
@@ -248,6 +233,19 @@ def test_renderer_made_after_the_oracle_still_works(oracle: LegacyRenderer) -> N
     assert lsb_diff(glsl, again).max() <= 1
 
 
+def test_oracle_outlives_a_closed_renderer() -> None:
+    """A GLSL renderer closed while its context is current leaves a destroyed context
+    current; the oracle renders and closes all the same."""
+    o = LegacyRenderer()
+    try:
+        with Renderer() as r:
+            r.render(quad_scene())
+        first = o.render(quad_scene())
+        assert o.render(quad_scene()).color.tobytes() == first.color.tobytes()
+    finally:
+        o.close()
+
+
 # --------------------------------------------------------------------------
 # 3. The gold sphere, Gouraud and flat
 # --------------------------------------------------------------------------
@@ -324,7 +322,7 @@ def test_color_material_tracks_after_an_object_with_the_same_color(
     [
         Light(position=(0.3, 1.0, 1.2, 1.0), constant_attenuation=0.5, linear_attenuation=0.3,
               quadratic_attenuation=0.1),
-        Light(position=(0.0, 0.0, 1.0, 0.0), spot_direction=(0.0, 0.0, -1.0), spot_cutoff=30.0),
+        Light(position=(0.0, 0.6, 0.8, 0.0), spot_direction=(0.0, -0.6, -0.8), spot_cutoff=30.0),
     ],
     ids=["attenuated", "spot"],
 )  # fmt: skip
@@ -349,7 +347,7 @@ def test_known_mesa_deviation_shininess_zero(oracle: LegacyRenderer, light: Ligh
     vertex = np.array([1.0, 1.0, 0.0])
     if light.directional:
         L = np.asarray(light.position[:3], dtype=np.float64)
-        att = 1.0  # the spot factor: -L . s = 1 > cos 30, exponent 0
+        att = 1.0  # the spot factor: -VP . s = 1 > cos 30 (inside the cone), exponent 0
     else:
         L = np.asarray(light.position[:3], dtype=np.float64) - vertex
         d = float(np.linalg.norm(L))
@@ -363,9 +361,9 @@ def test_known_mesa_deviation_shininess_zero(oracle: LegacyRenderer, light: Ligh
     mesa = round(255 * att * (0.2 * n_dot_l + 0.6 * n_dot_l**n_dot_l))
     spec = round(255 * min(att * (0.2 * n_dot_l + 0.6), 1.0))
     got = int(img.color[45, 40, 0])  # below the diagonal x = y: that triangle
+    assert 0.5 < n_dot_l < 0.9  # where x^x is well below 1
     assert abs(got - mesa) <= 1, (got, mesa, spec)
-    if n_dot_l < 1.0:
-        assert abs(got - spec) > 1
+    assert spec - got > 10
 
 
 # --------------------------------------------------------------------------

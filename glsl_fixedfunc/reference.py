@@ -1,0 +1,514 @@
+"""A float64 software rasterizer: what the GLSL renderer should draw, computed without GL.
+
+:class:`ReferenceRenderer` draws a :class:`~glsl_fixedfunc.scene.Scene` from the
+same vertex arrays as the GPU path (:func:`~glsl_fixedfunc.geometry.build_mesh`)
+but shares none of its code below the scene model: the vertex transform,
+clipping, rasterization, interpolation, depth test and fragment arithmetic are
+numpy float64 here, and the lighting is :mod:`glsl_fixedfunc.spec`. Section
+numbers are those of the OpenGL 2.1 specification.
+
+The pipeline, per object in scene order:
+
+1. Vertex transform (section 2.11): ``eye = MV v``, ``clip = P eye``.
+2. Clipping (section 2.12): Sutherland-Hodgman in homogeneous clip space against
+   the near and far planes and the four frustum sides, the sides widened by a
+   guard band (:data:`GUARD_BAND`) as rasterizers with a guard band do; pixels
+   outside the viewport are never sampled, so this changes no pixel. Each new
+   vertex is a linear blend in clip space of the triangle's vertices, and its
+   attributes are the same blend (the spec's rule); the blend is carried as
+   barycentric weights on the original triangle. An edge is always cut from its
+   inside vertex towards its outside one, so two triangles sharing an edge get
+   bit-identical new vertices. Polygons are fanned back into triangles.
+3. Perspective division and the viewport transform (section 2.11.1) to window
+   coordinates, origin at the bottom-left, pixel (i, j)'s center at
+   (i + 0.5, j + 0.5), depth ``(z_ndc + 1) / 2``.
+4. Rasterization (section 3.5.1) as llvmpipe does it: window x and y are snapped
+   to :data:`SUBPIXEL_BITS` fractional bits (rounded to the nearest 1/256 pixel),
+   each pixel is sampled once at its center, and the edge functions are evaluated
+   exactly in integers. A sample exactly on an edge belongs to the triangle when
+   the edge is a *left* edge or a *bottom* edge (in window coordinates, y up):
+   :func:`edge_includes_ties`. This is the convention llvmpipe applies when it
+   draws into a framebuffer object (gallium's top-left rule seen through the
+   unflipped FBO's y axis); it was found by rendering squares whose edges run
+   exactly through pixel centers (see ``tests/test_reference.py``), and it draws
+   every pixel on an edge shared by two triangles exactly once.
+5. Facing (section 2.14.1, equation 2.6) from the sign of the snapped window-space
+   area and the object's ``front_face``; culling per ``cull``; triangles of zero
+   snapped area produce no fragments.
+6. Depth test GL_LESS against a depth buffer cleared to 1 (section 4.1.5), window
+   depth interpolated linearly in window space (equation 3.7); objects and
+   triangles in draw order, so of equal depths the first drawn wins.
+7. Attributes interpolated perspective-correctly (equation 3.6): Gouraud colors
+   (per-vertex primary and secondary colors clamped to [0, 1], section 2.14.6),
+   Phong eye positions, normals and normal lengths, and the fog coordinate
+   ``|z_eye|``. Flat shading takes every color from the triangle's last vertex
+   (table 2.12). Colors are lit by :func:`glsl_fixedfunc.spec.light_equation`,
+   per vertex (flat, Gouraud) or per fragment (Phong); unlit objects are drawn in
+   ``obj.color``. Then the color sum (section 3.9), fog (section 3.10,
+   :func:`~glsl_fixedfunc.spec.apply_fog`), the final clamp and
+   :func:`~glsl_fixedfunc.spec.to_unorm8`.
+
+Multisampling is not simulated: every scene is rasterized with one sample per
+pixel at the pixel center, whatever ``output.samples`` says, so a comparison
+with an MSAA render is meaningful only away from edges (callers compare coverage
+only where ``samples == 0``).
+
+Everything is vectorized over triangles and pixels: each triangle's bounding box
+is expanded into (triangle, pixel) candidate pairs in chunks, the edge functions
+are evaluated for all pairs at once, and each chunk's nearest fragment per pixel
+is found with one sort.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import spec
+from .geometry import Mesh, build_mesh
+from .renderer import Image
+from .scene import Object, Scene
+from .transforms import model_matrix, projection_matrix, view_matrix
+
+SUBPIXEL_BITS = 8
+"""Fractional bits window x and y are snapped to (llvmpipe's FIXED_ORDER)."""
+
+SUBPIXEL = 1 << SUBPIXEL_BITS
+
+GUARD_BAND = 8.0
+"""Clip-space half-width of the side clip planes: ``|x| <= GUARD_BAND * w`` (and y).
+A pixel is sampled only inside the viewport, so any value >= 1 gives the same
+pixels up to the rounding of the vertices clipping creates; a guard band keeps
+those vertices (and their rounding) away from the viewport."""
+
+MAX_SCREEN = float(1 << 20)
+"""Window coordinates are kept within +-MAX_SCREEN pixels (the side planes are
+pulled in for very large viewports) so that the integer edge functions fit in
+int64 with room to spare."""
+
+CHUNK_PAIRS = 1 << 20
+"""How many (triangle, pixel) candidate pairs are tested at once."""
+
+
+def edge_includes_ties(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    """Whether a sample exactly on the edge with direction (dx, dy) is inside.
+
+    For a triangle ordered counter-clockwise in window coordinates (y up, so the
+    interior lies to the left of every edge): left edges (the interior to their
+    right, so they run downwards, dy < 0) and bottom edges (horizontal, the
+    interior above, so they run in +x) include their samples; right and top
+    edges do not. The result: a sample on an edge shared by two triangles is
+    drawn by exactly one of them.
+    """
+    return (dy < 0) | ((dy == 0) & (dx > 0))
+
+
+# --------------------------------------------------------------------- clipping
+
+
+def _clip_planes(width: int, height: int) -> np.ndarray:
+    """The clip planes as rows (a, b, c, d): inside where a x + b y + c z + d w >= 0
+    (section 2.12: -w <= x, y, z <= w, the sides widened by the guard band)."""
+    gx = min(GUARD_BAND, 2.0 * MAX_SCREEN / width)
+    gy = min(GUARD_BAND, 2.0 * MAX_SCREEN / height)
+    return np.array(
+        [
+            [0.0, 0.0, 1.0, 1.0],  # near: z >= -w
+            [0.0, 0.0, -1.0, 1.0],  # far: z <= w
+            [1.0, 0.0, 0.0, gx],
+            [-1.0, 0.0, 0.0, gx],
+            [0.0, 1.0, 0.0, gy],
+            [0.0, -1.0, 0.0, gy],
+        ]
+    )
+
+
+def _clip_polygons(
+    verts: np.ndarray, count: np.ndarray, plane: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """One Sutherland-Hodgman pass over a batch of convex polygons.
+
+    ``verts`` (K, M, D) holds each polygon's vertices, clip coordinates in the first
+    four columns and the barycentric weights after them; ``count`` (K,) how many
+    are used. Returns the clipped batch (K, M + 1, D) and its counts."""
+    K, M, D = verts.shape
+    slot = np.arange(M)
+    used = slot[None, :] < count[:, None]
+    nxt = np.where(slot[None, :] + 1 < count[:, None], slot[None, :] + 1, 0)
+    rows = np.arange(K)[:, None]
+    a = verts
+    b = verts[rows, nxt]
+    da = a[..., :4] @ plane
+    db = b[..., :4] @ plane
+    a_in = da >= 0.0
+    b_in = db >= 0.0
+    keep = used & a_in
+    cross = used & (a_in != b_in)
+    # cut from the inside vertex towards the outside one: same bits for both
+    # triangles that share the edge
+    p_in = np.where(a_in[..., None], a, b)
+    p_out = np.where(a_in[..., None], b, a)
+    d_in = np.where(a_in, da, db)
+    d_out = np.where(a_in, db, da)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(cross, d_in / (d_in - d_out), 0.0)
+    cut = p_in + t[..., None] * (p_out - p_in)
+    # each edge emits [a if inside] [cut if crossing], in order
+    cand = np.stack([a, cut], axis=2).reshape(K, 2 * M, D)
+    valid = np.stack([keep, cross], axis=2).reshape(K, 2 * M)
+    order = np.argsort(~valid, axis=1, kind="stable")
+    out = np.take_along_axis(cand, order[..., None], axis=1)[:, : M + 1]
+    return out, valid.sum(axis=1)
+
+
+def clip_triangles(
+    clip: np.ndarray, width: int, height: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Clip triangles (F, 3, 4) in homogeneous clip space (section 2.12).
+
+    Returns the triangles that remain, as (S, 3, 4) clip coordinates, (S, 3, 3)
+    barycentric weights of each vertex on its original triangle, and (S,) the
+    index of that original triangle; ordered by original triangle (the draw
+    order), a clipped triangle's fan in polygon order."""
+    F = clip.shape[0]
+    planes = _clip_planes(width, height)
+    d = clip @ planes.T  # (F, 3, P)
+    inside = d >= 0.0
+    outside_all = (~inside).all(axis=1).any(axis=1)
+    whole = inside.all(axis=(1, 2))
+    eye3 = np.broadcast_to(np.eye(3), (F, 3, 3))
+    keep_idx = np.flatnonzero(whole)
+    parts_clip = [clip[keep_idx]]
+    parts_bary = [eye3[keep_idx]]
+    parts_src = [keep_idx]
+    cut_idx = np.flatnonzero(~whole & ~outside_all)
+    if cut_idx.size:
+        M = 3 + planes.shape[0]
+        poly = np.zeros((cut_idx.size, M, 7))
+        poly[:, :3, :4] = clip[cut_idx]
+        poly[:, :3, 4:] = np.eye(3)
+        count = np.full(cut_idx.size, 3)
+        for plane in planes:
+            poly, count = _clip_polygons(poly, count, plane)
+            poly = poly[:, :M]
+        # fan: (v0, vk, vk+1) for k = 1 .. count - 2
+        ks = np.arange(1, M - 1)
+        poly_i, k = np.nonzero(ks[None, :] < (count[:, None] - 1))
+        k = ks[k]
+        tri = np.stack([poly[poly_i, 0], poly[poly_i, k], poly[poly_i, k + 1]], axis=1)
+        parts_clip.append(tri[..., :4])
+        parts_bary.append(tri[..., 4:])
+        parts_src.append(cut_idx[poly_i])
+    out_clip = np.concatenate(parts_clip)
+    out_bary = np.concatenate(parts_bary)
+    src = np.concatenate(parts_src)
+    order = np.argsort(src, kind="stable")
+    return out_clip[order], out_bary[order], src[order]
+
+
+# ---------------------------------------------------------------- rasterization
+
+
+@dataclass
+class _Fragments:
+    """The nearest fragment found so far at every pixel (flattened, row 0 at the
+    bottom): depth, the drawing triangle's global index (-1: none), the
+    barycentric weights on that triangle's original vertices, and its facing."""
+
+    depth: np.ndarray
+    tri: np.ndarray
+    bary: np.ndarray
+    front: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int) -> _Fragments:
+        return cls(
+            np.ones(n), np.full(n, -1, np.int64), np.zeros((n, 3)), np.zeros(n, bool)
+        )
+
+
+@dataclass
+class _Setup:
+    """Triangles ready to rasterize (S of them): snapped window x, y (integers in
+    1/SUBPIXEL pixel units, relative to the first pixel center), ordered
+    counter-clockwise; window depth and clip w per vertex; barycentric weights of
+    each vertex on its original triangle; facing; global draw index."""
+
+    X: np.ndarray  # (S, 3) int64
+    Y: np.ndarray  # (S, 3) int64
+    z: np.ndarray  # (S, 3)
+    w: np.ndarray  # (S, 3)
+    bary: np.ndarray  # (S, 3, 3)
+    front: np.ndarray  # (S,) bool
+    key: np.ndarray  # (S,) int64
+
+
+def _setup(
+    clip: np.ndarray,
+    bary: np.ndarray,
+    obj: Object,
+    width: int,
+    height: int,
+    key0: int,
+) -> _Setup:
+    """Window coordinates, snapping, facing and culling (sections 2.11.1, 2.14.1, 3.5.1)."""
+    w = clip[..., 3]
+    ndc = clip[..., :3] / w[..., None]
+    xw = (ndc[..., 0] + 1.0) * (width / 2.0)
+    yw = (ndc[..., 1] + 1.0) * (height / 2.0)
+    zw = (ndc[..., 2] + 1.0) / 2.0
+    # relative to the first pixel center: sample (i, j) sits at (i, j) * SUBPIXEL
+    X = np.rint((xw - 0.5) * SUBPIXEL).astype(np.int64)
+    Y = np.rint((yw - 0.5) * SUBPIXEL).astype(np.int64)
+    area = (X[:, 1] - X[:, 0]) * (Y[:, 2] - Y[:, 0]) - (X[:, 2] - X[:, 0]) * (Y[:, 1] - Y[:, 0])
+    ccw = area > 0
+    front = ccw if obj.front_face == "ccw" else ~ccw
+    keep = area != 0
+    if obj.cull == "back":
+        keep &= front
+    elif obj.cull == "front":
+        keep &= ~front
+    key = key0 + np.arange(clip.shape[0], dtype=np.int64)
+    # order every triangle counter-clockwise: swap vertices 1 and 2 of the others
+    perm = np.where(ccw[:, None], [0, 1, 2], [0, 2, 1])
+    rows = np.arange(clip.shape[0])[:, None]
+
+    def sel(a: np.ndarray) -> np.ndarray:
+        return a[rows, perm][keep]
+
+    return _Setup(sel(X), sel(Y), sel(zw), sel(w), sel(bary), front[keep], key[keep])
+
+
+def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
+    """Sample every triangle at the pixel centers in its bounding box and keep, per
+    pixel, the nearest fragment (GL_LESS; of equal depths the first drawn)."""
+    S = st.X.shape[0]
+    if S == 0:
+        return
+    # pixels whose centers lie in the bounding box (centers at multiples of SUBPIXEL)
+    x0 = np.maximum(-((-st.X.min(axis=1)) // SUBPIXEL), 0)
+    x1 = np.minimum(st.X.max(axis=1) // SUBPIXEL, width - 1)
+    y0 = np.maximum(-((-st.Y.min(axis=1)) // SUBPIXEL), 0)
+    y1 = np.minimum(st.Y.max(axis=1) // SUBPIXEL, height - 1)
+    bw = np.maximum(x1 - x0 + 1, 0)
+    bh = np.maximum(y1 - y0 + 1, 0)
+    n = bw * bh
+    # edges (v0->v1, v1->v2, v2->v0) and whether each includes its samples
+    ax = st.X
+    ay = st.Y
+    bx = np.roll(st.X, -1, axis=1)
+    by = np.roll(st.Y, -1, axis=1)
+    ex = bx - ax
+    ey = by - ay
+    bias = np.where(edge_includes_ties(ex, ey), 0, 1)
+    area = ex[:, 0] * (st.Y[:, 2] - st.Y[:, 0]) - ey[:, 0] * (st.X[:, 2] - st.X[:, 0])
+
+    ends = np.cumsum(n)
+    start = 0
+    while start < S:
+        # as many triangles as fit in CHUNK_PAIRS pairs (at least one)
+        base = ends[start - 1] if start else 0
+        stop = int(np.searchsorted(ends, base + CHUNK_PAIRS, side="right"))
+        stop = max(stop, start + 1)
+        idx = np.arange(start, stop)
+        counts = n[idx]
+        total = int(counts.sum())
+        start = stop
+        if total == 0:
+            continue
+        t = np.repeat(idx, counts)
+        local = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+        px = x0[t] + local % bw[t]
+        py = y0[t] + local // bw[t]
+        sx = px * SUBPIXEL
+        sy = py * SUBPIXEL
+        # E_k = (b - a) x (p - a) for each edge; inside: E_k > 0, or = 0 on an
+        # edge that includes its samples
+        e = ex[t] * (sy[:, None] - ay[t]) - ey[t] * (sx[:, None] - ax[t])
+        inside = (e >= bias[t]).all(axis=1)
+        if not inside.any():
+            continue
+        t = t[inside]
+        e = e[inside].astype(np.float64)
+        pix = py[inside] * width + px[inside]
+        # screen-space barycentrics: the edge opposite vertex k is edge (k + 1) % 3
+        lam = np.roll(e, -1, axis=1) / area[t].astype(np.float64)[:, None]
+        z = (lam * st.z[t]).sum(axis=1)
+        key = st.key[t]
+        # nearest per pixel, then the first drawn
+        order = np.lexsort((key, z, pix))
+        pix_s = pix[order]
+        first = np.ones(pix_s.size, bool)
+        first[1:] = pix_s[1:] != pix_s[:-1]
+        sel = order[first]
+        p = pix[sel]
+        win = z[sel] < frags.depth[p]
+        sel = sel[win]
+        p = p[win]
+        ts = t[sel]
+        # perspective-correct weights of the triangle's vertices (equation 3.6),
+        # then the barycentric weights on the original triangle
+        m = lam[sel] / st.w[ts]
+        m /= m.sum(axis=1, keepdims=True)
+        frags.depth[p] = z[sel]
+        frags.tri[p] = st.key[ts]
+        frags.bary[p] = np.einsum("nk,nkj->nj", m, st.bary[ts])
+        frags.front[p] = st.front[ts]
+
+
+# -------------------------------------------------------------------- shading
+
+
+def _clamp(c: np.ndarray) -> np.ndarray:
+    return np.clip(c, 0.0, 1.0)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    """Rows of ``v`` scaled to unit length; zero rows stay zero."""
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
+
+
+def _lit(
+    scene: Scene,
+    obj: Object,
+    lights: list[spec.SpecLight],
+    V: np.ndarray,
+    n: np.ndarray,
+    front: np.ndarray,
+) -> np.ndarray:
+    """Equation 2.2 at points ``V`` with normals ``n``: primary and secondary colors
+    each clamped (section 2.14.6), back faces with the back material and -n where
+    two-sided lighting is on; returns the color sum (section 3.9), RGBA."""
+    primary = np.zeros((V.shape[0], 4))
+    secondary = np.zeros((V.shape[0], 4))
+    two_side = scene.light_model.two_side
+    for is_front, material, sign in ((True, obj.material, 1.0), (False, obj.back, -1.0)):
+        sel = front == is_front if two_side else np.full(V.shape[0], is_front)
+        if not sel.any():
+            continue
+        p, s = spec.light_equation(scene, obj, lights, material, V[sel], sign * n[sel])
+        primary[sel] = _clamp(p)
+        secondary[sel] = _clamp(s)
+    primary[:, :3] += secondary[:, :3]
+    return primary
+
+
+def _shade(
+    scene: Scene,
+    obj: Object,
+    mesh: Mesh,
+    modelview: np.ndarray,
+    lights: list[spec.SpecLight],
+    tri: np.ndarray,
+    bary: np.ndarray,
+    front: np.ndarray,
+) -> np.ndarray:
+    """The fragment colors (RGBA, clamped) of one object's winning fragments:
+    triangle ``tri`` (original index), barycentric weights ``bary`` (perspective
+    corrected), facing ``front``."""
+    idx = mesh.indices[tri].astype(np.int64)  # (n, 3)
+    positions = mesh.positions.astype(np.float64)
+    eye = positions @ modelview[:3, :3].T + modelview[:3, 3]
+
+    def interp(values: np.ndarray) -> np.ndarray:
+        return np.einsum("nk,nk...->n...", bary, values[idx])
+
+    if not obj.lighting:
+        color = np.tile(_clamp(np.asarray(obj.color, np.float64)), (tri.size, 1))
+    else:
+        normals = spec.eye_normals(obj, modelview, mesh.normals.astype(np.float64))
+        shading = obj.shading_mode(scene.shading)
+        if shading == "phong":
+            V = interp(eye)
+            n = _unit(interp(normals))
+            if obj.normalize != "normalize":
+                n = n * interp(np.linalg.norm(normals, axis=1))[:, None]
+            color = _lit(scene, obj, lights, V, n, front)
+        elif shading == "flat":
+            # the provoking vertex: the triangle's last (table 2.12)
+            prov = idx[:, 2]
+            color = _lit(scene, obj, lights, eye[prov], normals[prov], front)
+        else:
+            nv = eye.shape[0]
+            color = np.zeros((tri.size, 4))
+            sides = (True, False) if scene.light_model.two_side else (True,)
+            for is_front in sides:
+                vc = _lit(scene, obj, lights, eye, normals, np.full(nv, is_front))
+                # clamped per vertex (done in _lit), interpolated, summed: the sum of
+                # the interpolated primary and secondary equals the interpolated sum
+                sel = front == is_front if len(sides) == 2 else slice(None)
+                color[sel] = interp(vc)[sel]
+    if scene.fog is not None:
+        z = interp(np.abs(eye[:, 2]))
+        color = spec.apply_fog(scene.fog, color, z)
+    return _clamp(color)
+
+
+# ------------------------------------------------------------------- renderer
+
+
+class ReferenceRenderer:
+    """Renders scenes in float64 numpy, independently of GL (see the module docstring).
+
+    ``render(scene)`` returns a :class:`~glsl_fixedfunc.renderer.Image` with
+    ``float_color`` filled in. Single-sampled: ``output.samples`` is ignored.
+    Usable as a context manager; :meth:`close` releases nothing.
+    """
+
+    last_notes: tuple[str, ...] = ()
+
+    def render(self, scene: Scene) -> Image:
+        width, height = scene.output.size
+        view = view_matrix(scene.camera)
+        projection = projection_matrix(scene.camera, width, height)
+        lights = spec.eye_lights(scene, view)
+        frags = _Fragments.empty(width * height)
+
+        draws = []
+        key0 = 0
+        for obj in scene.objects:
+            mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+            modelview = view @ model_matrix(obj)
+            positions = mesh.positions.astype(np.float64)
+            ph = np.hstack([positions, np.ones((positions.shape[0], 1))])
+            clip_v = ph @ (projection @ modelview).T
+            idx = mesh.indices.astype(np.int64)
+            clip, bary, src = clip_triangles(clip_v[idx], width, height)
+            st = _setup(clip, bary, obj, width, height, key0)
+            _rasterize(st, width, height, frags)
+            draws.append((obj, mesh, modelview, key0, src))
+            key0 += clip.shape[0]
+
+        color = np.tile(np.asarray(scene.output.background, np.float64), (width * height, 1))
+        for obj, mesh, modelview, k0, src in draws:
+            sel = np.flatnonzero((frags.tri >= k0) & (frags.tri < k0 + src.size))
+            if sel.size == 0:
+                continue
+            tri = src[frags.tri[sel] - k0]
+            color[sel] = _shade(
+                scene, obj, mesh, modelview, lights, tri, frags.bary[sel], frags.front[sel]
+            )
+        self.last_notes = (
+            ("the reference renderer samples once per pixel (no MSAA)",)
+            if scene.output.samples
+            else ()
+        )
+        # rows: window y = 0 at the bottom, image row 0 at the top
+        color_img = color.reshape(height, width, 4)[::-1]
+        depth = frags.depth.reshape(height, width)[::-1]
+        return Image(
+            spec.to_unorm8(color_img),
+            np.ascontiguousarray(depth, dtype=np.float32),
+            np.ascontiguousarray(color_img, dtype=np.float32),
+        )
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+    def __enter__(self) -> ReferenceRenderer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

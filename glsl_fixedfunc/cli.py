@@ -83,7 +83,7 @@ def _add_optional_commands(sub: argparse._SubParsersAction) -> None:
     """Commands whose modules register themselves (compare, bench, stability)."""
     import importlib
 
-    for name in ("compare", "bench", "stability"):
+    for name in ("compare", "agreement", "bench", "stability"):
         try:
             module = importlib.import_module(f"glsl_fixedfunc.{name}")
         except ModuleNotFoundError as e:

@@ -223,9 +223,7 @@ class _Fragments:
 
     @classmethod
     def empty(cls, n: int) -> _Fragments:
-        return cls(
-            np.ones(n), np.full(n, -1, np.int64), np.zeros((n, 3)), np.zeros(n, bool)
-        )
+        return cls(np.ones(n), np.full(n, -1, np.int64), np.zeros((n, 3)), np.zeros(n, bool))
 
 
 @dataclass

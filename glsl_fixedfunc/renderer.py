@@ -9,6 +9,7 @@ Rendering a scene then only uploads the uniform blocks and draws.
 from __future__ import annotations
 
 import os
+import threading
 import weakref
 from dataclasses import dataclass, field
 
@@ -91,6 +92,7 @@ class Renderer:
         }
         self._object_ubos: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
         self._closed = False
+        self._thread = threading.get_ident()
 
     # ----------------------------------------------------------------- public
 
@@ -178,6 +180,11 @@ class Renderer:
     def _check_open(self) -> None:
         if self._closed:
             raise RenderError("this Renderer is closed")
+        if threading.get_ident() != self._thread:
+            raise RenderError(
+                "this Renderer belongs to the thread that created it (its OpenGL context "
+                "is current there): create one Renderer per thread"
+            )
 
     def _check_size(self, scene: Scene) -> None:
         width, height = scene.output.size

@@ -76,9 +76,15 @@ class Renderer:
 
     ``backend`` is "egl" (default) or "osmesa". Use as a context manager or call
     :meth:`close`. One Renderer belongs to the thread that created it.
+    ``uber=True`` draws every object with one program per shading mode that has
+    every feature as a runtime branch instead of the specialized variants: the
+    benchmark's measure of what the state key is worth.
     """
 
-    def __init__(self, backend: str = "egl", *, context: GLContext | None = None) -> None:
+    def __init__(
+        self, backend: str = "egl", *, context: GLContext | None = None, uber: bool = False
+    ) -> None:
+        self.uber = uber
         self._gl = context if context is not None else create_context(backend)
         self._owns_context = context is None
         self.ctx = self._gl.ctx
@@ -307,7 +313,14 @@ class Renderer:
 
         for i, obj in enumerate(scene.objects):
             key = ShaderKey.for_object(scene, obj)
+            if self.uber:
+                switches = key.uber_uniforms()
+                key = ShaderKey.uber_key(obj.shading_mode(scene.shading))
             prog = self.program(key)
+            if self.uber:
+                for name, value in switches.items():
+                    if name in prog:
+                        prog[name].value = value
             mesh = build_mesh(obj, obj.shading_mode(scene.shading))
             gm = self._gpu_mesh(mesh)
             vao = self._vao(gm, key, prog)

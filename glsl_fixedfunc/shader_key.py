@@ -36,6 +36,12 @@ class ShaderKey:
     color_material: str = "none"
     normalize: str = "none"
     fog: str = "none"  # "none" | "linear" | "exp" | "exp2"
+    uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
+
+    @classmethod
+    def uber_key(cls, shading: str) -> ShaderKey:
+        """The one program per shading mode with every feature as a runtime branch."""
+        return cls(shading=shading, lighting=True, uber=True)
 
     @classmethod
     def for_object(cls, scene: Scene, obj: Object) -> ShaderKey:
@@ -68,38 +74,57 @@ class ShaderKey:
 
     def defines(self) -> str:
         """The #define lines that select this variant in shaders/*.glsl."""
-        shading_ids = {"flat": 0, "gouraud": 1, "phong": 2}
-        cm_ids = {
-            "none": 0,
-            "ambient_and_diffuse": 1,
-            "ambient": 2,
-            "diffuse": 3,
-            "specular": 4,
-            "emission": 5,
-        }
-        normalize_ids = {"none": 0, "normalize": 1, "rescale": 2}
-        fog_ids = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
         lines = [
             "#define SHADING_FLAT 0",
             "#define SHADING_GOURAUD 1",
             "#define SHADING_PHONG 2",
-            f"#define SHADING {shading_ids[self.shading]}",
+            f"#define SHADING {SHADING_IDS[self.shading]}",
             "#define NORMALIZE_NONE 0",
             "#define NORMALIZE_NORMALIZE 1",
             "#define NORMALIZE_RESCALE 2",
-            f"#define NORMALIZE {normalize_ids[self.normalize]}",
+            "#define NORMALIZE_RUNTIME 3",
             "#define FOG_NONE 0",
             "#define FOG_LINEAR 1",
             "#define FOG_EXP 2",
             "#define FOG_EXP2 3",
-            f"#define FOG {fog_ids[self.fog]}",
-            f"#define COLOR_MATERIAL {cm_ids[self.color_material]}",
+            "#define FOG_RUNTIME 4",
         ]
-        if self.lighting:
-            lines.append("#define LIGHTING 1")
+        if self.uber:
+            # every varying is declared, every switch reads a uniform (blocks.glsl)
+            lines += [
+                "#define UBER 1",
+                "#define LIGHTING 1",
+                "#define TWO_SIDE 1",
+                "#define SEPARATE_SPECULAR 1",
+                "#define NORMALIZE NORMALIZE_RUNTIME",
+                "#define FOG FOG_RUNTIME",
+                "#define LIGHTING_ON ((u_features & 8) != 0)",
+                "#define HAS_LOCAL_VIEWER ((u_features & 1) != 0)",
+                "#define HAS_SEPARATE_SPECULAR ((u_features & 2) != 0)",
+                "#define HAS_TWO_SIDE ((u_features & 4) != 0)",
+                "#define CM_MODE u_color_material",
+                "#define NORMALIZE_MODE u_normalize",
+                "#define FOG_MODE u_fog_mode",
+                "#define FOR_EACH_LIGHT(X) for (int li = 0; li < 8; ++li) { "
+                "if ((u_light_mask & (1 << li)) != 0) { X(li, "
+                "u_light[li].position.w != 0.0, u_light[li].spot_direction.w > -1.0, "
+                "u_light[li].attenuation.xyz != vec3(1.0, 0.0, 0.0)) } }",
+            ]
+            return "\n".join(lines) + "\n"
+        lines += [
+            f"#define NORMALIZE {NORMALIZE_IDS[self.normalize]}",
+            "#define NORMALIZE_MODE NORMALIZE",
+            f"#define FOG {FOG_IDS[self.fog]}",
+            "#define FOG_MODE FOG",
+            f"#define CM_MODE {COLOR_MATERIAL_IDS[self.color_material]}",
+            f"#define LIGHTING_ON {_b(self.lighting)}",
+            f"#define HAS_LOCAL_VIEWER {_b(self.local_viewer)}",
+            f"#define HAS_SEPARATE_SPECULAR {_b(self.separate_specular)}",
+            f"#define HAS_TWO_SIDE {_b(self.two_side)}",
+        ]
         for flag, name in (
+            (self.lighting, "LIGHTING"),
             (self.two_side, "TWO_SIDE"),
-            (self.local_viewer, "LOCAL_VIEWER"),
             (self.separate_specular, "SEPARATE_SPECULAR"),
         ):
             if flag:
@@ -110,6 +135,39 @@ class ShaderKey:
         )
         lines.append(f"#define FOR_EACH_LIGHT(X) {calls}")
         return "\n".join(lines) + "\n"
+
+    def uber_uniforms(self) -> dict[str, int]:
+        """The uber-shader's switch values that reproduce this specialized key."""
+        own = self
+        features = (
+            (1 if own.local_viewer else 0)
+            | (2 if own.separate_specular else 0)
+            | (4 if own.two_side else 0)
+            | (8 if own.lighting else 0)
+        )
+        mask = 0
+        for shape in own.lights:
+            mask |= 1 << shape.index
+        return {
+            "u_features": features,
+            "u_light_mask": mask,
+            "u_color_material": COLOR_MATERIAL_IDS[own.color_material],
+            "u_normalize": NORMALIZE_IDS[own.normalize],
+            "u_fog_mode": FOG_IDS[own.fog],
+        }
+
+
+SHADING_IDS = {"flat": 0, "gouraud": 1, "phong": 2}
+COLOR_MATERIAL_IDS = {
+    "none": 0,
+    "ambient_and_diffuse": 1,
+    "ambient": 2,
+    "diffuse": 3,
+    "specular": 4,
+    "emission": 5,
+}
+NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
+FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
 
 
 def _b(v: bool) -> str:

@@ -48,3 +48,12 @@ layout(std140) uniform Transform {
     vec4 u_color;          // the current color: unlit color and color-material source
     float u_normal_scale;  // GL_RESCALE_NORMAL's factor f
 };
+
+#ifdef UBER
+// The uber-shader's switches: what a specialized program compiles in or out.
+uniform int u_features;         // 1: local viewer, 2: separate specular, 4: two-sided, 8: lit
+uniform int u_light_mask;       // bit i: light i is enabled and lights this object
+uniform int u_color_material;   // CM_* (lighting.glsl)
+uniform int u_normalize;        // NORMALIZE_*
+uniform int u_fog_mode;         // FOG_*
+#endif

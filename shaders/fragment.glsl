@@ -35,36 +35,34 @@ in float v_fog_coord;
 out vec4 frag_color;
 
 void main() {
-    vec4 primary;
+    vec4 primary = clamp(u_color, 0.0, 1.0);
     vec4 secondary = vec4(0.0);
-#ifndef LIGHTING
-    primary = clamp(u_color, 0.0, 1.0);
-#elif SHADING == SHADING_PHONG
-    // Phong shading: interpolate, renormalize, light the fragment. The
-    // interpolated length keeps what GL_NORMALIZE / GL_RESCALE_NORMAL would
-    // have left at the vertices, so Phong converges to the same surface.
-    vec3 n = v_normal;
-    float n2 = dot(n, n);
-    n = n2 > 0.0 ? n * inversesqrt(n2) : n;
+#if defined(LIGHTING) && SHADING == SHADING_PHONG
+    if (LIGHTING_ON) {
+        // Phong shading: interpolate, renormalize, light the fragment. The
+        // interpolated length keeps what GL_NORMALIZE / GL_RESCALE_NORMAL would
+        // have left at the vertices, so Phong converges to the same surface.
+        vec3 n = v_normal;
+        float n2 = dot(n, n);
+        n = n2 > 0.0 ? n * inversesqrt(n2) : n;
 #if NORMALIZE != NORMALIZE_NORMALIZE
-    n *= v_normal_length;
+        if (NORMALIZE_MODE != NORMALIZE_NORMALIZE) {
+            n *= v_normal_length;
+        }
 #endif
-#ifdef TWO_SIDE
-    if (gl_FrontFacing) {
-        shade(n, v_eye_position, u_front, primary, secondary);
-    } else {
-        shade(-n, v_eye_position, u_back, primary, secondary);
+        if (HAS_TWO_SIDE && !gl_FrontFacing) {
+            shade(-n, v_eye_position, u_back, primary, secondary);
+        } else {
+            shade(n, v_eye_position, u_front, primary, secondary);
+        }
+        primary = clamp(primary, 0.0, 1.0);
+        secondary = clamp(secondary, 0.0, 1.0);
     }
-#else
-    shade(n, v_eye_position, u_front, primary, secondary);
-#endif
-    primary = clamp(primary, 0.0, 1.0);
-    secondary = clamp(secondary, 0.0, 1.0);
-#else
+#elif defined(LIGHTING)
 #ifdef TWO_SIDE
-    primary = gl_FrontFacing ? v_front_primary : v_back_primary;
+    primary = (HAS_TWO_SIDE && !gl_FrontFacing) ? v_back_primary : v_front_primary;
 #ifdef SEPARATE_SPECULAR
-    secondary = gl_FrontFacing ? v_front_secondary : v_back_secondary;
+    secondary = (HAS_TWO_SIDE && !gl_FrontFacing) ? v_back_secondary : v_front_secondary;
 #endif
 #else
     primary = v_front_primary;
@@ -75,23 +73,26 @@ void main() {
 #endif
 
     vec4 color = primary;
-#ifdef SEPARATE_SPECULAR
-    color.rgb += secondary.rgb;  // color sum (section 3.9)
-#endif
+    if (HAS_SEPARATE_SPECULAR) {
+        color.rgb += secondary.rgb;  // color sum (section 3.9)
+    }
 
 #if FOG != FOG_NONE
     // Fog (section 3.10) on the fog coordinate z = |z_eye|; alpha is unchanged.
-    float z = v_fog_coord;
-#if FOG == FOG_LINEAR
-    float f = z * u_fog.x + u_fog.y;
-#elif FOG == FOG_EXP
-    float f = exp2(-(z * u_fog.z));
-#else
-    float t = z * u_fog.w;
-    float f = exp2(-(t * t));
-#endif
-    f = clamp(f, 0.0, 1.0);
-    color.rgb = mix(u_fog_color.rgb, color.rgb, f);
+    if (FOG_MODE != FOG_NONE) {
+        float z = v_fog_coord;
+        float f;
+        if (FOG_MODE == FOG_LINEAR) {
+            f = z * u_fog.x + u_fog.y;
+        } else if (FOG_MODE == FOG_EXP) {
+            f = exp2(-(z * u_fog.z));
+        } else {
+            float t = z * u_fog.w;
+            f = exp2(-(t * t));
+        }
+        f = clamp(f, 0.0, 1.0);
+        color.rgb = mix(u_fog_color.rgb, color.rgb, f);
+    }
 #endif
     frag_color = clamp(color, 0.0, 1.0);
 }

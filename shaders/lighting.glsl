@@ -3,13 +3,15 @@
 // vertex for flat and Gouraud shading, the fragment stage per fragment for
 // Phong shading.
 //
-// The variant is chosen by #defines that glsl_fixedfunc/shader_key.py emits:
-//   FOR_EACH_LIGHT(X)   X(index, positional, spot, attenuated) per enabled light
-//   LOCAL_VIEWER        GL_LIGHT_MODEL_LOCAL_VIEWER
-//   SEPARATE_SPECULAR   GL_SEPARATE_SPECULAR_COLOR
-//   COLOR_MATERIAL      one of the CM_* values below (glColorMaterial)
-// Only booleans that change the program's shape are defines; every value is a
-// uniform (shaders/blocks.glsl).
+// The variant is chosen by macros that glsl_fixedfunc/shader_key.py emits:
+//   FOR_EACH_LIGHT(X)      X(index, positional, spot, attenuated) per light
+//   HAS_LOCAL_VIEWER       GL_LIGHT_MODEL_LOCAL_VIEWER
+//   HAS_SEPARATE_SPECULAR  GL_SEPARATE_SPECULAR_COLOR
+//   CM_MODE                one of the CM_* values (glColorMaterial)
+//   NORMALIZE_MODE         NORMALIZE_NONE, _NORMALIZE or _RESCALE
+// In a specialized program each is a constant (true, false, a number) and the
+// compiler folds away what the scene does not use; in the uber-shader they
+// read uniforms (blocks.glsl) and every feature is a runtime branch.
 
 #define CM_NONE 0
 #define CM_AMBIENT_AND_DIFFUSE 1
@@ -21,18 +23,18 @@
 // glColorMaterial: the current color stands in for one or two material colors
 // (section 2.14.3), for front and back alike.
 MaterialParams color_material(MaterialParams m) {
-#if COLOR_MATERIAL == CM_AMBIENT_AND_DIFFUSE
-    m.ambient = u_color;
-    m.diffuse = u_color;
-#elif COLOR_MATERIAL == CM_AMBIENT
-    m.ambient = u_color;
-#elif COLOR_MATERIAL == CM_DIFFUSE
-    m.diffuse = u_color;
-#elif COLOR_MATERIAL == CM_SPECULAR
-    m.specular = u_color;
-#elif COLOR_MATERIAL == CM_EMISSION
-    m.emission = u_color;
-#endif
+    if (CM_MODE == CM_AMBIENT_AND_DIFFUSE || CM_MODE == CM_AMBIENT) {
+        m.ambient = u_color;
+    }
+    if (CM_MODE == CM_AMBIENT_AND_DIFFUSE || CM_MODE == CM_DIFFUSE) {
+        m.diffuse = u_color;
+    }
+    if (CM_MODE == CM_SPECULAR) {
+        m.specular = u_color;
+    }
+    if (CM_MODE == CM_EMISSION) {
+        m.emission = u_color;
+    }
     return m;
 }
 
@@ -42,10 +44,9 @@ float specular_power(float n_dot_h, float shininess) {
 }
 
 // One light's term of equation 2.2: att * spot * (ambient + diffuse + specular).
-// n: unit normal (or the normal as the normalize mode leaves it), V: eye-space
-// vertex position, eye_dir: the unit vector from V to the eye (local viewer).
-// The compile-time flags positional, spot and attenuated fold away the parts a
-// light does not need.
+// n: the normal as the normalize mode leaves it, V: eye-space position,
+// eye_dir: the unit vector from V to the eye (local viewer). The flags
+// positional, spot and attenuated fold away what a light does not need.
 void add_light(LightSource L, const bool positional, const bool spot, const bool attenuated,
                vec3 n, vec3 V, vec3 eye_dir, MaterialParams m,
                inout vec3 primary, inout vec3 secondary) {
@@ -77,21 +78,22 @@ void add_light(LightSource L, const bool positional, const bool spot, const bool
     float specular = 0.0;
     if (n_dot_vp > 0.0) {  // f_i = 0 where the light is behind the surface
         vec3 h;
-#ifdef LOCAL_VIEWER
-        h = normalize(VP + eye_dir);
-#else
-        h = positional ? normalize(VP + vec3(0.0, 0.0, 1.0)) : L.half_vector.xyz;
-#endif
+        if (HAS_LOCAL_VIEWER) {
+            h = normalize(VP + eye_dir);
+        } else {
+            h = positional ? normalize(VP + vec3(0.0, 0.0, 1.0)) : L.half_vector.xyz;
+        }
         specular = specular_power(dot(n, h), m.shininess);
     }
 
     primary += att * (L.ambient.rgb * m.ambient.rgb);
     primary += (att * diffuse) * (L.diffuse.rgb * m.diffuse.rgb);
-#ifdef SEPARATE_SPECULAR
-    secondary += (att * specular) * (L.specular.rgb * m.specular.rgb);
-#else
-    primary += (att * specular) * (L.specular.rgb * m.specular.rgb);
-#endif
+    vec3 s = (att * specular) * (L.specular.rgb * m.specular.rgb);
+    if (HAS_SEPARATE_SPECULAR) {
+        secondary += s;
+    } else {
+        primary += s;
+    }
 }
 
 #define ADD_LIGHT(i, positional, spot, attenuated) \
@@ -104,12 +106,11 @@ void shade(vec3 n, vec3 V, MaterialParams m, out vec4 primary_out, out vec4 seco
     m = color_material(m);
     vec3 primary = m.emission.rgb + m.ambient.rgb * u_scene_ambient.rgb;
     vec3 secondary = vec3(0.0);
-#ifdef LOCAL_VIEWER
-    float v2 = dot(V, V);
-    vec3 eye_dir = v2 > 0.0 ? -V * inversesqrt(v2) : vec3(0.0, 0.0, 1.0);
-#else
     vec3 eye_dir = vec3(0.0, 0.0, 1.0);
-#endif
+    if (HAS_LOCAL_VIEWER) {
+        float v2 = dot(V, V);
+        eye_dir = v2 > 0.0 ? -V * inversesqrt(v2) : vec3(0.0, 0.0, 1.0);
+    }
     FOR_EACH_LIGHT(ADD_LIGHT)
     primary_out = vec4(primary, m.diffuse.a);
     secondary_out = vec4(secondary, 0.0);
@@ -119,11 +120,11 @@ void shade(vec3 n, vec3 V, MaterialParams m, out vec4 primary_out, out vec4 seco
 // (section 2.11.3).
 vec3 eye_normal(vec3 normal) {
     vec3 n = mat3(u_normal_matrix) * normal;
-#if NORMALIZE == NORMALIZE_NORMALIZE
-    float n2 = dot(n, n);
-    n = n2 > 0.0 ? n * inversesqrt(n2) : n;
-#elif NORMALIZE == NORMALIZE_RESCALE
-    n = n * u_normal_scale;
-#endif
+    if (NORMALIZE_MODE == NORMALIZE_NORMALIZE) {
+        float n2 = dot(n, n);
+        n = n2 > 0.0 ? n * inversesqrt(n2) : n;
+    } else if (NORMALIZE_MODE == NORMALIZE_RESCALE) {
+        n = n * u_normal_scale;
+    }
     return n;
 }

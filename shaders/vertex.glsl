@@ -53,16 +53,21 @@ void main() {
     v_normal_length = length(n);
 #endif
 #else
-    vec4 primary, secondary;
-    shade(n, eye.xyz, u_front, primary, secondary);
+    vec4 primary = u_color;
+    vec4 secondary = vec4(0.0);
+    if (LIGHTING_ON) {
+        shade(n, eye.xyz, u_front, primary, secondary);
+    }
     // Colors are clamped to [0, 1] per vertex (section 2.14.6).
     v_front_primary = clamp(primary, 0.0, 1.0);
 #ifdef SEPARATE_SPECULAR
     v_front_secondary = clamp(secondary, 0.0, 1.0);
 #endif
 #ifdef TWO_SIDE
-    // Back faces: the back material with the normal negated (section 2.14.1).
-    shade(-n, eye.xyz, u_back, primary, secondary);
+    if (HAS_TWO_SIDE && LIGHTING_ON) {
+        // Back faces: the back material with the normal negated (section 2.14.1).
+        shade(-n, eye.xyz, u_back, primary, secondary);
+    }
     v_back_primary = clamp(primary, 0.0, 1.0);
 #ifdef SEPARATE_SPECULAR
     v_back_secondary = clamp(secondary, 0.0, 1.0);

@@ -97,3 +97,19 @@ def test_programs_are_cached_by_key():
         r.render(scene())
         assert r.compile_count == 2
         assert len(r.programs) == 2
+
+
+def test_uber_shader_draws_the_same_images():
+    """The uber-shader (every feature a runtime branch) and the specialized
+    programs agree on every configuration of the feature matrix, in every mode."""
+    from glsl_fixedfunc.compare import figures
+    from glsl_fixedfunc.feature_matrix import configurations
+
+    with Renderer() as special, Renderer(uber=True) as uber:
+        for name, s in configurations(48):
+            for shading in ("flat", "gouraud", "phong"):
+                sc = s.with_shading(shading)
+                f = figures(special.render(sc), uber.render(sc))
+                assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
+        assert len(uber.programs) == 3  # one per shading mode
+        assert len(special.programs) > 40

@@ -321,7 +321,10 @@ class Renderer:
                 for name, value in switches.items():
                     if name in prog:
                         prog[name].value = value
-            mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+            try:
+                mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+            except SceneError as e:
+                raise e.located(scene.source, f"objects[{i}]") from None
             gm = self._gpu_mesh(mesh)
             vao = self._vao(gm, key, prog)
             matrices = uniforms.object_matrices(obj, view, projection)

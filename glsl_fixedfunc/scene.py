@@ -520,13 +520,15 @@ class Scene:
     """A whole scene: what one image shows.
 
     ``lights`` are GL_LIGHT0 .. GL_LIGHT7 in order; their unset colors are
-    filled in with OpenGL's per-index defaults. ``fog`` ``None`` means fog off.
+    filled in with OpenGL's per-index defaults. As in OpenGL, no light is on
+    unless one is given: a scene without lights shows emission and the global
+    ambient term only. ``fog`` ``None`` means fog off.
     ``shading`` is the default shading mode of objects that set none.
     ``source`` is the file the scene was read from, for messages.
     """
 
     objects: tuple[Object, ...] = ()
-    lights: tuple[Light, ...] = (Light(),)
+    lights: tuple[Light, ...] = ()
     light_model: LightModel = field(default_factory=LightModel)
     fog: Fog | None = None
     camera: Camera = field(default_factory=Camera)

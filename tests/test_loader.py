@@ -273,9 +273,11 @@ def test_empty_file_is_the_default_scene(tmp_path: Path) -> None:
     assert scene.objects == ()
     assert scene.fog is None
     assert scene.shading == "gouraud"
-    # GL_LIGHT0 exists, enabled, white diffuse and specular, directional along +z.
-    assert len(scene.lights) == 1
-    light = scene.lights[0]
+    # As in OpenGL, no light is on unless the scene gives one (table 2.10: GL_LIGHTi
+    # disabled). A light given with no keys is GL_LIGHT0's default state, enabled:
+    # white diffuse and specular, directional along +z.
+    assert scene.lights == ()
+    light = load_text(tmp_path, "[[lights]]\n").lights[0]
     assert light.enabled and light.diffuse == WHITE and light.specular == WHITE
     assert light.ambient == (0.0, 0.0, 0.0, 1.0)
     assert light.position == (0.0, 0.0, 1.0, 0.0)

@@ -113,11 +113,12 @@ def test_object_defaults() -> None:
     assert obj.matrix == IDENTITY
 
 
-def test_scene_defaults_have_gl_light0() -> None:
+def test_scene_defaults_have_no_light_on() -> None:
     scene = Scene()
     assert scene.objects == ()
-    assert len(scene.lights) == 1
-    assert scene.lights[0].diffuse == WHITE and scene.lights[0].specular == WHITE
+    assert scene.lights == ()  # OpenGL: every GL_LIGHTi starts disabled
+    first = Scene(lights=(Light(),)).lights[0]
+    assert first.diffuse == WHITE and first.specular == WHITE
     assert scene.light_model == LightModel()
     assert scene.fog is None
     assert scene.camera == Camera()

@@ -67,6 +67,9 @@ TORUS_TOLERANCE = 1e-9
 """How close to the torus (relative to its outer radius) a polished root must
 lie to count as a hit; a ray missing the torus by less counts as grazing it."""
 
+CHUNK_RAYS = 1 << 16
+"""How many rays are intersected with an object at once."""
+
 GRAZING_IMAG = 1e-4
 """Complex eigenvalues with an imaginary part below this (relative to the outer
 radius) are polished too: a ray grazing the torus has a nearly double root that
@@ -287,6 +290,47 @@ def _front_facing(mvp: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
     return np.sum(np.cross(a, b) * n, axis=-1) > 0.0
 
 
+def _nearest_hits(
+    obj: Object,
+    index: int,
+    mvp: np.ndarray,
+    o: np.ndarray,
+    d: np.ndarray,
+    length: np.ndarray,
+    best: _Best,
+    part: slice,
+) -> None:
+    """Depth-test object ``index``'s nearest surviving hit along rays ``o + t d``
+    (0 <= t <= length) against ``best[part]`` (GL_LESS) and keep the winners."""
+    hits = surface_hits(obj, o, d)
+    t = hits.t
+    with np.errstate(invalid="ignore"):
+        valid = (t >= 0.0) & (t <= length[:, None])
+    t = np.where(valid, t, 0.0)
+    p = o[:, None, :] + t[..., None] * d[:, None, :]
+    n = hits.normal(p)
+    ccw = _front_facing(mvp, p, n)
+    front = ccw if obj.front_face == "ccw" else ~ccw
+    if obj.cull == "back":
+        valid &= front
+    elif obj.cull == "front":
+        valid &= ~front
+    clip_z = p @ mvp[2, :3] + mvp[2, 3]
+    clip_w = p @ mvp[3, :3] + mvp[3, 3]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        depth = np.where(valid, (clip_z / clip_w + 1.0) / 2.0, np.inf)
+    k = np.argmin(depth, axis=1)
+    rows = np.arange(o.shape[0])
+    z = depth[rows, k]
+    win = np.flatnonzero(z < best.depth[part])
+    dst = win + part.start
+    best.depth[dst] = z[win]
+    best.obj[dst] = index
+    best.point[dst] = p[win, k[win]]
+    best.normal[dst] = n[win, k[win]]
+    best.front[dst] = front[win, k[win]]
+
+
 class AnalyticRenderer:
     """Ray-casts the exact surfaces of a scene's primitives (see the module docstring).
 
@@ -321,31 +365,9 @@ class AnalyticRenderer:
             except np.linalg.LinAlgError:
                 continue  # a singular transform flattens the object: nothing is drawn
             o, d, length = _rays(inverse, width, height)
-            hits = surface_hits(obj, o, d)
-            t = hits.t
-            with np.errstate(invalid="ignore"):
-                valid = (t >= 0.0) & (t <= length[:, None])
-            t = np.where(valid, t, 0.0)
-            p = o[:, None, :] + t[..., None] * d[:, None, :]
-            n = hits.normal(p)
-            ccw = _front_facing(mvp, p, n)
-            front = ccw if obj.front_face == "ccw" else ~ccw
-            if obj.cull == "back":
-                valid &= front
-            elif obj.cull == "front":
-                valid &= ~front
-            clip = p @ mvp[:3, :3].T + mvp[:3, 3]
-            cw = p @ mvp[3, :3] + mvp[3, 3]
-            depth = np.where(valid, (clip[..., 2] / cw + 1.0) / 2.0, np.inf)
-            k = np.argmin(depth, axis=1)
-            rows = np.arange(n_pix)
-            z = depth[rows, k]
-            win = z < best.depth
-            best.depth[win] = z[win]
-            best.obj[win] = i
-            best.point[win] = p[rows, k][win]
-            best.normal[win] = n[rows, k][win]
-            best.front[win] = front[rows, k][win]
+            for start in range(0, n_pix, CHUNK_RAYS):
+                part = slice(start, min(start + CHUNK_RAYS, n_pix))
+                _nearest_hits(obj, i, mvp, o[part], d[part], length[part], best, part)
 
         color = np.tile(np.asarray(scene.output.background, np.float64), (n_pix, 1))
         for i, obj in enumerate(scene.objects):

@@ -87,7 +87,7 @@ MAX_SCREEN = float(1 << 20)
 pulled in for very large viewports) so that the integer edge functions fit in
 int64 with room to spare."""
 
-CHUNK_PAIRS = 1 << 20
+CHUNK_PAIRS = 1 << 19
 """How many (triangle, pixel) candidate pairs are tested at once."""
 
 

@@ -757,6 +757,8 @@ def write_chart(rows: list[dict[str, Any]], path: str | os.PathLike) -> None:
     from .output import write_atomic
 
     Figure = _figure_module()
+    from matplotlib.ticker import FuncFormatter
+
     curves = error_curves(rows)
     setup = chart_setup(rows)
     fig = Figure(figsize=(12, 5), dpi=100)
@@ -794,6 +796,9 @@ def write_chart(rows: list[dict[str, Any]], path: str | os.PathLike) -> None:
             )
         ax.set_xscale("log")
         ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_formatter(FuncFormatter(_tick))
+            axis.set_minor_formatter(FuncFormatter(_minor_tick))
         ax.set_xlabel("warm frame time (ms, render + read back)")
         ax.set_ylabel(f"{what} error against the analytic sphere (LSB)")
         ax.grid(True, which="both", alpha=0.3)
@@ -805,6 +810,18 @@ def write_chart(rows: list[dict[str, Any]], path: str | os.PathLike) -> None:
         )
     fig.tight_layout()
     write_atomic(path, lambda f: fig.savefig(f, format="png"))
+
+
+def _tick(value: float, _pos: int) -> str:
+    return f"{value:g}"
+
+
+def _minor_tick(value: float, _pos: int) -> str:
+    """Label the minor ticks 2 and 5 of each decade only."""
+    if value <= 0:
+        return ""
+    lead = value / 10 ** math.floor(math.log10(value) + 1e-9)
+    return f"{value:g}" if round(lead) in (2, 5) and abs(lead - round(lead)) < 1e-6 else ""
 
 
 def _curves_json(rows: list[dict[str, Any]]) -> str:

@@ -58,9 +58,36 @@ class Image:
 class _Target:
     fbo: moderngl.Framebuffer
     resolve: moderngl.Framebuffer | None
-    color: np.ndarray
-    depth: np.ndarray
-    dtype: str
+
+
+@dataclass(frozen=True, eq=False)
+class _ObjectPlan:
+    key: ShaderKey
+    switches: dict[str, int]
+    mesh: Mesh
+    transform: bytes
+    materials: bytes
+    front_face: str
+    cull: str
+
+
+@dataclass(frozen=True, eq=False)
+class _Plan:
+    frame: dict[str, bytes]
+    objects: tuple[_ObjectPlan, ...]
+    files: tuple[tuple[str, int, int], ...]  # mesh files as they were: path, mtime, size
+
+
+def _mesh_files(scene: Scene) -> tuple[tuple[str, int, int], ...]:
+    out = []
+    for obj in scene.objects:
+        if obj.mesh is not None:
+            try:
+                st = os.stat(obj.mesh)
+                out.append((obj.mesh, st.st_mtime_ns, st.st_size))
+            except OSError:
+                out.append((obj.mesh, -1, -1))
+    return tuple(out)
 
 
 @dataclass
@@ -97,6 +124,8 @@ class Renderer:
             for name in ("Lights", "LightModel", "FogParams")
         }
         self._object_ubos: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
+        self._plans: dict[Scene, _Plan] = {}
+        self._contents: dict[int, bytes] = {}
         self._closed = False
         self._thread = threading.get_ident()
 
@@ -125,8 +154,7 @@ class Renderer:
         float_img = None
         if float_color:
             float_img, _ = self._draw(scene, "f4")
-            float_img = float_img.copy()
-        return Image(color.copy(), depth.copy(), float_img)
+        return Image(color, depth, float_img)
 
     def program(self, key: ShaderKey) -> moderngl.Program:
         """The compiled program for ``key``, compiled on first use."""
@@ -151,6 +179,7 @@ class Renderer:
         if self._closed:
             return
         self._closed = True
+        self._plans.clear()
         try:
             for gm in self._meshes.values():
                 for vao in gm.vaos.values():
@@ -233,14 +262,7 @@ class Renderer:
                 depth_attachment=ctx.depth_texture(size),
             )
             resolve = None
-        np_dtype = np.uint8 if dtype == "f1" else np.float32
-        t = _Target(
-            fbo,
-            resolve,
-            np.empty((height, width, 4), dtype=np_dtype),
-            np.empty((height, width), dtype=np.float32),
-            dtype,
-        )
+        t = _Target(fbo, resolve)
         self._targets[key] = t
         return t
 
@@ -291,17 +313,66 @@ class Renderer:
             )
         return self._object_ubos[i]
 
+    def _plan(self, scene: Scene) -> _Plan:
+        """Everything the CPU prepares for a scene: variant keys, meshes and the
+        bytes of every uniform block. Kept per scene (scenes are frozen and
+        hashable), so rendering the same scene again only draws."""
+        plan = self._plans.get(scene)
+        if plan is not None and plan.files == _mesh_files(scene):
+            return plan
+        width, height = scene.output.size
+        view = view_matrix(scene.camera)
+        projection = projection_matrix(scene.camera, width, height)
+        frame = {
+            "Lights": uniforms.lights_block(scene, view),
+            "LightModel": uniforms.light_model_block(scene.light_model),
+            "FogParams": uniforms.fog_block(scene.fog),
+        }
+        objects = []
+        for i, obj in enumerate(scene.objects):
+            shading = obj.shading_mode(scene.shading)
+            key = ShaderKey.for_object(scene, obj)
+            switches: dict[str, int] = {}
+            if self.uber:
+                switches = key.uber_uniforms()
+                key = ShaderKey.uber_key(shading)
+            try:
+                mesh = build_mesh(obj, shading)
+            except SceneError as e:
+                raise e.located(scene.source, f"objects[{i}]") from None
+            matrices = uniforms.object_matrices(obj, view, projection)
+            objects.append(
+                _ObjectPlan(
+                    key,
+                    switches,
+                    mesh,
+                    uniforms.transform_block(obj, matrices),
+                    uniforms.materials_block(obj),
+                    obj.front_face,
+                    obj.cull,
+                )
+            )
+        plan = _Plan(frame, tuple(objects), _mesh_files(scene))
+        if len(self._plans) >= 64:
+            self._plans.clear()
+        self._plans[scene] = plan
+        return plan
+
+    def _write(self, buf: moderngl.Buffer, data: bytes) -> None:
+        """Upload ``data`` unless the buffer already holds exactly it."""
+        if self._contents.get(buf.glo) != data:
+            buf.write(data)
+            self._contents[buf.glo] = data
+
     def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
         ctx = self.ctx
         width, height = scene.output.size
         target = self._target(width, height, scene.output.samples, dtype)
-        view = view_matrix(scene.camera)
-        projection = projection_matrix(scene.camera, width, height)
+        plan = self._plan(scene)
 
-        self._frame_ubos["Lights"].write(uniforms.lights_block(scene, view))
-        self._frame_ubos["LightModel"].write(uniforms.light_model_block(scene.light_model))
-        self._frame_ubos["FogParams"].write(uniforms.fog_block(scene.fog))
-        for name, buf in self._frame_ubos.items():
+        for name, data in plan.frame.items():
+            buf = self._frame_ubos[name]
+            self._write(buf, data)
             buf.bind_to_uniform_block(std140.BINDING[name])
 
         fbo = target.fbo
@@ -311,40 +382,32 @@ class Renderer:
         ctx.depth_func = "<"
         fbo.clear(*scene.output.background, depth=1.0)
 
-        for i, obj in enumerate(scene.objects):
-            key = ShaderKey.for_object(scene, obj)
-            if self.uber:
-                switches = key.uber_uniforms()
-                key = ShaderKey.uber_key(obj.shading_mode(scene.shading))
-            prog = self.program(key)
-            if self.uber:
-                for name, value in switches.items():
-                    if name in prog:
-                        prog[name].value = value
-            try:
-                mesh = build_mesh(obj, obj.shading_mode(scene.shading))
-            except SceneError as e:
-                raise e.located(scene.source, f"objects[{i}]") from None
-            gm = self._gpu_mesh(mesh)
-            vao = self._vao(gm, key, prog)
-            matrices = uniforms.object_matrices(obj, view, projection)
+        for i, op in enumerate(plan.objects):
+            prog = self.program(op.key)
+            for name, value in op.switches.items():
+                if name in prog:
+                    prog[name].value = value
+            vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
             transform_ubo, material_ubo = self._object_buffers(i)
-            transform_ubo.write(uniforms.transform_block(obj, matrices))
-            material_ubo.write(uniforms.materials_block(obj))
+            self._write(transform_ubo, op.transform)
+            self._write(material_ubo, op.materials)
             transform_ubo.bind_to_uniform_block(std140.BINDING["Transform"])
             material_ubo.bind_to_uniform_block(std140.BINDING["Materials"])
-            ctx.front_face = obj.front_face
-            if obj.cull == "none":
+            ctx.front_face = op.front_face
+            if op.cull == "none":
                 ctx.disable(moderngl.CULL_FACE)
             else:
                 ctx.enable(moderngl.CULL_FACE)
-                ctx.cull_face = obj.cull
+                ctx.cull_face = op.cull
             vao.render(moderngl.TRIANGLES)
 
         read_from = fbo
         if target.resolve is not None:
             ctx.copy_framebuffer(target.resolve, fbo)
             read_from = target.resolve
-        read_from.read_into(target.color, components=4, dtype=dtype)
-        read_from.read_into(target.depth, components=1, attachment=-1, dtype="f4")
-        return target.color[::-1], target.depth[::-1]
+        # fresh arrays each frame: the Image owns them, nothing is copied again
+        color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
+        depth = np.empty((height, width), dtype=np.float32)
+        read_from.read_into(color, components=4, dtype=dtype)
+        read_from.read_into(depth, components=1, attachment=-1, dtype="f4")
+        return color[::-1], depth[::-1]

@@ -113,3 +113,18 @@ def test_uber_shader_draws_the_same_images():
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
         assert len(uber.programs) == 3  # one per shading mode
         assert len(special.programs) > 40
+
+
+def test_a_changed_mesh_file_is_drawn_anew(tmp_path):
+    import os
+
+    path = tmp_path / "tri.obj"
+    path.write_text("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n")
+    s = Scene(objects=(Object(mesh=str(path)),), lights=(Light(),)).with_size(32, 32)
+    with Renderer() as r:
+        first = r.render(s).depth < 1.0
+        path.write_text("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nf 1 2 3\n")
+        os.utime(path, ns=(1, 1))  # a different mtime even on a coarse clock
+        second = r.render(s).depth < 1.0
+    assert first.sum() > 0 and second.sum() > 0
+    assert not np.array_equal(first, second)

@@ -210,6 +210,19 @@ class Light:
                 check_range(name, getattr(self, name), 0, None, "a number >= 0"),
             )
 
+        if (
+            self.position[3] != 0.0
+            and self.constant_attenuation == 0.0
+            and self.linear_attenuation == 0.0
+            and self.quadratic_attenuation == 0.0
+        ):
+            raise SceneError(
+                "constant_attenuation",
+                "attenuation factors that are not all 0 for a positional light "
+                "(the light would be infinitely bright)",
+                0.0,
+            )
+
     def for_index(self, index: int) -> Light:
         """This light with unset colors filled in with OpenGL's defaults for GL_LIGHT<index>."""
         default = WHITE if index == 0 else BLACK

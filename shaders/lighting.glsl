@@ -70,9 +70,14 @@ void add_light(LightSource L, const bool positional, const bool spot, const bool
         att = c > L.spot_direction.w ? pow(abs(c), L.attenuation.w) : 0.0;
     }
     if (positional && attenuated) {
-        att *= 1.0 / (L.attenuation.x + L.attenuation.y * d + L.attenuation.z * (d * d));
+        // (a zero distance with k0 = 0 would divide by zero: the factor saturates instead)
+        float k = L.attenuation.x + L.attenuation.y * d + L.attenuation.z * (d * d);
+        att *= 1.0 / max(k, 1e-30);
     }
 
+    if (att <= 0.0) {
+        return;  // outside a spot's cone the light adds nothing
+    }
     float n_dot_vp = dot(n, VP);
     float diffuse = max(n_dot_vp, 0.0);
     float specular = 0.0;

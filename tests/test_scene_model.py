@@ -356,3 +356,19 @@ def test_primitive_defaults_are_filled_and_sorted() -> None:
 def test_model_is_frozen() -> None:
     with pytest.raises(AttributeError):
         Light().spot_cutoff = 90.0  # type: ignore[misc]
+
+
+def test_all_zero_attenuation_of_a_positional_light_is_an_error() -> None:
+    with pytest.raises(SceneError) as info:
+        Light(
+            position=(0, 0, 1, 1),
+            constant_attenuation=0.0,
+            linear_attenuation=0.0,
+            quadratic_attenuation=0.0,
+        )
+    assert str(info.value) == (
+        "constant_attenuation: expected attenuation factors that are not all 0 for a "
+        "positional light (the light would be infinitely bright), got 0.0"
+    )
+    # a directional light ignores attenuation: no error
+    Light(position=(0, 0, 1, 0), constant_attenuation=0.0)

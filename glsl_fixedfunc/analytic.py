@@ -52,6 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import spec
+from .auto import resolve as resolve_auto
 from .errors import SceneError
 from .renderer import Image
 from .scene import Object, Scene
@@ -342,6 +343,7 @@ class AnalyticRenderer:
     last_notes: tuple[str, ...] = ()
 
     def render(self, scene: Scene) -> Image:
+        scene = resolve_auto(scene)
         check_exact(scene)
         width, height = scene.output.size
         view = view_matrix(scene.camera)

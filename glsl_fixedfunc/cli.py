@@ -12,6 +12,7 @@ import argparse
 import sys
 import traceback
 from collections.abc import Sequence
+from dataclasses import replace
 
 from .errors import ContextError, FixedFuncError, RenderError
 
@@ -58,7 +59,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("-o", "--output", required=True, help="PNG file to write")
     r.add_argument("--size", type=_size, help="override output.size, as WIDTHxHEIGHT")
     r.add_argument(
-        "--shading", choices=("flat", "gouraud", "phong"), help="shading for every object"
+        "--shading",
+        choices=("flat", "gouraud", "phong", "auto"),
+        help="shading for every object; auto: the cheapest within --error-budget",
+    )
+    r.add_argument(
+        "--error-budget",
+        type=float,
+        metavar="LSB",
+        help='the error "auto" shading may make against the exact surface (default 2)',
     )
     r.add_argument("--depth", metavar="OUT.npy", help="also write the float32 depth buffer")
     r.add_argument(
@@ -105,6 +114,8 @@ def cmd_render(args: argparse.Namespace) -> int:
         scene = scene.with_size(*args.size)
     if args.shading:
         scene = scene.with_shading(args.shading)
+    if args.error_budget is not None:
+        scene = replace(scene, error_budget=args.error_budget)
     outputs = [args.output] + [p for p in (args.depth, args.float_out) if p]
     for path in outputs:
         check_writable(path)

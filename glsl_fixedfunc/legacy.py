@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from .auto import resolve as resolve_auto
 from .context import egl_error_name
 from .errors import ContextError, RenderError, SceneError
 from .geometry import build_mesh
@@ -155,6 +156,7 @@ class LegacyRenderer:
 
     def render(self, scene: Scene) -> LegacyImage:
         """Draw ``scene`` with the fixed-function pipeline and read it back."""
+        scene = resolve_auto(scene)
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
         self._check_size(scene)

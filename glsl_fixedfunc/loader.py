@@ -57,6 +57,7 @@ TOP_KEYS = (
     "materials",
     "objects",
     "shading",
+    "error_budget",
 )
 SECTIONS: dict[str, type] = {
     "output": Output,
@@ -177,8 +178,9 @@ def _scene(data: dict[str, Any], source: str | None, base_dir: str) -> Scene:
         kwargs["objects"] = tuple(
             _object(t, f"objects[{i}]", materials, base_dir) for i, t in enumerate(tables)
         )
-    if "shading" in data:
-        kwargs["shading"] = data["shading"]
+    for key in ("shading", "error_budget"):
+        if key in data:
+            kwargs[key] = data[key]
     return Scene(**kwargs, source=source)
 
 

@@ -66,6 +66,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import spec
+from .auto import resolve as resolve_auto
 from .geometry import Mesh, build_mesh
 from .renderer import Image
 from .scene import Object, Scene
@@ -458,6 +459,7 @@ class ReferenceRenderer:
     last_notes: tuple[str, ...] = ()
 
     def render(self, scene: Scene) -> Image:
+        scene = resolve_auto(scene)
         width, height = scene.output.size
         view = view_matrix(scene.camera)
         projection = projection_matrix(scene.camera, width, height)

@@ -17,6 +17,7 @@ import moderngl
 import numpy as np
 
 from . import std140, uniforms
+from .auto import resolve as resolve_auto
 from .context import GLContext, create_context
 from .errors import RenderError, SceneError
 from .geometry import Mesh, build_mesh
@@ -320,6 +321,7 @@ class Renderer:
         plan = self._plans.get(scene)
         if plan is not None and plan.files == _mesh_files(scene):
             return plan
+        original, scene = scene, resolve_auto(scene)
         width, height = scene.output.size
         view = view_matrix(scene.camera)
         projection = projection_matrix(scene.camera, width, height)
@@ -355,7 +357,7 @@ class Renderer:
         plan = _Plan(frame, tuple(objects), _mesh_files(scene))
         if len(self._plans) >= 64:
             self._plans.clear()
-        self._plans[scene] = plan
+        self._plans[original] = plan
         return plan
 
     def _write(self, buf: moderngl.Buffer, data: bytes) -> None:

@@ -26,6 +26,8 @@ MAX_LIGHTS = 8
 """GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
 
 SHADING_MODES = ("flat", "gouraud", "phong")
+SHADING_CHOICES = (*SHADING_MODES, "auto")
+"""What a scene may ask for: a mode, or "auto" (the cheapest within an error budget)."""
 NORMAL_SOURCES = ("smooth", "faceted", "mesh")
 NORMALIZE_MODES = ("none", "normalize", "rescale")
 COLOR_MATERIAL_MODES = (
@@ -465,7 +467,9 @@ class Object:
     ``None`` means the front material is used for back faces too. ``shading``
     ``None`` takes the scene's default; ``normals`` ``None`` takes "faceted"
     for flat shading and "smooth" otherwise. ``lights`` ``None`` means every
-    enabled light. ``matrix`` is the row-major model matrix.
+    enabled light. ``matrix`` is the row-major model matrix. ``shading`` "auto"
+    picks the cheapest mode within ``error_budget`` LSB (default: the scene's;
+    see :mod:`glsl_fixedfunc.auto`).
     """
 
     mesh: str | None = None
@@ -482,6 +486,7 @@ class Object:
     front_face: str = "ccw"
     cull: str = "none"
     matrix: Matrix4 = IDENTITY
+    error_budget: float | None = None
 
     def __post_init__(self) -> None:
         if (self.mesh is None) == (self.primitive is None):
@@ -497,7 +502,9 @@ class Object:
         if self.back_material is not None and not isinstance(self.back_material, Material):
             raise SceneError("back_material", "a Material", self.back_material)
         if self.shading is not None:
-            check_choice("shading", self.shading, SHADING_MODES)
+            check_choice("shading", self.shading, SHADING_CHOICES)
+        if self.error_budget is not None:
+            _checked(self, "error_budget", _check_budget(self.error_budget))
         if self.normals is not None:
             check_choice("normals", self.normals, NORMAL_SOURCES)
         check_choice("normalize", self.normalize, NORMALIZE_MODES)
@@ -536,7 +543,9 @@ class Scene:
     filled in with OpenGL's per-index defaults. As in OpenGL, no light is on
     unless one is given: a scene without lights shows emission and the global
     ambient term only. ``fog`` ``None`` means fog off.
-    ``shading`` is the default shading mode of objects that set none.
+    ``shading`` is the default shading mode of objects that set none;
+    ``error_budget`` (LSB) is what "auto" objects may lose against the exact
+    surface.
     ``source`` is the file the scene was read from, for messages.
     """
 
@@ -547,6 +556,7 @@ class Scene:
     camera: Camera = field(default_factory=Camera)
     output: Output = field(default_factory=Output)
     shading: str = "gouraud"
+    error_budget: float = 2.0
     source: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
@@ -575,7 +585,8 @@ class Scene:
                             li,
                         )
         _checked(self, "objects", objects)
-        check_choice("shading", self.shading, SHADING_MODES)
+        check_choice("shading", self.shading, SHADING_CHOICES)
+        _checked(self, "error_budget", _check_budget(self.error_budget))
         if self.fog is not None and not isinstance(self.fog, Fog):
             raise SceneError("fog", "a Fog", self.fog)
 
@@ -586,7 +597,7 @@ class Scene:
 
     def with_shading(self, shading: str) -> Scene:
         """The same scene with every object drawn in ``shading`` (the CLI's --shading)."""
-        check_choice("shading", shading, SHADING_MODES)
+        check_choice("shading", shading, SHADING_CHOICES)
         return replace(
             self,
             shading=shading,
@@ -595,6 +606,13 @@ class Scene:
 
     def with_size(self, width: int, height: int) -> Scene:
         return replace(self, output=replace(self.output, size=(width, height)))
+
+
+def _check_budget(v: Any) -> float:
+    f = check_float("error_budget", v)
+    if f <= 0.0:
+        raise SceneError("error_budget", "a number of LSB > 0", v)
+    return f
 
 
 def field_names(cls: type) -> tuple[str, ...]:

@@ -495,7 +495,7 @@ def test_parse_scene_messages(tmp_path: Path) -> None:
 # Errors: exact messages
 # --------------------------------------------------------------------------
 
-TOP = "format, output, camera, light_model, fog, lights, materials, objects, shading"
+TOP = "format, output, camera, light_model, fog, lights, materials, objects, shading, error_budget"
 LIGHT = (
     "enabled, space, position, ambient, diffuse, specular, spot_direction, spot_exponent, "
     "spot_cutoff, constant_attenuation, linear_attenuation, quadratic_attenuation"
@@ -503,10 +503,10 @@ LIGHT = (
 MATERIAL = "emission, ambient, diffuse, specular, shininess"
 OBJECT = (
     "mesh, primitive, material, back_material, shading, normals, normalize, lights, lighting, "
-    "color, color_material, front_face, cull, transform, matrix"
+    "color, color_material, front_face, cull, error_budget, transform, matrix"
 )
 KINDS = '"icosphere", "uv_sphere", "box", "torus", "cylinder", "plane"'
-SHADINGS = '"flat", "gouraud", "phong"'
+SHADINGS = '"flat", "gouraud", "phong", "auto"'
 MISSING_FILE = None
 DIRECTORY = ...
 

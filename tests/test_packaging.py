@@ -30,6 +30,7 @@ def test_wheel_contains_the_shaders(wheel):
     for shader in sorted(p.name for p in (ROOT / "shaders").glob("*.glsl")):
         assert f"glsl_fixedfunc/shaders/{shader}" in names
     assert "glsl_fixedfunc/renderer.py" in names
+    assert "glsl_fixedfunc/data/error_curves.json" in names
     entry = [n for n in names if n.endswith("entry_points.txt")]
     text = zipfile.ZipFile(wheel).read(entry[0]).decode()
     assert "glsl-fixedfunc = glsl_fixedfunc.cli:main" in text

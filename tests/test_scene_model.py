@@ -224,7 +224,7 @@ BAD = [
     ),
     (
         lambda: Object(primitive=BOX, shading="toon"),
-        'shading: expected one of "flat", "gouraud", "phong", got \'toon\'',
+        'shading: expected one of "flat", "gouraud", "phong", "auto", got \'toon\'',
     ),
     (lambda: Object(primitive=BOX, lights=(8,)), "lights[0]: expected an integer in [0, 7], got 8"),
     (
@@ -241,7 +241,7 @@ BAD = [
     ),
     (
         lambda: Scene(shading="toon"),
-        'shading: expected one of "flat", "gouraud", "phong", got \'toon\'',
+        'shading: expected one of "flat", "gouraud", "phong", "auto", got \'toon\'',
     ),
 ]
 
@@ -327,7 +327,10 @@ def test_with_shading_overrides_every_object() -> None:
     assert scene.objects[1].shading == "flat"  # the original is unchanged
     with pytest.raises(SceneError) as info:
         scene.with_shading("toon")
-    assert str(info.value) == 'shading: expected one of "flat", "gouraud", "phong", got \'toon\''
+    assert (
+        str(info.value)
+        == 'shading: expected one of "flat", "gouraud", "phong", "auto", got \'toon\''
+    )
 
 
 def test_with_size() -> None:

@@ -34,5 +34,11 @@ format: $(STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
+bench: $(STAMP)
+	$(BIN)/glsl-fixedfunc bench --out bench-out
+
+agreement: $(STAMP)
+	$(BIN)/glsl-fixedfunc agreement --out docs/agreement.md
+
 clean:
 	rm -rf out build dist .pytest_cache

@@ -11,6 +11,8 @@ from __future__ import annotations
 import os
 import threading
 import weakref
+from collections.abc import Mapping
+from types import MappingProxyType
 from dataclasses import dataclass, field
 
 import moderngl
@@ -116,7 +118,7 @@ class Renderer:
         self._gl = context if context is not None else create_context(backend)
         self._owns_context = context is None
         self.ctx = self._gl.ctx
-        self.programs: dict[ShaderKey, moderngl.Program] = {}
+        self._programs: dict[ShaderKey, moderngl.Program] = {}
         self.compile_count = 0
         self._meshes: dict[int, _GPUMesh] = {}
         self._targets: dict[tuple[int, int, int, str], _Target] = {}
@@ -131,6 +133,11 @@ class Renderer:
         self._thread = threading.get_ident()
 
     # ----------------------------------------------------------------- public
+
+    @property
+    def programs(self) -> Mapping[ShaderKey, moderngl.Program]:
+        """The compiled programs, by key (read-only)."""
+        return MappingProxyType(self._programs)
 
     @property
     def backend(self) -> str:
@@ -159,7 +166,7 @@ class Renderer:
 
     def program(self, key: ShaderKey) -> moderngl.Program:
         """The compiled program for ``key``, compiled on first use."""
-        prog = self.programs.get(key)
+        prog = self._programs.get(key)
         if prog is None:
             vs, fs = assemble(key)
             try:
@@ -172,7 +179,7 @@ class Renderer:
             for name, binding in std140.BINDING.items():
                 if name in prog:
                     prog[name].binding = binding
-            self.programs[key] = prog
+            self._programs[key] = prog
             self.compile_count += 1
         return prog
 
@@ -191,7 +198,7 @@ class Renderer:
                 t.fbo.release()
                 if t.resolve is not None:
                     t.resolve.release()
-            for p in self.programs.values():
+            for p in self._programs.values():
                 p.release()
             for b in self._frame_ubos.values():
                 b.release()
@@ -201,7 +208,7 @@ class Renderer:
         finally:
             self._meshes.clear()
             self._targets.clear()
-            self.programs.clear()
+            self._programs.clear()
             if self._owns_context:
                 self._gl.release()
 

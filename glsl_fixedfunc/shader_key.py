@@ -16,13 +16,16 @@ from .scene import Object, Scene
 @dataclass(frozen=True)
 class LightShape:
     """What a light needs compiled in: its index, whether it is positional
-    (w != 0), a spotlight (cutoff != 180) and distance-attenuated (positional with
-    factors other than (1, 0, 0))."""
+    (w != 0), a spotlight (cutoff != 180), distance-attenuated (positional with
+    factors other than (1, 0, 0)) and whether it has a specular term at all (a
+    black light specular color, or a black material specular on both faces,
+    leaves out the half vector and the power)."""
 
     index: int
     positional: bool
     spot: bool
     attenuated: bool
+    specular: bool = True
 
 
 @dataclass(frozen=True)
@@ -51,12 +54,18 @@ class ShaderKey:
             # unlit: the color is constant, so every shading mode is the same program
             return cls(shading="gouraud", lighting=False, fog=fog)
         model = scene.light_model
+        material_specular = obj.color_material == "specular" or any(
+            any(c != 0.0 for c in m.specular[:3])
+            for m in ((obj.material, obj.back) if model.two_side else (obj.material,))
+        )
         lights = tuple(
             LightShape(
                 i,
                 positional=not scene.lights[i].directional,
                 spot=scene.lights[i].spot,
                 attenuated=scene.lights[i].attenuated,
+                specular=material_specular
+                and any(c != 0.0 for c in scene.lights[i].specular[:3]),
             )
             for i in scene.object_lights(obj)
         )
@@ -108,7 +117,7 @@ class ShaderKey:
                 "#define FOR_EACH_LIGHT(X) for (int li = 0; li < 8; ++li) { "
                 "if ((u_light_mask & (1 << li)) != 0) { X(li, "
                 "u_light[li].position.w != 0.0, u_light[li].spot_direction.w > -1.0, "
-                "u_light[li].attenuation.xyz != vec3(1.0, 0.0, 0.0)) } }",
+                "u_light[li].attenuation.xyz != vec3(1.0, 0.0, 0.0), true) } }",
             ]
             return "\n".join(lines) + "\n"
         lines += [
@@ -130,7 +139,8 @@ class ShaderKey:
             if flag:
                 lines.append(f"#define {name} 1")
         calls = " ".join(
-            f"X({s.index}, {_b(s.positional)}, {_b(s.spot)}, {_b(s.attenuated)})"
+            f"X({s.index}, {_b(s.positional)}, {_b(s.spot)}, {_b(s.attenuated)}, "
+            f"{_b(s.specular)})"
             for s in self.lights
         )
         lines.append(f"#define FOR_EACH_LIGHT(X) {calls}")

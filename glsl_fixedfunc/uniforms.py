@@ -102,6 +102,9 @@ def fog_params(fog: Fog) -> tuple[float, float, float, float]:
     else:
         x = 1.0
     y = -fog.end * x
+    # start and end a hair apart: keep the step finite in float32
+    big = float(np.finfo(np.float32).max) / 4.0
+    x, y = (min(max(v, -big), big) for v in (x, y))
     return (x, y, fog.density / LN2, fog.density / math.sqrt(LN2))
 
 

@@ -4,7 +4,7 @@
 // Phong shading.
 //
 // The variant is chosen by macros that glsl_fixedfunc/shader_key.py emits:
-//   FOR_EACH_LIGHT(X)      X(index, positional, spot, attenuated) per light
+//   FOR_EACH_LIGHT(X)      X(index, positional, spot, attenuated, specular) per light
 //   HAS_LOCAL_VIEWER       GL_LIGHT_MODEL_LOCAL_VIEWER
 //   HAS_SEPARATE_SPECULAR  GL_SEPARATE_SPECULAR_COLOR
 //   CM_MODE                one of the CM_* values (glColorMaterial)
@@ -46,9 +46,10 @@ float specular_power(float n_dot_h, float shininess) {
 // One light's term of equation 2.2: att * spot * (ambient + diffuse + specular).
 // n: the normal as the normalize mode leaves it, V: eye-space position,
 // eye_dir: the unit vector from V to the eye (local viewer). The flags
-// positional, spot and attenuated fold away what a light does not need.
+// positional, spot, attenuated and has_specular fold away what a light does
+// not need.
 void add_light(LightSource L, const bool positional, const bool spot, const bool attenuated,
-               vec3 n, vec3 V, vec3 eye_dir, MaterialParams m,
+               const bool has_specular, vec3 n, vec3 V, vec3 eye_dir, MaterialParams m,
                inout vec3 primary, inout vec3 secondary) {
     vec3 VP;            // unit vector from the vertex to the light
     float d = 0.0;      // distance from the vertex to the light
@@ -81,7 +82,7 @@ void add_light(LightSource L, const bool positional, const bool spot, const bool
     float n_dot_vp = dot(n, VP);
     float diffuse = max(n_dot_vp, 0.0);
     float specular = 0.0;
-    if (n_dot_vp > 0.0) {  // f_i = 0 where the light is behind the surface
+    if (has_specular && n_dot_vp > 0.0) {  // f_i = 0 where the light is behind the surface
         vec3 h;
         if (HAS_LOCAL_VIEWER) {
             h = normalize(VP + eye_dir);
@@ -93,16 +94,18 @@ void add_light(LightSource L, const bool positional, const bool spot, const bool
 
     primary += att * (L.ambient.rgb * m.ambient.rgb);
     primary += (att * diffuse) * (L.diffuse.rgb * m.diffuse.rgb);
-    vec3 s = (att * specular) * (L.specular.rgb * m.specular.rgb);
-    if (HAS_SEPARATE_SPECULAR) {
-        secondary += s;
-    } else {
-        primary += s;
+    if (has_specular) {
+        vec3 s = (att * specular) * (L.specular.rgb * m.specular.rgb);
+        if (HAS_SEPARATE_SPECULAR) {
+            secondary += s;
+        } else {
+            primary += s;
+        }
     }
 }
 
-#define ADD_LIGHT(i, positional, spot, attenuated) \
-    add_light(u_light[i], positional, spot, attenuated, n, V, eye_dir, m, primary, secondary);
+// (one line: GLSL 3.30 has no line continuation)
+#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], positional, spot, attenuated, has_specular, n, V, eye_dir, m, primary, secondary);
 
 // Equation 2.2 for one face: the primary color (emission, ambient, diffuse and,
 // without GL_SEPARATE_SPECULAR_COLOR, specular) and the secondary color

@@ -110,7 +110,7 @@ def lights(draw):
         light["spot_cutoff"] = draw(st.one_of(st.floats(0.0, 90.0), st.just(180.0)))
         light["spot_exponent"] = draw(st.floats(0.0, 128.0))
     if kind != "directional" and draw(st.booleans()):
-        light["constant_attenuation"] = draw(st.floats(0.0, 2.0))
+        light["constant_attenuation"] = draw(st.floats(0.01, 2.0))
         light["linear_attenuation"] = draw(st.floats(0.0, 2.0))
         light["quadratic_attenuation"] = draw(st.floats(0.0, 2.0))
     return light

@@ -54,7 +54,7 @@ def test_shape_changes_the_key():
 def test_attenuation_of_a_directional_light_is_not_compiled_in():
     s = scene(lights=(Light(position=(0, 0, 1, 0), linear_attenuation=2.0),))
     key = ShaderKey.for_object(s, s.objects[0])
-    assert key.lights == (LightShape(0, positional=False, spot=False, attenuated=False),)
+    assert key.lights == (LightShape(0, positional=False, spot=False, attenuated=False, specular=False),)
 
 
 def test_disabled_and_unselected_lights_are_compiled_out():
@@ -128,3 +128,17 @@ def test_a_changed_mesh_file_is_drawn_anew(tmp_path):
         second = r.render(s).depth < 1.0
     assert first.sum() > 0 and second.sum() > 0
     assert not np.array_equal(first, second)
+
+
+def test_lights_without_specular_leave_the_specular_term_out():
+    black = Light(position=(0, 0, 1, 0), specular=(0, 0, 0, 1))
+    shiny = Material(specular=(1, 1, 1, 1), shininess=20)
+    white = Light(specular=(1, 1, 1, 1))
+    s = scene(lights=(black, white), objects=(Object(primitive=SPHERE, material=shiny),))
+    assert [l.specular for l in ShaderKey.for_object(s, s.objects[0]).lights] == [False, True]
+    # a material without specular on every face it shows: no light needs the term
+    dull = scene(lights=(Light(),), objects=(Object(primitive=SPHERE),))
+    assert not ShaderKey.for_object(dull, dull.objects[0]).lights[0].specular
+    # ... unless glColorMaterial feeds the specular color
+    cm = scene(objects=(Object(primitive=SPHERE, color_material="specular"),))
+    assert ShaderKey.for_object(cm, cm.objects[0]).lights[0].specular

@@ -47,17 +47,41 @@ class Triangles:
     faces: np.ndarray
     vertex_normals: np.ndarray | None = None
     source: object = None  # the trimesh.Trimesh, for normals computed on demand
+    path: str | None = None  # the mesh file, for the normals it stores
 
     def stored_normals(self) -> np.ndarray:
         """The normals as stored in the mesh (trimesh's vertex normals where the
         source has none)."""
         if self.vertex_normals is not None:
             return self.vertex_normals
+        stored = _file_normals(self.path, self.vertices) if self.path else None
+        if stored is not None:
+            return stored
         if self.source is not None:
             vn = np.asarray(self.source.vertex_normals, np.float64)  # type: ignore[attr-defined]
             if vn.shape == self.vertices.shape:
                 return np.where(np.isfinite(vn), vn, 0.0)
         return smooth_normals(self.vertices, self.faces)
+
+
+def _file_normals(path: str, vertices: np.ndarray) -> np.ndarray | None:
+    """The vertex normals a mesh file stores (OBJ ``vn``, PLY ``nx ny nz``), as stored.
+
+    ``trimesh.load(..., force="mesh")`` drops them; loading without ``force`` keeps
+    them, and they are used where that load has the very same vertices."""
+    import trimesh
+
+    try:
+        m = trimesh.load(path, process=False)
+    except Exception:
+        return None
+    if not isinstance(m, trimesh.Trimesh) or "vertex_normals" not in m._cache.cache:
+        return None
+    v = np.asarray(m.vertices, np.float64)
+    if v.shape != vertices.shape or not np.array_equal(v, vertices):
+        return None
+    vn = np.asarray(m.vertex_normals, np.float64)
+    return np.where(np.isfinite(vn), vn, 0.0)
 
 
 def plane(size: float, subdivisions: int) -> Triangles:
@@ -148,7 +172,7 @@ def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
         )
     if faces.min() < 0 or faces.max() >= len(vertices):
         raise MeshError("mesh", "faces that index existing vertices", path)
-    return Triangles(vertices, faces, None, m)
+    return Triangles(vertices, faces, None, m, path)
 
 
 def face_unit_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -12,8 +12,8 @@ import os
 import threading
 import weakref
 from collections.abc import Mapping
-from types import MappingProxyType
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import moderngl
 import numpy as np

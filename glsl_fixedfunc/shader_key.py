@@ -64,8 +64,7 @@ class ShaderKey:
                 positional=not scene.lights[i].directional,
                 spot=scene.lights[i].spot,
                 attenuated=scene.lights[i].attenuated,
-                specular=material_specular
-                and any(c != 0.0 for c in scene.lights[i].specular[:3]),
+                specular=material_specular and any(c != 0.0 for c in scene.lights[i].specular[:3]),
             )
             for i in scene.object_lights(obj)
         )
@@ -139,8 +138,7 @@ class ShaderKey:
             if flag:
                 lines.append(f"#define {name} 1")
         calls = " ".join(
-            f"X({s.index}, {_b(s.positional)}, {_b(s.spot)}, {_b(s.attenuated)}, "
-            f"{_b(s.specular)})"
+            f"X({s.index}, {_b(s.positional)}, {_b(s.spot)}, {_b(s.attenuated)}, {_b(s.specular)})"
             for s in self.lights
         )
         lines.append(f"#define FOR_EACH_LIGHT(X) {calls}")

@@ -54,7 +54,9 @@ def test_shape_changes_the_key():
 def test_attenuation_of_a_directional_light_is_not_compiled_in():
     s = scene(lights=(Light(position=(0, 0, 1, 0), linear_attenuation=2.0),))
     key = ShaderKey.for_object(s, s.objects[0])
-    assert key.lights == (LightShape(0, positional=False, spot=False, attenuated=False, specular=False),)
+    assert key.lights == (
+        LightShape(0, positional=False, spot=False, attenuated=False, specular=False),
+    )
 
 
 def test_disabled_and_unselected_lights_are_compiled_out():

@@ -30,6 +30,10 @@ from .shaders import SOURCE_NUMBERS, assemble
 from .transforms import projection_matrix, view_matrix
 
 
+OBJECT_BLOCKS = ("Transform", "Materials", "Products")
+"""The uniform blocks written per object (the others once per frame)."""
+
+
 @dataclass(frozen=True, eq=False)
 class Image:
     """A rendered image: ``color`` (H, W, 4) uint8 RGBA and ``depth`` (H, W) float32
@@ -70,6 +74,7 @@ class _ObjectPlan:
     mesh: Mesh
     transform: bytes
     materials: bytes
+    products: bytes
     front_face: str
     cull: str
 
@@ -126,7 +131,7 @@ class Renderer:
             name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
             for name in ("Lights", "LightModel", "FogParams")
         }
-        self._object_ubos: list[tuple[moderngl.Buffer, moderngl.Buffer]] = []
+        self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
         self._plans: dict[Scene, _Plan] = {}
         self._contents: dict[int, bytes] = {}
         self._closed = False
@@ -202,9 +207,9 @@ class Renderer:
                 p.release()
             for b in self._frame_ubos.values():
                 b.release()
-            for a, b in self._object_ubos:
-                a.release()
-                b.release()
+            for bufs in self._object_ubos:
+                for b in bufs:
+                    b.release()
         finally:
             self._meshes.clear()
             self._targets.clear()
@@ -311,12 +316,13 @@ class Renderer:
             gm.vaos[key] = vao
         return vao
 
-    def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, moderngl.Buffer]:
+    def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, ...]:
+        """Object ``i``'s Transform, Materials and Products buffers."""
         while len(self._object_ubos) <= i:
             self._object_ubos.append(
-                (
-                    self.ctx.buffer(reserve=std140.TRANSFORM.size),
-                    self.ctx.buffer(reserve=std140.MATERIALS.size),
+                tuple(
+                    self.ctx.buffer(reserve=b.size)
+                    for b in (std140.TRANSFORM, std140.MATERIALS, std140.PRODUCTS)
                 )
             )
         return self._object_ubos[i]
@@ -357,6 +363,7 @@ class Renderer:
                     mesh,
                     uniforms.transform_block(obj, matrices),
                     uniforms.materials_block(obj),
+                    uniforms.products_block(scene, obj),
                     obj.front_face,
                     obj.cull,
                 )
@@ -397,11 +404,12 @@ class Renderer:
                 if name in prog:
                     prog[name].value = value
             vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
-            transform_ubo, material_ubo = self._object_buffers(i)
-            self._write(transform_ubo, op.transform)
-            self._write(material_ubo, op.materials)
-            transform_ubo.bind_to_uniform_block(std140.BINDING["Transform"])
-            material_ubo.bind_to_uniform_block(std140.BINDING["Materials"])
+            buffers = self._object_buffers(i)
+            for buf, data, block in zip(
+                buffers, (op.transform, op.materials, op.products), OBJECT_BLOCKS
+            ):
+                self._write(buf, data)
+                buf.bind_to_uniform_block(std140.BINDING[block])
             ctx.front_face = op.front_face
             if op.cull == "none":
                 ctx.disable(moderngl.CULL_FACE)

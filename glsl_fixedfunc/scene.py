@@ -526,6 +526,23 @@ class Object:
     def back(self) -> Material:
         return self.back_material if self.back_material is not None else self.material
 
+    def in_force(self, material: Material) -> Material:
+        """``material`` as glColorMaterial leaves it (section 2.14.3): the current
+        color stands in for the tracked colors, front and back alike."""
+        c = self.color
+        mode = self.color_material
+        if mode == "ambient_and_diffuse":
+            return replace(material, ambient=c, diffuse=c)
+        if mode == "ambient":
+            return replace(material, ambient=c)
+        if mode == "diffuse":
+            return replace(material, diffuse=c)
+        if mode == "specular":
+            return replace(material, specular=c)
+        if mode == "emission":
+            return replace(material, emission=c)
+        return material
+
     def shading_mode(self, default: str = "gouraud") -> str:
         return self.shading if self.shading is not None else default
 

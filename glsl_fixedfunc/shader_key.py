@@ -2,7 +2,8 @@
 
 Modelled on Mesa's fixed-function state key: it holds only what changes the
 shape of the program (which lights exist and of what kind, which features are
-on), never a value. Two scenes that differ only in colors, positions,
+on), never a value. glColorMaterial is not in it: the current color is one
+value per object, so the materials in force are formed on the CPU. Two scenes that differ only in colors, positions,
 exponents or matrices map to the same key and so share one compiled program.
 """
 
@@ -36,7 +37,6 @@ class ShaderKey:
     two_side: bool = False
     local_viewer: bool = False
     separate_specular: bool = False
-    color_material: str = "none"
     normalize: str = "none"
     fog: str = "none"  # "none" | "linear" | "exp" | "exp2"
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
@@ -54,10 +54,8 @@ class ShaderKey:
             # unlit: the color is constant, so every shading mode is the same program
             return cls(shading="gouraud", lighting=False, fog=fog)
         model = scene.light_model
-        material_specular = obj.color_material == "specular" or any(
-            any(c != 0.0 for c in m.specular[:3])
-            for m in ((obj.material, obj.back) if model.two_side else (obj.material,))
-        )
+        faces = (obj.material, obj.back) if model.two_side else (obj.material,)
+        material_specular = any(any(c != 0.0 for c in obj.in_force(m).specular[:3]) for m in faces)
         lights = tuple(
             LightShape(
                 i,
@@ -75,7 +73,6 @@ class ShaderKey:
             two_side=model.two_side,
             local_viewer=model.local_viewer,
             separate_specular=model.separate_specular,
-            color_material=obj.color_material,
             normalize=obj.normalize,
             fog=fog,
         )
@@ -110,7 +107,6 @@ class ShaderKey:
                 "#define HAS_LOCAL_VIEWER ((u_features & 1) != 0)",
                 "#define HAS_SEPARATE_SPECULAR ((u_features & 2) != 0)",
                 "#define HAS_TWO_SIDE ((u_features & 4) != 0)",
-                "#define CM_MODE u_color_material",
                 "#define NORMALIZE_MODE u_normalize",
                 "#define FOG_MODE u_fog_mode",
                 "#define FOR_EACH_LIGHT(X) for (int li = 0; li < 8; ++li) { "
@@ -124,7 +120,6 @@ class ShaderKey:
             "#define NORMALIZE_MODE NORMALIZE",
             f"#define FOG {FOG_IDS[self.fog]}",
             "#define FOG_MODE FOG",
-            f"#define CM_MODE {COLOR_MATERIAL_IDS[self.color_material]}",
             f"#define LIGHTING_ON {_b(self.lighting)}",
             f"#define HAS_LOCAL_VIEWER {_b(self.local_viewer)}",
             f"#define HAS_SEPARATE_SPECULAR {_b(self.separate_specular)}",
@@ -159,21 +154,12 @@ class ShaderKey:
         return {
             "u_features": features,
             "u_light_mask": mask,
-            "u_color_material": COLOR_MATERIAL_IDS[own.color_material],
             "u_normalize": NORMALIZE_IDS[own.normalize],
             "u_fog_mode": FOG_IDS[own.fog],
         }
 
 
 SHADING_IDS = {"flat": 0, "gouraud": 1, "phong": 2}
-COLOR_MATERIAL_IDS = {
-    "none": 0,
-    "ambient_and_diffuse": 1,
-    "ambient": 2,
-    "diffuse": 3,
-    "specular": 4,
-    "emission": 5,
-}
 NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
 FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
 

@@ -9,7 +9,7 @@ OpenGL 2.1 specification.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,23 +36,6 @@ def eye_lights(scene: Scene, view: np.ndarray) -> list[SpecLight]:
     return [SpecLight.from_light(l, view) for l in scene.lights]
 
 
-def effective_material(obj: Object, material: Material) -> Material:
-    """The material after glColorMaterial (section 2.14.3) substitutes the current color."""
-    c = obj.color
-    mode = obj.color_material
-    if mode == "ambient_and_diffuse":
-        return replace(material, ambient=c, diffuse=c)
-    if mode == "ambient":
-        return replace(material, ambient=c)
-    if mode == "diffuse":
-        return replace(material, diffuse=c)
-    if mode == "specular":
-        return replace(material, specular=c)
-    if mode == "emission":
-        return replace(material, emission=c)
-    return material
-
-
 def _unit(v: np.ndarray) -> np.ndarray:
     n = np.linalg.norm(v, axis=-1, keepdims=True)
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
@@ -74,7 +57,7 @@ def light_equation(
     returns (primary RGBA, secondary RGBA), unclamped. Where the light model has
     no separate specular color, the specular term is in the primary color and
     the secondary is zero."""
-    m = effective_material(obj, material)
+    m = obj.in_force(material)
     model = scene.light_model
     N = V.shape[0]
     primary = np.tile(_rgb(m.emission) + _rgb(m.ambient) * _rgb(model.ambient), (N, 1))

@@ -166,6 +166,14 @@ MATERIAL = Struct(
 
 LIGHTS = BlockLayout("Lights", [("u_light", Array(LIGHT_SOURCE, 8))])
 MATERIALS = BlockLayout("Materials", [("u_front", MATERIAL), ("u_back", MATERIAL)])
+PRODUCTS = BlockLayout(
+    "Products",
+    [
+        ("u_ambient_product", Array("vec4", 16)),
+        ("u_diffuse_product", Array("vec4", 16)),
+        ("u_specular_product", Array("vec4", 16)),
+    ],
+)
 LIGHT_MODEL = BlockLayout("LightModel", [("u_scene_ambient", "vec4")])
 FOG = BlockLayout("FogParams", [("u_fog_color", "vec4"), ("u_fog", "vec4")])
 TRANSFORM = BlockLayout(
@@ -179,7 +187,7 @@ TRANSFORM = BlockLayout(
     ],
 )
 
-BLOCKS: tuple[BlockLayout, ...] = (LIGHTS, MATERIALS, LIGHT_MODEL, FOG, TRANSFORM)
+BLOCKS: tuple[BlockLayout, ...] = (LIGHTS, MATERIALS, PRODUCTS, LIGHT_MODEL, FOG, TRANSFORM)
 """Every block of shaders/blocks.glsl, with the binding index its position gives."""
 
 BINDING = {b.name: i for i, b in enumerate(BLOCKS)}

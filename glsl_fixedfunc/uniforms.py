@@ -82,9 +82,28 @@ def _material_values(prefix: str, m: Material) -> dict[str, object]:
 
 
 def materials_block(obj: Object) -> bytes:
-    values = _material_values("u_front.", obj.material)
-    values.update(_material_values("u_back.", obj.back))
+    """The front and back materials in force (after glColorMaterial)."""
+    values = _material_values("u_front.", obj.in_force(obj.material))
+    values.update(_material_values("u_back.", obj.in_force(obj.back)))
     return std140.MATERIALS.pack(values)
+
+
+def products_block(scene: Scene, obj: Object) -> bytes:
+    """Acli*Acm, Dcli*Dcm and Scli*Scm for every light and face, multiplied in float32
+    as GL's implementations form them on the CPU (OpenGL 2.1 equation 2.2's
+    light-material products)."""
+    values: dict[str, object] = {}
+    for face, material in enumerate((obj.material, obj.back)):
+        m = obj.in_force(material)
+        for i, light in enumerate(scene.lights):
+            k = face * 8 + i
+            for name, lc, mc in (
+                ("ambient", light.ambient, m.ambient),
+                ("diffuse", light.diffuse, m.diffuse),
+                ("specular", light.specular, m.specular),
+            ):
+                values[f"u_{name}_product[{k}]"] = np.float32(lc) * np.float32(mc)
+    return std140.PRODUCTS.pack(values)
 
 
 def light_model_block(model: LightModel) -> bytes:

@@ -16,7 +16,7 @@ layout(std140) uniform Lights {
     LightSource u_light[8];
 };
 
-// glMaterial for one face (OpenGL 2.1 table 2.11).
+// glMaterial for one face (OpenGL 2.1 table 2.11), as glColorMaterial leaves it.
 struct MaterialParams {
     vec4 emission;   // Ecm
     vec4 ambient;    // Acm
@@ -28,6 +28,14 @@ struct MaterialParams {
 layout(std140) uniform Materials {
     MaterialParams u_front;
     MaterialParams u_back;
+};
+
+// What each light makes of each face's material: Acli*Acm, Dcli*Dcm, Scli*Scm
+// (index: face * 8 + light, face 0 front, 1 back), formed on the CPU as GL does.
+layout(std140) uniform Products {
+    vec4 u_ambient_product[16];
+    vec4 u_diffuse_product[16];
+    vec4 u_specular_product[16];
 };
 
 layout(std140) uniform LightModel {
@@ -45,7 +53,7 @@ layout(std140) uniform Transform {
     mat4 u_mvp;            // projection * modelview, formed on the CPU as GL does
     mat4 u_modelview;
     mat4 u_normal_matrix;  // upper-left 3x3: inverse transpose of the modelview's
-    vec4 u_color;          // the current color: unlit color and color-material source
+    vec4 u_color;          // the current color: the color of unlit objects
     float u_normal_scale;  // GL_RESCALE_NORMAL's factor f
 };
 
@@ -53,7 +61,6 @@ layout(std140) uniform Transform {
 // The uber-shader's switches: what a specialized program compiles in or out.
 uniform int u_features;         // 1: local viewer, 2: separate specular, 4: two-sided, 8: lit
 uniform int u_light_mask;       // bit i: light i is enabled and lights this object
-uniform int u_color_material;   // CM_* (lighting.glsl)
 uniform int u_normalize;        // NORMALIZE_*
 uniform int u_fog_mode;         // FOG_*
 #endif

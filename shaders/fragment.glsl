@@ -51,9 +51,9 @@ void main() {
         }
 #endif
         if (HAS_TWO_SIDE && !gl_FrontFacing) {
-            shade(-n, v_eye_position, u_back, primary, secondary);
+            shade(-n, v_eye_position, 1, u_back, primary, secondary);
         } else {
-            shade(n, v_eye_position, u_front, primary, secondary);
+            shade(n, v_eye_position, 0, u_front, primary, secondary);
         }
         primary = clamp(primary, 0.0, 1.0);
         secondary = clamp(secondary, 0.0, 1.0);

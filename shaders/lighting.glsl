@@ -7,36 +7,10 @@
 //   FOR_EACH_LIGHT(X)      X(index, positional, spot, attenuated, specular) per light
 //   HAS_LOCAL_VIEWER       GL_LIGHT_MODEL_LOCAL_VIEWER
 //   HAS_SEPARATE_SPECULAR  GL_SEPARATE_SPECULAR_COLOR
-//   CM_MODE                one of the CM_* values (glColorMaterial)
 //   NORMALIZE_MODE         NORMALIZE_NONE, _NORMALIZE or _RESCALE
 // In a specialized program each is a constant (true, false, a number) and the
 // compiler folds away what the scene does not use; in the uber-shader they
 // read uniforms (blocks.glsl) and every feature is a runtime branch.
-
-#define CM_NONE 0
-#define CM_AMBIENT_AND_DIFFUSE 1
-#define CM_AMBIENT 2
-#define CM_DIFFUSE 3
-#define CM_SPECULAR 4
-#define CM_EMISSION 5
-
-// glColorMaterial: the current color stands in for one or two material colors
-// (section 2.14.3), for front and back alike.
-MaterialParams color_material(MaterialParams m) {
-    if (CM_MODE == CM_AMBIENT_AND_DIFFUSE || CM_MODE == CM_AMBIENT) {
-        m.ambient = u_color;
-    }
-    if (CM_MODE == CM_AMBIENT_AND_DIFFUSE || CM_MODE == CM_DIFFUSE) {
-        m.diffuse = u_color;
-    }
-    if (CM_MODE == CM_SPECULAR) {
-        m.specular = u_color;
-    }
-    if (CM_MODE == CM_EMISSION) {
-        m.emission = u_color;
-    }
-    return m;
-}
 
 // (n . h)^Srm, where Srm = 0 gives 1 (GL's 0^0 = 1; GLSL's pow(0, 0) is undefined).
 float specular_power(float n_dot_h, float shininess) {
@@ -48,9 +22,10 @@ float specular_power(float n_dot_h, float shininess) {
 // eye_dir: the unit vector from V to the eye (local viewer). The flags
 // positional, spot, attenuated and has_specular fold away what a light does
 // not need.
-void add_light(LightSource L, const bool positional, const bool spot, const bool attenuated,
-               const bool has_specular, vec3 n, vec3 V, vec3 eye_dir, MaterialParams m,
-               inout vec3 primary, inout vec3 secondary) {
+// p: the index of this light and face in the Products block.
+void add_light(LightSource L, int p, const bool positional, const bool spot,
+               const bool attenuated, const bool has_specular, vec3 n, vec3 V, vec3 eye_dir,
+               float shininess, inout vec3 primary, inout vec3 secondary) {
     vec3 VP;            // unit vector from the vertex to the light
     float d = 0.0;      // distance from the vertex to the light
     if (positional) {
@@ -89,13 +64,13 @@ void add_light(LightSource L, const bool positional, const bool spot, const bool
         } else {
             h = positional ? normalize(VP + vec3(0.0, 0.0, 1.0)) : L.half_vector.xyz;
         }
-        specular = specular_power(dot(n, h), m.shininess);
+        specular = specular_power(dot(n, h), shininess);
     }
 
-    primary += att * (L.ambient.rgb * m.ambient.rgb);
-    primary += (att * diffuse) * (L.diffuse.rgb * m.diffuse.rgb);
+    primary += att * u_ambient_product[p].rgb;
+    primary += (att * diffuse) * u_diffuse_product[p].rgb;
     if (has_specular) {
-        vec3 s = (att * specular) * (L.specular.rgb * m.specular.rgb);
+        vec3 s = (att * specular) * u_specular_product[p].rgb;
         if (HAS_SEPARATE_SPECULAR) {
             secondary += s;
         } else {
@@ -105,13 +80,14 @@ void add_light(LightSource L, const bool positional, const bool spot, const bool
 }
 
 // (one line: GLSL 3.30 has no line continuation)
-#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], positional, spot, attenuated, has_specular, n, V, eye_dir, m, primary, secondary);
+#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], face * 8 + i, positional, spot, attenuated, has_specular, n, V, eye_dir, m.shininess, primary, secondary);
 
-// Equation 2.2 for one face: the primary color (emission, ambient, diffuse and,
-// without GL_SEPARATE_SPECULAR_COLOR, specular) and the secondary color
-// (specular, with it). Alpha is the material's diffuse alpha. Not clamped.
-void shade(vec3 n, vec3 V, MaterialParams m, out vec4 primary_out, out vec4 secondary_out) {
-    m = color_material(m);
+// Equation 2.2 for one face (0 front, 1 back, with material m): the primary
+// color (emission, ambient, diffuse and, without GL_SEPARATE_SPECULAR_COLOR,
+// specular) and the secondary color (specular, with it). Alpha is the
+// material's diffuse alpha. Not clamped.
+void shade(vec3 n, vec3 V, int face, MaterialParams m, out vec4 primary_out,
+           out vec4 secondary_out) {
     vec3 primary = m.emission.rgb + m.ambient.rgb * u_scene_ambient.rgb;
     vec3 secondary = vec3(0.0);
     vec3 eye_dir = vec3(0.0, 0.0, 1.0);

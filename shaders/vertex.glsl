@@ -56,7 +56,7 @@ void main() {
     vec4 primary = u_color;
     vec4 secondary = vec4(0.0);
     if (LIGHTING_ON) {
-        shade(n, eye.xyz, u_front, primary, secondary);
+        shade(n, eye.xyz, 0, u_front, primary, secondary);
     }
     // Colors are clamped to [0, 1] per vertex (section 2.14.6).
     v_front_primary = clamp(primary, 0.0, 1.0);
@@ -66,7 +66,7 @@ void main() {
 #ifdef TWO_SIDE
     if (HAS_TWO_SIDE && LIGHTING_ON) {
         // Back faces: the back material with the normal negated (section 2.14.1).
-        shade(-n, eye.xyz, u_back, primary, secondary);
+        shade(-n, eye.xyz, 1, u_back, primary, secondary);
     }
     v_back_primary = clamp(primary, 0.0, 1.0);
 #ifdef SEPARATE_SPECULAR

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import re
 
 import numpy as np
 import pytest
@@ -22,7 +23,6 @@ def _full_key() -> ShaderKey:
         two_side=True,
         local_viewer=False,
         separate_specular=True,
-        color_material="ambient_and_diffuse",
         normalize="rescale",
         fog="exp2",
     )
@@ -49,8 +49,19 @@ def _gl_offsets(program_id: int, names: list[str]) -> dict[str, int]:
 
 
 def _gl_names(block: std140.BlockLayout) -> list[str]:
-    # GL names array members of structs "u_light[3].ambient"; plain members as is
-    return [m.path for m in block.members]
+    # GL names members of struct arrays "u_light[3].ambient"; an array of a basic
+    # type is one uniform, "u_ambient_product[0]", with an array stride
+    return [m.path for m in block.members if not re.search(r"\[[1-9][0-9]*\]$", m.path)]
+
+
+def _gl_stride(program_id: int, name: str) -> int:
+    buf = ctypes.create_string_buffer(name.encode())
+    c_names = (ctypes.POINTER(ctypes.c_char) * 1)(ctypes.cast(buf, ctypes.POINTER(ctypes.c_char)))
+    index = (ctypes.c_uint * 1)()
+    raw.glGetUniformIndices(program_id, 1, c_names, index)
+    stride = (ctypes.c_int * 1)()
+    raw.glGetActiveUniformsiv(program_id, 1, index, GL.GL_UNIFORM_ARRAY_STRIDE, stride)
+    return int(stride[0])
 
 
 def test_every_member_offset_matches_gl(renderer):
@@ -63,7 +74,11 @@ def test_every_member_offset_matches_gl(renderer):
         for name, off in offsets.items():
             assert off == block.offset(name), f"{block.name}.{name}"
             checked += 1
-    assert checked >= 70  # 8 lights x 7 members, 2 materials x 5, and the rest
+            if name.endswith("[0]") and "." not in name:  # an array of vec4
+                stride = _gl_stride(prog.glo, name)
+                assert stride == block.offset(name[:-3] + "[1]") - off, f"{block.name}.{name}"
+                checked += 1
+    assert checked >= 75  # 8 lights x 7, 2 materials x 5, 3 product arrays, and the rest
 
 
 def test_block_sizes_match_gl(renderer):

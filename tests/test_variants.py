@@ -44,11 +44,27 @@ def test_shape_changes_the_key():
         scene(light_model=LightModel(color_control="separate_specular_color")),
         scene(fog=Fog(mode="linear")),
         scene(objects=(Object(primitive=SPHERE, normalize="rescale"),)),
-        scene(objects=(Object(primitive=SPHERE, color_material="diffuse"),)),
         scene(objects=(Object(primitive=SPHERE, shading="phong"),)),
     ]
     keys = {ShaderKey.for_object(s, s.objects[0]) for s in variants}
     assert base not in keys and len(keys) == len(variants)
+
+
+def test_color_material_is_a_value_not_a_shape():
+    """The current color is one value per object: the materials in force are
+    formed on the CPU, so glColorMaterial needs no variant of its own."""
+    plain = scene(objects=(Object(primitive=SPHERE, material=Material(specular=(1, 1, 1, 1))),))
+    cm = scene(
+        objects=(
+            Object(
+                primitive=SPHERE,
+                material=Material(specular=(1, 1, 1, 1)),
+                color=(1, 0, 0, 1),
+                color_material="diffuse",
+            ),
+        )
+    )
+    assert ShaderKey.for_object(plain, plain.objects[0]) == ShaderKey.for_object(cm, cm.objects[0])
 
 
 def test_attenuation_of_a_directional_light_is_not_compiled_in():

@@ -29,7 +29,6 @@ from .shader_key import ShaderKey
 from .shaders import SOURCE_NUMBERS, assemble
 from .transforms import projection_matrix, view_matrix
 
-
 OBJECT_BLOCKS = ("Transform", "Materials", "Products")
 """The uniform blocks written per object (the others once per frame)."""
 

@@ -3,8 +3,11 @@
 Modelled on Mesa's fixed-function state key: it holds only what changes the
 shape of the program (which lights exist and of what kind, which features are
 on), never a value. glColorMaterial is not in it: the current color is one
-value per object, so the materials in force are formed on the CPU. Two scenes that differ only in colors, positions,
-exponents or matrices map to the same key and so share one compiled program.
+value per object, so the materials in force are formed on the CPU. Two scenes
+that differ only in colors, positions, exponents or matrices map to the same
+key and so share one compiled program. One boolean per light does depend on
+values, as Mesa's "shininess is zero" does: whether it has a specular term at
+all (black light or material specular leaves the half vector and the power out).
 """
 
 from __future__ import annotations

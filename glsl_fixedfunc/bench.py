@@ -54,7 +54,7 @@ from typing import Any
 import numpy as np
 
 from .errors import FixedFuncError
-from .feature_matrix import GOLD
+from .materials import GOLD
 from .scene import Camera, Light, Object, Output, Primitive, Scene
 
 MODES = ("flat", "gouraud", "phong")

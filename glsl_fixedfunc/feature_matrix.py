@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from dataclasses import replace
 
+from .materials import GOLD, JADE
 from .scene import (
     Camera,
     Fog,
@@ -22,18 +23,7 @@ from .scene import (
 )
 from .transforms import rotate, scale, translate
 
-GOLD = Material(
-    ambient=(0.25, 0.20, 0.07, 1.0),
-    diffuse=(0.75, 0.61, 0.23, 1.0),
-    specular=(0.63, 0.56, 0.37, 1.0),
-    shininess=51.0,
-)
-JADE_BACK = Material(
-    ambient=(0.135, 0.2225, 0.1575, 1.0),
-    diffuse=(0.54, 0.89, 0.63, 1.0),
-    specular=(0.316, 0.316, 0.316, 1.0),
-    shininess=12.8,
-)
+JADE_BACK = JADE
 
 
 def _m(a) -> tuple:  # noqa: ANN001

@@ -40,10 +40,19 @@ def assemble(key: ShaderKey) -> tuple[str, str]:
         + "#line 1 2\n"
         + source("lighting.glsl")
     )
-    vertex = common + "#line 1 3\n" + source("vertex.glsl")
-    fragment = common + "#line 1 4\n" + source("fragment.glsl")
+    varyings = "#line 1 5\n" + source("varyings.glsl")
+    vertex = common + "#define VARYING_IO out\n" + varyings + "#line 1 3\n" + source("vertex.glsl")
+    fragment = (
+        common + "#define VARYING_IO in\n" + varyings + "#line 1 4\n" + source("fragment.glsl")
+    )
     return vertex, fragment
 
 
-SOURCE_NUMBERS = {1: "blocks.glsl", 2: "lighting.glsl", 3: "vertex.glsl", 4: "fragment.glsl"}
+SOURCE_NUMBERS = {
+    1: "blocks.glsl",
+    2: "lighting.glsl",
+    3: "vertex.glsl",
+    4: "fragment.glsl",
+    5: "varyings.glsl",
+}
 """The #line source numbers in assembled shaders, for compiler messages."""

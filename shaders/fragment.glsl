@@ -1,37 +1,6 @@
 // Fragment stage of every variant: picks the face's color (or lights the
 // fragment, for Phong shading), adds the secondary color, applies fog.
 
-#if SHADING == SHADING_FLAT
-#define VARYING flat in
-#else
-#define VARYING smooth in
-#endif
-
-#if defined(LIGHTING) && SHADING != SHADING_PHONG
-VARYING vec4 v_front_primary;
-#ifdef SEPARATE_SPECULAR
-VARYING vec4 v_front_secondary;
-#endif
-#ifdef TWO_SIDE
-VARYING vec4 v_back_primary;
-#ifdef SEPARATE_SPECULAR
-VARYING vec4 v_back_secondary;
-#endif
-#endif
-#endif
-
-#if defined(LIGHTING) && SHADING == SHADING_PHONG
-in vec3 v_eye_position;
-in vec3 v_normal;
-#if NORMALIZE != NORMALIZE_NORMALIZE
-in float v_normal_length;
-#endif
-#endif
-
-#if FOG != FOG_NONE
-in float v_fog_coord;
-#endif
-
 out vec4 frag_color;
 
 void main() {

@@ -4,37 +4,6 @@
 in vec3 in_position;
 in vec3 in_normal;
 
-#if SHADING == SHADING_FLAT
-#define VARYING flat out
-#else
-#define VARYING smooth out
-#endif
-
-#if defined(LIGHTING) && SHADING != SHADING_PHONG
-VARYING vec4 v_front_primary;
-#ifdef SEPARATE_SPECULAR
-VARYING vec4 v_front_secondary;
-#endif
-#ifdef TWO_SIDE
-VARYING vec4 v_back_primary;
-#ifdef SEPARATE_SPECULAR
-VARYING vec4 v_back_secondary;
-#endif
-#endif
-#endif
-
-#if defined(LIGHTING) && SHADING == SHADING_PHONG
-out vec3 v_eye_position;
-out vec3 v_normal;
-#if NORMALIZE != NORMALIZE_NORMALIZE
-out float v_normal_length;
-#endif
-#endif
-
-#if FOG != FOG_NONE
-out float v_fog_coord;
-#endif
-
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;

@@ -15,12 +15,12 @@ import pytest
 
 from glsl_fixedfunc.analytic import AnalyticRenderer, torus_hits
 from glsl_fixedfunc.errors import SceneError
+from glsl_fixedfunc.materials import BLUE_BACK, GOLD
 from glsl_fixedfunc.scene import (
     Camera,
     Fog,
     Light,
     LightModel,
-    Material,
     Object,
     Output,
     Primitive,
@@ -28,18 +28,6 @@ from glsl_fixedfunc.scene import (
 )
 from glsl_fixedfunc.transforms import rotate, scale, translate
 
-GOLD = Material(
-    ambient=(0.25, 0.20, 0.07, 1.0),
-    diffuse=(0.75, 0.61, 0.23, 1.0),
-    specular=(0.63, 0.56, 0.37, 1.0),
-    shininess=51.0,
-)
-BLUE_BACK = Material(
-    ambient=(0.1, 0.1, 0.2, 1.0),
-    diffuse=(0.2, 0.5, 0.9, 1.0),
-    specular=(0.9, 0.9, 0.9, 1.0),
-    shininess=20.0,
-)
 LIGHTS = (
     Light(position=(1.0, 1.0, 1.0, 0.0)),
     Light(

@@ -13,6 +13,7 @@ pytest.importorskip("OpenGL")
 from glsl_fixedfunc import legacy  # noqa: E402
 from glsl_fixedfunc.errors import ContextError, RenderError  # noqa: E402
 from glsl_fixedfunc.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
+from glsl_fixedfunc.materials import GOLD
 from glsl_fixedfunc.renderer import Image, Renderer  # noqa: E402
 from glsl_fixedfunc.scene import (  # noqa: E402
     Camera,
@@ -39,12 +40,6 @@ QUAD_LIGHT = Light(
     ambient=(0.1, 0.1, 0.1, 1.0),
     diffuse=(0.9, 0.8, 0.7, 1.0),
     specular=(0.5, 0.6, 0.7, 1.0),
-)
-GOLD = Material(
-    ambient=(0.25, 0.20, 0.07, 1.0),
-    diffuse=(0.75, 0.61, 0.23, 1.0),
-    specular=(0.63, 0.56, 0.37, 1.0),
-    shininess=51.0,
 )
 
 

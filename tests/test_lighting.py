@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc import spec
+from glsl_fixedfunc.materials import GOLD
 from glsl_fixedfunc.scene import (
     Camera,
     Fog,
@@ -34,13 +35,6 @@ from glsl_fixedfunc.transforms import rotate, scale, translate, view_matrix
 W = H = 48
 EXTENT = 1.25  # the ortho box half-size; the square spans [-1, 1]
 EYE_Z = 5.0  # the square lies at z_eye = -5
-
-GOLD = Material(
-    ambient=(0.25, 0.20, 0.07, 1.0),
-    diffuse=(0.75, 0.61, 0.23, 1.0),
-    specular=(0.63, 0.56, 0.37, 1.0),
-    shininess=51.0,
-)
 
 
 def square_scene(shading: str = "flat", obj_kw=None, **scene_kw) -> Scene:

@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc.geometry import build_mesh
+from glsl_fixedfunc.materials import BLUE_BACK, GOLD
 from glsl_fixedfunc.reference import ReferenceRenderer, clip_triangles, edge_includes_ties
 from glsl_fixedfunc.scene import (
     Camera,
     Fog,
     Light,
     LightModel,
-    Material,
     Object,
     Output,
     Primitive,
@@ -32,18 +32,6 @@ from glsl_fixedfunc.transforms import rotate, scale, translate
 SIZE = 128
 MODES = ("flat", "gouraud", "phong")
 
-GOLD = Material(
-    ambient=(0.25, 0.20, 0.07, 1.0),
-    diffuse=(0.75, 0.61, 0.23, 1.0),
-    specular=(0.63, 0.56, 0.37, 1.0),
-    shininess=51.0,
-)
-BLUE_BACK = Material(
-    ambient=(0.1, 0.1, 0.2, 1.0),
-    diffuse=(0.2, 0.5, 0.9, 1.0),
-    specular=(0.9, 0.9, 0.9, 1.0),
-    shininess=20.0,
-)
 
 CAMERAS = {
     "perspective": Camera(eye=(0.3, 0.4, 3.2), fovy=45.0, near=0.5, far=20.0),

@@ -18,8 +18,8 @@ from glsl_fixedfunc.auto import (
 )
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.materials import GOLD
 from glsl_fixedfunc.loader import parse_scene
+from glsl_fixedfunc.materials import GOLD
 from glsl_fixedfunc.scene import Light, Object, Output, Primitive, Scene
 
 # curves made up for the rule tests: error falls with subdivision, Phong lowest

@@ -161,7 +161,7 @@ def _scene(data: dict[str, Any], source: str | None, base_dir: str) -> Scene:
     _check_keys(data, TOP_KEYS, "")
     if "format" in data:
         fmt = data["format"]
-        if isinstance(fmt, bool) or not isinstance(fmt, int) or fmt != FORMAT_VERSION:
+        if isinstance(fmt, bool) or not isinstance(fmt, (int, float)) or fmt != FORMAT_VERSION:
             raise SceneError("format", f"{FORMAT_VERSION} (the only format version)", fmt)
     kwargs: dict[str, Any] = {
         name: _build(cls, data[name], name) for name, cls in SECTIONS.items() if name in data

@@ -67,6 +67,7 @@ class GLContext:
     backend: str
     _keep: list = field(default_factory=list, repr=False)
     _release: object = field(default=None, repr=False)
+    _activate: object = field(default=None, repr=False)
 
     @property
     def renderer(self) -> str:
@@ -88,10 +89,11 @@ class GLContext:
         return int(self.ctx.info.get("GL_MAX_SAMPLES", 0) or 0)
 
     def make_current(self) -> None:
-        if self.backend == "egl":
+        if callable(self._activate):
+            self._activate()
+        elif self.backend == "egl":
             self.ctx.__enter__()
-        elif callable(self._release):
-            pass  # OSMesa: one context per process thread, made current at creation
+        # OSMesa: made current at creation, in the thread that owns it
 
     def release(self) -> None:
         try:
@@ -117,6 +119,12 @@ def _create_egl() -> GLContext:
         ctx = moderngl.create_standalone_context(backend="egl", require=330)
     except Exception as e:  # glcontext raises plain Exceptions with EGL codes in them
         text = _name_egl_codes(str(e)) or type(e).__name__
+        try:
+            # moderngl's EGL backend picks an EGL device; Mesa's surfaceless
+            # platform needs none and may still work
+            return create_surfaceless_context()
+        except ContextError as second:
+            text += f"; surfaceless platform: {second.args[0]}"
         diagnosis = egl_diagnose()
         if diagnosis and diagnosis not in text:
             text += f" ({diagnosis})"
@@ -126,6 +134,104 @@ def _create_egl() -> GLContext:
             f"(apt-get install {OSMESA_PACKAGES})"
         ) from None
     return GLContext(ctx, "egl")
+
+
+_EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
+_EGL_NONE = 0x3038
+_EGL_RENDERABLE_TYPE = 0x3040
+_EGL_SURFACE_TYPE = 0x3033
+_EGL_PBUFFER_BIT = 0x0001
+_EGL_OPENGL_BIT = 0x0008
+_EGL_OPENGL_API = 0x30A2
+_EGL_CONTEXT_MAJOR_VERSION = 0x3098
+_EGL_CONTEXT_MINOR_VERSION = 0x30FB
+_EGL_CONTEXT_OPENGL_PROFILE_MASK = 0x30FD
+_EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT = 0x1
+
+
+class _EGLLoader:
+    """moderngl's function loader interface over eglGetProcAddress."""
+
+    def __init__(self, lib: ctypes.CDLL) -> None:
+        self._proc = lib.eglGetProcAddress
+
+    def load_opengl_function(self, name: str) -> int:
+        return self._proc(name.encode()) or 0
+
+    def release(self) -> None:
+        pass
+
+
+def create_surfaceless_context() -> GLContext:
+    """An OpenGL 3.3 core context on EGL's surfaceless platform (Mesa's
+    EGL_MESA_platform_surfaceless), through ctypes: no device, no surface."""
+    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
+    try:
+        lib = ctypes.CDLL(name)
+    except OSError:
+        raise ContextError("libEGL.so.1 cannot be loaded") from None
+    lib.eglGetProcAddress.restype = ctypes.c_void_p
+    lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+    lib.eglGetError.restype = ctypes.c_int
+    lib.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    lib.eglBindAPI.argtypes = [ctypes.c_uint]
+    lib.eglChooseConfig.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                    ctypes.c_int, ctypes.c_void_p]  # fmt: skip
+    lib.eglCreateContext.restype = ctypes.c_void_p
+    lib.eglCreateContext.argtypes = [ctypes.c_void_p] * 4
+    lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
+    lib.eglDestroyContext.argtypes = [ctypes.c_void_p] * 2
+    lib.eglTerminate.argtypes = [ctypes.c_void_p]
+
+    def fail(what: str) -> ContextError:
+        return ContextError(f"{what} failed: {egl_error_name(lib.eglGetError())}")
+
+    addr = lib.eglGetProcAddress(b"eglGetPlatformDisplayEXT")
+    if not addr:
+        raise ContextError("eglGetPlatformDisplayEXT is not available")
+    get_display = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_uint, ctypes.c_void_p,
+                                   ctypes.c_void_p)(addr)  # fmt: skip
+    dpy = get_display(_EGL_PLATFORM_SURFACELESS_MESA, None, None)
+    if not dpy:
+        raise fail("eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)")
+    major, minor = ctypes.c_int(), ctypes.c_int()
+    if not lib.eglInitialize(dpy, ctypes.byref(major), ctypes.byref(minor)):
+        raise fail("eglInitialize")
+    if not lib.eglBindAPI(_EGL_OPENGL_API):
+        raise fail("eglBindAPI(EGL_OPENGL_API)")
+    attrs = (ctypes.c_int * 5)(
+        _EGL_SURFACE_TYPE, _EGL_PBUFFER_BIT, _EGL_RENDERABLE_TYPE, _EGL_OPENGL_BIT, _EGL_NONE
+    )
+    config, count = ctypes.c_void_p(), ctypes.c_int()
+    if not lib.eglChooseConfig(dpy, attrs, ctypes.byref(config), 1, ctypes.byref(count)):
+        raise fail("eglChooseConfig")
+    if count.value < 1:
+        raise ContextError("eglChooseConfig found no OpenGL config")
+    ctx_attrs = (ctypes.c_int * 7)(
+        _EGL_CONTEXT_MAJOR_VERSION, 3,
+        _EGL_CONTEXT_MINOR_VERSION, 3,
+        _EGL_CONTEXT_OPENGL_PROFILE_MASK, _EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+        _EGL_NONE,
+    )  # fmt: skip
+    handle = lib.eglCreateContext(dpy, config, None, ctx_attrs)
+    if not handle:
+        raise fail("eglCreateContext")
+
+    def activate() -> None:
+        if not lib.eglMakeCurrent(dpy, None, None, handle):
+            raise fail("eglMakeCurrent")
+
+    def destroy() -> None:
+        lib.eglMakeCurrent(dpy, None, None, None)
+        lib.eglDestroyContext(dpy, handle)
+
+    try:
+        activate()
+        ctx = _attach(_EGLLoader(lib))
+    except Exception as e:
+        destroy()
+        raise ContextError(f"cannot attach moderngl to the surfaceless context: {e}") from None
+    return GLContext(ctx, "egl", _release=destroy, _activate=activate)
 
 
 def egl_diagnose() -> str | None:

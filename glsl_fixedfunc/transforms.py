@@ -2,7 +2,9 @@
 
 All matrices are numpy float64 arrays in row-major mathematical layout
 (``M @ v`` transforms the column vector ``v``); :func:`gl_float32` gives the
-column-major float32 bytes OpenGL's uniform and ``glLoadMatrixf`` take.
+column-major float32 bytes OpenGL's uniform and ``glLoadMatrixf`` take. The
+GL and GLU builders come from pyrr, whose matrices (for row vectors) are the
+transposes of OpenGL's.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+import pyrr
 
 
 def identity() -> np.ndarray:
@@ -31,62 +34,35 @@ def scale(x: float, y: float, z: float) -> np.ndarray:
 
 def rotate(angle_deg: float, x: float, y: float, z: float) -> np.ndarray:
     """glRotate: ``angle_deg`` degrees counter-clockwise about the axis (x, y, z)."""
-    n = math.sqrt(x * x + y * y + z * z)
+    axis = np.array([x, y, z], dtype=np.float64)
+    n = float(np.linalg.norm(axis))
     if n == 0.0:
         raise ValueError("rotation axis must not be zero")
-    x, y, z = x / n, y / n, z / n
-    a = math.radians(angle_deg)
-    c, s = math.cos(a), math.sin(a)
-    t = 1.0 - c
-    m = np.eye(4)
-    m[:3, :3] = (
-        (x * x * t + c, x * y * t - z * s, x * z * t + y * s),
-        (y * x * t + z * s, y * y * t + c, y * z * t - x * s),
-        (z * x * t - y * s, z * y * t + x * s, z * z * t + c),
-    )
-    return m
+    # pyrr builds matrices for row vectors: its matrix is the transpose of GL's
+    return pyrr.matrix44.create_from_axis_rotation(axis / n, math.radians(angle_deg)).T
 
 
 def look_at(eye: Sequence[float], target: Sequence[float], up: Sequence[float]) -> np.ndarray:
     """gluLookAt: the viewing transform with the eye at the origin looking down -z."""
-    e = np.asarray(eye, dtype=np.float64)
-    f = np.asarray(target, dtype=np.float64) - e
-    f /= np.linalg.norm(f)
-    u = np.asarray(up, dtype=np.float64)
-    s = np.cross(f, u)
-    s /= np.linalg.norm(s)
-    u = np.cross(s, f)
-    m = np.eye(4)
-    m[0, :3] = s
-    m[1, :3] = u
-    m[2, :3] = -f
-    return m @ translate(-e[0], -e[1], -e[2])
+    return pyrr.matrix44.create_look_at(
+        np.asarray(eye, np.float64), np.asarray(target, np.float64), np.asarray(up, np.float64)
+    ).T
 
 
 def perspective(fovy_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
     """gluPerspective."""
-    f = 1.0 / math.tan(math.radians(fovy_deg) / 2.0)
-    m = np.zeros((4, 4))
-    m[0, 0] = f / aspect
-    m[1, 1] = f
-    m[2, 2] = (far + near) / (near - far)
-    m[2, 3] = 2.0 * far * near / (near - far)
-    m[3, 2] = -1.0
-    return m
+    return pyrr.matrix44.create_perspective_projection(
+        fovy_deg, aspect, near, far, dtype=np.float64
+    ).T
 
 
 def ortho(
     left: float, right: float, bottom: float, top: float, near: float, far: float
 ) -> np.ndarray:
     """glOrtho."""
-    m = np.eye(4)
-    m[0, 0] = 2.0 / (right - left)
-    m[1, 1] = 2.0 / (top - bottom)
-    m[2, 2] = -2.0 / (far - near)
-    m[0, 3] = -(right + left) / (right - left)
-    m[1, 3] = -(top + bottom) / (top - bottom)
-    m[2, 3] = -(far + near) / (far - near)
-    return m
+    return pyrr.matrix44.create_orthogonal_projection(
+        left, right, bottom, top, near, far, dtype=np.float64
+    ).T
 
 
 def gl_float32(m: np.ndarray) -> np.ndarray:

@@ -15,8 +15,11 @@ from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.loader import load_scene, parse_scene
 from glsl_fixedfunc.scene import Scene
 
+# derandomize: CI sees the same examples every run (a clean clone has no
+# example database); run with --hypothesis-seed=random to explore further
 FAST = settings(
     max_examples=150,
+    derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
 )
@@ -179,7 +182,9 @@ def valid_scenes(draw):
     return scene
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(
+    max_examples=60, derandomize=True, deadline=None, suppress_health_check=list(HealthCheck)
+)
 @given(data=valid_scenes())
 def test_valid_scenes_render_without_nan(data, renderer):
     scene = parse_scene(data, source="fuzz.toml")

@@ -182,9 +182,7 @@ def valid_scenes(draw):
     return scene
 
 
-@settings(
-    max_examples=60, derandomize=True, deadline=None, suppress_health_check=list(HealthCheck)
-)
+@settings(max_examples=60, derandomize=True, deadline=None, suppress_health_check=list(HealthCheck))
 @given(data=valid_scenes())
 def test_valid_scenes_render_without_nan(data, renderer):
     scene = parse_scene(data, source="fuzz.toml")

@@ -184,6 +184,18 @@ def test_agrees_with_glsl(renderer, reference, name, camera, mode):
     assert within >= 0.999, f"only {within:.4%} of covered pixels within 1 LSB"
 
 
+@pytest.mark.parametrize("camera", list(CAMERAS))
+@pytest.mark.parametrize("name", list(SCENES))
+@pytest.mark.parametrize("mode", ("flat", "gouraud"))
+def test_agrees_with_mesa(oracle, reference, name, camera, mode):
+    """The reference and Mesa's own fixed-function pipeline, independent of each
+    other and of the GLSL path, agree on flat and Gouraud shading."""
+    scene = SCENES[name](CAMERAS[camera]).with_shading(mode)
+    same_coverage, within = agreement(reference.render(scene), oracle.render(scene))
+    assert same_coverage >= 0.999, f"coverage identical on only {same_coverage:.4%}"
+    assert within >= 0.999, f"only {within:.4%} of covered pixels within 1 LSB"
+
+
 def test_near_plane_clipping(renderer, reference):
     """A floor crossing the near plane (clipped) under exp fog, seen from inside."""
     floor = Object(

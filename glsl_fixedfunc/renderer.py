@@ -316,12 +316,12 @@ class Renderer:
         return vao
 
     def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, ...]:
-        """Object ``i``'s Transform, Materials and Products buffers."""
+        """Object ``i``'s buffers for the OBJECT_BLOCKS, in that order."""
         while len(self._object_ubos) <= i:
             self._object_ubos.append(
                 tuple(
-                    self.ctx.buffer(reserve=b.size)
-                    for b in (std140.TRANSFORM, std140.MATERIALS, std140.PRODUCTS)
+                    self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
+                    for name in OBJECT_BLOCKS
                 )
             )
         return self._object_ubos[i]

@@ -389,13 +389,7 @@ class AnalyticRenderer:
             if scene.output.samples
             else ()
         )
-        color_img = color.reshape(height, width, 4)[::-1]
-        depth_img = best.depth.reshape(height, width)[::-1]
-        return Image(
-            spec.to_unorm8(color_img),
-            np.ascontiguousarray(depth_img, dtype=np.float32),
-            np.ascontiguousarray(color_img, dtype=np.float32),
-        )
+        return spec.window_image(color, best.depth, width, height)
 
     @staticmethod
     def _shade(

@@ -846,17 +846,12 @@ def run_bench(
     """Run the sweep (``quick``, or the full one; ``plan`` overrides both) and write
     ``bench.csv``, ``speed_vs_accuracy.png``, ``bench.md`` and ``error_curves.json``
     into ``out_dir`` (made if missing). Returns the rows of ``bench.csv``."""
-    from .errors import OutputError
-    from .output import save_text
+    from .output import make_folder, save_text
 
     if plan is None:
         plan = quick_plan() if quick else full_plan()
     _figure_module()  # fail before the sweep, not after it
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise OutputError(f"{out}: cannot make the folder: {e.strerror or e}") from None
+    out = make_folder(out_dir)
     run = _measure(plan, progress)
     save_text(out / "bench.csv", _csv_text(run.rows))
     write_chart(run.rows, out / "speed_vs_accuracy.png")

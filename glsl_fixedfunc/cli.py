@@ -22,10 +22,6 @@ EXIT_INPUT = 2
 EXIT_CONTEXT = 3
 
 
-class _UsageError(FixedFuncError):
-    pass
-
-
 def _size(text: str) -> tuple[int, int]:
     try:
         w, h = text.lower().split("x")

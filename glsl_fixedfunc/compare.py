@@ -202,10 +202,9 @@ def heatmap(cmp: Comparison, amplify: float = 32.0) -> np.ndarray:
 
 def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
     """ours.png, reference.png, diff.png and report.html in ``out_dir``."""
-    from .output import save_png, save_text
+    from .output import make_folder, save_png, save_text
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folder(out_dir)
     save_png(out / "ours.png", cmp.ours.color)
     save_png(out / "reference.png", cmp.reference.color)
     save_png(out / "diff.png", heatmap(cmp))

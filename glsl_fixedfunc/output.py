@@ -34,6 +34,20 @@ def check_writable(path: str | os.PathLike) -> Path:
     return p
 
 
+def make_folder(path: str | os.PathLike) -> Path:
+    """The folder ``path``, made (with its parents) where missing."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OutputError(f"{p}: expected a folder, got a file")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"{p}: cannot make the folder: {e.strerror or e}") from None
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise OutputError(f"{p}: the folder is not writable")
+    return p
+
+
 def write_atomic(path: str | os.PathLike, write: Callable[[io.BufferedWriter], None]) -> None:
     """Call ``write(f)`` on a temporary file beside ``path``, then move it into place."""
     p = check_writable(path)

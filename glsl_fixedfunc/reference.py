@@ -495,14 +495,7 @@ class ReferenceRenderer:
             if scene.output.samples
             else ()
         )
-        # rows: window y = 0 at the bottom, image row 0 at the top
-        color_img = color.reshape(height, width, 4)[::-1]
-        depth = frags.depth.reshape(height, width)[::-1]
-        return Image(
-            spec.to_unorm8(color_img),
-            np.ascontiguousarray(depth, dtype=np.float32),
-            np.ascontiguousarray(color_img, dtype=np.float32),
-        )
+        return spec.window_image(color, frags.depth, width, height)
 
     def close(self) -> None:
         """Nothing to release."""

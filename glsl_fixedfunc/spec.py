@@ -156,3 +156,19 @@ def apply_fog(fog: Fog | None, rgba: np.ndarray, z: np.ndarray) -> np.ndarray:
 def to_unorm8(rgba: np.ndarray) -> np.ndarray:
     """Float color to 8-bit as GL converts to a fixed-point buffer (section 2.14.9)."""
     return np.floor(np.clip(rgba, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+
+def window_image(color: np.ndarray, depth: np.ndarray, width: int, height: int):  # noqa: ANN201
+    """A software renderer's result as a :class:`~glsl_fixedfunc.renderer.Image`:
+    ``color`` (width * height, 4) float RGBA and ``depth`` (width * height,) in
+    window order (row 0 at the bottom), quantized as GL writes an 8-bit buffer and
+    flipped so that row 0 is the top."""
+    from .renderer import Image
+
+    color_img = np.asarray(color).reshape(height, width, 4)[::-1]
+    depth_img = np.asarray(depth).reshape(height, width)[::-1]
+    return Image(
+        to_unorm8(color_img),
+        np.ascontiguousarray(depth_img, dtype=np.float32),
+        np.ascontiguousarray(color_img, dtype=np.float32),
+    )

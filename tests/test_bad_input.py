@@ -113,3 +113,21 @@ def test_unwritable_output_from_the_api(tmp_path, renderer):
         image.save(tmp_path / "missing" / "x.png")
     with pytest.raises(OutputError, match="expected a file path, got a directory"):
         image.save(tmp_path)
+
+
+def test_report_folder_errors(tmp_path):
+    from glsl_fixedfunc.errors import OutputError
+    from glsl_fixedfunc.output import make_folder
+
+    assert make_folder(tmp_path / "a" / "b").is_dir()  # parents made
+    blocker = tmp_path / "file"
+    blocker.write_text("keep")
+    with pytest.raises(OutputError, match="expected a folder, got a file"):
+        make_folder(blocker)
+    res = subprocess.run(
+        [sys.executable, "-m", "glsl_fixedfunc", "bench", "--quick", "--out", str(blocker)],
+        capture_output=True, text=True, cwd=ROOT,
+    )  # fmt: skip
+    assert res.returncode == 2
+    assert res.stderr.strip() == f"glsl-fixedfunc: error: {blocker}: expected a folder, got a file"
+    assert blocker.read_text() == "keep"

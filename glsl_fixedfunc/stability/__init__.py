@@ -40,7 +40,6 @@ import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -214,8 +213,7 @@ def run(
     """All five measurements; writes ``report.json`` and (with ``charts``) the three
     charts into ``out_dir`` (made if missing). Returns the report."""
     from ..analytic import AnalyticRenderer
-    from ..errors import OutputError
-    from ..output import save_text
+    from ..output import make_folder, save_text
     from ..reference import ReferenceRenderer
     from ..renderer import Renderer
 
@@ -223,11 +221,7 @@ def run(
         plan = QUICK if quick else FULL
     if charts:
         _figure_class()  # fail before the measurements, not after them
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise OutputError(f"{out}: cannot make the folder: {e.strerror or e}") from None
+    out = make_folder(out_dir)
     report: dict[str, Any] = {}
     notes: list[str] = []
     timings: dict[str, float] = {}

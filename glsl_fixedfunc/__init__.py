@@ -48,10 +48,14 @@ __all__ = [
 
 def __getattr__(name: str):
     # The renderer and the loader pull in moderngl and trimesh; load them on first use.
-    if name in ("Renderer", "Image"):
-        from . import renderer
+    if name == "Renderer":
+        from .renderer import Renderer
 
-        return getattr(renderer, name)
+        return Renderer
+    if name == "Image":
+        from .image import Image
+
+        return Image
     if name == "load_scene":
         from .loader import load_scene
 

@@ -23,7 +23,7 @@ from .auto import resolve as resolve_auto
 from .context import GLContext, create_context
 from .errors import RenderError, SceneError
 from .geometry import Mesh, build_mesh
-from .output import save_npy, save_png
+from .image import Image
 from .scene import Scene
 from .shader_key import ShaderKey
 from .shaders import SOURCE_NUMBERS, assemble
@@ -31,33 +31,6 @@ from .transforms import projection_matrix, view_matrix
 
 OBJECT_BLOCKS = ("Transform", "Materials", "Products")
 """The uniform blocks written per object (the others once per frame)."""
-
-
-@dataclass(frozen=True, eq=False)
-class Image:
-    """A rendered image: ``color`` (H, W, 4) uint8 RGBA and ``depth`` (H, W) float32
-    window depth in [0, 1], row 0 at the top; ``float_color`` (H, W, 4) float32
-    where a float render target was asked for."""
-
-    color: np.ndarray
-    depth: np.ndarray
-    float_color: np.ndarray | None = None
-
-    @property
-    def size(self) -> tuple[int, int]:
-        return (int(self.color.shape[1]), int(self.color.shape[0]))
-
-    def save(self, path: str | os.PathLike) -> None:
-        """Write the color as a PNG, atomically."""
-        save_png(path, self.color)
-
-    def save_depth(self, path: str | os.PathLike) -> None:
-        save_npy(path, self.depth)
-
-    def save_float(self, path: str | os.PathLike) -> None:
-        if self.float_color is None:
-            raise ValueError("this image was rendered without a float target")
-        save_npy(path, self.float_color)
 
 
 @dataclass

@@ -28,7 +28,7 @@ def renderer():
 
 @pytest.fixture(scope="session")
 def oracle():
-    from glsl_fixedfunc.legacy import LegacyRenderer
+    from glsl_fixedfunc.verify.legacy import LegacyRenderer
 
     o = LegacyRenderer()
     yield o

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from glsl_fixedfunc.compare import compare, figures
-from glsl_fixedfunc.feature_matrix import ATTENUATED, SPOT, base_scene, configurations
 from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.verify.compare import compare, figures
+from glsl_fixedfunc.verify.feature_matrix import ATTENUATED, SPOT, base_scene, configurations
 
 SCENES = sorted((Path(__file__).resolve().parent.parent / "scenes").glob("*.toml"))
 CONFIGS = dict(configurations())

@@ -13,7 +13,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.analytic import AnalyticRenderer, torus_hits
 from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.materials import BLUE_BACK, GOLD
 from glsl_fixedfunc.scene import (
@@ -27,6 +26,7 @@ from glsl_fixedfunc.scene import (
     Scene,
 )
 from glsl_fixedfunc.transforms import rotate, scale, translate
+from glsl_fixedfunc.verify.analytic import AnalyticRenderer, torus_hits
 
 LIGHTS = (
     Light(position=(1.0, 1.0, 1.0, 0.0)),

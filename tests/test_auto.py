@@ -7,7 +7,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.analytic import AnalyticRenderer
 from glsl_fixedfunc.auto import (
     CurvePoint,
     choose_mode,
@@ -21,6 +20,7 @@ from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.loader import parse_scene
 from glsl_fixedfunc.materials import GOLD
 from glsl_fixedfunc.scene import Light, Object, Output, Primitive, Scene
+from glsl_fixedfunc.verify.analytic import AnalyticRenderer
 
 # curves made up for the rule tests: error falls with subdivision, Phong lowest
 CURVES = parse_curves(

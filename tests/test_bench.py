@@ -11,7 +11,7 @@ import sys
 import pytest
 from PIL import Image
 
-from glsl_fixedfunc import bench
+from glsl_fixedfunc.tools import bench
 
 RATIO_NAMES = (
     "Gouraud / legacy frame time",

@@ -9,8 +9,8 @@ import numpy as np
 from PIL import Image
 
 from glsl_fixedfunc.cli import main
-from glsl_fixedfunc.compare import figures
-from glsl_fixedfunc.renderer import Image as RImage
+from glsl_fixedfunc.image import Image as RImage
+from glsl_fixedfunc.verify.compare import figures
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -10,11 +10,10 @@ import pytest
 
 pytest.importorskip("OpenGL")
 
-from glsl_fixedfunc import legacy  # noqa: E402
 from glsl_fixedfunc.errors import ContextError, RenderError  # noqa: E402
-from glsl_fixedfunc.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
+from glsl_fixedfunc.image import Image  # noqa: E402
 from glsl_fixedfunc.materials import GOLD
-from glsl_fixedfunc.renderer import Image, Renderer  # noqa: E402
+from glsl_fixedfunc.renderer import Renderer  # noqa: E402
 from glsl_fixedfunc.scene import (  # noqa: E402
     Camera,
     Light,
@@ -25,6 +24,8 @@ from glsl_fixedfunc.scene import (  # noqa: E402
     Primitive,
     Scene,
 )
+from glsl_fixedfunc.verify import legacy  # noqa: E402
+from glsl_fixedfunc.verify.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
 
 BACKGROUND = (0.1, 0.2, 0.3, 1.0)
 

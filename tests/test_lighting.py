@@ -17,7 +17,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import spec
 from glsl_fixedfunc.materials import GOLD
 from glsl_fixedfunc.scene import (
     Camera,
@@ -31,6 +30,7 @@ from glsl_fixedfunc.scene import (
     Scene,
 )
 from glsl_fixedfunc.transforms import rotate, scale, translate, view_matrix
+from glsl_fixedfunc.verify import spec
 
 W = H = 48
 EXTENT = 1.25  # the ortho box half-size; the square spans [-1, 1]

@@ -10,7 +10,7 @@ import pytest
 
 from glsl_fixedfunc.errors import RenderError
 from glsl_fixedfunc.renderer import Renderer
-from glsl_fixedfunc.soak import create_close_cycles, mixed_scenes, render_loop, worker_renders
+from glsl_fixedfunc.tools.soak import create_close_cycles, mixed_scenes, render_loop, worker_renders
 
 
 def test_many_renders_do_not_grow_memory():

@@ -16,7 +16,6 @@ import pytest
 
 from glsl_fixedfunc.geometry import build_mesh
 from glsl_fixedfunc.materials import BLUE_BACK, GOLD
-from glsl_fixedfunc.reference import ReferenceRenderer, clip_triangles, edge_includes_ties
 from glsl_fixedfunc.scene import (
     Camera,
     Fog,
@@ -28,6 +27,7 @@ from glsl_fixedfunc.scene import (
     Scene,
 )
 from glsl_fixedfunc.transforms import rotate, scale, translate
+from glsl_fixedfunc.verify.reference import ReferenceRenderer, clip_triangles, edge_includes_ties
 
 SIZE = 128
 MODES = ("flat", "gouraud", "phong")

@@ -1,4 +1,4 @@
-"""Stability where the shading methods fail (glsl_fixedfunc.stability).
+"""Stability where the shading methods fail (glsl_fixedfunc.tools.stability).
 
 Each measurement of ``glsl-fixedfunc stability`` with small parameters, and the
 bounds its figures must keep: lost highlights, temporal stability, unnormalized
@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import stability
-from glsl_fixedfunc.analytic import AnalyticRenderer
 from glsl_fixedfunc.cli import build_parser, main
-from glsl_fixedfunc.reference import ReferenceRenderer
+from glsl_fixedfunc.tools import stability
+from glsl_fixedfunc.verify.analytic import AnalyticRenderer
+from glsl_fixedfunc.verify.reference import ReferenceRenderer
 
 with tempfile.TemporaryDirectory() as _d:
     EDGE_CASES = [c.name for c in stability.edge_cases(Path(_d))]

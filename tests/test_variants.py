@@ -120,8 +120,8 @@ def test_programs_are_cached_by_key():
 def test_uber_shader_draws_the_same_images():
     """The uber-shader (every feature a runtime branch) and the specialized
     programs agree on every configuration of the feature matrix, in every mode."""
-    from glsl_fixedfunc.compare import figures
-    from glsl_fixedfunc.feature_matrix import configurations
+    from glsl_fixedfunc.verify.compare import figures
+    from glsl_fixedfunc.verify.feature_matrix import configurations
 
     with Renderer() as special, Renderer(uber=True) as uber:
         for name, s in configurations(48):

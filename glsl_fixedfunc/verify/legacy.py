@@ -5,7 +5,7 @@ an OpenGL 2.1 program would: ``glMatrixMode``/``glLoadMatrixf``, ``glLight``,
 ``glLightModel``, ``glMaterial``, ``glColorMaterial``, ``glShadeModel``,
 ``glFog`` and client-side vertex arrays, in a compatibility-profile context of
 its own (EGL, Mesa's llvmpipe on a machine without a GPU). The result is an
-:class:`~glsl_fixedfunc.renderer.Image` of the same kind the GLSL
+:class:`~glsl_fixedfunc.image.Image` of the same kind the GLSL
 :class:`~glsl_fixedfunc.renderer.Renderer` returns, so that the two can be
 compared pixel by pixel.
 
@@ -33,13 +33,13 @@ from typing import Any
 
 import numpy as np
 
-from .auto import resolve as resolve_auto
-from .context import egl_error_name
-from .errors import ContextError, RenderError, SceneError
-from .geometry import build_mesh
-from .renderer import Image
-from .scene import MAX_LIGHTS, Light, Material, Object, Scene
-from .transforms import gl_float32, model_matrix, projection_matrix, view_matrix
+from ..auto import resolve as resolve_auto
+from ..context import egl_error_name
+from ..errors import ContextError, RenderError, SceneError
+from ..geometry import build_mesh
+from ..image import Image
+from ..scene import MAX_LIGHTS, Light, Material, Object, Scene
+from ..transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 
 # PyOpenGL picks its platform once, when OpenGL is first imported.
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
@@ -69,7 +69,7 @@ PHONG_NOTE = "phong has no fixed-function equivalent: drawn with Gouraud shading
 
 @dataclass(frozen=True, eq=False)
 class LegacyImage(Image):
-    """An :class:`~glsl_fixedfunc.renderer.Image` from the oracle, with ``notes``:
+    """An :class:`~glsl_fixedfunc.image.Image` from the oracle, with ``notes``:
     where the fixed-function pipeline could not draw the scene as asked (one line
     per object drawn otherwise, e.g. Phong shading drawn as Gouraud)."""
 

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ..scene import (
+from ...scene import (
     Light,
     Material,
     Object,
@@ -18,7 +18,7 @@ from ..scene import (
     Primitive,
     Scene,
 )
-from ..transforms import rotate
+from ...transforms import rotate
 from .common import CONTINUITY_MATERIAL, MODES, _covered, _finite, _rgb, _unit
 
 CONTINUITY_POINT = (1.5, 2.0, 3.0)

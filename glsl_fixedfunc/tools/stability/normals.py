@@ -8,14 +8,14 @@ from typing import Any
 
 import numpy as np
 
-from ..scene import (
+from ...scene import (
     Light,
     Object,
     Output,
     Primitive,
     Scene,
 )
-from ..transforms import scale
+from ...transforms import scale
 from .common import (
     DIFFUSE_ONLY,
     FIXED_MODES,

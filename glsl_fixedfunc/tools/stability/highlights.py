@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from ..geometry import build_mesh, primitive_triangles
-from ..scene import (
+from ...geometry import build_mesh, primitive_triangles
+from ...scene import (
     Light,
     Material,
     Object,

@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import FixedFuncError
-from ..geometry import build_mesh
-from ..scene import (
+from ...errors import FixedFuncError
+from ...geometry import build_mesh
+from ...scene import (
     Camera,
     Fog,
     Light,
@@ -25,7 +25,7 @@ from ..scene import (
     Primitive,
     Scene,
 )
-from ..transforms import scale, translate
+from ...transforms import scale, translate
 from .common import (
     FIXED_MODES,
     MODES,

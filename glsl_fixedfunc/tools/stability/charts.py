@@ -18,7 +18,7 @@ def _figure_class() -> Any:
     try:
         from matplotlib.figure import Figure
     except ImportError:
-        from ..errors import OutputError
+        from ...errors import OutputError
 
         raise OutputError(
             "the stability charts need matplotlib: pip install 'glsl-fixedfunc[charts]'"
@@ -32,7 +32,7 @@ COLORS = {"flat": "tab:blue", "gouraud": "tab:orange", "phong": "tab:green", "tr
 def _save(fig: Any, path: Path) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from ..output import write_atomic
+    from ...output import write_atomic
 
     FigureCanvasAgg(fig)
     fig.tight_layout()

@@ -31,8 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .renderer import Image, Renderer
-from .scene import Scene
+from ..image import Image
+from ..renderer import Renderer
+from ..scene import Scene
 
 AGAINST = ("legacy", "reference", "analytic")
 
@@ -202,7 +203,7 @@ def heatmap(cmp: Comparison, amplify: float = 32.0) -> np.ndarray:
 
 def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
     """ours.png, reference.png, diff.png and report.html in ``out_dir``."""
-    from .output import make_folder, save_png, save_text
+    from ..output import make_folder, save_png, save_text
 
     out = make_folder(out_dir)
     save_png(out / "ours.png", cmp.ours.color)
@@ -263,13 +264,13 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
 
 
 def _size_arg(text: str) -> tuple[int, int]:
-    from .cli import _size
+    from ..cli import _size
 
     return _size(text)
 
 
 def _cmd_compare(args) -> int:  # noqa: ANN001
-    from .loader import load_scene
+    from ..loader import load_scene
 
     scene = load_scene(args.scene)
     if args.size:
@@ -289,7 +290,7 @@ def _cmd_compare(args) -> int:  # noqa: ANN001
 
 
 def _check_dir(path: str) -> None:
-    from .errors import OutputError
+    from ..errors import OutputError
 
     p = Path(path)
     if p.exists() and not p.is_dir():

@@ -4,7 +4,7 @@
 same vertex arrays as the GPU path (:func:`~glsl_fixedfunc.geometry.build_mesh`)
 but shares none of its code below the scene model: the vertex transform,
 clipping, rasterization, interpolation, depth test and fragment arithmetic are
-numpy float64 here, and the lighting is :mod:`glsl_fixedfunc.spec`. Section
+numpy float64 here, and the lighting is :mod:`glsl_fixedfunc.verify.spec`. Section
 numbers are those of the OpenGL 2.1 specification.
 
 The pipeline, per object in scene order:
@@ -42,11 +42,11 @@ The pipeline, per object in scene order:
    (per-vertex primary and secondary colors clamped to [0, 1], section 2.14.6),
    Phong eye positions, normals and normal lengths, and the fog coordinate
    ``|z_eye|``. Flat shading takes every color from the triangle's last vertex
-   (table 2.12). Colors are lit by :func:`glsl_fixedfunc.spec.light_equation`,
+   (table 2.12). Colors are lit by :func:`glsl_fixedfunc.verify.spec.light_equation`,
    per vertex (flat, Gouraud) or per fragment (Phong); unlit objects are drawn in
    ``obj.color``. Then the color sum (section 3.9), fog (section 3.10,
-   :func:`~glsl_fixedfunc.spec.apply_fog`), the final clamp and
-   :func:`~glsl_fixedfunc.spec.to_unorm8`.
+   :func:`~glsl_fixedfunc.verify.spec.apply_fog`), the final clamp and
+   :func:`~glsl_fixedfunc.verify.spec.to_unorm8`.
 
 Multisampling is not simulated: every scene is rasterized with one sample per
 pixel at the pixel center, whatever ``output.samples`` says, so a comparison
@@ -65,12 +65,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..auto import resolve as resolve_auto
+from ..geometry import Mesh, build_mesh
+from ..image import Image
+from ..scene import Object, Scene
+from ..transforms import model_matrix, projection_matrix, view_matrix
 from . import spec
-from .auto import resolve as resolve_auto
-from .geometry import Mesh, build_mesh
-from .renderer import Image
-from .scene import Object, Scene
-from .transforms import model_matrix, projection_matrix, view_matrix
 
 SUBPIXEL_BITS = 8
 """Fractional bits window x and y are snapped to (llvmpipe's FIXED_ORDER)."""
@@ -451,7 +451,7 @@ def _shade(
 class ReferenceRenderer:
     """Renders scenes in float64 numpy, independently of GL (see the module docstring).
 
-    ``render(scene)`` returns a :class:`~glsl_fixedfunc.renderer.Image` with
+    ``render(scene)`` returns a :class:`~glsl_fixedfunc.image.Image` with
     ``float_color`` filled in. Single-sampled: ``output.samples`` is ignored.
     Usable as a context manager; :meth:`close` releases nothing.
     """

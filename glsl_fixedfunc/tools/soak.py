@@ -1,5 +1,5 @@
 """Long runs: many renders in one process, many Renderer lifetimes, renders in
-worker processes. ``python -m glsl_fixedfunc.soak`` runs the full version
+worker processes. ``python -m glsl_fixedfunc.tools.soak`` runs the full version
 (10,000 renders); the test suite runs a short one.
 
 The rule for threads: a Renderer belongs to the thread that created it (its
@@ -16,7 +16,7 @@ import multiprocessing as mp
 import time
 from dataclasses import dataclass, replace
 
-from .scene import Fog, Light, LightModel, Material, Object, Output, Primitive, Scene
+from ..scene import Fog, Light, LightModel, Material, Object, Output, Primitive, Scene
 
 
 def rss_bytes() -> int:
@@ -74,7 +74,7 @@ class LoopReport:
 def render_loop(renders: int, warmup: int = 200, backend: str = "egl") -> LoopReport:
     """``renders`` renders of mixed scenes and sizes in one Renderer; RSS after the
     warm-up and at the end."""
-    from .renderer import Renderer
+    from ..renderer import Renderer
 
     scenes = mixed_scenes()
     with Renderer(backend) as r:
@@ -95,7 +95,7 @@ def render_loop(renders: int, warmup: int = 200, backend: str = "egl") -> LoopRe
 def create_close_cycles(cycles: int, backend: str = "egl") -> tuple[int, int]:
     """Create, render with and close a Renderer ``cycles`` times; (RSS after the
     first few, RSS at the end)."""
-    from .renderer import Renderer
+    from ..renderer import Renderer
 
     scene = mixed_scenes()[0]
     first = 0
@@ -113,7 +113,7 @@ def _worker(job: tuple[int, int]) -> tuple[int, int, int]:
     """In a spawned process: its own Renderer, a few renders; returns a checksum."""
     import os
 
-    from .renderer import Renderer
+    from ..renderer import Renderer
 
     index, renders = job
     scenes = mixed_scenes()
@@ -132,7 +132,7 @@ def worker_renders(workers: int = 2, jobs: int = 4, renders: int = 5) -> list[tu
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m glsl_fixedfunc.soak", description=__doc__)
+    p = argparse.ArgumentParser(prog="python -m glsl_fixedfunc.tools.soak", description=__doc__)
     p.add_argument("--renders", type=int, default=10_000)
     p.add_argument("--cycles", type=int, default=100)
     p.add_argument("--workers", type=int, default=2)

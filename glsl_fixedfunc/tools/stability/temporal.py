@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..scene import (
+from ...scene import (
     Light,
     Material,
     Object,
@@ -15,7 +15,7 @@ from ..scene import (
     Primitive,
     Scene,
 )
-from ..transforms import rotate
+from ...transforms import rotate
 from .common import MODES, SHINY, _m, _rgb, _unit
 
 TEMPORAL_LIGHT = (0.3, 0.5, 1.0)

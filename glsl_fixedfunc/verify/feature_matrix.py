@@ -9,8 +9,8 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from dataclasses import replace
 
-from .materials import GOLD, JADE
-from .scene import (
+from ..materials import GOLD, JADE
+from ..scene import (
     Camera,
     Fog,
     Light,
@@ -21,7 +21,7 @@ from .scene import (
     Primitive,
     Scene,
 )
-from .transforms import rotate, scale, translate
+from ..transforms import rotate, scale, translate
 
 JADE_BACK = JADE
 

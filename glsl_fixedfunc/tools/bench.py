@@ -17,12 +17,12 @@ For each point the bench measures
   ``MESA_SHADER_CACHE_DISABLE=true`` (unless it is set) so that the compile is
   a cold one;
 - ``legacy_ms``: the same scene through Mesa's fixed-function pipeline
-  (:class:`~glsl_fixedfunc.legacy.LegacyRenderer`), warm median likewise. It has
+  (:class:`~glsl_fixedfunc.verify.legacy.LegacyRenderer`), warm median likewise. It has
   no Phong shading: Phong rows carry the legacy time of Gouraud shading;
 - ``uber_ms``: the same scene through ``Renderer(uber=True)``, one program per
   shading mode with every lighting feature as a runtime branch, warm median;
 - ``err_mean_lsb`` / ``err_p99_lsb``: the error of the float render against the
-  analytic truth (:class:`~glsl_fixedfunc.analytic.AnalyticRenderer`, exact
+  analytic truth (:class:`~glsl_fixedfunc.verify.analytic.AnalyticRenderer`, exact
   ray-cast sphere) over the pixels both cover: the mean absolute difference of
   the RGB channels and the 99th percentile of each pixel's largest channel
   difference, in 8-bit steps (LSB, 1/255);
@@ -53,9 +53,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import FixedFuncError
-from .materials import GOLD
-from .scene import Camera, Light, Object, Output, Primitive, Scene
+from ..errors import FixedFuncError
+from ..materials import GOLD
+from ..scene import Camera, Light, Object, Output, Primitive, Scene
 
 MODES = ("flat", "gouraud", "phong")
 LIGHT_SETUPS = ("1 directional", "8 mixed")
@@ -319,14 +319,14 @@ class _Run:
 
 
 def _measure(plan: Plan, progress: bool) -> _Run:
-    from .geometry import build_mesh
-    from .renderer import Renderer
+    from ..geometry import build_mesh
+    from ..renderer import Renderer
 
     try:
-        from .analytic import AnalyticRenderer
+        from ..verify.analytic import AnalyticRenderer
     except ImportError as e:
         raise BenchError(
-            f"the bench needs the analytic ground truth (glsl_fixedfunc.analytic): {e}"
+            f"the bench needs the analytic ground truth (glsl_fixedfunc.verify.analytic): {e}"
         ) from None
 
     started = time.perf_counter()
@@ -345,7 +345,7 @@ def _measure(plan: Plan, progress: bool) -> _Run:
         except TypeError:
             notes.append("uber_ms is empty: this Renderer has no `uber` keyword yet.")
         try:
-            from .legacy import LegacyRenderer
+            from ..verify.legacy import LegacyRenderer
 
             legacy = LegacyRenderer()
         except FixedFuncError as e:
@@ -754,7 +754,7 @@ def write_chart(rows: list[dict[str, Any]], path: str | os.PathLike) -> None:
     """``speed_vs_accuracy.png``: warm frame time against error (p99 and mean, log
     axes), a curve per shading mode over tessellation at :func:`chart_setup`'s
     resolution and lights, the Pareto front marked."""
-    from .output import write_atomic
+    from ..output import write_atomic
 
     Figure = _figure_module()
     from matplotlib.ticker import FuncFormatter
@@ -846,7 +846,7 @@ def run_bench(
     """Run the sweep (``quick``, or the full one; ``plan`` overrides both) and write
     ``bench.csv``, ``speed_vs_accuracy.png``, ``bench.md`` and ``error_curves.json``
     into ``out_dir`` (made if missing). Returns the rows of ``bench.csv``."""
-    from .output import make_folder, save_text
+    from ..output import make_folder, save_text
 
     if plan is None:
         plan = quick_plan() if quick else full_plan()

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..scene import (
+from ...scene import (
     Material,
 )
 

@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import FixedFuncError
+from ...errors import FixedFuncError
 from .charts import COLORS, _figure_class, write_charts
 from .common import (
     CONTINUITY_MATERIAL,
@@ -212,10 +212,10 @@ def run(
 ) -> dict[str, Any]:
     """All five measurements; writes ``report.json`` and (with ``charts``) the three
     charts into ``out_dir`` (made if missing). Returns the report."""
-    from ..analytic import AnalyticRenderer
-    from ..output import make_folder, save_text
-    from ..reference import ReferenceRenderer
-    from ..renderer import Renderer
+    from ...output import make_folder, save_text
+    from ...renderer import Renderer
+    from ...verify.analytic import AnalyticRenderer
+    from ...verify.reference import ReferenceRenderer
 
     if plan is None:
         plan = QUICK if quick else FULL
@@ -299,7 +299,7 @@ def run(
 
 def _oracle(notes: list[str]) -> Any:
     try:
-        from ..legacy import LegacyRenderer
+        from ...verify.legacy import LegacyRenderer
 
         return LegacyRenderer()
     except FixedFuncError as e:

@@ -11,8 +11,8 @@ from .feature_matrix import configurations
 
 
 def agreement_table(size: int = 96) -> str:
+    from ..renderer import Renderer
     from .legacy import LegacyRenderer
-    from .renderer import Renderer
 
     rows = [
         "| configuration | flat: max LSB | flat: > 1 LSB | Gouraud: max LSB | Gouraud: > 1 LSB "
@@ -48,7 +48,7 @@ def add_cli(sub) -> None:  # noqa: ANN001
 
 
 def _cmd(args) -> int:  # noqa: ANN001
-    from .output import check_writable, save_text
+    from ..output import check_writable, save_text
 
     if args.out:
         check_writable(args.out)

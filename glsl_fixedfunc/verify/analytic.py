@@ -22,10 +22,10 @@ from the eye-space hit point as the projection maps it.
 
 Each hit is lit like a vertex of an infinitely fine mesh: the exact unit
 object-space normal (outward; +z for the plane) goes to eye space through
-:func:`glsl_fixedfunc.spec.eye_normals`, so GL_NORMALIZE, GL_RESCALE_NORMAL or
+:func:`glsl_fixedfunc.verify.spec.eye_normals`, so GL_NORMALIZE, GL_RESCALE_NORMAL or
 neither act on it exactly as on a vertex normal (a scaling modelview without
 normalization leaves the same non-unit normals), and the color is
-:func:`glsl_fixedfunc.spec.light_equation` at the eye-space hit point (section
+:func:`glsl_fixedfunc.verify.spec.light_equation` at the eye-space hit point (section
 2.14.1), primary and secondary colors clamped (section 2.14.6) and summed
 (section 3.9), fogged with the fog coordinate ``|z_eye|`` (section 3.10),
 clamped and quantized. Unlit objects take ``obj.color``.
@@ -51,12 +51,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..auto import resolve as resolve_auto
+from ..errors import SceneError
+from ..image import Image
+from ..scene import Object, Scene
+from ..transforms import model_matrix, projection_matrix, view_matrix
 from . import spec
-from .auto import resolve as resolve_auto
-from .errors import SceneError
-from .renderer import Image
-from .scene import Object, Scene
-from .transforms import model_matrix, projection_matrix, view_matrix
 
 EXACT_KINDS = ("icosphere", "uv_sphere", "plane", "torus", "cylinder")
 """Primitive kinds with an exact surface."""
@@ -335,7 +335,7 @@ def _nearest_hits(
 class AnalyticRenderer:
     """Ray-casts the exact surfaces of a scene's primitives (see the module docstring).
 
-    ``render(scene)`` returns a :class:`~glsl_fixedfunc.renderer.Image` with
+    ``render(scene)`` returns a :class:`~glsl_fixedfunc.image.Image` with
     ``float_color`` filled in; it raises SceneError for an object without an exact
     surface. Usable as a context manager; :meth:`close` releases nothing.
     """

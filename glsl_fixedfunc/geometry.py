@@ -25,7 +25,7 @@ logging.getLogger("trimesh").setLevel(logging.ERROR)
 
 
 @dataclass(frozen=True, eq=False)
-class Mesh:
+class VertexArrays:
     """Vertex arrays ready to draw: float32 positions and normals (N, 3) and
     uint32 triangle indices (F, 3), counter-clockwise as stored."""
 
@@ -161,18 +161,40 @@ def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
         raise MeshError(
             "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
         ) from None
+    return triangles_from_trimesh(m, path, path)
+
+
+def triangles_from_trimesh(m: object, what: str, path: str | None = None) -> Triangles:
+    """The triangles of a loaded or in-memory ``trimesh.Trimesh``, as stored.
+
+    The one conversion for mesh files and meshes given in memory, so that both
+    draw the same. ``what`` names the mesh in errors (its file, or a description
+    of the object given); ``path`` is the file, for the normals it stores.
+    """
     vertices = np.asarray(getattr(m, "vertices", np.zeros((0, 3))), np.float64)
     faces = np.asarray(getattr(m, "faces", np.zeros((0, 3))), np.int64)
-    if vertices.ndim != 2 or faces.ndim != 2 or len(faces) == 0:
-        raise MeshError("mesh", "a mesh with at least one triangle", path)
+    check_triangles(vertices, faces, what)
+    return Triangles(vertices, faces, None, m, path)
+
+
+def check_triangles(vertices: np.ndarray, faces: np.ndarray, what: str) -> None:
+    """Raise MeshError unless ``vertices`` (V, 3) and ``faces`` (F >= 1, 3) make
+    finite triangles whose indices name existing vertices."""
+    if (
+        vertices.ndim != 2
+        or faces.ndim != 2
+        or len(faces) == 0
+        or vertices.shape[1] != 3
+        or faces.shape[1] != 3
+    ):
+        raise MeshError("mesh", "a mesh with at least one triangle", what)
     if not np.isfinite(vertices).all():
         bad = int(np.argwhere(~np.isfinite(vertices).all(axis=1))[0][0])
         raise MeshError(
-            "mesh", "finite vertex coordinates", path, detail=f"vertex {bad} is NaN or infinite"
+            "mesh", "finite vertex coordinates", what, detail=f"vertex {bad} is NaN or infinite"
         )
     if faces.min() < 0 or faces.max() >= len(vertices):
-        raise MeshError("mesh", "faces that index existing vertices", path)
-    return Triangles(vertices, faces, None, m, path)
+        raise MeshError("mesh", "faces that index existing vertices", what)
 
 
 def face_unit_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -204,16 +226,16 @@ def object_triangles(obj: Object) -> Triangles:
     return load_mesh_file(obj.mesh)
 
 
-def build_mesh(obj: Object, shading: str) -> Mesh:
+def build_mesh(obj: Object, shading: str) -> VertexArrays:
     """The vertex arrays an object is drawn with, for its effective shading mode."""
     tri = object_triangles(obj)
     return _build(tri, obj.normal_source(shading))
 
 
-_mesh_cache: dict[tuple[int, str], tuple[Triangles, Mesh]] = {}
+_mesh_cache: dict[tuple[int, str], tuple[Triangles, VertexArrays]] = {}
 
 
-def _build(tri: Triangles, source: str) -> Mesh:
+def _build(tri: Triangles, source: str) -> VertexArrays:
     key = (id(tri), source)
     hit = _mesh_cache.get(key)
     if hit is not None and hit[0] is tri:
@@ -231,7 +253,7 @@ def _build(tri: Triangles, source: str) -> Mesh:
             normals = smooth_normals(vertices, faces)
         positions = vertices
         indices = faces.astype(np.uint32)
-    mesh = Mesh(
+    mesh = VertexArrays(
         np.ascontiguousarray(positions, dtype=np.float32),
         np.ascontiguousarray(normals, dtype=np.float32),
         np.ascontiguousarray(indices, dtype=np.uint32),

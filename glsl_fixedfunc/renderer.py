@@ -22,7 +22,7 @@ from . import std140, uniforms
 from .auto import resolve as resolve_auto
 from .context import GLContext, create_context
 from .errors import RenderError, SceneError
-from .geometry import Mesh, build_mesh
+from .geometry import VertexArrays, build_mesh
 from .image import Image
 from .scene import Scene
 from .shader_key import ShaderKey
@@ -43,7 +43,7 @@ class _Target:
 class _ObjectPlan:
     key: ShaderKey
     switches: dict[str, int]
-    mesh: Mesh
+    mesh: VertexArrays
     transform: bytes
     materials: bytes
     products: bytes
@@ -72,7 +72,7 @@ def _mesh_files(scene: Scene) -> tuple[tuple[str, int, int], ...]:
 
 @dataclass
 class _GPUMesh:
-    mesh: Mesh
+    mesh: VertexArrays
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer
     vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
@@ -251,7 +251,7 @@ class Renderer:
         self._targets[key] = t
         return t
 
-    def _gpu_mesh(self, mesh: Mesh) -> _GPUMesh:
+    def _gpu_mesh(self, mesh: VertexArrays) -> _GPUMesh:
         gm = self._meshes.get(id(mesh))
         if gm is not None and gm.mesh is mesh:
             return gm

@@ -66,7 +66,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..auto import resolve as resolve_auto
-from ..geometry import Mesh, build_mesh
+from ..geometry import VertexArrays, build_mesh
 from ..image import Image
 from ..scene import Object, Scene
 from ..transforms import model_matrix, projection_matrix, view_matrix
@@ -397,7 +397,7 @@ def _lit(
 def _shade(
     scene: Scene,
     obj: Object,
-    mesh: Mesh,
+    mesh: VertexArrays,
     modelview: np.ndarray,
     lights: list[spec.SpecLight],
     tri: np.ndarray,

@@ -368,7 +368,7 @@ class Renderer:
         ctx.viewport = (0, 0, width, height)
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
-        fbo.clear(*scene.output.background, depth=1.0)
+        fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
 
         for i, op in enumerate(plan.objects):
             prog = self.program(op.key)

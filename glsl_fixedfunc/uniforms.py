@@ -127,10 +127,18 @@ def fog_params(fog: Fog) -> tuple[float, float, float, float]:
     return (x, y, fog.density / LN2, fog.density / math.sqrt(LN2))
 
 
+def clamped_color(color: tuple[float, ...]) -> tuple[float, ...]:
+    """A color as glFog(GL_FOG_COLOR) and glClearColor store it: each component
+    clamped to [0, 1] when it is specified (OpenGL 2.1 sections 3.10 and 4.2.3).
+    Light, material and current colors are not clamped when they are specified
+    (sections 2.7 and 2.14.1); the lit colors are clamped after lighting instead."""
+    return tuple(min(max(float(c), 0.0), 1.0) for c in color)
+
+
 def fog_block(fog: Fog | None) -> bytes:
     if fog is None:
         return std140.FOG.pack({})
-    return std140.FOG.pack({"u_fog_color": fog.color, "u_fog": fog_params(fog)})
+    return std140.FOG.pack({"u_fog_color": clamped_color(fog.color), "u_fog": fog_params(fog)})
 
 
 @dataclass(frozen=True)

@@ -371,7 +371,7 @@ class AnalyticRenderer:
                 part = slice(start, min(start + CHUNK_RAYS, n_pix))
                 _nearest_hits(obj, i, mvp, o[part], d[part], length[part], best, part)
 
-        color = np.tile(np.asarray(scene.output.background, np.float64), (n_pix, 1))
+        color = np.tile(spec.clear_color(scene.output.background), (n_pix, 1))
         for i, obj in enumerate(scene.objects):
             sel = np.flatnonzero(best.obj == i)
             if sel.size:

@@ -26,8 +26,10 @@ says so.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import os
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -153,6 +155,19 @@ class LegacyRenderer:
     def info(self) -> dict[str, str]:
         """GL_RENDERER and GL_VERSION of the oracle's context."""
         return dict(self._info)
+
+    @contextlib.contextmanager
+    def current(self) -> Iterator[None]:
+        """Make the oracle's context current for direct GL calls (state queries,
+        error checks) and the previous context current again afterwards."""
+        if self._closed:
+            raise RenderError("this LegacyRenderer is closed")
+        previous = _current_egl()
+        try:
+            self._make_current()
+            yield
+        finally:
+            _restore_egl(previous, self._display)
 
     def render(self, scene: Scene) -> LegacyImage:
         """Draw ``scene`` with the fixed-function pipeline and read it back."""

@@ -481,7 +481,7 @@ class ReferenceRenderer:
             draws.append((obj, mesh, modelview, key0, src))
             key0 += clip.shape[0]
 
-        color = np.tile(np.asarray(scene.output.background, np.float64), (width * height, 1))
+        color = np.tile(spec.clear_color(scene.output.background), (width * height, 1))
         for obj, mesh, modelview, k0, src in draws:
             sel = np.flatnonzero((frags.tri >= k0) & (frags.tri < k0 + src.size))
             if sel.size == 0:

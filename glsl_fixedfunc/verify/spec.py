@@ -144,13 +144,20 @@ def fog_factor(fog: Fog, z: np.ndarray) -> np.ndarray:
 
 
 def apply_fog(fog: Fog | None, rgba: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """C = f C_r + (1 - f) C_f on RGB; alpha unchanged (section 3.10)."""
+    """C = f C_r + (1 - f) C_f on RGB; alpha unchanged (section 3.10). C_f is
+    GL_FOG_COLOR as glFog stores it: clamped to [0, 1] when it is specified."""
     if fog is None:
         return rgba
     f = fog_factor(fog, z)[:, None]
     out = rgba.copy()
-    out[:, :3] = f * rgba[:, :3] + (1.0 - f) * np.asarray(fog.color[:3])
+    fog_color = np.clip(np.asarray(fog.color[:3], np.float64), 0.0, 1.0)
+    out[:, :3] = f * rgba[:, :3] + (1.0 - f) * fog_color
     return out
+
+
+def clear_color(color: tuple[float, ...]) -> np.ndarray:
+    """The clear color as glClearColor stores it: clamped to [0, 1] (section 4.2.3)."""
+    return np.clip(np.asarray(color, np.float64), 0.0, 1.0)
 
 
 def to_unorm8(rgba: np.ndarray) -> np.ndarray:

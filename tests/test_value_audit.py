@@ -1,0 +1,370 @@
+"""Every value of the scene model against OpenGL 2.1 as Mesa implements it: the
+rows of the table "Values: clamped, unclamped, refused" in docs/SCENE_FORMAT.md.
+
+- clamped: GL clamps the value to [0, 1] (when it is specified, or before
+  rasterization); Mesa's image with the value equals Mesa's image with the value
+  clamped by hand, and ours equals Mesa's;
+- unclamped: GL keeps the value as given; Mesa's image with the value differs
+  from its image with the value clamped by hand (so the value really is used
+  unclamped), and ours equals Mesa's;
+- any finite value: GL accepts it without a range; ours equals Mesa's;
+- GL error: the GL call that sets the value records GL_INVALID_VALUE or
+  GL_INVALID_ENUM in Mesa, and the scene is refused with its one-line message;
+- refused here: GL accepts the value (no error in Mesa) but the result is
+  undefined or infinite; the scene is refused with its one-line message.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pytest
+
+from glsl_fixedfunc.errors import SceneError
+from glsl_fixedfunc.loader import parse_scene
+from glsl_fixedfunc.verify.compare import figures
+
+GL = pytest.importorskip("OpenGL.GL")
+GLError = pytest.importorskip("OpenGL.error").GLError
+
+SOURCE = "audit.toml"
+
+BASE: dict[str, Any] = {
+    "output": {"size": [32, 32]},
+    "lights": [
+        {
+            "position": [0.3, 0.4, 1.0, 0.0],
+            "diffuse": [0.5, 0.5, 0.5, 1.0],
+            "specular": [0.4, 0.4, 0.4, 1.0],
+        }
+    ],
+    "materials": {
+        "m": {
+            "ambient": [0.2, 0.2, 0.2, 1.0],
+            "diffuse": [0.4, 0.4, 0.4, 1.0],
+            "specular": [0.3, 0.3, 0.3, 1.0],
+            "shininess": 10.0,
+        }
+    },
+    "objects": [{"primitive": {"kind": "icosphere", "subdivisions": 2}, "material": "m"}],
+}
+
+
+@dataclass(frozen=True)
+class Row:
+    """One row of the table: the key path, the GL call that sets the value, what GL
+    does with it, the value tried and, for refused values, the message."""
+
+    key: str
+    gl_call: str
+    treatment: str  # "clamped", "unclamped", "any finite", "GL error", "refused here"
+    value: Any
+    extra: dict[str, Any] | None = None  # keys the row's scene needs besides BASE
+    message: str = ""
+    gl_probe: Callable[[], None] | None = None  # the GL call with the refused value
+    gl_error: int | None = None  # GL_INVALID_VALUE, GL_INVALID_ENUM or None (accepted)
+
+
+def _set(data: dict[str, Any], key: str, value: Any) -> None:
+    node: Any = data
+    parts = key.replace("]", "").replace("[", ".").split(".")
+    for part in parts[:-1]:
+        node = node[int(part)] if part.isdigit() else node.setdefault(part, {})
+    last = parts[-1]
+    if last.isdigit():
+        node[int(last)] = value
+    else:
+        node[last] = value
+
+
+def scene_data(row: Row, value: Any) -> dict[str, Any]:
+    data = copy.deepcopy(BASE)
+    for k, v in (row.extra or {}).items():
+        _set(data, k, copy.deepcopy(v))
+    _set(data, row.key, value)
+    return data
+
+
+def _clamp(value: Any) -> Any:
+    return [min(max(float(x), 0.0), 1.0) for x in value]
+
+
+FOG = {"fog": {"mode": "linear", "start": 2.0, "end": 4.5}}
+SPOT = {
+    "lights[0].position": [0.0, 0.0, 3.0, 1.0],
+    "lights[0].spot_cutoff": 20.0,
+    "lights[0].spot_exponent": 2.0,
+}
+ORTHO = {"camera": {"projection": "ortho", "ortho": [-1.5, 1.5, -1.5, 1.5]}}
+
+
+def _light(pname: str, value: float) -> Callable[[], None]:
+    return lambda: GL.glLightf(GL.GL_LIGHT0, getattr(GL, pname), value)
+
+
+ROWS = [
+    # -------------------------------------------------- clamped to [0, 1]
+    Row("fog.color", "glFogfv(GL_FOG_COLOR)", "clamped", [1.8, -0.5, 0.5, 1.0], FOG),
+    Row("output.background", "glClearColor", "clamped", [1.5, -0.5, 0.6, 2.0]),
+    Row(
+        "objects[0].color",
+        "glColor, lighting off",
+        "clamped",
+        [1.8, -0.5, 0.5, 1.0],
+        {"objects[0].lighting": False},
+    ),
+    # ------------------------------------------ kept as given, clamped after lighting
+    Row("lights[0].ambient", "glLightfv(GL_AMBIENT)", "unclamped", [0.6, -0.3, 1.5, 1.0]),
+    Row("lights[0].diffuse", "glLightfv(GL_DIFFUSE)", "unclamped", [1.8, -0.5, 0.5, 1.0]),
+    Row("lights[0].specular", "glLightfv(GL_SPECULAR)", "unclamped", [2.5, -1.0, 0.5, 1.0]),
+    Row(
+        "light_model.ambient",
+        "glLightModelfv(GL_LIGHT_MODEL_AMBIENT)",
+        "unclamped",
+        [1.5, -0.5, 0.5, 1.0],
+    ),
+    Row("materials.m.emission", "glMaterialfv(GL_EMISSION)", "unclamped", [-0.3, 0.2, -0.5, 1.0]),
+    Row("materials.m.ambient", "glMaterialfv(GL_AMBIENT)", "unclamped", [1.5, -0.5, 0.5, 1.0]),
+    Row("materials.m.diffuse", "glMaterialfv(GL_DIFFUSE)", "unclamped", [1.8, -0.5, 0.5, 1.0]),
+    Row("materials.m.specular", "glMaterialfv(GL_SPECULAR)", "unclamped", [2.0, -0.5, 0.5, 1.0]),
+    Row(
+        "objects[0].color",
+        "glColor, color_material on",
+        "unclamped",
+        [1.8, -0.5, 0.5, 1.0],
+        {"objects[0].color_material": "ambient_and_diffuse"},
+    ),
+    # ------------------------------------------------ any finite value, no range
+    Row("lights[0].position", "glLightfv(GL_POSITION)", "any finite", [0.5, 0.5, 2.0, 1.0]),
+    Row(
+        "lights[0].spot_direction",
+        "glLightfv(GL_SPOT_DIRECTION)",
+        "any finite",
+        [-0.6, -0.3, -4.0],
+        SPOT,
+    ),
+    Row("fog.end", "glFogf(GL_FOG_END), end < start", "any finite", 1.5, {"fog.start": 4.5}),
+    Row(
+        "objects[0].matrix",
+        "glLoadMatrix / glMultMatrix",
+        "any finite",
+        [[1.5, 0.0, 0.0, 0.0], [0.0, -0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
+        {"objects[0].normalize": "none"},
+    ),
+    # ------------------------------------------------------- GL errors
+    Row(
+        "materials.m.shininess",
+        "glMaterialf(GL_SHININESS)",
+        "GL error",
+        129,
+        message="audit.toml: materials.m.shininess: expected a number in [0, 128], got 129",
+        gl_probe=lambda: GL.glMaterialf(GL.GL_FRONT, GL.GL_SHININESS, 129.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "lights[0].spot_exponent",
+        "glLightf(GL_SPOT_EXPONENT)",
+        "GL error",
+        129,
+        message="audit.toml: lights[0].spot_exponent: expected a number in [0, 128], got 129",
+        gl_probe=_light("GL_SPOT_EXPONENT", 129.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "lights[0].spot_cutoff",
+        "glLightf(GL_SPOT_CUTOFF)",
+        "GL error",
+        95,
+        message="audit.toml: lights[0].spot_cutoff: expected a number in [0, 90] or 180, got 95",
+        gl_probe=_light("GL_SPOT_CUTOFF", 95.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "lights[0].linear_attenuation",
+        "glLightf(GL_LINEAR_ATTENUATION)",
+        "GL error",
+        -1,
+        message="audit.toml: lights[0].linear_attenuation: expected a number >= 0, got -1",
+        gl_probe=_light("GL_LINEAR_ATTENUATION", -1.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "fog.density",
+        "glFogf(GL_FOG_DENSITY)",
+        "GL error",
+        -1,
+        FOG,
+        message="audit.toml: fog.density: expected a number >= 0, got -1",
+        gl_probe=lambda: GL.glFogf(GL.GL_FOG_DENSITY, -1.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "fog.mode",
+        "glFogi(GL_FOG_MODE)",
+        "GL error",
+        "line",
+        FOG,
+        message='audit.toml: fog.mode: expected one of "linear", "exp", "exp2", got \'line\'',
+        gl_probe=lambda: GL.glFogi(GL.GL_FOG_MODE, GL.GL_LINE),
+        gl_error=0x0500,
+    ),
+    Row(
+        "camera.ortho",
+        "glOrtho, left = right",
+        "GL error",
+        [1.0, 1.0, -1.0, 1.0],
+        ORTHO,
+        message="audit.toml: camera.ortho: expected left != right and bottom != top, "
+        "got [1.0, 1.0, -1.0, 1.0]",
+        gl_probe=lambda: GL.glOrtho(1.0, 1.0, -1.0, 1.0, 0.1, 100.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "camera.far",
+        "glOrtho, near = far",
+        "GL error",
+        1.0,
+        {**ORTHO, "camera.near": 1.0},
+        message="audit.toml: camera.far: expected a number != near (1), got 1.0",
+        gl_probe=lambda: GL.glOrtho(-1.0, 1.0, -1.0, 1.0, 1.0, 1.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "camera.near",
+        "glFrustum, near <= 0",
+        "GL error",
+        0.0,
+        message="audit.toml: camera.near: expected a number > 0 for a perspective projection, "
+        "got 0.0",
+        gl_probe=lambda: GL.glFrustum(-1.0, 1.0, -1.0, 1.0, 0.0, 100.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "output.size",
+        "glViewport, negative size",
+        "GL error",
+        [-1, 32],
+        message="audit.toml: output.size[0]: expected an integer >= 1, got -1",
+        gl_probe=lambda: GL.glViewport(0, 0, -1, 32),
+        gl_error=0x0501,
+    ),
+    Row(
+        "lights",
+        "glLight(GL_LIGHT8): a ninth light",
+        "GL error",
+        [{}] * 9,
+        message="audit.toml: lights: expected at most 8 lights (GL_MAX_LIGHTS), got 9",
+        gl_probe=lambda: GL.glLightf(GL.GL_LIGHT0 + 8, GL.GL_SPOT_EXPONENT, 1.0),
+        gl_error=0x0500,
+    ),
+    # -------------------------------------- accepted by GL, refused here
+    Row(
+        "lights[0].constant_attenuation",
+        "glLightf(GL_CONSTANT_ATTENUATION), all three 0, positional",
+        "refused here",
+        0.0,
+        {"lights[0].position": [0.0, 0.0, 2.0, 1.0]},
+        message="audit.toml: lights[0].constant_attenuation: expected attenuation factors "
+        "that are not all 0 for a positional light (the light would be infinitely bright), "
+        "got 0.0",
+        gl_probe=_light("GL_CONSTANT_ATTENUATION", 0.0),
+    ),
+    Row(
+        "camera.far",
+        "glFrustum, far < near",
+        "refused here",
+        0.05,
+        message="audit.toml: camera.far: expected a number > near (0.1), got 0.05",
+        gl_probe=lambda: GL.glFrustum(-1.0, 1.0, -1.0, 1.0, 0.1, 0.05),
+    ),
+    Row(
+        "lights[0].spot_exponent",
+        "glLightf(GL_SPOT_EXPONENT), NaN",
+        "refused here",
+        math.nan,
+        message="audit.toml: lights[0].spot_exponent: expected a finite number, got nan",
+        gl_probe=_light("GL_SPOT_EXPONENT", math.nan),
+    ),
+]
+
+RENDERED = [r for r in ROWS if r.treatment in ("clamped", "unclamped", "any finite")]
+REFUSED = [r for r in ROWS if r.treatment in ("GL error", "refused here")]
+
+
+def _id(row: Row) -> str:
+    return f"{row.key} ({row.gl_call})"
+
+
+def test_the_table_has_every_kind_of_row():
+    kinds = {r.treatment for r in ROWS}
+    assert kinds == {"clamped", "unclamped", "any finite", "GL error", "refused here"}
+
+
+def test_the_documented_table_lists_every_row():
+    """docs/SCENE_FORMAT.md has a row for each key tested here, with its treatment."""
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "SCENE_FORMAT.md").read_text()
+    table = doc.split("## Values: clamped, unclamped, refused", 1)[1].split("\n## ", 1)[0]
+    for row in ROWS:
+        generic = row.key.replace("[0]", "[i]").replace(".m.", ".NAME.")
+        assert f"`{generic}`" in table, generic
+
+
+@pytest.mark.parametrize("row", RENDERED, ids=_id)
+def test_rendered_values_match_mesa(renderer, oracle, row):
+    scene = parse_scene(scene_data(row, row.value), source=SOURCE)
+    ours = renderer.render(scene)
+    mesa = oracle.render(scene)
+    f = figures(ours, mesa)
+    assert f.coverage_diff == 0, f
+    assert f.max_lsb <= 1, f
+    if row.treatment == "any finite":
+        return
+    clamped = oracle.render(parse_scene(scene_data(row, _clamp(row.value)), source=SOURCE))
+    diff = figures(mesa, clamped).max_lsb
+    if row.treatment == "clamped":
+        assert diff == 0, f"Mesa does not clamp {row.key}: {diff} LSB"
+        # ... and the value matters: the clamped value differs from the default
+        default = oracle.render(parse_scene(scene_data(row, [0.3, 0.3, 0.3, 1.0])))
+        assert figures(clamped, default).max_lsb > 8
+    else:
+        assert diff > 8, f"Mesa clamps {row.key}: only {diff} LSB apart"
+
+
+@pytest.mark.parametrize("row", REFUSED, ids=_id)
+def test_refused_values(oracle, row):
+    with oracle.current():
+        try:
+            row.gl_probe()  # type: ignore[misc]
+            code = None
+        except GLError as e:
+            code = int(e.err)
+        GL.glGetError()
+    assert code == row.gl_error, f"Mesa: {code!r} for {row.gl_call}"
+    with pytest.raises(SceneError) as err:
+        parse_scene(scene_data(row, row.value), source=SOURCE)
+    assert str(err.value) == row.message
+
+
+def test_clamped_colors_in_the_float_target(renderer):
+    """The fog and clear colors are clamped when specified, so the float target
+    (no 8-bit conversion to clamp them) holds the clamped values: fog of color
+    (1.8, -0.5, 0.5) fully covering an object gives exactly (1, 0, 0.5), a
+    background of (1.5, -0.5, 0.6, 2) gives (1, 0, 0.6, 1)."""
+    data = scene_data(ROWS[0], ROWS[0].value)
+    data["fog"] = {"mode": "linear", "start": 0.0, "end": 0.5, "color": [1.8, -0.5, 0.5, 1.0]}
+    data["output"]["background"] = [1.5, -0.5, 0.6, 2.0]
+    img = renderer.render(parse_scene(data, source=SOURCE), float_color=True)
+    covered = img.depth < 1.0
+    assert 100 < covered.sum() < covered.size - 100
+    fogged = img.float_color[covered][:, :3]
+    np.testing.assert_array_equal(fogged, np.tile([1.0, 0.0, 0.5], (fogged.shape[0], 1)))
+    clear = img.float_color[~covered]
+    want = np.float32([1.0, 0.0, 0.6, 1.0])
+    np.testing.assert_array_equal(clear, np.tile(want, (clear.shape[0], 1)))

@@ -71,6 +71,23 @@ class SceneFileError(SceneError):
         return text
 
 
+class UnknownKeyError(SceneError, TypeError):
+    """A key (a table key in a scene file, a keyword argument of a scene-model class)
+    that is not one of the allowed ones. ``detail`` holds the closest allowed key
+    where one is close, and the message then suggests it::
+
+        scene.toml: lights[0].difuse: unknown key; did you mean 'diffuse'?
+
+    It is a TypeError too, as Python's own error for an unexpected keyword is.
+    """
+
+    def _message(self) -> str:
+        if not self.detail:
+            return super()._message()
+        where = f"{self.file}: " if self.file else ""
+        return f"{where}{self.key}: unknown key; did you mean {self.detail!r}?"
+
+
 class MeshError(SceneError):
     """A mesh file or primitive cannot be turned into triangles."""
 
@@ -88,6 +105,11 @@ class OutputError(FixedFuncError, OSError):
 
 
 def _show(value: object) -> str:
+    shape = getattr(value, "shape", None)
+    if shape is not None and hasattr(value, "dtype"):  # a numpy array or scalar
+        if shape == ():
+            return _show(value.item())  # type: ignore[attr-defined]
+        return f"an array of shape {tuple(shape)} ({value.dtype})"  # type: ignore[attr-defined]
     if isinstance(value, str):
         return repr(value)
     if isinstance(value, bool):

@@ -8,8 +8,10 @@ every value to the scene model's dataclasses. Every error, the model's
 included, is a :class:`~glsl_fixedfunc.errors.SceneError` naming the file, the
 full key path (``lights[2].spot_cutoff``), what was expected and what was got.
 
-An unknown key is reported in one wording everywhere::
+An unknown key is reported in one wording everywhere, with the closest known
+key where one is close (difflib)::
 
+    scene.toml: lights[0].difuse: unknown key; did you mean 'diffuse'?
     scene.toml: lights[0].colour: expected a key of lights[0]: enabled, space, ..., got 'colour'
 """
 
@@ -39,6 +41,7 @@ from .scene import (
     Scene,
     check_vector,
     field_names,
+    unknown_key,
 )
 from .transforms import rotate, scale, translate
 
@@ -284,8 +287,7 @@ def _check_keys(table: dict[str, Any], allowed: Iterable[str], path: str) -> Non
     allowed = tuple(allowed)
     for key in table:
         if key not in allowed:
-            where = path or "the top level"
-            raise SceneError(_join(path, key), f"a key of {where}: {', '.join(allowed)}", key)
+            raise unknown_key(_join(path, key), key, allowed, path or "the top level")
 
 
 def _table(value: Any, path: str) -> dict[str, Any]:

@@ -11,11 +11,17 @@ it, the renderer and the references read it.
 
 from __future__ import annotations
 
+import difflib
+import functools
 import math
+import numbers
+import os
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
-from .errors import SceneError
+import numpy as np
+
+from .errors import SceneError, UnknownKeyError
 
 Color = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
@@ -64,7 +70,20 @@ BLACK: Color = (0.0, 0.0, 0.0, 1.0)
 
 
 def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
+    """A real number: Python's int and float, numpy's integer and floating scalars
+    (not a bool, which the format keeps apart)."""
+    t = type(v)
+    if t is float or t is int:
+        return True
+    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+
+
+def _as_list(v: Any) -> Any:
+    """A 1-D or 2-D numpy array as nested Python lists (its values then checked one
+    by one like a list's); anything else as it is."""
+    if isinstance(v, np.ndarray) and v.ndim in (1, 2):
+        return v.tolist()
+    return v
 
 
 def check_float(key: str, v: Any, *, finite: bool = True) -> float:
@@ -93,14 +112,15 @@ def check_range(
 
 
 def check_int(key: str, v: Any, lo: int | None = None, hi: int | None = None) -> int:
-    if isinstance(v, bool) or not isinstance(v, int):
-        if isinstance(v, float) and v.is_integer():
-            v = int(v)
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, numbers.Integral):
+        if _is_number(v) and math.isfinite(float(v)) and float(v).is_integer():
+            v = int(float(v))
         else:
             raise SceneError(key, _int_what(lo, hi), v)
+    v = int(v)
     if (lo is not None and v < lo) or (hi is not None and v > hi):
         raise SceneError(key, _int_what(lo, hi), v)
-    return int(v)
+    return v
 
 
 def _int_what(lo: int | None, hi: int | None) -> str:
@@ -112,6 +132,8 @@ def _int_what(lo: int | None, hi: int | None) -> str:
 
 
 def check_bool(key: str, v: Any) -> bool:
+    if isinstance(v, np.bool_):
+        return bool(v)
     if not isinstance(v, bool):
         raise SceneError(key, "true or false", v)
     return v
@@ -124,16 +146,18 @@ def check_choice(key: str, v: Any, choices: tuple[str, ...]) -> str:
 
 
 def check_vector(key: str, v: Any, n: int) -> tuple[float, ...]:
+    given, v = v, _as_list(v)
     if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise SceneError(key, f"a list of {n} numbers", v)
+        raise SceneError(key, f"a list of {n} numbers", given)
     return tuple(check_float(f"{key}[{i}]", x) for i, x in enumerate(v))
 
 
 def check_color(key: str, v: Any) -> Color:
     """An RGBA color; a list of 3 means alpha 1. Components may be any finite value
     (OpenGL accepts colors outside [0, 1] for lights and materials)."""
+    given, v = v, _as_list(v)
     if not isinstance(v, (list, tuple)) or len(v) not in (3, 4):
-        raise SceneError(key, "a color: a list of 3 or 4 numbers", v)
+        raise SceneError(key, "a color: a list of 3 or 4 numbers", given)
     c = tuple(check_float(f"{key}[{i}]", x) for i, x in enumerate(v))
     if len(c) == 3:
         c = c + (1.0,)
@@ -141,15 +165,67 @@ def check_color(key: str, v: Any) -> Color:
 
 
 def check_matrix(key: str, v: Any) -> Matrix4:
+    given, v = v, _as_list(v)
     if (
         not isinstance(v, (list, tuple))
         or len(v) != 4
-        or not all(isinstance(r, (list, tuple)) and len(r) == 4 for r in v)
+        or not all(isinstance(r, (list, tuple, np.ndarray)) and len(r) == 4 for r in v)
     ):
-        raise SceneError(key, "a row-major 4x4 matrix: a list of 4 lists of 4 numbers", v)
+        raise SceneError(key, "a row-major 4x4 matrix: a list of 4 lists of 4 numbers", given)
     return tuple(
-        tuple(check_float(f"{key}[{i}][{j}]", x) for j, x in enumerate(r)) for i, r in enumerate(v)
+        tuple(check_float(f"{key}[{i}][{j}]", x) for j, x in enumerate(_as_list(r)))
+        for i, r in enumerate(v)
     )  # type: ignore[return-value]
+
+
+class _Text:
+    """A value that error messages show as its text."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+def check_instance(key: str, v: Any, cls: type, what: str) -> Any:
+    """``v`` itself where it is a ``cls`` (a part of the scene model), else SceneError."""
+    if not isinstance(v, cls):
+        raise SceneError(key, what, _Text("None") if v is None else v)
+    return v
+
+
+def unknown_key(
+    key: str, name: Any, allowed: tuple[str, ...], where: str, noun: str = "a key"
+) -> UnknownKeyError:
+    """The error for a key ``name`` (at key path ``key``) that is not one of
+    ``allowed``, suggesting the closest allowed key where one is close (difflib)."""
+    close = difflib.get_close_matches(name, allowed, n=1) if isinstance(name, str) else []
+    return UnknownKeyError(
+        key, f"{noun} of {where}: {', '.join(allowed)}", name, detail=close[0] if close else None
+    )
+
+
+def _keyword_errors(cls: type) -> type:
+    """Make an unknown keyword argument of ``cls(...)`` (or ``dataclasses.replace``)
+    an :class:`UnknownKeyError` with a suggestion, rather than a bare TypeError."""
+    init = cls.__init__
+    names = tuple(f.name for f in fields(cls))
+
+    @functools.wraps(init)
+    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
+        try:
+            init(self, *args, **kwargs)
+        except TypeError:
+            for name in kwargs:
+                if name not in names:
+                    raise unknown_key(name, name, names, cls.__name__) from None
+            raise
+
+    cls.__init__ = __init__  # type: ignore[misc]
+    return cls
 
 
 def _num(x: float) -> str:
@@ -165,6 +241,7 @@ def _checked(obj: Any, name: str, value: Any) -> None:
 # --------------------------------------------------------------------------
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Light:
     """One light source, GL_LIGHTi (OpenGL 2.1 section 2.14.1, table 2.10).
@@ -255,6 +332,7 @@ class Light:
         )
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Material:
     """glMaterial state for one face (OpenGL 2.1 section 2.14.2, table 2.11)."""
@@ -271,6 +349,7 @@ class Material:
         _checked(self, "shininess", check_range("shininess", self.shininess, 0, 128))
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class LightModel:
     """glLightModel state (OpenGL 2.1 section 2.14.1, table 2.10)."""
@@ -295,6 +374,7 @@ class LightModel:
         return self.color_control == "separate_specular_color"
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Fog:
     """glFog state (OpenGL 2.1 section 3.10). The fog coordinate is |z_eye|."""
@@ -313,6 +393,7 @@ class Fog:
         _checked(self, "end", check_float("end", self.end))
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Camera:
     """gluLookAt followed by gluPerspective or glOrtho."""
@@ -361,6 +442,7 @@ class Camera:
             raise SceneError("up", "a vector not parallel to target - eye", list(self.up))
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Output:
     """Image size (width, height), clear color and MSAA samples (0 = off)."""
@@ -370,7 +452,7 @@ class Output:
     samples: int = 0
 
     def __post_init__(self) -> None:
-        size = self.size
+        size = _as_list(self.size)
         if not isinstance(size, (list, tuple)) or len(size) != 2:
             raise SceneError("size", "[width, height]: a list of 2 integers >= 1", size)
         _checked(
@@ -409,6 +491,7 @@ _PRIMITIVE_LIMITS: dict[str, tuple[int, int]] = {
 }
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Primitive:
     """A mesh built by trimesh.creation (or the plane of the scene format).
@@ -426,11 +509,7 @@ class Primitive:
         allowed = PRIMITIVE_DEFAULTS[kind]
         for name in given:
             if name not in allowed:
-                raise SceneError(
-                    name,
-                    f'a parameter of "{kind}": ' + ", ".join(allowed),
-                    detail="unknown key",
-                )
+                raise unknown_key(name, name, tuple(allowed), f'"{kind}"', "a parameter")
         merged: dict[str, Any] = {}
         for name, default in allowed.items():
             v = given.get(name, default)
@@ -459,6 +538,7 @@ class Primitive:
         return dict(self.params)[name]
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Object:
     """One drawn object: geometry, materials and per-object GL state.
@@ -493,6 +573,8 @@ class Object:
             raise SceneError(
                 "mesh", "exactly one of `mesh` and `primitive`", detail="both or neither given"
             )
+        if isinstance(self.mesh, os.PathLike):
+            _checked(self, "mesh", os.fspath(self.mesh))
         if self.mesh is not None and not isinstance(self.mesh, str):
             raise SceneError("mesh", "a path (string)", self.mesh)
         if self.primitive is not None and not isinstance(self.primitive, Primitive):
@@ -509,10 +591,11 @@ class Object:
             check_choice("normals", self.normals, NORMAL_SOURCES)
         check_choice("normalize", self.normalize, NORMALIZE_MODES)
         if self.lights is not None:
-            if not isinstance(self.lights, (list, tuple)):
+            lights = _as_list(self.lights)
+            if not isinstance(lights, (list, tuple)):
                 raise SceneError("lights", "a list of light indices", self.lights)
             idx = tuple(
-                check_int(f"lights[{i}]", v, 0, MAX_LIGHTS - 1) for i, v in enumerate(self.lights)
+                check_int(f"lights[{i}]", v, 0, MAX_LIGHTS - 1) for i, v in enumerate(lights)
             )
             _checked(self, "lights", idx)
         _checked(self, "lighting", check_bool("lighting", self.lighting))
@@ -552,6 +635,7 @@ class Object:
         return "faceted" if shading == "flat" else "smooth"
 
 
+@_keyword_errors
 @dataclass(frozen=True)
 class Scene:
     """A whole scene: what one image shows.
@@ -577,17 +661,19 @@ class Scene:
     source: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.lights, (list, tuple)):
+        lights = _as_list(self.lights)
+        if not isinstance(lights, (list, tuple)):
             raise SceneError("lights", "a list of lights", self.lights)
-        if len(self.lights) > MAX_LIGHTS:
-            raise SceneError(
-                "lights", f"at most {MAX_LIGHTS} lights (GL_MAX_LIGHTS)", len(self.lights)
-            )
-        for i, light in enumerate(self.lights):
+        if len(lights) > MAX_LIGHTS:
+            raise SceneError("lights", f"at most {MAX_LIGHTS} lights (GL_MAX_LIGHTS)", len(lights))
+        for i, light in enumerate(lights):
             if not isinstance(light, Light):
                 raise SceneError(f"lights[{i}]", "a Light", light)
-        _checked(self, "lights", tuple(l.for_index(i) for i, l in enumerate(self.lights)))
-        objects = tuple(self.objects)
+        _checked(self, "lights", tuple(l.for_index(i) for i, l in enumerate(lights)))
+        objects = _as_list(self.objects)
+        if not isinstance(objects, (list, tuple)):
+            raise SceneError("objects", "a list of objects", self.objects)
+        objects = tuple(objects)
         for i, obj in enumerate(objects):
             if not isinstance(obj, Object):
                 raise SceneError(f"objects[{i}]", "an Object", obj)
@@ -602,10 +688,15 @@ class Scene:
                             li,
                         )
         _checked(self, "objects", objects)
+        check_instance("light_model", self.light_model, LightModel, "a LightModel")
+        if self.fog is not None:
+            check_instance("fog", self.fog, Fog, "a Fog or None (fog off)")
+        check_instance("camera", self.camera, Camera, "a Camera")
+        check_instance("output", self.output, Output, "an Output")
         check_choice("shading", self.shading, SHADING_CHOICES)
         _checked(self, "error_budget", _check_budget(self.error_budget))
-        if self.fog is not None and not isinstance(self.fog, Fog):
-            raise SceneError("fog", "a Fog", self.fog)
+        if self.source is not None and not isinstance(self.source, str):
+            _checked(self, "source", os.fspath(self.source))
 
     def object_lights(self, obj: Object) -> tuple[int, ...]:
         """Indices of the enabled lights that light ``obj``, ascending."""

@@ -11,7 +11,7 @@ from types import EllipsisType
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.errors import MeshError, SceneError, SceneFileError
+from glsl_fixedfunc.errors import MeshError, SceneError, SceneFileError, UnknownKeyError
 from glsl_fixedfunc.loader import load_scene, parse_scene
 from glsl_fixedfunc.scene import (
     BLACK,
@@ -526,68 +526,84 @@ def case(
 ERRORS = [
     # unknown keys, at every level
     case(
-        "unknown-top", "colour = 1", f"colour: expected a key of the top level: {TOP}, got 'colour'"
+        "unknown-top",
+        "colour = 1",
+        f"colour: expected a key of the top level: {TOP}, got 'colour'",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-light",
         "[[lights]]\n[[lights]]\ncolour = [1, 1, 1]",
         f"lights[1].colour: expected a key of lights[1]: {LIGHT}, got 'colour'",
+        error=UnknownKeyError,
+    ),
+    case(
+        "typo-light",
+        "[[lights]]\ndifuse = [1, 1, 1]",
+        "lights[0].difuse: unknown key; did you mean 'diffuse'?",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-camera",
         "[camera]\nfov = 30",
-        "camera.fov: expected a key of camera: eye, target, up, projection, fovy, ortho, near, "
-        "far, got 'fov'",
+        "camera.fov: unknown key; did you mean 'fovy'?",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-output",
         "[output]\nwidth = 30",
         "output.width: expected a key of output: size, background, samples, got 'width'",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-light-model",
         "[light_model]\ntwo_sided = true",
-        "light_model.two_sided: expected a key of light_model: ambient, local_viewer, two_side, "
-        "color_control, got 'two_sided'",
+        "light_model.two_sided: unknown key; did you mean 'two_side'?",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-fog",
         "[fog]\nfar = 3",
         "fog.far: expected a key of fog: mode, color, density, start, end, got 'far'",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-material",
         "[materials.gold]\nshine = 3",
-        f"materials.gold.shine: expected a key of materials.gold: {MATERIAL}, got 'shine'",
+        "materials.gold.shine: unknown key; did you mean 'shininess'?",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-quoted-material",
         '[materials."my gold"]\nshine = 3',
-        f'materials."my gold".shine: expected a key of materials."my gold": {MATERIAL}, '
-        "got 'shine'",
+        "materials.\"my gold\".shine: unknown key; did you mean 'shininess'?",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-inline-material",
         BOX + "material = { shine = 3 }",
-        f"objects[0].material.shine: expected a key of objects[0].material: {MATERIAL}, "
-        "got 'shine'",
+        "objects[0].material.shine: unknown key; did you mean 'shininess'?",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-object",
         BOX + "position = [0, 0, 0]",
         f"objects[0].position: expected a key of objects[0]: {OBJECT}, got 'position'",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-transform-step",
         BOX + "transform = [{ translate = [0, 0, 0] }, { spin = [1, 0, 0, 1] }]",
         "objects[0].transform[1].spin: expected a key of objects[0].transform[1]: "
         "translate, rotate, scale, got 'spin'",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-primitive-param",
         '[[objects]]\nprimitive = { kind = "icosphere", size = 1 }',
         "objects[0].primitive.size: expected a key of objects[0].primitive: kind, subdivisions, "
         "radius, got 'size'",
+        error=UnknownKeyError,
     ),
     case(
         "unknown-primitive-kind",

@@ -207,7 +207,11 @@ BAD = [
     ),
     (
         lambda: Primitive.make("icosphere", size=1),
-        'size: expected a parameter of "icosphere": subdivisions, radius (unknown key)',
+        "size: expected a parameter of \"icosphere\": subdivisions, radius, got 'size'",
+    ),
+    (
+        lambda: Primitive.make("icosphere", subdivision=1),
+        "subdivision: unknown key; did you mean 'subdivisions'?",
     ),
     (
         lambda: Primitive.make("icosphere", subdivisions=11),

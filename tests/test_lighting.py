@@ -452,3 +452,53 @@ def test_shininess_zero_with_attenuation_and_spot(renderer, shading, feature):
         shading, obj_kw=dict(material=replace(GOLD, shininess=0.0)), **FEATURES[feature]
     )
     assert_matches(renderer.render(scene), EXPECTED[shading](scene))
+
+
+# The plane turned about y so that its eye-space normal is (0.6, 0, -0.8), lit by
+# an eye-space directional light (1, 0, 0): n.L = 0.6 > 0 and, with the viewer at
+# infinity, h = (1, 0, 1) / sqrt 2 and n.h = -0.2 / sqrt 2 < 0 at every point.
+TILTED_PLANE = (
+    (-0.8, 0.0, 0.6, 0.0),
+    (0.0, 1.0, 0.0, 0.0),
+    (-0.6, 0.0, -0.8, 0.0),
+    (0.0, 0.0, 0.0, 1.0),
+)
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_shininess_zero_where_n_dot_h_is_not_positive(renderer, shading):
+    """Shininess 0 with n.h <= 0 < n.L over the whole surface: the specular factor
+    is 0^0 = 1 there (section 2.14.1), so with no ambient or diffuse reflection
+    every covered pixel is exactly the specular product 0.6 (153 of 255, away
+    from a rounding boundary, so Gouraud's interpolation cannot move it). (GLSL's pow(0, 0) is
+    undefined; llvmpipe gives 0, and Mesa's fixed-function program drops the light
+    there, see README "Where Mesa departs".)"""
+    material = Material(
+        ambient=(0.0, 0.0, 0.0, 1.0),
+        diffuse=(0.0, 0.0, 0.0, 1.0),
+        specular=(0.6, 0.6, 0.6, 1.0),
+        shininess=0.0,
+    )
+    light = Light(space="eye", position=(1.0, 0.0, 0.0, 0.0))
+    scene = Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("plane", size=2.0, subdivisions=4),
+                material=material,
+                matrix=TILTED_PLANE,
+                shading=shading,
+            ),
+        ),
+        lights=(light,),
+        output=Output(size=(W, H)),
+    )
+    # the case's premise, in float64: n.L > 0 and n.h <= 0
+    n = np.array([0.6, 0.0, -0.8])
+    h = np.array([1.0, 0.0, 1.0]) / math.sqrt(2.0)
+    assert n @ np.array([1.0, 0.0, 0.0]) > 0.0 >= n @ h
+    image = renderer.render(scene, float_color=True)
+    covered = image.depth < 1.0
+    assert covered.mean() > 0.3, "the pixels this test is about must exist"
+    rgb = image.float_color[covered][:, :3]
+    np.testing.assert_allclose(rgb, 0.6, rtol=0, atol=1e-6)
+    assert (image.color[covered][:, :3] == 153).all()

@@ -227,6 +227,7 @@ def test_edge_case(edges, name):
             assert "NaN" in rec["error"] or "finite" in rec["error"]
             continue
         assert rec["finite"], f"{mode}: NaN or Inf in the float target"
+        assert rec["enough_covered"], f"{mode}: {rec['covered']} pixels: the case is not reached"
         assert rec["spec"]["agrees"], (mode, rec["spec"])
         if "closed_form" in rec:
             assert rec["closed_form"]["passed"], (mode, rec["closed_form"])

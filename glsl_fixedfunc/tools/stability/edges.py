@@ -52,7 +52,9 @@ class EdgeCase:
     makes the rasterizer's interpolated positions round across it).
     ``expect``: an extra closed-form check of our image. ``baseline``: a scene
     whose image ours must equal (the same scene at unit scale). ``expect_error``:
-    the renderer must refuse the scene with a clear error (a FixedFuncError)."""
+    the renderer must refuse the scene with a clear error (a FixedFuncError).
+    ``min_covered``: the share of the image the object must cover, so that the
+    pixels the case is about exist."""
 
     name: str
     scene: Scene
@@ -64,7 +66,16 @@ class EdgeCase:
     baseline: Scene | None = None
     modes: tuple[str, ...] = MODES
     expect_error: bool = False
+    min_covered: float = 0.01
 
+
+TILTED_PLANE = (
+    (-0.8, 0.0, 0.6, 0.0),
+    (0.0, 1.0, 0.0, 0.0),
+    (-0.6, 0.0, -0.8, 0.0),
+    (0.0, 0.0, 0.0, 1.0),
+)
+"""A rotation about y taking the plane's normal (0, 0, 1) to (0.6, 0, -0.8)."""
 
 _EDGE_MATERIAL = Material(
     ambient=(0.2, 0.2, 0.2, 1.0),
@@ -171,6 +182,12 @@ def mesh_normals_honoured(folder: Path) -> bool:
 def _ambient_only(lo: float, hi: float) -> Callable[[Any], tuple[bool, str]]:
     """A check that every covered pixel lies in [lo, hi] (float, each channel): no
     diffuse or specular light leaks in where n.L is 0 or VP is 0."""
+    return _covered_within(lo, hi)
+
+
+def _covered_within(lo: float, hi: float) -> Callable[[Any], tuple[bool, str]]:
+    """A check that every covered pixel lies in [lo, hi] (float, each channel),
+    within half an 8-bit step."""
 
     def check(img: Any) -> tuple[bool, str]:
         rgb = _rgb(img)[_covered(img)]
@@ -216,14 +233,29 @@ def edge_cases(folder: Path, size: int = 64) -> list[EdgeCase]:
             "unattenuated point light in front (n.h > 0 wherever n.L > 0)",
         )
     )
+    # The plane turned about y so that its eye-space normal is (0.6, 0, -0.8), an
+    # eye-space light along +x: n.L = 0.6 > 0 and n.h = -0.2 / sqrt 2 < 0 at every
+    # point, where the factor is 0^0 = 1: 0.04 ambient + 0.3 * 0.6 diffuse + 0.5.
+    tilted = Object(
+        primitive=Primitive.make("plane", size=2.0, subdivisions=2),
+        material=Material(
+            ambient=(0.2, 0.2, 0.2, 1.0),
+            diffuse=(0.3, 0.3, 0.3, 1.0),
+            specular=(0.5, 0.5, 0.5, 1.0),
+            shininess=0.0,
+        ),
+        matrix=TILTED_PLANE,
+    )
     cases.append(
         EdgeCase(
             "shininess 0, n.h <= 0 < n.L",
-            scene([replace(sphere, material=mat(shininess=0.0))], [key]),
-            "a directional light from the upper right: silhouette faces have n.L > 0 but "
-            "n.h <= 0, where the factor is 0^0 = 1",
-            mesa="undefined",
-            mesa_note="Mesa drops the light on those faces (its pow(0, 0))",
+            scene([tilted], [Light(space="eye", position=(1.0, 0.0, 0.0, 0.0))]),
+            "a plane with eye-space normal (0.6, 0, -0.8) under an eye-space light along "
+            "+x: n.L > 0 >= n.h on every pixel, where the factor is 0^0 = 1",
+            mesa="known departure",
+            mesa_note="Mesa drops the light where n.h <= 0 < n.L (its pow(0, 0))",
+            expect=_covered_within(0.72, 0.72),
+            min_covered=0.3,
         )
     )
     cases.append(
@@ -512,7 +544,8 @@ def _run_edge_case(
             ok = False
         rec["finite"] = _finite(img)
         rec["covered"] = int(_covered(img).sum())
-        ok = ok and rec["finite"]
+        rec["enough_covered"] = rec["covered"] >= case.min_covered * _covered(img).size
+        ok = ok and rec["finite"] and rec["enough_covered"]
         spec_kind = case.phong_spec if mode == "phong" else "reference"
         spec_img = (analytic if spec_kind == "analytic" else reference).render(scene)
         w = _within(img, spec_img)

@@ -27,11 +27,15 @@ logging.getLogger("trimesh").setLevel(logging.ERROR)
 @dataclass(frozen=True, eq=False)
 class VertexArrays:
     """Vertex arrays ready to draw: float32 positions and normals (N, 3) and
-    uint32 triangle indices (F, 3), counter-clockwise as stored."""
+    uint32 triangle indices (F, 3), counter-clockwise as stored; where the object
+    uses them, float32 RGBA colors (N, 4), the current color of each vertex as
+    glColorPointer gives it, and float32 texture coordinates (N, 2)."""
 
     positions: np.ndarray
     normals: np.ndarray
     indices: np.ndarray
+    colors: np.ndarray | None = None
+    uv: np.ndarray | None = None
 
     @property
     def triangle_count(self) -> int:
@@ -41,13 +45,19 @@ class VertexArrays:
 @dataclass(frozen=True, eq=False)
 class Triangles:
     """Vertices (float64, (V, 3)) and faces (int, (F, 3)) as built or loaded, with
-    the stored vertex normals where the source had them."""
+    the stored vertex normals where the source had them, and the source's visual:
+    per-vertex RGBA colors (float64 (V, 4), the 8-bit values / 255), texture
+    coordinates (float64 (V, 2), origin at the image's bottom-left) and the
+    material's own image (a PIL image), each ``None`` where the source has none."""
 
     vertices: np.ndarray
     faces: np.ndarray
     vertex_normals: np.ndarray | None = None
     source: object = None  # the trimesh.Trimesh, for normals computed on demand
     path: str | None = None  # the mesh file, for the normals it stores
+    colors: np.ndarray | None = None
+    uv: np.ndarray | None = None
+    image: object = None
 
     def stored_normals(self) -> np.ndarray:
         """The normals as stored in the mesh (trimesh's vertex normals where the
@@ -174,7 +184,59 @@ def triangles_from_trimesh(m: object, what: str, path: str | None = None) -> Tri
     vertices = np.asarray(getattr(m, "vertices", np.zeros((0, 3))), np.float64)
     faces = np.asarray(getattr(m, "faces", np.zeros((0, 3))), np.int64)
     check_triangles(vertices, faces, what)
-    return Triangles(vertices, faces, None, m, path)
+    colors, uv, image = visual_arrays(getattr(m, "visual", None), len(vertices))
+    return Triangles(vertices, faces, None, m, path, colors, uv, image)
+
+
+def visual_arrays(visual: object, count: int) -> tuple[np.ndarray | None, ...]:
+    """(colors, uv, image) of a trimesh visual for ``count`` vertices.
+
+    Colors: a ColorVisuals of kind "vertex" (PLY ``red green blue [alpha]``, OBJ
+    ``v x y z r g b``), its 8-bit values / 255 as glColorPointer with
+    GL_UNSIGNED_BYTE normalizes them (OpenGL 2.1 table 2.9). Texture coordinates and
+    image: a TextureVisuals' ``uv`` and its material's image (SimpleMaterial's
+    ``image``, PBRMaterial's ``baseColorTexture``); the single-color image trimesh
+    makes up for a mesh without a material of its own is not an image of the mesh.
+    """
+    colors = uv = image = None
+    kind = getattr(visual, "kind", None)
+    if kind == "vertex" and hasattr(visual, "vertex_colors"):
+        vc = np.asarray(visual.vertex_colors)
+        if vc.ndim == 2 and vc.shape[0] == count and vc.shape[1] in (3, 4):
+            vc = vc.astype(np.float64)
+            if vc.shape[1] == 3:
+                vc = np.hstack([vc, np.full((count, 1), 255.0)])
+            colors = vc / 255.0
+    elif kind == "texture":
+        raw = getattr(visual, "uv", None)
+        if raw is not None:
+            a = np.asarray(raw, np.float64)
+            if a.ndim == 2 and a.shape[0] == count and a.shape[1] >= 2:
+                uv = np.where(np.isfinite(a[:, :2]), a[:, :2], 0.0)
+        image = _material_image(getattr(visual, "material", None))
+    return colors, uv, image
+
+
+def _material_image(material: object) -> object:
+    """The image a trimesh material really has, or None."""
+    if material is None:
+        return None
+    image = getattr(material, "image", None)
+    if image is None:
+        image = getattr(material, "baseColorTexture", None)
+    if image is None:
+        return None
+    from PIL import ImageFile
+
+    if not isinstance(image, ImageFile.ImageFile):
+        from trimesh.visual.material import color_image
+
+        placeholder = color_image()
+        if image.size == placeholder.size and np.array_equal(
+            np.asarray(image.convert("RGBA")), np.asarray(placeholder.convert("RGBA"))
+        ):
+            return None
+    return image
 
 
 def check_triangles(vertices: np.ndarray, faces: np.ndarray, what: str) -> None:
@@ -227,25 +289,34 @@ def object_triangles(obj: Object) -> Triangles:
 
 
 def build_mesh(obj: Object, shading: str) -> VertexArrays:
-    """The vertex arrays an object is drawn with, for its effective shading mode."""
+    """The vertex arrays an object is drawn with, for its effective shading mode:
+    with the mesh's vertex colors unless ``vertex_colors = "none"``."""
     tri = object_triangles(obj)
-    return _build(tri, obj.normal_source(shading))
+    colors = obj.vertex_colors == "mesh" and tri.colors is not None
+    return _build(tri, obj.normal_source(shading), colors)
 
 
-_mesh_cache: dict[tuple[int, str], tuple[Triangles, VertexArrays]] = {}
+_mesh_cache: dict[tuple[int, str, bool, bool], tuple[Triangles, VertexArrays]] = {}
 
 
-def _build(tri: Triangles, source: str) -> VertexArrays:
-    key = (id(tri), source)
+def _build(
+    tri: Triangles, source: str, with_colors: bool = False, with_uv: bool = False
+) -> VertexArrays:
+    key = (id(tri), source, with_colors, with_uv)
     hit = _mesh_cache.get(key)
     if hit is not None and hit[0] is tri:
         return hit[1]
     vertices, faces = tri.vertices, tri.faces
+    colors = tri.colors if with_colors else None
+    uv = tri.uv if with_uv else None
     if source == "faceted":
         fn = face_unit_normals(vertices, faces)
         positions = vertices[faces].reshape(-1, 3)
         normals = np.repeat(fn, 3, axis=0)
         indices = np.arange(positions.shape[0], dtype=np.uint32).reshape(-1, 3)
+        # each corner keeps its vertex's color and texture coordinates
+        colors = colors[faces].reshape(-1, 4) if colors is not None else None
+        uv = uv[faces].reshape(-1, 2) if uv is not None else None
     else:
         if source == "mesh":
             normals = tri.stored_normals()
@@ -257,6 +328,8 @@ def _build(tri: Triangles, source: str) -> VertexArrays:
         np.ascontiguousarray(positions, dtype=np.float32),
         np.ascontiguousarray(normals, dtype=np.float32),
         np.ascontiguousarray(indices, dtype=np.uint32),
+        None if colors is None else np.ascontiguousarray(colors, dtype=np.float32),
+        None if uv is None else np.ascontiguousarray(uv, dtype=np.float32),
     )
     if len(_mesh_cache) > 128:
         _mesh_cache.clear()

@@ -78,6 +78,16 @@ class _GPUMesh:
     vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
 
 
+def _attributes(mesh: VertexArrays) -> list[tuple[str, np.ndarray]]:
+    """The vertex attributes of ``mesh``, in their interleaved order in its buffer."""
+    out = [("in_position", mesh.positions), ("in_normal", mesh.normals)]
+    if mesh.colors is not None:
+        out.append(("in_color", mesh.colors))
+    if mesh.uv is not None:
+        out.append(("in_uv", mesh.uv))
+    return out
+
+
 class Renderer:
     """Renders :class:`~glsl_fixedfunc.scene.Scene` objects offscreen.
 
@@ -257,7 +267,7 @@ class Renderer:
             return gm
         if gm is not None:  # the id was reused by a new mesh
             self._drop_mesh(id(mesh))
-        data = np.hstack([mesh.positions, mesh.normals]).astype(np.float32)
+        data = np.hstack([a for _, a in _attributes(mesh)]).astype(np.float32)
         gm = _GPUMesh(
             mesh,
             self.ctx.buffer(data.tobytes()),
@@ -279,11 +289,16 @@ class Renderer:
     def _vao(self, gm: _GPUMesh, key: ShaderKey, prog: moderngl.Program) -> moderngl.VertexArray:
         vao = gm.vaos.get(key)
         if vao is None:
-            attrs = [name for name in ("in_position", "in_normal") if name in prog]
-            if attrs == ["in_position", "in_normal"]:
-                content = [(gm.vbo, "3f 3f", "in_position", "in_normal")]
-            else:
-                content = [(gm.vbo, "3f 12x", "in_position")]
+            # the interleaved attributes the program reads; the others are skipped
+            fmt, names = [], []
+            for name, array in _attributes(gm.mesh):
+                n = array.shape[1]
+                if name in prog:
+                    fmt.append(f"{n}f")
+                    names.append(name)
+                else:
+                    fmt.append(f"{4 * n}x")
+            content = [(gm.vbo, " ".join(fmt), *names)]
             vao = self.ctx.vertex_array(prog, content, index_buffer=gm.ibo, index_element_size=4)
             gm.vaos[key] = vao
         return vao
@@ -318,15 +333,15 @@ class Renderer:
         objects = []
         for i, obj in enumerate(scene.objects):
             shading = obj.shading_mode(scene.shading)
-            key = ShaderKey.for_object(scene, obj)
-            switches: dict[str, int] = {}
-            if self.uber:
-                switches = key.uber_uniforms()
-                key = ShaderKey.uber_key(shading)
             try:
                 mesh = build_mesh(obj, shading)
             except SceneError as e:
                 raise e.located(scene.source, f"objects[{i}]") from None
+            key = ShaderKey.for_object(scene, obj, vertex_colors=mesh.colors is not None)
+            switches: dict[str, int] = {}
+            if self.uber:
+                switches = key.uber_uniforms()
+                key = ShaderKey.uber_key(shading, key.vertex_color, key.color_material)
             matrices = uniforms.object_matrices(obj, view, projection)
             objects.append(
                 _ObjectPlan(

@@ -50,6 +50,7 @@ LIGHT_SPACES = ("world", "eye")
 PROJECTIONS = ("perspective", "ortho")
 FRONT_FACES = ("ccw", "cw")
 CULL_MODES = ("none", "back", "front")
+VERTEX_COLOR_SOURCES = ("mesh", "none")
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
 
 IDENTITY: Matrix4 = (
@@ -549,7 +550,9 @@ class Object:
     for flat shading and "smooth" otherwise. ``lights`` ``None`` means every
     enabled light. ``matrix`` is the row-major model matrix. ``shading`` "auto"
     picks the cheapest mode within ``error_budget`` LSB (default: the scene's;
-    see :mod:`glsl_fixedfunc.auto`).
+    see :mod:`glsl_fixedfunc.auto`). ``vertex_colors`` "mesh" makes a mesh's
+    per-vertex colors the current color at each vertex (glColorPointer), "none"
+    ignores them.
     """
 
     mesh: str | None = None
@@ -563,6 +566,7 @@ class Object:
     lighting: bool = True
     color: Color = WHITE
     color_material: str = "none"
+    vertex_colors: str = "mesh"
     front_face: str = "ccw"
     cull: str = "none"
     matrix: Matrix4 = IDENTITY
@@ -601,6 +605,7 @@ class Object:
         _checked(self, "lighting", check_bool("lighting", self.lighting))
         _checked(self, "color", check_color("color", self.color))
         check_choice("color_material", self.color_material, COLOR_MATERIAL_MODES)
+        check_choice("vertex_colors", self.vertex_colors, VERTEX_COLOR_SOURCES)
         check_choice("front_face", self.front_face, FRONT_FACES)
         check_choice("cull", self.cull, CULL_MODES)
         _checked(self, "matrix", check_matrix("matrix", self.matrix))

@@ -2,8 +2,11 @@
 
 Modelled on Mesa's fixed-function state key: it holds only what changes the
 shape of the program (which lights exist and of what kind, which features are
-on), never a value. glColorMaterial is not in it: the current color is one
-value per object, so the materials in force are formed on the CPU. Two scenes
+on), never a value. glColorMaterial is in it only where the current color
+varies per vertex (a mesh with vertex colors, as glColorPointer gives them):
+then the tracked material property is a vertex attribute, and which property
+it is changes the program. With one color per object the materials in force
+are formed on the CPU and the mode is not in the key. Two scenes
 that differ only in colors, positions, exponents or matrices map to the same
 key and so share one compiled program. One boolean per light does depend on
 values, as Mesa's "shininess is zero" does: whether it has a specular term at
@@ -42,23 +45,43 @@ class ShaderKey:
     separate_specular: bool = False
     normalize: str = "none"
     fog: str = "none"  # "none" | "linear" | "exp" | "exp2"
+    vertex_color: bool = False  # the current color is a vertex attribute
+    color_material: str = "none"  # the property it tracks (only with vertex_color)
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
 
     @classmethod
-    def uber_key(cls, shading: str) -> ShaderKey:
-        """The one program per shading mode with every feature as a runtime branch."""
-        return cls(shading=shading, lighting=True, uber=True)
+    def uber_key(
+        cls, shading: str, vertex_color: bool = False, color_material: str = "none"
+    ) -> ShaderKey:
+        """The one program per shading mode with every feature as a runtime branch
+        (and per vertex-color source, which changes the vertex inputs)."""
+        return cls(
+            shading=shading,
+            lighting=True,
+            uber=True,
+            vertex_color=vertex_color,
+            color_material=color_material,
+        )
 
     @classmethod
-    def for_object(cls, scene: Scene, obj: Object) -> ShaderKey:
+    def for_object(cls, scene: Scene, obj: Object, vertex_colors: bool = False) -> ShaderKey:
+        """The key of ``obj`` in ``scene``; ``vertex_colors``: its vertex arrays
+        carry a color per vertex (the geometry decides, see geometry.build_mesh)."""
         shading = obj.shading_mode(scene.shading)
         fog = scene.fog.mode if scene.fog is not None else "none"
         if not obj.lighting:
+            if vertex_colors:
+                # unlit vertex colors: flat takes the provoking vertex's, else interpolated
+                mode = "flat" if shading == "flat" else "gouraud"
+                return cls(shading=mode, lighting=False, fog=fog, vertex_color=True)
             # unlit: the color is constant, so every shading mode is the same program
             return cls(shading="gouraud", lighting=False, fog=fog)
         model = scene.light_model
         faces = (obj.material, obj.back) if model.two_side else (obj.material,)
-        material_specular = any(any(c != 0.0 for c in obj.in_force(m).specular[:3]) for m in faces)
+        tracked = obj.color_material if vertex_colors else "none"
+        material_specular = tracked == "specular" or any(
+            any(c != 0.0 for c in obj.in_force(m).specular[:3]) for m in faces
+        )
         lights = tuple(
             LightShape(
                 i,
@@ -78,6 +101,8 @@ class ShaderKey:
             separate_specular=model.separate_specular,
             normalize=obj.normalize,
             fog=fog,
+            vertex_color=vertex_colors,
+            color_material=tracked,
         )
 
     def defines(self) -> str:
@@ -97,6 +122,10 @@ class ShaderKey:
             "#define FOG_EXP2 3",
             "#define FOG_RUNTIME 4",
         ]
+        tracked = COLOR_MATERIAL_TRACKS[self.color_material]
+        lines += [f"#define CM_{name.upper()} {_b(name in tracked)}" for name in _TRACKABLE]
+        if self.vertex_color:
+            lines.append("#define VERTEX_COLOR 1")
         if self.uber:
             # every varying is declared, every switch reads a uniform (blocks.glsl)
             lines += [
@@ -161,6 +190,18 @@ class ShaderKey:
             "u_fog_mode": FOG_IDS[own.fog],
         }
 
+
+_TRACKABLE = ("emission", "ambient", "diffuse", "specular")
+COLOR_MATERIAL_TRACKS: dict[str, tuple[str, ...]] = {
+    "none": (),
+    "ambient_and_diffuse": ("ambient", "diffuse"),
+    "ambient": ("ambient",),
+    "diffuse": ("diffuse",),
+    "specular": ("specular",),
+    "emission": ("emission",),
+}
+"""The material properties each glColorMaterial mode makes track the current color
+(OpenGL 2.1 section 2.14.3)."""
 
 SHADING_IDS = {"flat": 0, "gouraud": 1, "phong": 2}
 NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}

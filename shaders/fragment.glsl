@@ -3,8 +3,14 @@
 
 out vec4 frag_color;
 
+#if defined(VERTEX_COLOR) && (!defined(LIGHTING) || SHADING == SHADING_PHONG)
+#define CURRENT_COLOR v_color
+#else
+#define CURRENT_COLOR u_color
+#endif
+
 void main() {
-    vec4 primary = clamp(u_color, 0.0, 1.0);
+    vec4 primary = clamp(CURRENT_COLOR, 0.0, 1.0);
     vec4 secondary = vec4(0.0);
 #if defined(LIGHTING) && SHADING == SHADING_PHONG
     if (LIGHTING_ON) {
@@ -20,9 +26,9 @@ void main() {
         }
 #endif
         if (HAS_TWO_SIDE && !gl_FrontFacing) {
-            shade(-n, v_eye_position, 1, u_back, primary, secondary);
+            shade(-n, v_eye_position, 1, u_back, CURRENT_COLOR, primary, secondary);
         } else {
-            shade(n, v_eye_position, 0, u_front, primary, secondary);
+            shade(n, v_eye_position, 0, u_front, CURRENT_COLOR, primary, secondary);
         }
         primary = clamp(primary, 0.0, 1.0);
         secondary = clamp(secondary, 0.0, 1.0);

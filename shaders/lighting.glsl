@@ -8,6 +8,11 @@
 //   HAS_LOCAL_VIEWER       GL_LIGHT_MODEL_LOCAL_VIEWER
 //   HAS_SEPARATE_SPECULAR  GL_SEPARATE_SPECULAR_COLOR
 //   NORMALIZE_MODE         NORMALIZE_NONE, _NORMALIZE or _RESCALE
+//   CM_EMISSION, CM_AMBIENT, CM_DIFFUSE, CM_SPECULAR
+//                          the material property tracks the current color per
+//                          vertex (glColorMaterial with a color array); false with
+//                          one color per object, whose materials in force and
+//                          light-material products come from the CPU
 // In a specialized program each is a constant (true, false, a number) and the
 // compiler folds away what the scene does not use; in the uber-shader they
 // read uniforms (blocks.glsl) and every feature is a runtime branch.
@@ -22,10 +27,11 @@ float specular_power(float n_dot_h, float shininess) {
 // eye_dir: the unit vector from V to the eye (local viewer). The flags
 // positional, spot, attenuated and has_specular fold away what a light does
 // not need.
-// p: the index of this light and face in the Products block.
+// p: the index of this light and face in the Products block; color: the current
+// color, which forms the products of the tracked properties here (CM_*).
 void add_light(LightSource L, int p, const bool positional, const bool spot,
                const bool attenuated, const bool has_specular, vec3 n, vec3 V, vec3 eye_dir,
-               float shininess, inout vec3 primary, inout vec3 secondary) {
+               float shininess, vec4 color, inout vec3 primary, inout vec3 secondary) {
     vec3 VP;            // unit vector from the vertex to the light
     float d = 0.0;      // distance from the vertex to the light
     if (positional) {
@@ -67,10 +73,14 @@ void add_light(LightSource L, int p, const bool positional, const bool spot,
         specular = specular_power(dot(n, h), shininess);
     }
 
-    primary += att * u_ambient_product[p].rgb;
-    primary += (att * diffuse) * u_diffuse_product[p].rgb;
+    vec3 ambient_product = CM_AMBIENT ? L.ambient.rgb * color.rgb : u_ambient_product[p].rgb;
+    vec3 diffuse_product = CM_DIFFUSE ? L.diffuse.rgb * color.rgb : u_diffuse_product[p].rgb;
+    primary += att * ambient_product;
+    primary += (att * diffuse) * diffuse_product;
     if (has_specular) {
-        vec3 s = (att * specular) * u_specular_product[p].rgb;
+        vec3 specular_product =
+            CM_SPECULAR ? L.specular.rgb * color.rgb : u_specular_product[p].rgb;
+        vec3 s = (att * specular) * specular_product;
         if (HAS_SEPARATE_SPECULAR) {
             secondary += s;
         } else {
@@ -80,15 +90,18 @@ void add_light(LightSource L, int p, const bool positional, const bool spot,
 }
 
 // (one line: GLSL 3.30 has no line continuation)
-#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], face * 8 + i, positional, spot, attenuated, has_specular, n, V, eye_dir, m.shininess, primary, secondary);
+#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], face * 8 + i, positional, spot, attenuated, has_specular, n, V, eye_dir, m.shininess, color, primary, secondary);
 
 // Equation 2.2 for one face (0 front, 1 back, with material m): the primary
 // color (emission, ambient, diffuse and, without GL_SEPARATE_SPECULAR_COLOR,
 // specular) and the secondary color (specular, with it). Alpha is the
-// material's diffuse alpha. Not clamped.
-void shade(vec3 n, vec3 V, int face, MaterialParams m, out vec4 primary_out,
+// material's diffuse alpha. Not clamped. color: the current color, standing in
+// for the properties that track it per vertex (CM_*).
+void shade(vec3 n, vec3 V, int face, MaterialParams m, vec4 color, out vec4 primary_out,
            out vec4 secondary_out) {
-    vec3 primary = m.emission.rgb + m.ambient.rgb * u_scene_ambient.rgb;
+    vec3 emission = CM_EMISSION ? color.rgb : m.emission.rgb;
+    vec3 ambient = CM_AMBIENT ? color.rgb : m.ambient.rgb;
+    vec3 primary = emission + ambient * u_scene_ambient.rgb;
     vec3 secondary = vec3(0.0);
     vec3 eye_dir = vec3(0.0, 0.0, 1.0);
     if (HAS_LOCAL_VIEWER) {
@@ -96,7 +109,7 @@ void shade(vec3 n, vec3 V, int face, MaterialParams m, out vec4 primary_out,
         eye_dir = v2 > 0.0 ? -V * inversesqrt(v2) : vec3(0.0, 0.0, 1.0);
     }
     FOR_EACH_LIGHT(ADD_LIGHT)
-    primary_out = vec4(primary, m.diffuse.a);
+    primary_out = vec4(primary, CM_DIFFUSE ? color.a : m.diffuse.a);
     secondary_out = vec4(secondary, 0.0);
 }
 

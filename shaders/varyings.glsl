@@ -21,6 +21,12 @@ SHADED vec4 v_back_secondary;
 #endif
 #endif
 
+#if defined(VERTEX_COLOR) && (!defined(LIGHTING) || SHADING == SHADING_PHONG)
+// the current color of each vertex (glColorPointer), for unlit objects and for
+// lighting each fragment
+SHADED vec4 v_color;
+#endif
+
 #if defined(LIGHTING) && SHADING == SHADING_PHONG
 VARYING_IO vec3 v_eye_position;
 VARYING_IO vec3 v_normal;

@@ -3,10 +3,19 @@
 
 in vec3 in_position;
 in vec3 in_normal;
+#ifdef VERTEX_COLOR
+in vec4 in_color;  // the current color at this vertex (glColorPointer)
+#define CURRENT_COLOR in_color
+#else
+#define CURRENT_COLOR u_color
+#endif
 
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;
+#if defined(VERTEX_COLOR) && (!defined(LIGHTING) || SHADING == SHADING_PHONG)
+    v_color = in_color;
+#endif
 #if defined(LIGHTING) || FOG != FOG_NONE
     vec4 eye = u_modelview * p;
 #endif
@@ -22,10 +31,10 @@ void main() {
     v_normal_length = length(n);
 #endif
 #else
-    vec4 primary = u_color;
+    vec4 primary = CURRENT_COLOR;
     vec4 secondary = vec4(0.0);
     if (LIGHTING_ON) {
-        shade(n, eye.xyz, 0, u_front, primary, secondary);
+        shade(n, eye.xyz, 0, u_front, CURRENT_COLOR, primary, secondary);
     }
     // Colors are clamped to [0, 1] per vertex (section 2.14.6).
     v_front_primary = clamp(primary, 0.0, 1.0);
@@ -35,7 +44,7 @@ void main() {
 #ifdef TWO_SIDE
     if (HAS_TWO_SIDE && LIGHTING_ON) {
         // Back faces: the back material with the normal negated (section 2.14.1).
-        shade(-n, eye.xyz, 1, u_back, primary, secondary);
+        shade(-n, eye.xyz, 1, u_back, CURRENT_COLOR, primary, secondary);
     }
     v_back_primary = clamp(primary, 0.0, 1.0);
 #ifdef SEPARATE_SPECULAR

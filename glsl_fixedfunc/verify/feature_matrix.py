@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from dataclasses import replace
+from importlib import resources
 
 from ..materials import GOLD, JADE
 from ..scene import (
@@ -58,6 +59,28 @@ def _lights(s: Scene, *lights: Light) -> Scene:
 
 def _objects(s: Scene, f: Callable[[Object], Object]) -> Scene:
     return replace(s, objects=tuple(f(o) for o in s.objects))
+
+
+def data_file(name: str) -> str:
+    """A file of ``glsl_fixedfunc/data`` (made by scripts/make_assets.py)."""
+    return str(resources.files("glsl_fixedfunc") / "data" / name)
+
+
+def _vertex_colors(mode: str, lighting: bool = True) -> Callable[[Scene], Scene]:
+    """The sphere drawn from a PLY file with a color per vertex (glColorPointer),
+    the colors tracked by ``mode``; the floor keeps its one color."""
+
+    def make(s: Scene) -> Scene:
+        sphere = replace(
+            s.objects[0],
+            primitive=None,
+            mesh=data_file("colored_sphere.ply"),
+            color_material=mode,
+            lighting=lighting,
+        )
+        return replace(s, objects=(sphere, *s.objects[1:]))
+
+    return make
 
 
 def _color_material(mode: str) -> Callable[[Scene], Scene]:
@@ -194,6 +217,12 @@ SINGLE: dict[str, Callable[[Scene], Scene]] = {
     ),
     "msaa 4": lambda s: replace(s, output=replace(s.output, samples=4)),
     "smooth normals on flat": lambda s: _objects(s, lambda o: replace(o, normals="smooth")),
+    "vertex colors, no color material": _vertex_colors("none"),
+    **{
+        f"vertex colors, color material {mode}": _vertex_colors(mode)
+        for mode in ("ambient_and_diffuse", "ambient", "diffuse", "specular", "emission")
+    },
+    "vertex colors, unlit": _vertex_colors("none", lighting=False),
 }
 
 COMBINED: dict[str, tuple[str, ...]] = {
@@ -225,6 +254,19 @@ COMBINED: dict[str, tuple[str, ...]] = {
         "fog exp",
     ),
     "ortho + cull back + msaa": ("ortho camera", "cull back", "msaa 4"),
+    "vertex colors + two-sided": ("vertex colors, color material ambient_and_diffuse", "two-sided"),
+    "vertex colors + separate specular": (
+        "vertex colors, color material specular",
+        "separate specular",
+    ),
+    "vertex colors + fog exp": ("vertex colors, color material diffuse", "fog exp"),
+    "vertex colors + eight lights + two-sided": (
+        "vertex colors, color material ambient_and_diffuse",
+        "eight lights",
+        "two-sided",
+    ),
+    "vertex colors + msaa": ("vertex colors, color material emission", "msaa 4"),
+    "unlit vertex colors + fog linear": ("vertex colors, unlit", "fog linear"),
 }
 
 

@@ -477,13 +477,20 @@ class LegacyRenderer:
         GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
         GL.glVertexPointer(3, GL.GL_FLOAT, 0, positions)
         GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
+        colors = None
+        if mesh.colors is not None:
+            # the current color of each vertex, tracked by glColorMaterial (2.14.3)
+            colors = np.ascontiguousarray(mesh.colors, dtype=np.float32)
+            GL.glEnableClientState(GL.GL_COLOR_ARRAY)
+            GL.glColorPointer(4, GL.GL_FLOAT, 0, colors)
         try:
             GL.glDrawElements(GL.GL_TRIANGLES, int(indices.size), GL.GL_UNSIGNED_INT, indices)
         finally:
             GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
             GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
+            GL.glDisableClientState(GL.GL_COLOR_ARRAY)
         # the arrays are referenced up to here, so they outlive the draw
-        del positions, normals, indices
+        del positions, normals, indices, colors
 
 
 def _flush_material() -> None:

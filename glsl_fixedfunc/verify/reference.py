@@ -376,10 +376,12 @@ def _lit(
     V: np.ndarray,
     n: np.ndarray,
     front: np.ndarray,
+    current: np.ndarray | None = None,
 ) -> np.ndarray:
     """Equation 2.2 at points ``V`` with normals ``n``: primary and secondary colors
     each clamped (section 2.14.6), back faces with the back material and -n where
-    two-sided lighting is on; returns the color sum (section 3.9), RGBA."""
+    two-sided lighting is on; returns the color sum (section 3.9), RGBA.
+    ``current``: the current color per point (a color array), or None."""
     primary = np.zeros((V.shape[0], 4))
     secondary = np.zeros((V.shape[0], 4))
     two_side = scene.light_model.two_side
@@ -387,7 +389,8 @@ def _lit(
         sel = front == is_front if two_side else np.full(V.shape[0], is_front)
         if not sel.any():
             continue
-        p, s = spec.light_equation(scene, obj, lights, material, V[sel], sign * n[sel])
+        c = current[sel] if current is not None else None
+        p, s = spec.light_equation(scene, obj, lights, material, V[sel], sign * n[sel], c)
         primary[sel] = _clamp(p)
         secondary[sel] = _clamp(s)
     primary[:, :3] += secondary[:, :3]
@@ -414,27 +417,35 @@ def _shade(
     def interp(values: np.ndarray) -> np.ndarray:
         return np.einsum("nk,nk...->n...", bary, values[idx])
 
+    shading = obj.shading_mode(scene.shading)
+    colors = None if mesh.colors is None else mesh.colors.astype(np.float64)
     if not obj.lighting:
-        color = np.tile(_clamp(np.asarray(obj.color, np.float64)), (tri.size, 1))
+        if colors is None:
+            color = np.tile(_clamp(np.asarray(obj.color, np.float64)), (tri.size, 1))
+        elif shading == "flat":
+            color = _clamp(colors[idx[:, 2]])  # the provoking vertex's (table 2.12)
+        else:
+            color = interp(_clamp(colors))  # perspective-correct (equation 3.6)
     else:
         normals = spec.eye_normals(obj, modelview, mesh.normals.astype(np.float64))
-        shading = obj.shading_mode(scene.shading)
         if shading == "phong":
             V = interp(eye)
             n = _unit(interp(normals))
             if obj.normalize != "normalize":
                 n = n * interp(np.linalg.norm(normals, axis=1))[:, None]
-            color = _lit(scene, obj, lights, V, n, front)
+            current = None if colors is None else interp(colors)
+            color = _lit(scene, obj, lights, V, n, front, current)
         elif shading == "flat":
             # the provoking vertex: the triangle's last (table 2.12)
             prov = idx[:, 2]
-            color = _lit(scene, obj, lights, eye[prov], normals[prov], front)
+            current = None if colors is None else colors[prov]
+            color = _lit(scene, obj, lights, eye[prov], normals[prov], front, current)
         else:
             nv = eye.shape[0]
             color = np.zeros((tri.size, 4))
             sides = (True, False) if scene.light_model.two_side else (True,)
             for is_front in sides:
-                vc = _lit(scene, obj, lights, eye, normals, np.full(nv, is_front))
+                vc = _lit(scene, obj, lights, eye, normals, np.full(nv, is_front), colors)
                 # clamped per vertex (done in _lit), interpolated, summed: the sum of
                 # the interpolated primary and secondary equals the interpolated sum
                 sel = front == is_front if len(sides) == 2 else slice(None)

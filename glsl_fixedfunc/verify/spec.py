@@ -41,6 +41,19 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
 
+_PROPERTIES = ("emission", "ambient", "diffuse", "specular")
+# Section 2.14.3: the material properties each glColorMaterial mode tracks
+# (written out here again, independently of the renderer's shader key).
+_TRACKS: dict[str, tuple[str, ...]] = {
+    "none": (),
+    "ambient_and_diffuse": ("ambient", "diffuse"),
+    "ambient": ("ambient",),
+    "diffuse": ("diffuse",),
+    "specular": ("specular",),
+    "emission": ("emission",),
+}
+
+
 def _rgb(c: tuple[float, ...]) -> np.ndarray:
     return np.asarray(c[:3], np.float64)
 
@@ -52,15 +65,26 @@ def light_equation(
     material: Material,
     V: np.ndarray,
     n: np.ndarray,
+    color: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Equation 2.2 at eye-space points ``V`` (N, 3) with normals ``n`` (N, 3):
     returns (primary RGBA, secondary RGBA), unclamped. Where the light model has
     no separate specular color, the specular term is in the primary color and
-    the secondary is zero."""
-    m = obj.in_force(material)
-    model = scene.light_model
+    the secondary is zero. ``color`` (N, 4): the current color at each point (a
+    color array); with glColorMaterial the tracked properties are that color
+    (section 2.14.3), else the object's one color stands in for them."""
     N = V.shape[0]
-    primary = np.tile(_rgb(m.emission) + _rgb(m.ambient) * _rgb(model.ambient), (N, 1))
+    m = obj.in_force(material)
+    props = {k: np.tile(_rgb(getattr(m, k)), (N, 1)) for k in _PROPERTIES}
+    alpha = np.full((N, 1), m.diffuse[3])
+    if color is not None:
+        c = np.asarray(color, np.float64)
+        for k in _TRACKS[obj.color_material]:
+            props[k] = c[:, :3]
+        if "diffuse" in _TRACKS[obj.color_material]:
+            alpha = c[:, 3:4]
+    model = scene.light_model
+    primary = props["emission"] + props["ambient"] * _rgb(model.ambient)
     secondary = np.zeros((N, 3))
     if model.local_viewer:
         eye_dir = _unit(-V)
@@ -98,15 +122,14 @@ def light_equation(
             power = n_dot_h**m.shininess
         spec = np.where(n_dot_vp > 0.0, power, 0.0)
         k = (att * spot)[:, None]
-        amb = _rgb(L.ambient) * _rgb(m.ambient)
-        dif = _rgb(L.diffuse) * _rgb(m.diffuse)
-        spc = _rgb(L.specular) * _rgb(m.specular)
+        amb = _rgb(L.ambient) * props["ambient"]
+        dif = _rgb(L.diffuse) * props["diffuse"]
+        spc = _rgb(L.specular) * props["specular"]
         primary += k * (amb + diffuse[:, None] * dif)
         if model.separate_specular:
             secondary += k * spec[:, None] * spc
         else:
             primary += k * spec[:, None] * spc
-    alpha = np.full((N, 1), m.diffuse[3])
     return np.hstack([primary, alpha]), np.hstack([secondary, np.zeros((N, 1))])
 
 

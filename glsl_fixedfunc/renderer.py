@@ -341,7 +341,7 @@ class Renderer:
             switches: dict[str, int] = {}
             if self.uber:
                 switches = key.uber_uniforms()
-                key = ShaderKey.uber_key(shading, key.vertex_color, key.color_material)
+                key = ShaderKey.uber_key(shading, key.vertex_color)
             matrices = uniforms.object_matrices(obj, view, projection)
             objects.append(
                 _ObjectPlan(

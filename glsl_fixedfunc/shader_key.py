@@ -50,18 +50,10 @@ class ShaderKey:
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
 
     @classmethod
-    def uber_key(
-        cls, shading: str, vertex_color: bool = False, color_material: str = "none"
-    ) -> ShaderKey:
+    def uber_key(cls, shading: str, vertex_color: bool = False) -> ShaderKey:
         """The one program per shading mode with every feature as a runtime branch
-        (and per vertex-color source, which changes the vertex inputs)."""
-        return cls(
-            shading=shading,
-            lighting=True,
-            uber=True,
-            vertex_color=vertex_color,
-            color_material=color_material,
-        )
+        (and per vertex-color input, which changes the vertex inputs)."""
+        return cls(shading=shading, lighting=True, uber=True, vertex_color=vertex_color)
 
     @classmethod
     def for_object(cls, scene: Scene, obj: Object, vertex_colors: bool = False) -> ShaderKey:
@@ -122,10 +114,16 @@ class ShaderKey:
             "#define FOG_EXP2 3",
             "#define FOG_RUNTIME 4",
         ]
-        tracked = COLOR_MATERIAL_TRACKS[self.color_material]
-        lines += [f"#define CM_{name.upper()} {_b(name in tracked)}" for name in _TRACKABLE]
         if self.vertex_color:
             lines.append("#define VERTEX_COLOR 1")
+        if self.uber:
+            lines += [
+                f"#define CM_{name.upper()} ((u_color_material & {1 << i}) != 0)"
+                for i, name in enumerate(_TRACKABLE)
+            ]
+        else:
+            tracked = COLOR_MATERIAL_TRACKS[self.color_material]
+            lines += [f"#define CM_{name.upper()} {_b(name in tracked)}" for name in _TRACKABLE]
         if self.uber:
             # every varying is declared, every switch reads a uniform (blocks.glsl)
             lines += [
@@ -188,6 +186,11 @@ class ShaderKey:
             "u_light_mask": mask,
             "u_normalize": NORMALIZE_IDS[own.normalize],
             "u_fog_mode": FOG_IDS[own.fog],
+            "u_color_material": sum(
+                1 << i
+                for i, name in enumerate(_TRACKABLE)
+                if name in COLOR_MATERIAL_TRACKS[own.color_material]
+            ),
         }
 
 

@@ -63,4 +63,6 @@ uniform int u_features;         // 1: local viewer, 2: separate specular, 4: two
 uniform int u_light_mask;       // bit i: light i is enabled and lights this object
 uniform int u_normalize;        // NORMALIZE_*
 uniform int u_fog_mode;         // FOG_*
+uniform int u_color_material;   // bits 0-3: emission, ambient, diffuse, specular track the
+                                // per-vertex color
 #endif

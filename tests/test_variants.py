@@ -129,7 +129,8 @@ def test_uber_shader_draws_the_same_images():
                 sc = s.with_shading(shading)
                 f = figures(special.render(sc), uber.render(sc))
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
-        assert len(uber.programs) == 3  # one per shading mode
+        # one per shading mode and vertex input (with or without a color per vertex)
+        assert len(uber.programs) == 6
         assert len(special.programs) > 40
 
 

@@ -64,7 +64,7 @@ class Triangles:
         source has none)."""
         if self.vertex_normals is not None:
             return self.vertex_normals
-        stored = _file_normals(self.path, self.vertices) if self.path else None
+        stored = _file_normals(self.path, self.vertices, self.faces) if self.path else None
         if stored is not None:
             return stored
         if self.source is not None:
@@ -74,12 +74,16 @@ class Triangles:
         return smooth_normals(self.vertices, self.faces)
 
 
-def _file_normals(path: str, vertices: np.ndarray) -> np.ndarray | None:
-    """The vertex normals a mesh file stores (OBJ ``vn``, PLY ``nx ny nz``), as stored.
+def _file_normals(path: str, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray | None:
+    """The vertex normals a mesh file stores (OBJ ``vn``, PLY ``nx ny nz``, STL facet
+    normals), as stored.
 
     ``trimesh.load(..., force="mesh")`` drops them; loading without ``force`` keeps
     them, and they are used where that load has the very same vertices."""
     import trimesh
+
+    if path.lower().endswith(".stl"):
+        return _stl_facet_normals(path, vertices, faces)
 
     try:
         m = trimesh.load(path, process=False)
@@ -92,6 +96,37 @@ def _file_normals(path: str, vertices: np.ndarray) -> np.ndarray | None:
         return None
     vn = np.asarray(m.vertex_normals, np.float64)
     return np.where(np.isfinite(vn), vn, 0.0)
+
+
+def _stl_facet_normals(path: str, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray | None:
+    """An STL file's facet normals (ASCII or binary) as stored, one per vertex.
+
+    trimesh discards facet normals that disagree with the triangles' winding; its
+    STL reader (``trimesh.exchange.stl.load_stl``) returns them as the file has
+    them. Loaded with ``process=False`` an STL has three vertices of its own per
+    facet, so each vertex takes its facet's normal; where the loaded vertices are
+    not exactly the reader's, the file's normals cannot be matched and None is
+    returned."""
+    from trimesh.exchange.stl import load_stl
+
+    try:
+        with open(path, "rb") as f:
+            raw = load_stl(f)
+    except Exception:
+        return None
+    normals = np.asarray(raw.get("face_normals", ()), np.float64)
+    raw_faces = np.asarray(raw.get("faces", ()), np.int64)
+    raw_vertices = np.asarray(raw.get("vertices", ()), np.float64)
+    if (
+        normals.shape != faces.shape
+        or not np.array_equal(raw_faces, faces)
+        or not np.array_equal(raw_vertices, vertices)
+        or np.bincount(faces.ravel(), minlength=len(vertices)).max(initial=0) != 1
+    ):
+        return None
+    per_vertex = np.zeros_like(vertices)
+    per_vertex[faces] = normals[:, None, :]
+    return np.where(np.isfinite(per_vertex), per_vertex, 0.0)
 
 
 def plane(size: float, subdivisions: int) -> Triangles:

@@ -9,6 +9,7 @@ from .errors import (
     SceneError,
     SceneFileError,
 )
+from .mesh import Mesh
 from .scene import (
     Camera,
     Fog,
@@ -32,6 +33,7 @@ __all__ = [
     "Light",
     "LightModel",
     "Material",
+    "Mesh",
     "MeshError",
     "Object",
     "Output",

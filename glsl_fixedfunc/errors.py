@@ -7,6 +7,11 @@ was found.
 
 from __future__ import annotations
 
+import difflib
+import functools
+from dataclasses import fields
+from typing import Any
+
 
 class FixedFuncError(Exception):
     """Base class of every error glsl_fixedfunc raises deliberately."""
@@ -102,6 +107,37 @@ class RenderError(FixedFuncError, RuntimeError):
 
 class OutputError(FixedFuncError, OSError):
     """An output file cannot be written; any existing file is left as it was."""
+
+
+def unknown_key(
+    key: str, name: Any, allowed: tuple[str, ...], where: str, noun: str = "a key"
+) -> UnknownKeyError:
+    """The error for a key ``name`` (at key path ``key``) that is not one of
+    ``allowed``, suggesting the closest allowed key where one is close (difflib)."""
+    close = difflib.get_close_matches(name, allowed, n=1) if isinstance(name, str) else []
+    return UnknownKeyError(
+        key, f"{noun} of {where}: {', '.join(allowed)}", name, detail=close[0] if close else None
+    )
+
+
+def keyword_errors(cls: type) -> type:
+    """Make an unknown keyword argument of ``cls(...)`` (or ``dataclasses.replace``)
+    an :class:`UnknownKeyError` with a suggestion, rather than a bare TypeError."""
+    init = cls.__init__
+    names = tuple(f.name for f in fields(cls))
+
+    @functools.wraps(init)
+    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
+        try:
+            init(self, *args, **kwargs)
+        except TypeError:
+            for name in kwargs:
+                if name not in names:
+                    raise unknown_key(name, name, names, cls.__name__) from None
+            raise
+
+    cls.__init__ = __init__  # type: ignore[misc]
+    return cls
 
 
 def _show(value: object) -> str:

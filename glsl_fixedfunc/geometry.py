@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import logging
 import os
-from dataclasses import dataclass
+import weakref
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
 from .errors import MeshError
+from .mesh import Mesh
 from .scene import Object, Primitive
 
 # trimesh logs a traceback when scipy is missing and it falls back to a slower
@@ -209,7 +211,7 @@ def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
     return triangles_from_trimesh(m, path, path)
 
 
-def triangles_from_trimesh(m: object, what: str, path: str | None = None) -> Triangles:
+def triangles_from_trimesh(m: object, what: str | None, path: str | None = None) -> Triangles:
     """The triangles of a loaded or in-memory ``trimesh.Trimesh``, as stored.
 
     The one conversion for mesh files and meshes given in memory, so that both
@@ -274,7 +276,7 @@ def _material_image(material: object) -> object:
     return image
 
 
-def check_triangles(vertices: np.ndarray, faces: np.ndarray, what: str) -> None:
+def check_triangles(vertices: np.ndarray, faces: np.ndarray, what: str | None) -> None:
     """Raise MeshError unless ``vertices`` (V, 3) and ``faces`` (F >= 1, 3) make
     finite triangles whose indices name existing vertices."""
     if (
@@ -320,7 +322,40 @@ def object_triangles(obj: Object) -> Triangles:
     if obj.primitive is not None:
         return primitive_triangles(obj.primitive)
     assert obj.mesh is not None
-    return load_mesh_file(obj.mesh)
+    if isinstance(obj.mesh, str):
+        return load_mesh_file(obj.mesh)
+    return memory_triangles(obj.mesh)
+
+
+_memory: dict[int, tuple[weakref.ref, int, Triangles]] = {}
+"""Triangles of in-memory trimeshes by id: a weak reference to the trimesh, its
+content hash when converted, the triangles."""
+
+
+def memory_triangles(mesh: object) -> Triangles:
+    """The triangles of a :class:`~glsl_fixedfunc.mesh.Mesh` or a ``trimesh.Trimesh``,
+    through :func:`triangles_from_trimesh` as for a mesh file.
+
+    Kept as long as the mesh lives and no longer: on the Mesh itself (it cannot
+    change), or for a Trimesh by id with a weak reference, redone when trimesh's
+    content hash says the mesh was changed in place. The triangles refer to a
+    Trimesh given directly only weakly, so that caching never keeps it alive.
+    """
+    if isinstance(mesh, Mesh):
+        tri = mesh.__dict__.get("_triangles")
+        if tri is None:
+            tri = triangles_from_trimesh(mesh.to_trimesh(), None)  # type: ignore[arg-type]
+            object.__setattr__(mesh, "_triangles", tri)
+        return tri
+    key = id(mesh)
+    content = hash(mesh)
+    hit = _memory.get(key)
+    if hit is not None and hit[0]() is mesh and hit[1] == content:
+        return hit[2]
+    tri = triangles_from_trimesh(mesh, None)  # type: ignore[arg-type]
+    tri = replace(tri, source=weakref.proxy(mesh))
+    _memory[key] = (weakref.ref(mesh, lambda _, key=key: _memory.pop(key, None)), content, tri)
+    return tri
 
 
 def build_mesh(obj: Object, shading: str) -> VertexArrays:
@@ -331,16 +366,20 @@ def build_mesh(obj: Object, shading: str) -> VertexArrays:
     return _build(tri, obj.normal_source(shading), colors)
 
 
-_mesh_cache: dict[tuple[int, str, bool, bool], tuple[Triangles, VertexArrays]] = {}
+_mesh_cache: weakref.WeakKeyDictionary[
+    Triangles, dict[tuple[str, bool, bool], VertexArrays]
+] = weakref.WeakKeyDictionary()
+"""The vertex arrays built from each Triangles, kept as long as the Triangles live."""
 
 
 def _build(
     tri: Triangles, source: str, with_colors: bool = False, with_uv: bool = False
 ) -> VertexArrays:
-    key = (id(tri), source, with_colors, with_uv)
-    hit = _mesh_cache.get(key)
-    if hit is not None and hit[0] is tri:
-        return hit[1]
+    built = _mesh_cache.setdefault(tri, {})
+    key = (source, with_colors, with_uv)
+    hit = built.get(key)
+    if hit is not None:
+        return hit
     vertices, faces = tri.vertices, tri.faces
     colors = tri.colors if with_colors else None
     uv = tri.uv if with_uv else None
@@ -366,7 +405,5 @@ def _build(
         None if colors is None else np.ascontiguousarray(colors, dtype=np.float32),
         None if uv is None else np.ascontiguousarray(uv, dtype=np.float32),
     )
-    if len(_mesh_cache) > 128:
-        _mesh_cache.clear()
-    _mesh_cache[key] = (tri, mesh)
+    built[key] = mesh
     return mesh

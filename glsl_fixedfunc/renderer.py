@@ -61,7 +61,7 @@ class _Plan:
 def _mesh_files(scene: Scene) -> tuple[tuple[str, int, int], ...]:
     out = []
     for obj in scene.objects:
-        if obj.mesh is not None:
+        if isinstance(obj.mesh, str):
             try:
                 st = os.stat(obj.mesh)
                 out.append((obj.mesh, st.st_mtime_ns, st.st_size))
@@ -72,7 +72,7 @@ def _mesh_files(scene: Scene) -> tuple[tuple[str, int, int], ...]:
 
 @dataclass
 class _GPUMesh:
-    mesh: VertexArrays
+    mesh: weakref.ref  # the VertexArrays, weakly: its buffers go when it does
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer
     vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
@@ -86,6 +86,17 @@ def _attributes(mesh: VertexArrays) -> list[tuple[str, np.ndarray]]:
     if mesh.uv is not None:
         out.append(("in_uv", mesh.uv))
     return out
+
+
+def _as_scene(value: object) -> Scene:
+    if isinstance(value, (str, os.PathLike)):
+        from .loader import load_scene
+
+        return load_scene(value)
+    raise TypeError(
+        "Renderer.render takes a Scene or the path of a scene file (a Scene is made "
+        f"from a file by glsl_fixedfunc.load_scene(path)), got {type(value).__name__}"
+    )
 
 
 class Renderer:
@@ -114,7 +125,8 @@ class Renderer:
             for name in ("Lights", "LightModel", "FogParams")
         }
         self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
-        self._plans: dict[Scene, _Plan] = {}
+        # weak keys: a plan (and the meshes it draws) lives only as long as its scene
+        self._plans: weakref.WeakKeyDictionary[Scene, _Plan] = weakref.WeakKeyDictionary()
         self._contents: dict[int, bytes] = {}
         self._closed = False
         self._thread = threading.get_ident()
@@ -138,9 +150,12 @@ class Renderer:
             "GL_VERSION": self._gl.version,
         }
 
-    def render(self, scene: Scene, *, float_color: bool = False) -> Image:
+    def render(self, scene: Scene | str | os.PathLike, *, float_color: bool = False) -> Image:
         """Draw ``scene`` and read it back; with ``float_color`` also into an RGBA
-        float32 target (the same image before 8-bit quantization)."""
+        float32 target (the same image before 8-bit quantization). A path is read
+        with :func:`~glsl_fixedfunc.load_scene` first."""
+        if not isinstance(scene, Scene):
+            scene = _as_scene(scene)
         self._check_open()
         width, height = scene.output.size
         self._check_size(scene)
@@ -263,13 +278,13 @@ class Renderer:
 
     def _gpu_mesh(self, mesh: VertexArrays) -> _GPUMesh:
         gm = self._meshes.get(id(mesh))
-        if gm is not None and gm.mesh is mesh:
+        if gm is not None and gm.mesh() is mesh:
             return gm
         if gm is not None:  # the id was reused by a new mesh
             self._drop_mesh(id(mesh))
         data = np.hstack([a for _, a in _attributes(mesh)]).astype(np.float32)
         gm = _GPUMesh(
-            mesh,
+            weakref.ref(mesh),
             self.ctx.buffer(data.tobytes()),
             self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32).tobytes()),
         )
@@ -291,7 +306,7 @@ class Renderer:
         if vao is None:
             # the interleaved attributes the program reads; the others are skipped
             fmt, names = [], []
-            for name, array in _attributes(gm.mesh):
+            for name, array in _attributes(gm.mesh()):
                 n = array.shape[1]
                 if name in prog:
                     fmt.append(f"{n}f")

@@ -11,17 +11,17 @@ it, the renderer and the references read it.
 
 from __future__ import annotations
 
-import difflib
-import functools
 import math
 import numbers
 import os
+import sys
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
 
-from .errors import SceneError, UnknownKeyError
+from .errors import SceneError, keyword_errors, unknown_key
+from .mesh import Mesh
 
 Color = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
@@ -198,37 +198,6 @@ def check_instance(key: str, v: Any, cls: type, what: str) -> Any:
     return v
 
 
-def unknown_key(
-    key: str, name: Any, allowed: tuple[str, ...], where: str, noun: str = "a key"
-) -> UnknownKeyError:
-    """The error for a key ``name`` (at key path ``key``) that is not one of
-    ``allowed``, suggesting the closest allowed key where one is close (difflib)."""
-    close = difflib.get_close_matches(name, allowed, n=1) if isinstance(name, str) else []
-    return UnknownKeyError(
-        key, f"{noun} of {where}: {', '.join(allowed)}", name, detail=close[0] if close else None
-    )
-
-
-def _keyword_errors(cls: type) -> type:
-    """Make an unknown keyword argument of ``cls(...)`` (or ``dataclasses.replace``)
-    an :class:`UnknownKeyError` with a suggestion, rather than a bare TypeError."""
-    init = cls.__init__
-    names = tuple(f.name for f in fields(cls))
-
-    @functools.wraps(init)
-    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
-        try:
-            init(self, *args, **kwargs)
-        except TypeError:
-            for name in kwargs:
-                if name not in names:
-                    raise unknown_key(name, name, names, cls.__name__) from None
-            raise
-
-    cls.__init__ = __init__  # type: ignore[misc]
-    return cls
-
-
 def _num(x: float) -> str:
     return str(int(x)) if float(x).is_integer() else str(x)
 
@@ -242,7 +211,7 @@ def _checked(obj: Any, name: str, value: Any) -> None:
 # --------------------------------------------------------------------------
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Light:
     """One light source, GL_LIGHTi (OpenGL 2.1 section 2.14.1, table 2.10).
@@ -333,7 +302,7 @@ class Light:
         )
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Material:
     """glMaterial state for one face (OpenGL 2.1 section 2.14.2, table 2.11)."""
@@ -350,7 +319,7 @@ class Material:
         _checked(self, "shininess", check_range("shininess", self.shininess, 0, 128))
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class LightModel:
     """glLightModel state (OpenGL 2.1 section 2.14.1, table 2.10)."""
@@ -375,7 +344,7 @@ class LightModel:
         return self.color_control == "separate_specular_color"
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Fog:
     """glFog state (OpenGL 2.1 section 3.10). The fog coordinate is |z_eye|."""
@@ -394,7 +363,7 @@ class Fog:
         _checked(self, "end", check_float("end", self.end))
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Camera:
     """gluLookAt followed by gluPerspective or glOrtho."""
@@ -443,7 +412,7 @@ class Camera:
             raise SceneError("up", "a vector not parallel to target - eye", list(self.up))
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Output:
     """Image size (width, height), clear color and MSAA samples (0 = off)."""
@@ -492,7 +461,7 @@ _PRIMITIVE_LIMITS: dict[str, tuple[int, int]] = {
 }
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Primitive:
     """A mesh built by trimesh.creation (or the plane of the scene format).
@@ -539,12 +508,35 @@ class Primitive:
         return dict(self.params)[name]
 
 
-@_keyword_errors
+MESH_KINDS = "a path (str or pathlib.Path), a glsl_fixedfunc.Mesh or a trimesh.Trimesh"
+
+
+def _is_trimesh(value: Any) -> bool:
+    """Whether ``value`` is a trimesh.Trimesh (without importing trimesh: where it is
+    not imported, nothing is one)."""
+    trimesh = sys.modules.get("trimesh")
+    return trimesh is not None and isinstance(value, trimesh.Trimesh)
+
+
+def _kind_of(value: Any) -> Any:
+    trimesh = sys.modules.get("trimesh")
+    if trimesh is not None and isinstance(value, trimesh.Scene):
+        return _Text("a trimesh.Scene (load with trimesh.load(path, force='mesh'))")
+    if isinstance(value, (int, float, bool, str)) or value is None:
+        return value
+    return _Text(f"a {type(value).__module__}.{type(value).__qualname__}")
+
+
+@keyword_errors
 @dataclass(frozen=True)
 class Object:
     """One drawn object: geometry, materials and per-object GL state.
 
-    Exactly one of ``mesh`` (a path) and ``primitive`` is set. ``back_material``
+    Exactly one of ``mesh`` and ``primitive`` is set. ``mesh`` is a mesh file's
+    path (a ``pathlib.Path`` is kept as its string), a :class:`~glsl_fixedfunc.Mesh`
+    or a ``trimesh.Trimesh``, drawn alike (see :mod:`glsl_fixedfunc.mesh`; a Trimesh
+    changed in place through its own arrays is noticed at the next render, as
+    trimesh tracks such changes). ``back_material``
     ``None`` means the front material is used for back faces too. ``shading``
     ``None`` takes the scene's default; ``normals`` ``None`` takes "faceted"
     for flat shading and "smooth" otherwise. ``lights`` ``None`` means every
@@ -555,7 +547,7 @@ class Object:
     ignores them.
     """
 
-    mesh: str | None = None
+    mesh: str | Mesh | Any | None = None
     primitive: Primitive | None = None
     material: Material = field(default_factory=Material)
     back_material: Material | None = None
@@ -577,10 +569,11 @@ class Object:
             raise SceneError(
                 "mesh", "exactly one of `mesh` and `primitive`", detail="both or neither given"
             )
-        if isinstance(self.mesh, os.PathLike):
-            _checked(self, "mesh", os.fspath(self.mesh))
-        if self.mesh is not None and not isinstance(self.mesh, str):
-            raise SceneError("mesh", "a path (string)", self.mesh)
+        mesh = self.mesh
+        if isinstance(mesh, os.PathLike):
+            _checked(self, "mesh", os.fspath(mesh))
+        elif mesh is not None and not isinstance(mesh, (str, Mesh)) and not _is_trimesh(mesh):
+            raise SceneError("mesh", MESH_KINDS, _kind_of(mesh))
         if self.primitive is not None and not isinstance(self.primitive, Primitive):
             raise SceneError("primitive", "a Primitive", self.primitive)
         if not isinstance(self.material, Material):
@@ -640,7 +633,7 @@ class Object:
         return "faceted" if shading == "flat" else "smooth"
 
 
-@_keyword_errors
+@keyword_errors
 @dataclass(frozen=True)
 class Scene:
     """A whole scene: what one image shows.

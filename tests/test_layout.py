@@ -27,6 +27,7 @@ CORE = [
     "glsl_fixedfunc.image",
     "glsl_fixedfunc.loader",
     "glsl_fixedfunc.materials",
+    "glsl_fixedfunc.mesh",
     "glsl_fixedfunc.output",
     "glsl_fixedfunc.renderer",
     "glsl_fixedfunc.scene",

@@ -101,7 +101,6 @@ BAD: list[tuple[Callable[[], object], str]] = [
     (lambda: Scene(objects="box"), "objects: expected a list of objects, got 'box'"),
     (lambda: Scene(objects=[BOX]), "objects[0]: expected an Object, got " + repr(BOX)),
     (lambda: Light(spot_cutoff=95), "spot_cutoff: expected a number in [0, 90] or 180, got 95"),
-    (lambda: Object(mesh=3), "mesh: expected a path (string), got 3"),
 ]
 
 

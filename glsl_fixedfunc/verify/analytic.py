@@ -239,7 +239,12 @@ def check_exact(scene: Scene) -> None:
         key = f"objects[{i}].primitive"
         if obj.primitive is None:
             raise SceneError(
-                key, expected, file=scene.source, detail=f"a mesh file ({obj.mesh}) has none"
+                key,
+                expected,
+                file=scene.source,
+                detail=f"a mesh file ({obj.mesh}) has none"
+                if isinstance(obj.mesh, str)
+                else "a mesh has none",
             )
         if obj.primitive.kind not in EXACT_KINDS:
             raise SceneError(key, expected, obj.primitive.kind, file=scene.source)

@@ -1,0 +1,214 @@
+"""Meshes given in memory: a path, a trimesh.Trimesh or a glsl_fixedfunc.Mesh draw alike."""
+
+from __future__ import annotations
+
+import gc
+import weakref
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from glsl_fixedfunc import Light, Material, Mesh, MeshError, Object, Output, Scene, SceneError
+from glsl_fixedfunc.errors import UnknownKeyError
+from glsl_fixedfunc.scene import Camera
+
+ROOT = Path(__file__).resolve().parents[1]
+TUBE = ROOT / "scenes" / "meshes" / "open_tube.obj"  # stores its vertex normals (vn)
+
+GOLD = Material(
+    ambient=(0.25, 0.2, 0.07, 1), diffuse=(0.75, 0.61, 0.23, 1), specular=(0.6, 0.5, 0.3, 1)
+)
+GOLD = Material(ambient=GOLD.ambient, diffuse=GOLD.diffuse, specular=GOLD.specular, shininess=40)
+
+
+def scene_of(mesh: object, **obj: object) -> Scene:
+    return Scene(
+        objects=(Object(mesh=mesh, material=GOLD, **obj),),
+        lights=(
+            Light(position=(0.5, 1.0, 1.0, 0.0)),
+            Light(position=(-1, 0, 2, 1), diffuse=(0.3,) * 3),
+        ),
+        camera=Camera(eye=(0.4, 1.6, 2.4)),
+        output=Output(size=(64, 64)),
+    )
+
+
+def same_pixels(renderer, a: Scene, b: Scene) -> None:
+    ia, ib = renderer.render(a), renderer.render(b)
+    assert (ia.color[..., 3] > 0).any() and ia.color[..., :3].std() > 10  # something lit
+    np.testing.assert_array_equal(ia.color, ib.color)
+    np.testing.assert_array_equal(ia.depth, ib.depth)
+
+
+@pytest.mark.parametrize(
+    ("shading", "normals"),
+    [("gouraud", "smooth"), ("flat", "faceted"), ("phong", "smooth"), ("gouraud", None)],
+)
+def test_memory_meshes_draw_the_file_bit_for_bit(renderer, shading, normals) -> None:
+    loaded = trimesh.load(str(TUBE), force="mesh", process=False)
+    kw = {"shading": shading, "normals": normals}
+    from_file = scene_of(str(TUBE), **kw)
+    for mesh in (
+        TUBE,  # a pathlib.Path
+        loaded,
+        Mesh(loaded.vertices, loaded.faces),
+        Mesh(np.asarray(loaded.vertices, np.float32).astype(np.float64), loaded.faces.tolist()),
+    ):
+        same_pixels(renderer, from_file, scene_of(mesh, **kw))
+
+
+def test_stored_normals_from_memory_are_the_files(renderer) -> None:
+    with_vn = trimesh.load(str(TUBE), process=False)  # keeps the file's vn
+    vn = np.asarray(with_vn.vertex_normals)
+    from_file = scene_of(str(TUBE), normals="mesh")
+    same_pixels(renderer, from_file, scene_of(with_vn, normals="mesh"))
+    same_pixels(
+        renderer,
+        from_file,
+        scene_of(Mesh(with_vn.vertices, with_vn.faces, normals=vn), normals="mesh"),
+    )
+    # and they are not the smooth normals: the comparison above can fail
+    flipped = Mesh(with_vn.vertices, with_vn.faces, normals=-vn)
+    assert not np.array_equal(
+        renderer.render(from_file).color, renderer.render(scene_of(flipped, normals="mesh")).color
+    )
+
+
+def test_gpu_buffers_are_kept_per_mesh_and_dropped_with_it(renderer) -> None:
+    def new_buffers(scene: Scene) -> set[int]:
+        before = set(renderer._meshes)
+        renderer.render(scene)
+        return set(renderer._meshes) - before
+
+    box = trimesh.creation.box()
+    mesh = Mesh(box.vertices, box.faces)
+    first = new_buffers(scene_of(mesh))
+    assert len(first) == 1
+    # the same mesh object again, moved: the same buffers
+    assert new_buffers(scene_of(mesh, matrix=np.diag([0.5, 0.5, 0.5, 1.0]))) == set()
+    other = Mesh(box.vertices, box.faces)
+    second = new_buffers(scene_of(other))  # another mesh object: its own buffers
+    third = new_buffers(scene_of(box))
+    assert len(second) == len(third) == 1 and len(first | second | third) == 3
+
+    refs = [weakref.ref(mesh), weakref.ref(other), weakref.ref(box)]
+    del mesh, other, box
+    gc.collect()
+    assert [r() for r in refs] == [None, None, None]  # nothing kept them alive
+    assert not (first | second | third) & set(renderer._meshes)  # their buffers are gone
+
+
+def test_a_mesh_cannot_change_under_the_renderer() -> None:
+    box = trimesh.creation.box()
+    vertices = np.array(box.vertices)
+    mesh = Mesh(vertices, box.faces)
+    vertices[0] = 5.0  # the Mesh made its own copy
+    assert mesh.vertices[0, 0] == -0.5
+    with pytest.raises(ValueError, match="read-only"):
+        mesh.vertices[0, 0] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        mesh.faces[0] = (0, 0, 0)
+
+
+def test_a_trimesh_changed_in_place_is_drawn_as_changed(renderer) -> None:
+    tm = trimesh.load(str(TUBE), force="mesh", process=False)
+    scene = scene_of(tm)
+    first = renderer.render(scene).color
+    tm.vertices[:, 0] += 0.4  # trimesh tracks in-place changes of its arrays
+    changed = renderer.render(scene).color
+    assert not np.array_equal(first, changed)
+    fresh = trimesh.Trimesh(np.array(tm.vertices), np.array(tm.faces), process=False)
+    np.testing.assert_array_equal(changed, renderer.render(scene_of(fresh)).color)
+
+
+def test_render_takes_a_path_or_says_load_scene(renderer, tmp_path) -> None:
+    f = tmp_path / "s.toml"
+    f.write_text('[output]\nsize = [8, 8]\n[[objects]]\nprimitive = { kind = "box" }\n')
+    assert renderer.render(f).color.shape == (8, 8, 4)
+    assert renderer.render(str(f)).size == (8, 8)
+    with pytest.raises(TypeError, match=r"glsl_fixedfunc\.load_scene\(path\)"):
+        renderer.render({"objects": []})
+
+
+BAD = [
+    (
+        lambda: Object(mesh=3),
+        "mesh: expected a path (str or pathlib.Path), a glsl_fixedfunc.Mesh or a "
+        "trimesh.Trimesh, got 3",
+    ),
+    (
+        lambda: Object(mesh=trimesh.Scene()),
+        "mesh: expected a path (str or pathlib.Path), a glsl_fixedfunc.Mesh or a "
+        "trimesh.Trimesh, got a trimesh.Scene (load with trimesh.load(path, force='mesh'))",
+    ),
+    (
+        lambda: Mesh(np.zeros((4, 2)), [[0, 1, 2]]),
+        "vertices: expected an array of shape (V, 3) (got an array of shape (4, 2) (float64))",
+    ),
+    (
+        lambda: Mesh(np.zeros((3, 3)), [[0, 1, 3]]),
+        "faces: expected vertex indices in [0, 2] (got indices from 0 to 3)",
+    ),
+    (
+        lambda: Mesh(np.zeros((3, 3)), np.zeros((0, 3), int)),
+        "faces: expected an array of shape (F, 3), F >= 1 (got no faces)",
+    ),
+    (
+        lambda: Mesh([[0, 0, 0], [1, 0, np.nan], [0, 1, 0]], [[0, 1, 2]]),
+        "vertices: expected finite numbers (row 1 is NaN or infinite)",
+    ),
+    (
+        lambda: Mesh(np.eye(3), [[0, 1, 2]], normals=np.ones((2, 3))),
+        "normals: expected an array of shape (3, 3) (got an array of shape (2, 3) (float64))",
+    ),
+    (
+        lambda: Mesh(np.eye(3), [[0, 1, 2]], colors=np.ones((3, 3)) * 2),
+        "colors: expected floats in [0, 1] (or uint8)",
+    ),
+    (
+        lambda: Mesh(np.eye(3), [[0, 1, 2]], colors=np.ones((3, 3)), uv=np.zeros((3, 2))),
+        "colors: expected colors or uv, not both (a mesh has one visual: per-vertex colors or "
+        "texture coordinates)",
+    ),
+    (
+        lambda: Mesh(np.eye(3), [[0, 1, 2]], texture=np.zeros((4, 4, 3), np.uint8)),
+        "texture: expected texture coordinates (uv) with it (no uv given)",
+    ),
+]
+
+
+@pytest.mark.parametrize(("make", "message"), BAD)
+def test_bad_meshes(make, message) -> None:
+    with pytest.raises(SceneError) as info:
+        make()
+    assert str(info.value) == message
+
+
+def test_mesh_keyword_typo() -> None:
+    with pytest.raises(UnknownKeyError, match=r"^normal: unknown key; did you mean 'normals'\?$"):
+        Mesh(np.eye(3), [[0, 1, 2]], normal=np.eye(3))
+
+
+def test_a_bad_trimesh_is_reported_at_render_time(renderer) -> None:
+    tm = trimesh.Trimesh([[0, 0, 0], [1, np.inf, 0], [0, 1, 0]], [[0, 1, 2]], process=False)
+    with pytest.raises(MeshError) as info:
+        renderer.render(scene_of(tm))
+    assert str(info.value) == (
+        "objects[0].mesh: expected finite vertex coordinates (vertex 1 is NaN or infinite)"
+    )
+
+
+def test_mesh_visuals_reach_the_trimesh() -> None:
+    v, f = np.eye(3), [[0, 1, 2]]
+    colored = Mesh(v, f, colors=np.array([[1.0, 0.0, 0.0], [0, 1, 0], [0, 0, 0.5]]))
+    assert colored.colors.dtype == np.uint8
+    np.testing.assert_array_equal(
+        colored.to_trimesh().visual.vertex_colors,
+        [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 128, 255]],
+    )
+    textured = Mesh(v, f, uv=[[0, 0], [1, 0], [0, 1]], texture=np.full((2, 2, 3), 7, np.uint8))
+    tm = textured.to_trimesh()
+    np.testing.assert_array_equal(tm.visual.uv, [[0, 0], [1, 0], [0, 1]])
+    assert np.asarray(tm.visual.material.image).max() == 7

@@ -366,9 +366,9 @@ def build_mesh(obj: Object, shading: str) -> VertexArrays:
     return _build(tri, obj.normal_source(shading), colors)
 
 
-_mesh_cache: weakref.WeakKeyDictionary[
-    Triangles, dict[tuple[str, bool, bool], VertexArrays]
-] = weakref.WeakKeyDictionary()
+_mesh_cache: weakref.WeakKeyDictionary[Triangles, dict[tuple[str, bool, bool], VertexArrays]] = (
+    weakref.WeakKeyDictionary()
+)
 """The vertex arrays built from each Triangles, kept as long as the Triangles live."""
 
 

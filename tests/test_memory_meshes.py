@@ -212,3 +212,22 @@ def test_mesh_visuals_reach_the_trimesh() -> None:
     tm = textured.to_trimesh()
     np.testing.assert_array_equal(tm.visual.uv, [[0, 0], [1, 0], [0, 1]])
     assert np.asarray(tm.visual.material.image).max() == 7
+
+
+def test_vertex_colors_from_memory_are_the_files(renderer) -> None:
+    ply = ROOT / "scenes" / "meshes" / "colored_torus.ply"
+    loaded = trimesh.load(str(ply), force="mesh", process=False)
+    colors = np.asarray(loaded.visual.vertex_colors)
+    kw = {"color_material": "ambient_and_diffuse"}
+    from_file = scene_of(str(ply), **kw)
+    same_pixels(renderer, from_file, scene_of(loaded, **kw))
+    same_pixels(
+        renderer, from_file, scene_of(Mesh(loaded.vertices, loaded.faces, colors=colors), **kw)
+    )
+    same_pixels(
+        renderer,
+        from_file,
+        scene_of(Mesh(loaded.vertices, loaded.faces, colors=colors / 255.0), **kw),
+    )
+    plain = renderer.render(scene_of(Mesh(loaded.vertices, loaded.faces), **kw)).color
+    assert not np.array_equal(plain, renderer.render(from_file).color)  # the colors count

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from .encoding import MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
 from .errors import SceneError, keyword_errors, unknown_key
 from .mesh import Mesh
 
@@ -27,9 +28,6 @@ Color = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 Matrix4 = tuple[Vec4, Vec4, Vec4, Vec4]
-
-MAX_LIGHTS = 8
-"""GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
 
 SHADING_MODES = ("flat", "gouraud", "phong")
 SHADING_CHOICES = (*SHADING_MODES, "auto")
@@ -232,7 +230,7 @@ class Light:
     specular: Color | None = None
     spot_direction: Vec3 = (0.0, 0.0, -1.0)
     spot_exponent: float = 0.0
-    spot_cutoff: float = 180.0
+    spot_cutoff: float = NO_SPOT_CUTOFF
     constant_attenuation: float = 1.0
     linear_attenuation: float = 0.0
     quadratic_attenuation: float = 0.0
@@ -249,7 +247,7 @@ class Light:
         _checked(self, "spot_direction", check_vector("spot_direction", self.spot_direction, 3))
         _checked(self, "spot_exponent", check_range("spot_exponent", self.spot_exponent, 0, 128))
         cutoff = check_float("spot_cutoff", self.spot_cutoff)
-        if not (0.0 <= cutoff <= 90.0 or cutoff == 180.0):
+        if not (0.0 <= cutoff <= 90.0 or cutoff == NO_SPOT_CUTOFF):
             raise SceneError("spot_cutoff", "a number in [0, 90] or 180", self.spot_cutoff)
         _checked(self, "spot_cutoff", cutoff)
         for name in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
@@ -289,16 +287,15 @@ class Light:
     @property
     def spot(self) -> bool:
         """A cutoff other than 180 degrees makes a spotlight."""
-        return self.spot_cutoff != 180.0
+        return is_spot(self.spot_cutoff)
 
     @property
     def attenuated(self) -> bool:
         """Distance attenuation changes anything only for a positional light whose
         factors differ from (1, 0, 0)."""
-        return not self.directional and (
-            self.constant_attenuation != 1.0
-            or self.linear_attenuation != 0.0
-            or self.quadratic_attenuation != 0.0
+        return is_attenuated(
+            self.position[3],
+            (self.constant_attenuation, self.linear_attenuation, self.quadratic_attenuation),
         )
 
 

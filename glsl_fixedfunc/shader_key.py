@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from . import encoding
+from .encoding import COLOR_MATERIAL_BITS, FEATURE_BITS, FOG_IDS, NORMALIZE_IDS, SHADING_IDS
 from .scene import Object, Scene
 
 
@@ -98,70 +100,52 @@ class ShaderKey:
         )
 
     def defines(self) -> str:
-        """The #define lines that select this variant in shaders/*.glsl."""
+        """The #define lines that select this variant in shaders/*.glsl.
+
+        One switch style: every feature is a constant the compiler folds (true,
+        false, a mode id) in a specialized program, and an expression over the
+        switch uniforms in the uber-shader; the shaders test it with plain
+        ``if``. Only what changes a stage's interface is a preprocessor switch:
+        the shading mode (what each stage computes, how the varyings are
+        interpolated) and a color per vertex (an extra vertex input)."""
         lines = [
-            "#define SHADING_FLAT 0",
-            "#define SHADING_GOURAUD 1",
-            "#define SHADING_PHONG 2",
+            encoding.glsl_defines().rstrip("\n"),
             f"#define SHADING {SHADING_IDS[self.shading]}",
-            "#define NORMALIZE_NONE 0",
-            "#define NORMALIZE_NORMALIZE 1",
-            "#define NORMALIZE_RESCALE 2",
-            "#define NORMALIZE_RUNTIME 3",
-            "#define FOG_NONE 0",
-            "#define FOG_LINEAR 1",
-            "#define FOG_EXP 2",
-            "#define FOG_EXP2 3",
-            "#define FOG_RUNTIME 4",
         ]
         if self.vertex_color:
             lines.append("#define VERTEX_COLOR 1")
         if self.uber:
+            # every switch reads a uniform (blocks.glsl)
             lines += [
-                f"#define CM_{name.upper()} ((u_color_material & {1 << i}) != 0)"
-                for i, name in enumerate(_TRACKABLE)
+                f"#define CM_{name.upper()} ((u_color_material & CM_BIT_{name.upper()}) != 0)"
+                for name in COLOR_MATERIAL_BITS
             ]
-        else:
-            tracked = COLOR_MATERIAL_TRACKS[self.color_material]
-            lines += [f"#define CM_{name.upper()} {_b(name in tracked)}" for name in _TRACKABLE]
-        if self.uber:
-            # every varying is declared, every switch reads a uniform (blocks.glsl)
             lines += [
                 "#define UBER 1",
-                "#define LIGHTING 1",
-                "#define TWO_SIDE 1",
-                "#define SEPARATE_SPECULAR 1",
-                "#define NORMALIZE NORMALIZE_RUNTIME",
-                "#define FOG FOG_RUNTIME",
-                "#define LIGHTING_ON ((u_features & 8) != 0)",
-                "#define HAS_LOCAL_VIEWER ((u_features & 1) != 0)",
-                "#define HAS_SEPARATE_SPECULAR ((u_features & 2) != 0)",
-                "#define HAS_TWO_SIDE ((u_features & 4) != 0)",
+                "#define LIGHTING_ON ((u_features & FEATURE_LIGHTING) != 0)",
+                "#define HAS_LOCAL_VIEWER ((u_features & FEATURE_LOCAL_VIEWER) != 0)",
+                "#define HAS_SEPARATE_SPECULAR ((u_features & FEATURE_SEPARATE_SPECULAR) != 0)",
+                "#define HAS_TWO_SIDE ((u_features & FEATURE_TWO_SIDE) != 0)",
                 "#define NORMALIZE_MODE u_normalize",
                 "#define FOG_MODE u_fog_mode",
-                "#define FOR_EACH_LIGHT(X) for (int li = 0; li < 8; ++li) { "
+                "#define FOR_EACH_LIGHT(X) for (int li = 0; li < MAX_LIGHTS; ++li) { "
                 "if ((u_light_mask & (1 << li)) != 0) { X(li, "
-                "u_light[li].position.w != 0.0, u_light[li].spot_direction.w > -1.0, "
-                "u_light[li].attenuation.xyz != vec3(1.0, 0.0, 0.0), true) } }",
+                "LIGHT_POSITIONAL(u_light[li]), LIGHT_SPOT(u_light[li]), "
+                "LIGHT_ATTENUATED(u_light[li]), true) } }",
             ]
             return "\n".join(lines) + "\n"
+        tracked = COLOR_MATERIAL_TRACKS[self.color_material]
         lines += [
-            f"#define NORMALIZE {NORMALIZE_IDS[self.normalize]}",
-            "#define NORMALIZE_MODE NORMALIZE",
-            f"#define FOG {FOG_IDS[self.fog]}",
-            "#define FOG_MODE FOG",
+            f"#define CM_{name.upper()} {_b(name in tracked)}" for name in COLOR_MATERIAL_BITS
+        ]
+        lines += [
+            f"#define NORMALIZE_MODE {NORMALIZE_IDS[self.normalize]}",
+            f"#define FOG_MODE {FOG_IDS[self.fog]}",
             f"#define LIGHTING_ON {_b(self.lighting)}",
             f"#define HAS_LOCAL_VIEWER {_b(self.local_viewer)}",
             f"#define HAS_SEPARATE_SPECULAR {_b(self.separate_specular)}",
             f"#define HAS_TWO_SIDE {_b(self.two_side)}",
         ]
-        for flag, name in (
-            (self.lighting, "LIGHTING"),
-            (self.two_side, "TWO_SIDE"),
-            (self.separate_specular, "SEPARATE_SPECULAR"),
-        ):
-            if flag:
-                lines.append(f"#define {name} 1")
         calls = " ".join(
             f"X({s.index}, {_b(s.positional)}, {_b(s.spot)}, {_b(s.attenuated)}, {_b(s.specular)})"
             for s in self.lights
@@ -171,30 +155,26 @@ class ShaderKey:
 
     def uber_uniforms(self) -> dict[str, int]:
         """The uber-shader's switch values that reproduce this specialized key."""
-        own = self
-        features = (
-            (1 if own.local_viewer else 0)
-            | (2 if own.separate_specular else 0)
-            | (4 if own.two_side else 0)
-            | (8 if own.lighting else 0)
-        )
+        features = 0
+        for name, bit in FEATURE_BITS.items():
+            if getattr(self, name):
+                features |= bit
         mask = 0
-        for shape in own.lights:
+        for shape in self.lights:
             mask |= 1 << shape.index
         return {
             "u_features": features,
             "u_light_mask": mask,
-            "u_normalize": NORMALIZE_IDS[own.normalize],
-            "u_fog_mode": FOG_IDS[own.fog],
+            "u_normalize": NORMALIZE_IDS[self.normalize],
+            "u_fog_mode": FOG_IDS[self.fog],
             "u_color_material": sum(
-                1 << i
-                for i, name in enumerate(_TRACKABLE)
-                if name in COLOR_MATERIAL_TRACKS[own.color_material]
+                bit
+                for name, bit in COLOR_MATERIAL_BITS.items()
+                if name in COLOR_MATERIAL_TRACKS[self.color_material]
             ),
         }
 
 
-_TRACKABLE = ("emission", "ambient", "diffuse", "specular")
 COLOR_MATERIAL_TRACKS: dict[str, tuple[str, ...]] = {
     "none": (),
     "ambient_and_diffuse": ("ambient", "diffuse"),
@@ -205,10 +185,6 @@ COLOR_MATERIAL_TRACKS: dict[str, tuple[str, ...]] = {
 }
 """The material properties each glColorMaterial mode makes track the current color
 (OpenGL 2.1 section 2.14.3)."""
-
-SHADING_IDS = {"flat": 0, "gouraud": 1, "phong": 2}
-NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
-FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
 
 
 def _b(v: bool) -> str:

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from .encoding import FACES, MAX_LIGHTS
+
 # (size in bytes, base alignment, component count) of the basic types used here
 _BASIC: dict[str, tuple[int, int, int]] = {
     "float": (4, 4, 1),
@@ -164,16 +166,24 @@ MATERIAL = Struct(
     ),
 )
 
-LIGHTS = BlockLayout("Lights", [("u_light", Array(LIGHT_SOURCE, 8))])
-MATERIALS = BlockLayout("Materials", [("u_front", MATERIAL), ("u_back", MATERIAL)])
-PRODUCTS = BlockLayout(
-    "Products",
-    [
-        ("u_ambient_product", Array("vec4", 16)),
-        ("u_diffuse_product", Array("vec4", 16)),
-        ("u_specular_product", Array("vec4", 16)),
-    ],
-)
+
+def lights_layout(max_lights: int = MAX_LIGHTS) -> BlockLayout:
+    """The Lights block: one LightSource per light GL has."""
+    return BlockLayout("Lights", [("u_light", Array(LIGHT_SOURCE, max_lights))])
+
+
+def products_layout(max_lights: int = MAX_LIGHTS) -> BlockLayout:
+    """The Products block: one vec4 of each kind per face and light."""
+    n = len(FACES) * max_lights
+    return BlockLayout(
+        "Products",
+        [(f"u_{kind}_product", Array("vec4", n)) for kind in ("ambient", "diffuse", "specular")],
+    )
+
+
+LIGHTS = lights_layout()
+MATERIALS = BlockLayout("Materials", [(f"u_{face}", MATERIAL) for face in FACES])
+PRODUCTS = products_layout()
 LIGHT_MODEL = BlockLayout("LightModel", [("u_scene_ambient", "vec4")])
 FOG = BlockLayout("FogParams", [("u_fog_color", "vec4"), ("u_fog", "vec4")])
 TRANSFORM = BlockLayout(

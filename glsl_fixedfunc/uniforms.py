@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import std140
+from .encoding import product_index, spot_cos
 from .scene import Fog, Light, LightModel, Material, Object, Scene
 from .transforms import model_matrix, mul_f32, normal_matrix, rescale_factor
 
@@ -60,8 +61,7 @@ def lights_block(scene: Scene, view: np.ndarray) -> bytes:
         values[pre + "specular"] = light.specular
         values[pre + "position"] = (*e.position, 0.0 if e.directional else 1.0)
         values[pre + "half_vector"] = (*_unit(e.position + (0.0, 0.0, 1.0)), 0.0)
-        cos_cutoff = math.cos(math.radians(light.spot_cutoff)) if light.spot else -1.0
-        values[pre + "spot_direction"] = (*e.spot_direction, cos_cutoff)
+        values[pre + "spot_direction"] = (*e.spot_direction, spot_cos(light.spot_cutoff))
         values[pre + "attenuation"] = (
             light.constant_attenuation,
             light.linear_attenuation,
@@ -96,7 +96,7 @@ def products_block(scene: Scene, obj: Object) -> bytes:
     for face, material in enumerate((obj.material, obj.back)):
         m = obj.in_force(material)
         for i, light in enumerate(scene.lights):
-            k = face * 8 + i
+            k = product_index(face, i)
             for name, lc, mc in (
                 ("ambient", light.ambient, m.ambient),
                 ("diffuse", light.diffuse, m.diffuse),

@@ -1,5 +1,6 @@
 // Uniform blocks, std140. The Python side packs them with the layouts in
 // glsl_fixedfunc/std140.py; a test checks both agree with the offsets GL reports.
+// MAX_LIGHTS, PRODUCTS, PRODUCT_INDEX and the ids come from glsl_fixedfunc/encoding.py.
 
 // GL_LIGHTi in eye coordinates (OpenGL 2.1 section 2.14.1, table 2.10).
 struct LightSource {
@@ -13,7 +14,7 @@ struct LightSource {
 };
 
 layout(std140) uniform Lights {
-    LightSource u_light[8];
+    LightSource u_light[MAX_LIGHTS];
 };
 
 // glMaterial for one face (OpenGL 2.1 table 2.11), as glColorMaterial leaves it.
@@ -31,11 +32,12 @@ layout(std140) uniform Materials {
 };
 
 // What each light makes of each face's material: Acli*Acm, Dcli*Dcm, Scli*Scm
-// (index: face * 8 + light, face 0 front, 1 back), formed on the CPU as GL does.
+// (index: PRODUCT_INDEX(face, light), face FACE_FRONT or FACE_BACK), formed on
+// the CPU as GL does.
 layout(std140) uniform Products {
-    vec4 u_ambient_product[16];
-    vec4 u_diffuse_product[16];
-    vec4 u_specular_product[16];
+    vec4 u_ambient_product[PRODUCTS];
+    vec4 u_diffuse_product[PRODUCTS];
+    vec4 u_specular_product[PRODUCTS];
 };
 
 layout(std140) uniform LightModel {
@@ -59,10 +61,9 @@ layout(std140) uniform Transform {
 
 #ifdef UBER
 // The uber-shader's switches: what a specialized program compiles in or out.
-uniform int u_features;         // 1: local viewer, 2: separate specular, 4: two-sided, 8: lit
+uniform int u_features;         // FEATURE_* bits
 uniform int u_light_mask;       // bit i: light i is enabled and lights this object
 uniform int u_normalize;        // NORMALIZE_*
 uniform int u_fog_mode;         // FOG_*
-uniform int u_color_material;   // bits 0-3: emission, ambient, diffuse, specular track the
-                                // per-vertex color
+uniform int u_color_material;   // CM_BIT_*: the properties that track the per-vertex color
 #endif

@@ -15,7 +15,8 @@
 //                          light-material products come from the CPU
 // In a specialized program each is a constant (true, false, a number) and the
 // compiler folds away what the scene does not use; in the uber-shader they
-// read uniforms (blocks.glsl) and every feature is a runtime branch.
+// read uniforms (blocks.glsl) and every feature is a runtime branch. Features
+// are tested with plain `if`, never with the preprocessor.
 
 // (n . h)^Srm, where Srm = 0 gives 1 (GL's 0^0 = 1; GLSL's pow(0, 0) is undefined).
 float specular_power(float n_dot_h, float shininess) {
@@ -90,9 +91,9 @@ void add_light(LightSource L, int p, const bool positional, const bool spot,
 }
 
 // (one line: GLSL 3.30 has no line continuation)
-#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], face * 8 + i, positional, spot, attenuated, has_specular, n, V, eye_dir, m.shininess, color, primary, secondary);
+#define ADD_LIGHT(i, positional, spot, attenuated, has_specular) add_light(u_light[i], PRODUCT_INDEX(face, i), positional, spot, attenuated, has_specular, n, V, eye_dir, m.shininess, color, primary, secondary);
 
-// Equation 2.2 for one face (0 front, 1 back, with material m): the primary
+// Equation 2.2 for one face (FACE_FRONT or FACE_BACK, with material m): the primary
 // color (emission, ambient, diffuse and, without GL_SEPARATE_SPECULAR_COLOR,
 // specular) and the secondary color (specular, with it). Alpha is the
 // material's diffuse alpha. Not clamped. color: the current color, standing in

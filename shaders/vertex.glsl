@@ -13,44 +13,34 @@ in vec4 in_color;  // the current color at this vertex (glColorPointer)
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;
-#if defined(VERTEX_COLOR) && (!defined(LIGHTING) || SHADING == SHADING_PHONG)
-    v_color = in_color;
+#ifdef VERTEX_COLOR
+    v_color = in_color;  // read where the object is unlit or lit per fragment
 #endif
-#if defined(LIGHTING) || FOG != FOG_NONE
     vec4 eye = u_modelview * p;
-#endif
-#if FOG != FOG_NONE
-    v_fog_coord = abs(eye.z);  // Mesa's default fog coordinate, |z_eye|
-#endif
-#ifdef LIGHTING
-    vec3 n = eye_normal(in_normal);
-#if SHADING == SHADING_PHONG
-    v_eye_position = eye.xyz;
-    v_normal = n;
-#if NORMALIZE != NORMALIZE_NORMALIZE
-    v_normal_length = length(n);
-#endif
-#else
-    vec4 primary = CURRENT_COLOR;
-    vec4 secondary = vec4(0.0);
+    if (FOG_MODE != FOG_NONE) {
+        v_fog_coord = abs(eye.z);  // Mesa's default fog coordinate, |z_eye|
+    }
     if (LIGHTING_ON) {
-        shade(n, eye.xyz, 0, u_front, CURRENT_COLOR, primary, secondary);
+        vec3 n = eye_normal(in_normal);
+#if SHADING == SHADING_PHONG
+        v_eye_position = eye.xyz;
+        v_normal = n;
+        if (NORMALIZE_MODE != NORMALIZE_NORMALIZE) {
+            v_normal_length = length(n);
+        }
+#else
+        vec4 primary;
+        vec4 secondary;
+        shade(n, eye.xyz, FACE_FRONT, u_front, CURRENT_COLOR, primary, secondary);
+        // Colors are clamped to [0, 1] per vertex (section 2.14.6).
+        v_front_primary = clamp(primary, 0.0, 1.0);
+        v_front_secondary = clamp(secondary, 0.0, 1.0);
+        if (HAS_TWO_SIDE) {
+            // Back faces: the back material with the normal negated (section 2.14.1).
+            shade(-n, eye.xyz, FACE_BACK, u_back, CURRENT_COLOR, primary, secondary);
+            v_back_primary = clamp(primary, 0.0, 1.0);
+            v_back_secondary = clamp(secondary, 0.0, 1.0);
+        }
+#endif
     }
-    // Colors are clamped to [0, 1] per vertex (section 2.14.6).
-    v_front_primary = clamp(primary, 0.0, 1.0);
-#ifdef SEPARATE_SPECULAR
-    v_front_secondary = clamp(secondary, 0.0, 1.0);
-#endif
-#ifdef TWO_SIDE
-    if (HAS_TWO_SIDE && LIGHTING_ON) {
-        // Back faces: the back material with the normal negated (section 2.14.1).
-        shade(-n, eye.xyz, 1, u_back, CURRENT_COLOR, primary, secondary);
-    }
-    v_back_primary = clamp(primary, 0.0, 1.0);
-#ifdef SEPARATE_SPECULAR
-    v_back_secondary = clamp(secondary, 0.0, 1.0);
-#endif
-#endif
-#endif
-#endif
 }

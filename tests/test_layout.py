@@ -22,6 +22,7 @@ CORE = [
     "glsl_fixedfunc",
     "glsl_fixedfunc.auto",
     "glsl_fixedfunc.context",
+    "glsl_fixedfunc.encoding",
     "glsl_fixedfunc.errors",
     "glsl_fixedfunc.geometry",
     "glsl_fixedfunc.image",
@@ -39,6 +40,7 @@ CORE = [
 ]
 
 WITHOUT_MODERNGL = [
+    "glsl_fixedfunc.encoding",
     "glsl_fixedfunc.image",
     "glsl_fixedfunc.verify.spec",
     "glsl_fixedfunc.verify.reference",

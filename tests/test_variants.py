@@ -88,12 +88,18 @@ def test_disabled_and_unselected_lights_are_compiled_out():
     assert "X(0," not in define
 
 
-def test_unused_features_are_not_in_the_source():
+def test_unused_features_are_folded_constants(renderer):
+    """A specialized program states every feature it does not use as a constant
+    false (or mode none), so the compiler drops that code; an unlit program
+    even drops the normal attribute."""
     key = ShaderKey(shading="gouraud", lights=(LightShape(0, False, False, False),))
-    vs, fs = assemble(key)
-    for flag in ("#define TWO_SIDE", "#define LOCAL_VIEWER", "#define SEPARATE_SPECULAR"):
-        assert flag not in vs
-    assert "#define FOG 0" in fs
+    for stage in assemble(key):
+        for flag in ("HAS_TWO_SIDE", "HAS_LOCAL_VIEWER", "HAS_SEPARATE_SPECULAR"):
+            assert f"#define {flag} false" in stage
+        assert "#define FOG_MODE 0" in stage and "#define FOG_NONE 0" in stage
+        assert "#define UBER" not in stage
+    assert "in_normal" in renderer.program(key)
+    assert "in_normal" not in renderer.program(ShaderKey(shading="gouraud", lighting=False))
 
 
 def test_unlit_objects_share_one_program_whatever_their_shading():

@@ -1,0 +1,104 @@
+"""Every limit and encoding the Python side and the GLSL share, defined once.
+
+The numbers here size the std140 blocks (:mod:`glsl_fixedfunc.std140`), index
+the uniforms the CPU packs (:mod:`glsl_fixedfunc.uniforms`) and select the
+shader variants (:mod:`glsl_fixedfunc.shader_key`); :func:`glsl_defines` emits
+the same numbers into every assembled shader as ``#define`` lines, so
+``shaders/*.glsl`` never spells one of them out.
+
+The light predicates exist twice by necessity, once over the scene model (the
+state key is built from it) and once over the packed uniforms (the
+uber-shader decides at run time); both are written here, next to the
+encoding that ties them together: a light that is not a spotlight has the
+cutoff 180 degrees (OpenGL 2.1 table 2.10) and is packed with the cosine
+:data:`NO_SPOT_COS`; an unattenuated light has the factors
+:data:`UNATTENUATED` (1, 0, 0).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+MAX_LIGHTS = 8
+"""GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
+
+FACES = ("front", "back")
+"""The faces a material is given for (glMaterial's GL_FRONT and GL_BACK), by index."""
+
+PRODUCTS = len(FACES) * MAX_LIGHTS
+"""The light-material products per kind: one per face and light."""
+
+SHADING_IDS = {"flat": 0, "gouraud": 1, "phong": 2}
+NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
+FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
+NORMALIZE_RUNTIME = len(NORMALIZE_IDS)
+"""The uber-shader's normalize mode: read from the uniform ``u_normalize``."""
+FOG_RUNTIME = len(FOG_IDS)
+"""The uber-shader's fog mode: read from the uniform ``u_fog_mode``."""
+
+FEATURE_BITS = {"local_viewer": 1, "separate_specular": 2, "two_side": 4, "lighting": 8}
+"""The uber-shader's ``u_features`` bits."""
+COLOR_MATERIAL_BITS = {"emission": 1, "ambient": 2, "diffuse": 4, "specular": 8}
+"""The uber-shader's ``u_color_material`` bits: the material properties that track
+the current color per vertex."""
+
+NO_SPOT_CUTOFF = 180.0
+"""GL_SPOT_CUTOFF of a light that is not a spotlight (the only value above 90)."""
+NO_SPOT_COS = -1.0
+"""The packed cosine of a light that is not a spotlight: cos(180 degrees)."""
+UNATTENUATED = (1.0, 0.0, 0.0)
+"""The constant, linear and quadratic attenuation that leave a light unattenuated."""
+
+
+def product_index(face: int, light: int) -> int:
+    """Where the products of ``light`` with material ``face`` stand in the Products block."""
+    return face * MAX_LIGHTS + light
+
+
+def is_spot(spot_cutoff: float) -> bool:
+    """A cutoff other than 180 degrees makes a spotlight (OpenGL 2.1 section 2.14.1)."""
+    return spot_cutoff != NO_SPOT_CUTOFF
+
+
+def spot_cos(spot_cutoff: float) -> float:
+    """The cosine packed for a light's cutoff; :data:`NO_SPOT_COS` for no spotlight."""
+    return math.cos(math.radians(spot_cutoff)) if is_spot(spot_cutoff) else NO_SPOT_COS
+
+
+def is_attenuated(position_w: float, factors: Sequence[float]) -> bool:
+    """Distance attenuation changes anything only for a positional light (w != 0)
+    whose factors differ from :data:`UNATTENUATED`."""
+    return position_w != 0.0 and tuple(factors) != UNATTENUATED
+
+
+def _vec3(v: Sequence[float]) -> str:
+    return "vec3(" + ", ".join(repr(float(x)) for x in v) + ")"
+
+
+def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
+    """The ``#define`` lines of this module's limits, ids and light predicates
+    (over a ``LightSource`` of blocks.glsl), for every assembled shader.
+    ``max_lights`` is there for the test that the layout follows the limit."""
+    lines = [
+        f"#define MAX_LIGHTS {max_lights}",
+        f"#define PRODUCTS {len(FACES) * max_lights}",
+        "#define PRODUCT_INDEX(face, light) ((face) * MAX_LIGHTS + (light))",
+    ]
+    lines += [f"#define FACE_{name.upper()} {i}" for i, name in enumerate(FACES)]
+    for prefix, ids in (("SHADING", SHADING_IDS), ("NORMALIZE", NORMALIZE_IDS), ("FOG", FOG_IDS)):
+        lines += [f"#define {prefix}_{name.upper()} {i}" for name, i in ids.items()]
+    lines += [
+        f"#define NORMALIZE_RUNTIME {NORMALIZE_RUNTIME}",
+        f"#define FOG_RUNTIME {FOG_RUNTIME}",
+    ]
+    lines += [f"#define FEATURE_{name.upper()} {bit}" for name, bit in FEATURE_BITS.items()]
+    lines += [f"#define CM_BIT_{name.upper()} {bit}" for name, bit in COLOR_MATERIAL_BITS.items()]
+    lines += [
+        f"#define NO_SPOT_COS {NO_SPOT_COS!r}",
+        "#define LIGHT_POSITIONAL(L) ((L).position.w != 0.0)",
+        "#define LIGHT_SPOT(L) ((L).spot_direction.w > NO_SPOT_COS)",
+        "#define LIGHT_ATTENUATED(L) "
+        f"(LIGHT_POSITIONAL(L) && (L).attenuation.xyz != {_vec3(UNATTENUATED)})",
+    ]
+    return "\n".join(lines) + "\n"

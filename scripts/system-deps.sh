@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs, through apt-get, the system libraries glsl_fixedfunc needs where they
 # are missing: Mesa's EGL and llvmpipe (the renderer and the legacy-GL oracle),
-# libOSMesa (the fallback backend), libGL/libOpenGL (PyOpenGL), python3-venv.
+# libOSMesa (the fallback backend), libGL/libOpenGL (PyOpenGL), python3-venv,
+# and headless Chromium (the tests open the HTML reports in it).
 set -euo pipefail
 
 need=()
@@ -14,6 +15,9 @@ have_lib 'libOSMesa.so'         || need+=(libosmesa6)
 have_lib 'libGL.so.1'           || need+=(libgl1)
 have_lib 'libOpenGL.so.0'       || need+=(libopengl0)
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+command -v chromium-headless-shell >/dev/null 2>&1 \
+  || [ -x /usr/lib/chromium/chromium-headless-shell ] \
+  || need+=(chromium-headless-shell)
 
 if [ ${#need[@]} -eq 0 ]; then
   exit 0

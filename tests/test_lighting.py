@@ -471,8 +471,8 @@ def test_shininess_zero_where_n_dot_h_is_not_positive(renderer, shading):
     is 0^0 = 1 there (section 2.14.1), so with no ambient or diffuse reflection
     every covered pixel is exactly the specular product 0.6 (153 of 255, away
     from a rounding boundary, so Gouraud's interpolation cannot move it). (GLSL's pow(0, 0) is
-    undefined; llvmpipe gives 0, and Mesa's fixed-function program drops the light
-    there, see README "Where Mesa departs".)"""
+    undefined; llvmpipe gives 0. Mesa's fixed-function pipeline gives 1 here too:
+    tests/test_compare_departures.py.)"""
     material = Material(
         ambient=(0.0, 0.0, 0.0, 1.0),
         diffuse=(0.0, 0.0, 0.0, 1.0),

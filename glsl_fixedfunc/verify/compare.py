@@ -22,7 +22,6 @@ bounds for flat and Gouraud shading against Mesa).
 
 from __future__ import annotations
 
-import html
 import json
 import math
 import os
@@ -34,6 +33,10 @@ import numpy as np
 from ..image import Image
 from ..renderer import Renderer
 from ..scene import Scene
+from .departures import Departure, find_departures
+from .report import heatmap, write_report
+
+__all__ = ["Comparison", "Figures", "compare", "figures", "heatmap", "write_report"]
 
 AGAINST = ("legacy", "reference", "analytic")
 
@@ -58,6 +61,36 @@ class Figures:
 
 
 @dataclass(frozen=True)
+class DepartureNote:
+    """A departure of Mesa's from the specification that the scene hits, with the
+    figures of ours against Mesa at the limit (None where there is no limit)."""
+
+    departure: Departure
+    at_limit: Figures | None = None
+
+    def text(self) -> str:
+        d = self.departure
+        text = d.note()
+        if self.at_limit is not None:
+            f = self.at_limit
+            text += (
+                f". Against {d.limit}: max {f.max_lsb} LSB, {f.share_over_1:.4%} of pixels "
+                f"over 1 LSB, coverage differs on {f.coverage_diff} pixels"
+            )
+        return text
+
+    def as_dict(self) -> dict[str, object]:
+        d = self.departure
+        return {
+            "departure": d.name,
+            "keys": list(d.keys),
+            "what": d.what,
+            "limit": d.limit or None,
+            "at_limit": self.at_limit.as_dict() if self.at_limit is not None else None,
+        }
+
+
+@dataclass(frozen=True)
 class Comparison:
     scene: Scene
     against: str
@@ -68,6 +101,7 @@ class Comparison:
     tolerance: int = 1
     max_share: float = 0.005
     per_pixel: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+    departures: tuple[DepartureNote, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -81,8 +115,13 @@ class Comparison:
             "tolerance": self.tolerance,
             "max_share": self.max_share,
             "passed": self.passed,
-            "notes": list(self.notes),
+            "notes": list(self.notes) + [d.text() for d in self.departures],
+            "departures": [d.as_dict() for d in self.departures],
         }
+
+    def all_notes(self) -> tuple[str, ...]:
+        """The reference's notes, then one per departure of Mesa's the scene hits."""
+        return self.notes + tuple(d.text() for d in self.departures)
 
 
 def per_pixel_lsb(ours: Image, ref: Image) -> np.ndarray:
@@ -162,9 +201,12 @@ def compare(
     own_ref = reference is None
     r = renderer if renderer is not None else Renderer()
     ref = reference if reference is not None else reference_renderer(against)
+    departures: list[DepartureNote] = []
     try:
         ours = r.render(scene, float_color=want_float)
         theirs = ref.render(scene)  # type: ignore[attr-defined]
+        if against == "legacy":
+            departures = _departure_notes(scene, ours, ref)
     finally:
         if own_r:
             r.close()
@@ -183,55 +225,24 @@ def compare(
         tolerance,
         max_share,
         per_pixel_lsb(ours, theirs),
+        tuple(departures),
     )
 
 
-# ---------------------------------------------------------------- the report
-
-
-def heatmap(cmp: Comparison, amplify: float = 32.0) -> np.ndarray:
-    """An RGB image of the difference: black where equal, through red to yellow as
-    the difference (times ``amplify``) grows; coverage differences in magenta."""
-    d = np.clip(cmp.per_pixel.astype(np.float64) * amplify / 255.0, 0.0, 1.0)
-    rgb = np.zeros(d.shape + (3,), dtype=np.float64)
-    rgb[..., 0] = np.clip(d * 2.0, 0.0, 1.0)
-    rgb[..., 1] = np.clip(d * 2.0 - 1.0, 0.0, 1.0)
-    cov = (cmp.ours.depth < 1.0) != (cmp.reference.depth < 1.0)
-    rgb[cov] = (1.0, 0.0, 1.0)
-    return (rgb * 255.0 + 0.5).astype(np.uint8)
-
-
-def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
-    """ours.png, reference.png, diff.png and report.html in ``out_dir``."""
-    from ..output import make_folder, save_png, save_text
-
-    out = make_folder(out_dir)
-    save_png(out / "ours.png", cmp.ours.color)
-    save_png(out / "reference.png", cmp.reference.color)
-    save_png(out / "diff.png", heatmap(cmp))
-    rows = "".join(
-        f"<tr><th>{html.escape(k)}</th><td>{html.escape(_fmt(v))}</td></tr>"
-        for k, v in cmp.as_dict().items()
-        if k != "notes"
-    )
-    notes = "".join(f"<li>{html.escape(n)}</li>" for n in cmp.notes) or "<li>none</li>"
-    title = f"{cmp.scene.source or 'scene'}: ours against {cmp.against}"
-    page = f"""<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
-<style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;margin:0 1em 1em 0}}
-img{{image-rendering:pixelated;border:1px solid #888;max-width:30vw}}
-td,th{{text-align:left;padding:2px 12px}} .pass{{color:#080}} .fail{{color:#b00}}</style></head>
-<body><h1>{html.escape(title)}</h1>
-<p class="{"pass" if cmp.passed else "fail"}">{"PASS" if cmp.passed else "FAIL"}:
-at most {cmp.max_share:.2%} of pixels over {cmp.tolerance} LSB and
-{cmp.max_share / 5:.2%} over {cmp.tolerance + 1} LSB</p>
-<figure><img src="ours.png"><figcaption>ours (GLSL)</figcaption></figure>
-<figure><img src="reference.png"><figcaption>{html.escape(cmp.against)}</figcaption></figure>
-<figure><img src="diff.png"><figcaption>difference x32 (magenta: coverage)</figcaption></figure>
-<table>{rows}</table><h2>Notes</h2><ul>{notes}</ul></body></html>
-"""
-    save_text(out / "report.html", page)
-    return out / "report.html"
+def _departure_notes(scene: Scene, ours: Image, oracle: object) -> list[DepartureNote]:
+    """Mesa's departures that ``scene`` hits, each compared at its limit (one Mesa
+    render per distinct limit scene)."""
+    notes = []
+    at_limit: dict[int, Figures] = {}
+    for d in find_departures(scene):
+        f = None
+        if d.limit_scene is not None:
+            key = id(d.limit_scene)
+            if key not in at_limit:
+                at_limit[key] = figures(ours, oracle.render(d.limit_scene))  # type: ignore[attr-defined]
+            f = at_limit[key]
+        notes.append(DepartureNote(d, f))
+    return notes
 
 
 def _fmt(v: object) -> str:
@@ -313,5 +324,5 @@ def format_text(cmp: Comparison) -> str:
     ]
     if f.float_mean_lsb is not None:
         lines.append(f"  float mean / p99    {f.float_mean_lsb:.4f} / {f.float_p99_lsb:.4f} LSB")
-    lines += [f"  note: {n}" for n in cmp.notes]
+    lines += [f"  note: {n}" for n in cmp.all_notes()]
     return "\n".join(lines)

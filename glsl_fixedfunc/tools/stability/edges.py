@@ -252,8 +252,6 @@ def edge_cases(folder: Path, size: int = 64) -> list[EdgeCase]:
             scene([tilted], [Light(space="eye", position=(1.0, 0.0, 0.0, 0.0))]),
             "a plane with eye-space normal (0.6, 0, -0.8) under an eye-space light along "
             "+x: n.L > 0 >= n.h on every pixel, where the factor is 0^0 = 1",
-            mesa="known departure",
-            mesa_note="Mesa drops the light where n.h <= 0 < n.L (its pow(0, 0))",
             expect=_covered_within(0.72, 0.72),
             min_covered=0.3,
         )

@@ -1,0 +1,214 @@
+"""Where Mesa 22.3's fixed-function pipeline departs from the specification, and
+which keys of a scene make it do so.
+
+The renderer follows OpenGL 2.1 where Mesa's result is a defect (README, "Where
+Mesa departs"); a comparison against Mesa then differs for a reason that is not
+the renderer's. :func:`find_departures` names each such case a scene hits, the
+keys that trigger it and, where there is one, a scene "at the limit" that Mesa
+draws as the specification says (shininess 1e-6 for 0), so that
+``compare --against legacy`` can show the figures both ways.
+
+The cases, each seen in Mesa 22.3.6 (llvmpipe) and pinned down by the tests:
+
+- shininess 0 with a spot or attenuated light: Mesa's program evaluates
+  (n.L)^(n.L) instead of the specification's factor 1 (section 2.14.1, "if
+  srm = 0 the factor is 1");
+- an attenuated light exactly at a vertex: Mesa's distance there is 0 * rsq(0),
+  a NaN, and its color is undefined; here the vertex-to-light vector is 0;
+- a singular modelview: Mesa inverts it for the normal matrix; here its normals
+  are 0 (emission and ambient remain).
+
+For other lights Mesa 22.3 gives the factor 1 at shininess 0, also where
+n.h <= 0 < n.L (measured on a plane where that holds on every pixel), so that is
+not a departure.
+
+The vertex tests use the vertex arrays every renderer draws and the float64
+eye-space positions and normals; only the sign of n.L matters, so the normalize
+mode does not.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..auto import resolve as resolve_auto
+from ..geometry import build_mesh
+from ..scene import Light, Material, Object, Scene
+from ..transforms import model_matrix, view_matrix
+from . import spec
+
+LIMIT_SHININESS = 1e-6
+"""The shininess the limit comparison gives Mesa in place of 0."""
+
+
+@dataclass(frozen=True)
+class Departure:
+    """One case of Mesa departing from the specification in a scene.
+
+    ``name``: the case; ``keys``: the scene keys that trigger it (``objects[0]``,
+    ``lights[1].linear_attenuation = 0.3``, ...); ``what``: what Mesa does
+    instead, in words; ``limit``: the change that makes Mesa follow the
+    specification ("shininess 1e-6 for 0"), or "" where there is none;
+    ``limit_scene``: the scene with that change."""
+
+    name: str
+    keys: tuple[str, ...]
+    what: str
+    limit: str = ""
+    limit_scene: Scene | None = None
+
+    def note(self) -> str:
+        keys = ", ".join(self.keys)
+        return f"Mesa 22.3 departs from the specification ({self.name}): {keys}; {self.what}"
+
+
+def _num(x: float) -> str:
+    return f"{x:g}"
+
+
+def _light_keys(j: int, light: Light) -> list[str]:
+    keys = []
+    if light.spot:
+        keys.append(f"lights[{j}].spot_cutoff = {_num(light.spot_cutoff)}")
+    if light.attenuated:
+        for name in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
+            v = getattr(light, name)
+            if v != (1.0 if name == "constant_attenuation" else 0.0):
+                keys.append(f"lights[{j}].{name} = {_num(v)}")
+    return keys
+
+
+def _faces(scene: Scene, obj: Object) -> list[tuple[str, Material, float]]:
+    """(label, material in force, normal sign) of the faces GL lights for ``obj``."""
+    faces = [("material", obj.in_force(obj.material), 1.0)]
+    if scene.light_model.two_side:
+        faces.append(("back_material", obj.in_force(obj.back), -1.0))
+    return faces
+
+
+def _has_specular(light: Light, m: Material) -> bool:
+    return any(a * b != 0.0 for a, b in zip(light.specular[:3], m.specular[:3], strict=True))
+
+
+@dataclass(frozen=True)
+class _EyeGeometry:
+    positions: np.ndarray  # (N, 3) float64 eye-space vertices
+    normals: np.ndarray  # (N, 3) float64 eye-space normals (unnormalized)
+    singular: bool
+
+
+def _eye_geometry(scene: Scene, obj: Object, view: np.ndarray) -> _EyeGeometry:
+    mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+    modelview = view @ model_matrix(obj)
+    p = mesh.positions.astype(np.float64)
+    eye = p @ modelview[:3, :3].T + modelview[:3, 3]
+    m3 = modelview[:3, :3]
+    singular = abs(float(np.linalg.det(m3))) <= 1e-300
+    nm = np.zeros((3, 3)) if singular else np.linalg.inv(m3).T
+    return _EyeGeometry(eye, mesh.normals.astype(np.float64) @ nm.T, singular)
+
+
+def _directions(scene: Scene, sl: spec.SpecLight, eye: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per vertex: the unit vector to the light (VP) and the half vector h."""
+    p = sl.position
+    if p[3] != 0.0:
+        vp = p[:3] / p[3] - eye
+    else:
+        vp = np.broadcast_to(p[:3], eye.shape)
+    vp = spec._unit(np.asarray(vp, np.float64))
+    if scene.light_model.local_viewer:
+        to_eye = spec._unit(-eye)
+    else:
+        to_eye = np.broadcast_to([0.0, 0.0, 1.0], eye.shape)
+    return vp, spec._unit(vp + to_eye)
+
+
+def _with_shininess(obj: Object, shininess: float) -> Object:
+    def fix(m: Material | None) -> Material | None:
+        return replace(m, shininess=shininess) if m is not None and m.shininess == 0.0 else m
+
+    return replace(obj, material=fix(obj.material), back_material=fix(obj.back_material))
+
+
+def find_departures(scene: Scene) -> tuple[Departure, ...]:
+    """The cases of Mesa's departures that ``scene`` hits, in a fixed order."""
+    scene = resolve_auto(scene)
+    view = view_matrix(scene.camera)
+    lights = spec.eye_lights(scene, view)
+    zero_faces: list[str] = []  # objects[i].material.shininess = 0, ...
+    zero_lights: list[str] = []  # the spot and attenuated lights lighting them
+    zero_objects: set[int] = set()
+    at_vertex: list[str] = []
+    singular: list[str] = []
+    for i, obj in enumerate(scene.objects):
+        geometry = _eye_geometry(scene, obj, view)
+        if geometry.singular:
+            singular.append(f"objects[{i}].matrix (singular)")
+        if not obj.lighting:
+            continue
+        chosen = scene.object_lights(obj)
+        for label, m, sign in _faces(scene, obj):
+            if m.shininess != 0.0:
+                continue
+            for j in chosen:
+                light = scene.lights[j]
+                if not (light.spot or light.attenuated) or not _has_specular(light, m):
+                    continue
+                vp, _ = _directions(scene, lights[j], geometry.positions)
+                if not (np.einsum("ij,ij->i", sign * geometry.normals, vp) > 0.0).any():
+                    continue  # no vertex faces the light: no specular term anywhere
+                _add(zero_faces, f"objects[{i}].{label}.shininess = 0")
+                for key in _light_keys(j, light):
+                    _add(zero_lights, key)
+                zero_objects.add(i)
+        for j in chosen:
+            light = scene.lights[j]
+            if not light.attenuated:
+                continue
+            p = lights[j].position
+            d = np.linalg.norm(geometry.positions - p[:3] / p[3], axis=1)
+            scale = max(float(np.abs(geometry.positions).max()), 1.0)
+            if (d <= 1e-6 * scale).any():
+                at_vertex.append(f"lights[{j}].position at a vertex of objects[{i}]")
+
+    out: list[Departure] = []
+    if zero_faces:
+        objs = tuple(
+            _with_shininess(o, LIMIT_SHININESS) if k in zero_objects else o
+            for k, o in enumerate(scene.objects)
+        )
+        out.append(
+            Departure(
+                "shininess 0 with a spot or attenuated light",
+                tuple(zero_faces + zero_lights),
+                "Mesa evaluates (n.L)^(n.L) where the specification's factor (n.h)^0 is 1",
+                f"Mesa with shininess {LIMIT_SHININESS:g} for 0",
+                replace(scene, objects=objs),
+            )
+        )
+    if at_vertex:
+        out.append(
+            Departure(
+                "an attenuated light exactly at a vertex",
+                tuple(at_vertex),
+                "Mesa's distance there is 0 * rsq(0), a NaN, and the colors around the "
+                "vertex are undefined; the renderer takes the vertex-to-light vector as 0",
+            )
+        )
+    if singular:
+        out.append(
+            Departure(
+                "a singular modelview",
+                tuple(singular),
+                "Mesa inverts the singular matrix for its normal matrix; the renderer "
+                "takes the normals as 0 (emission and ambient remain)",
+            )
+        )
+    return tuple(out)
+
+
+def _add(keys: list[str], key: str) -> None:
+    if key not in keys:
+        keys.append(key)

@@ -1,0 +1,170 @@
+"""`compare --against legacy` names Mesa's known departures from the specification:
+the case, the scene keys that trigger it and the figures against Mesa at the limit
+(README, "Where Mesa departs")."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from glsl_fixedfunc.cli import main
+from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.scene import Light, LightModel, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.tools.stability.edges import TILTED_PLANE, edge_cases
+from glsl_fixedfunc.verify.compare import compare, figures, format_text
+from glsl_fixedfunc.verify.departures import find_departures
+
+ROOT = Path(__file__).resolve().parent.parent
+
+SPOT_SCENE = """format = 1
+[output]
+size = [64, 64]
+[[lights]]
+position = [0.0, 0.6, 0.8, 0.0]
+spot_direction = [0.0, -0.6, -0.8]
+spot_cutoff = 30.0
+[materials.matte]
+diffuse = [0.2, 0.2, 0.2, 1.0]
+specular = [0.6, 0.6, 0.6, 1.0]
+shininess = 0.0
+[[objects]]
+primitive = { kind = "icosphere", subdivisions = 2 }
+material = "matte"
+"""
+
+
+@pytest.fixture(scope="module")
+def spot_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("departures") / "spot_shininess0.toml"
+    path.write_text(SPOT_SCENE)
+    return path
+
+
+def test_shininess_zero_with_a_spot_is_named_with_its_keys_and_limit(renderer, oracle, spot_file):
+    cmp = compare(load_scene(spot_file), "legacy", renderer=renderer, reference=oracle)
+    assert cmp.figures.max_lsb > 8  # Mesa really differs ...
+    (note,) = cmp.departures
+    assert note.departure.keys == (
+        "objects[0].material.shininess = 0",
+        "lights[0].spot_cutoff = 30",
+    )
+    assert note.at_limit is not None and note.at_limit.max_lsb == 0  # ... and agrees at 1e-6
+    assert note.at_limit.coverage_diff == 0
+    data = cmp.as_dict()
+    text = data["notes"][-1]
+    assert text.startswith("Mesa 22.3 departs from the specification (shininess 0 with a spot")
+    assert "objects[0].material.shininess = 0, lights[0].spot_cutoff = 30" in text
+    assert "(n.L)^(n.L)" in text and "shininess 1e-06 for 0: max 0 LSB" in text
+    assert data["departures"][0]["at_limit"]["max_lsb"] == 0
+    assert data["departures"][0]["keys"] == list(note.departure.keys)
+
+
+def test_the_cli_prints_and_writes_the_notes(spot_file, tmp_path, capsys):
+    assert main(["compare", str(spot_file), "--against", "legacy", "--json"]) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert any("departs from the specification" in n for n in data["notes"])
+    assert data["departures"][0]["departure"] == "shininess 0 with a spot or attenuated light"
+    out = tmp_path / "report"
+    assert main(["compare", str(spot_file), "--against", "legacy", "--out", str(out)]) == 1
+    text = capsys.readouterr().out
+    assert "note: Mesa 22.3 departs from the specification (shininess 0" in text
+    assert "lights[0].spot_cutoff = 30" in text
+    page = (out / "report.html").read_text()
+    assert "shininess 0 with a spot or attenuated light" in page
+    assert "lights[0].spot_cutoff = 30" in page
+
+
+@pytest.mark.parametrize(
+    "light", [Light(position=(0.3, 1.0, 1.2, 1.0), linear_attenuation=0.3)], ids=["attenuated"]
+)
+def test_attenuated_light_keys(light):
+    scene = Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("icosphere", subdivisions=1),
+                material=Material(specular=(0.5, 0.5, 0.5, 1.0)),
+            ),
+        ),
+        lights=(light,),
+    )
+    (d,) = find_departures(scene)
+    assert d.keys == ("objects[0].material.shininess = 0", "lights[0].linear_attenuation = 0.3")
+    # without a specular term, shininess does not matter: nothing to note
+    dull = replace(scene, objects=(replace(scene.objects[0], material=Material()),))
+    assert find_departures(dull) == ()
+
+
+def _tilted(light: Light, shininess: float = 0.0) -> Scene:
+    m = Material(
+        ambient=(0, 0, 0, 1), diffuse=(0, 0, 0, 1), specular=(0.6, 0.6, 0.6, 1), shininess=shininess
+    )
+    return Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("plane", subdivisions=4), material=m, matrix=TILTED_PLANE
+            ),
+        ),
+        lights=(light,),
+        output=Output(size=(48, 48)),
+    )
+
+
+@pytest.mark.parametrize(
+    "light, model",
+    [
+        (Light(space="eye", position=(1.0, 0.0, 0.0, 0.0)), LightModel()),
+        (Light(space="eye", position=(1.0, 0.0, 0.0, 0.0)), LightModel(local_viewer=True)),
+        (Light(space="eye", position=(100.0, 0.0, -3.0, 1.0)), LightModel()),
+    ],
+    ids=["directional", "local viewer", "point"],
+)
+def test_mesa_gives_one_where_n_dot_h_is_not_positive(renderer, oracle, light, model):
+    """Shininess 0 with n.h <= 0 < n.L on every pixel (the plane of
+    tests/test_lighting.py): Mesa's factor is 1 there, as the specification's, for
+    lights without spot or attenuation; so compare notes nothing. At shininess 1e-6
+    the factor is 0 there: the case is reached."""
+    scene = replace(_tilted(light), light_model=model)
+    cmp = compare(scene, "legacy", renderer=renderer, reference=oracle)
+    covered = cmp.ours.depth < 1.0
+    assert covered.mean() > 0.3
+    assert cmp.figures.max_lsb == 0 and cmp.departures == ()
+    assert (cmp.reference.color[covered][:, 0] == 153).all()
+    near_zero = oracle.render(replace(_tilted(light, 1e-6), light_model=model))
+    assert (near_zero.color[covered][:, 0] == 0).all()
+
+
+def test_light_at_a_vertex_and_singular_modelview_are_noted(renderer, oracle):
+    with tempfile.TemporaryDirectory() as tmp:
+        cases = {c.name: c for c in edge_cases(Path(tmp), 32)}
+        at_vertex = compare(
+            cases["light at a vertex, attenuated"].scene, renderer=renderer, reference=oracle
+        )
+        singular = compare(
+            cases["singular model matrix"].scene, renderer=renderer, reference=oracle
+        )
+        plain = compare(cases["light at a vertex"].scene, renderer=renderer, reference=oracle)
+    (d,) = at_vertex.departures
+    assert d.departure.keys == ("lights[0].position at a vertex of objects[0]",)
+    assert d.at_limit is None and "0 * rsq(0)" in d.text()
+    assert at_vertex.figures.max_lsb > 8
+    (s,) = singular.departures
+    assert s.departure.keys == ("objects[0].matrix (singular)",)
+    assert singular.figures.max_lsb > 8
+    # the same light at the vertex without attenuation: Mesa agrees, nothing noted
+    assert plain.departures == () and plain.figures.max_lsb <= 1
+
+
+@pytest.mark.parametrize("name", ["gold_sphere", "spot", "attenuation", "fog_linear"])
+def test_scenes_without_departures_have_no_notes(name):
+    assert find_departures(load_scene(ROOT / "scenes" / f"{name}.toml")) == ()
+
+
+def test_the_text_output_lists_each_note(renderer, oracle, spot_file):
+    cmp = compare(load_scene(spot_file), "legacy", renderer=renderer, reference=oracle)
+    text = format_text(cmp)
+    assert text.count("  note: ") == len(cmp.all_notes()) == 1
+    assert figures(cmp.ours, cmp.reference).max_lsb == cmp.figures.max_lsb

@@ -8,18 +8,30 @@ OSMesa context through a function loader. Either way the result is a
 
 When no context can be made the error names the EGL error (``EGL_NOT_INITIALIZED``,
 not ``0x3001``) and the Debian packages that provide what is missing.
+
+Each context comes with a :class:`~glsl_fixedfunc.current.Binding`: every
+operation makes its context current first and puts back what was current
+before (:meth:`GLContext.activate`, :meth:`GLContext.restore`).
+
+fork: llvmpipe's rasterizer threads and the driver's locks do not survive
+``fork()``, so a process forked from one that made a context would hang in
+its first read-back. Such a child is detected (``os.register_at_fork``) and
+gets a :class:`~glsl_fixedfunc.errors.RenderError` naming the ``spawn`` and
+``forkserver`` start methods instead.
 """
 
 from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import os
 import re
 from dataclasses import dataclass, field
 
 import moderngl
 
-from .errors import ContextError
+from .current import Binding, EGLBinding, egl_current, egl_library
+from .errors import ContextError, RenderError
 
 BACKENDS = ("egl", "osmesa")
 
@@ -45,6 +57,41 @@ EGL_PACKAGES = "libegl1 libegl-mesa0 libgl1-mesa-dri"
 OSMESA_PACKAGES = "libosmesa6"
 
 
+FORK_MESSAGE = (
+    "this process was forked from one that had created an OpenGL context, and "
+    "Mesa's threads and locks do not survive fork(): {what}. Start worker processes "
+    "with the spawn or forkserver start method "
+    "(multiprocessing.get_context('spawn'), or concurrent.futures.ProcessPoolExecutor("
+    "mp_context=multiprocessing.get_context('spawn')))"
+)
+
+_context_pid: int | None = None
+"""The process in which this package last made an OpenGL context."""
+_forked_after_context = False
+"""True in a process forked (at any depth) from one that had made a context."""
+
+
+def _after_fork_in_child() -> None:
+    global _forked_after_context
+    if _context_pid is not None:
+        _forked_after_context = True
+
+
+os.register_at_fork(after_in_child=_after_fork_in_child)
+
+
+def note_context_made() -> None:
+    """Record that this process made an OpenGL context (any library, any backend)."""
+    global _context_pid
+    _context_pid = os.getpid()
+
+
+def check_not_forked(what: str = "cannot create an OpenGL context here") -> None:
+    """Raise RenderError in a process forked after a context existed."""
+    if _forked_after_context:
+        raise RenderError(FORK_MESSAGE.format(what=what))
+
+
 def egl_error_name(code: int) -> str:
     return EGL_ERRORS.get(code, f"unknown EGL error 0x{code:04X}")
 
@@ -65,9 +112,9 @@ class GLContext:
 
     ctx: moderngl.Context
     backend: str
+    binding: Binding | None = field(default=None, repr=False)
     _keep: list = field(default_factory=list, repr=False)
     _release: object = field(default=None, repr=False)
-    _activate: object = field(default=None, repr=False)
 
     @property
     def renderer(self) -> str:
@@ -88,14 +135,31 @@ class GLContext:
     def max_samples(self) -> int:
         return int(self.ctx.info.get("GL_MAX_SAMPLES", 0) or 0)
 
+    def activate(self) -> object:
+        """Make this context current; a token for :meth:`restore`."""
+        if self.binding is None:
+            raise RenderError("this OpenGL context has been released")
+        try:
+            return self.binding.activate()
+        except OSError as e:
+            raise RenderError(f"cannot make the {self.backend} context current: {e}") from None
+
+    def restore(self, token: object) -> None:
+        """Make current again what was current before the :meth:`activate` that gave
+        ``token`` (where that is cheap; see :mod:`glsl_fixedfunc.current`)."""
+        if self.binding is not None:
+            self.binding.restore(token)
+
     def make_current(self) -> None:
-        if callable(self._activate):
-            self._activate()
-        elif self.backend == "egl":
-            self.ctx.__enter__()
-        # OSMesa: made current at creation, in the thread that owns it
+        self.activate()
 
     def release(self) -> None:
+        """Destroy the context, with it current while its objects go; then put back
+        what was current before."""
+        binding, self.binding = self.binding, None
+        if binding is None:
+            return
+        token = binding.activate() if binding.alive else None
         try:
             self.ctx.release()
         finally:
@@ -103,15 +167,23 @@ class GLContext:
                 self._release()
             self._release = None
             self._keep.clear()
+            lib = egl_library() if binding.backend == "egl" else None
+            if lib is not None and egl_current()[3] == binding.handle:
+                lib.eglMakeCurrent(egl_current()[0], None, None, None)
+            binding.retire()
+            binding.restore(token)
 
 
 def create_context(backend: str = "egl") -> GLContext:
-    """A new headless context on ``backend`` ("egl" or "osmesa")."""
-    if backend == "egl":
-        return _create_egl()
-    if backend == "osmesa":
-        return _create_osmesa()
-    raise ContextError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
+    """A new headless context on ``backend`` ("egl" or "osmesa"), current.
+
+    Raises RenderError in a process forked from one that had a context."""
+    if backend not in BACKENDS:
+        raise ContextError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
+    check_not_forked()
+    gl = _create_egl() if backend == "egl" else _create_osmesa()
+    note_context_made()
+    return gl
 
 
 def _create_egl() -> GLContext:
@@ -133,7 +205,12 @@ def _create_egl() -> GLContext:
             f"(Debian: apt-get install {EGL_PACKAGES}) or try --backend osmesa "
             f"(apt-get install {OSMESA_PACKAGES})"
         ) from None
-    return GLContext(ctx, "egl")
+    note_context_made()
+    dpy, draw, read, handle = egl_current() if egl_library() else (None,) * 4
+    if not handle:
+        ctx.release()
+        raise ContextError("cannot create an EGL context: it is not current after creation")
+    return GLContext(ctx, "egl", EGLBinding(dpy, draw, read, handle))
 
 
 _EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
@@ -165,6 +242,14 @@ class _EGLLoader:
 def create_surfaceless_context() -> GLContext:
     """An OpenGL 3.3 core context on EGL's surfaceless platform (Mesa's
     EGL_MESA_platform_surfaceless), through ctypes: no device, no surface."""
+    check_not_forked()
+    try:
+        return _create_surfaceless()
+    except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
+        raise ContextError(f"libEGL lacks a function: {e}") from None
+
+
+def _create_surfaceless() -> GLContext:
     name = ctypes.util.find_library("EGL") or "libEGL.so.1"
     try:
         lib = ctypes.CDLL(name)
@@ -217,21 +302,20 @@ def create_surfaceless_context() -> GLContext:
     if not handle:
         raise fail("eglCreateContext")
 
-    def activate() -> None:
-        if not lib.eglMakeCurrent(dpy, None, None, handle):
-            raise fail("eglMakeCurrent")
-
     def destroy() -> None:
-        lib.eglMakeCurrent(dpy, None, None, None)
+        if egl_current()[3] == handle:
+            lib.eglMakeCurrent(dpy, None, None, None)
         lib.eglDestroyContext(dpy, handle)
 
+    note_context_made()
     try:
-        activate()
+        binding = EGLBinding(dpy, None, None, handle)
+        binding.bind()
         ctx = _attach(_EGLLoader(lib))
     except Exception as e:
         destroy()
         raise ContextError(f"cannot attach moderngl to the surfaceless context: {e}") from None
-    return GLContext(ctx, "egl", _release=destroy, _activate=activate)
+    return GLContext(ctx, "egl", binding, _release=destroy)
 
 
 def egl_diagnose() -> str | None:
@@ -304,6 +388,16 @@ class _OSMesaLoader:
 
 def _create_osmesa() -> GLContext:
     lib = _load_osmesa()
+    try:
+        return _create_osmesa_with(lib)
+    except AttributeError as e:  # a libOSMesa without the functions of OSMesa 11.2+
+        raise ContextError(
+            f"cannot create an OSMesa context: {lib._name} lacks a function ({e}); "
+            f"install Mesa's libOSMesa (Debian: apt-get install {OSMESA_PACKAGES})"
+        ) from None
+
+
+def _create_osmesa_with(lib: ctypes.CDLL) -> GLContext:
     lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
     lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
     lib.OSMesaMakeCurrent.restype = ctypes.c_ubyte
@@ -315,6 +409,7 @@ def _create_osmesa() -> GLContext:
         ctypes.c_int,
     ]
     lib.OSMesaDestroyContext.argtypes = [ctypes.c_void_p]
+    lib.OSMesaGetCurrentContext.restype = ctypes.c_void_p
     attrs = (ctypes.c_int * 15)(
         _OSMESA_FORMAT, _OSMESA_RGBA,
         _OSMESA_DEPTH_BITS, 24,
@@ -331,19 +426,32 @@ def _create_osmesa() -> GLContext:
     # OSMesa needs a color buffer to make the context current; drawing goes to
     # framebuffer objects, so one pixel is enough.
     pixel = (ctypes.c_ubyte * 4)()
-    if not lib.OSMesaMakeCurrent(handle, ctypes.addressof(pixel), _GL_UNSIGNED_BYTE, 1, 1):
+
+    def bind() -> None:
+        if not lib.OSMesaMakeCurrent(handle, ctypes.addressof(pixel), _GL_UNSIGNED_BYTE, 1, 1):
+            raise OSError("OSMesaMakeCurrent failed")
+
+    def is_current() -> bool:
+        return lib.OSMesaGetCurrentContext() == handle
+
+    binding = Binding("osmesa", handle, bind, is_current)
+    try:
+        binding.bind()
+    except OSError:
+        binding.retire()
         lib.OSMesaDestroyContext(handle)
-        raise ContextError("cannot create an OSMesa context: OSMesaMakeCurrent failed")
+        raise ContextError("cannot create an OSMesa context: OSMesaMakeCurrent failed") from None
     try:
         ctx = _attach(_OSMesaLoader(lib))
     except Exception as e:
+        binding.retire()
         lib.OSMesaDestroyContext(handle)
         raise ContextError(f"cannot attach moderngl to the OSMesa context: {e}") from None
 
     def destroy() -> None:
         lib.OSMesaDestroyContext(handle)
 
-    return GLContext(ctx, "osmesa", _keep=[pixel], _release=destroy)
+    return GLContext(ctx, "osmesa", binding, _keep=[pixel], _release=destroy)
 
 
 def _attach(loader: object) -> moderngl.Context:

@@ -4,6 +4,15 @@ A :class:`Renderer` owns one headless context and keeps what is expensive to
 make across frames: compiled programs (by :class:`ShaderKey`), vertex buffers
 and vertex arrays (by mesh), uniform buffers and framebuffers (by size).
 Rendering a scene then only uploads the uniform blocks and draws.
+
+Every cache is a bounded :class:`~glsl_fixedfunc.lru.LRU` (sizes below), so a
+long-running process that renders ever new sizes, meshes or scenes keeps a
+bounded amount of memory; what leaves a cache is released on the GPU.
+
+Every operation (render, compile, info, close) makes the Renderer's own
+context current first and puts back what was current before (see
+:mod:`glsl_fixedfunc.current`), so several Renderers, on one backend or
+both, can be used side by side in one thread.
 """
 
 from __future__ import annotations
@@ -11,7 +20,8 @@ from __future__ import annotations
 import os
 import threading
 import weakref
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -20,10 +30,11 @@ import numpy as np
 
 from . import std140, uniforms
 from .auto import resolve as resolve_auto
-from .context import GLContext, create_context
+from .context import FORK_MESSAGE, GLContext, create_context
 from .errors import RenderError, SceneError
 from .geometry import VertexArrays, build_mesh
 from .image import Image
+from .lru import LRU
 from .scene import Scene
 from .shader_key import ShaderKey
 from .shaders import SOURCE_NUMBERS, assemble
@@ -32,11 +43,30 @@ from .transforms import projection_matrix, view_matrix
 OBJECT_BLOCKS = ("Transform", "Materials", "Products")
 """The uniform blocks written per object (the others once per frame)."""
 
+MAX_TARGETS = 8
+"""Framebuffers kept, one per (size, samples, color type): the most recently used."""
+MAX_PLANS = 64
+"""Scenes whose prepared uniform bytes and meshes are kept."""
+MAX_MESHES = 256
+MAX_MESH_BYTES = 512 * 2**20
+"""Meshes kept on the GPU: at most this many, and this many bytes of vertex and
+index data beyond the most recent one."""
+MAX_PROGRAMS = 128
+"""Compiled shader variants kept."""
+
 
 @dataclass
 class _Target:
     fbo: moderngl.Framebuffer
     resolve: moderngl.Framebuffer | None
+    attachments: tuple[moderngl.Renderbuffer | moderngl.Texture, ...] = ()
+
+    def release(self) -> None:
+        self.fbo.release()
+        if self.resolve is not None:
+            self.resolve.release()
+        for a in self.attachments:
+            a.release()
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,6 +107,24 @@ class _GPUMesh:
     ibo: moderngl.Buffer
     vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
 
+    @property
+    def nbytes(self) -> int:
+        return int(self.vbo.size + self.ibo.size)
+
+    def release(self) -> None:
+        for vao in self.vaos.values():
+            vao.release()
+        self.vaos.clear()
+        self.vbo.release()
+        self.ibo.release()
+
+
+def _release_context(gl: GLContext, pid: int, thread: int) -> None:
+    """A Renderer that was never closed is collected: destroy its context, in the
+    process and thread it belongs to (elsewhere its GL objects must not be touched)."""
+    if os.getpid() == pid and threading.get_ident() == thread and gl.binding is not None:
+        gl.release()
+
 
 def _attributes(mesh: VertexArrays) -> list[tuple[str, np.ndarray]]:
     """The vertex attributes of ``mesh``, in their interleaved order in its buffer."""
@@ -113,30 +161,59 @@ class Renderer:
         self, backend: str = "egl", *, context: GLContext | None = None, uber: bool = False
     ) -> None:
         self.uber = uber
+        self._closed = True
+        self._pid = os.getpid()
+        self._thread = threading.get_ident()
         self._gl = context if context is not None else create_context(backend)
         self._owns_context = context is None
         self.ctx = self._gl.ctx
-        self._programs: dict[ShaderKey, moderngl.Program] = {}
+        self._programs: LRU[ShaderKey, moderngl.Program] = LRU(MAX_PROGRAMS, self._evict_program)
         self.compile_count = 0
-        self._meshes: dict[int, _GPUMesh] = {}
-        self._targets: dict[tuple[int, int, int, str], _Target] = {}
-        self._frame_ubos = {
-            name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
-            for name in ("Lights", "LightModel", "FogParams")
-        }
+        self._meshes: LRU[int, _GPUMesh] = LRU(
+            MAX_MESHES,
+            lambda _, gm: gm.release(),
+            weigh=lambda gm: gm.nbytes,
+            max_weight=MAX_MESH_BYTES,
+        )
+        self._targets: LRU[tuple[int, int, int, str], _Target] = LRU(
+            MAX_TARGETS, lambda _, t: t.release()
+        )
         self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
         # weak keys: a plan (and the meshes it draws) lives only as long as its scene
-        self._plans: weakref.WeakKeyDictionary[Scene, _Plan] = weakref.WeakKeyDictionary()
+        self._plans: LRU[Scene, _Plan] = LRU(MAX_PLANS, weak_keys=True)
         self._contents: dict[int, bytes] = {}
+        self._dead_meshes: list[int] = []
+        token = self._gl.activate()
+        try:
+            self._frame_ubos = {
+                name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
+                for name in ("Lights", "LightModel", "FogParams")
+            }
+        finally:
+            self._gl.restore(token)
         self._closed = False
-        self._thread = threading.get_ident()
+        self._finalizer = (
+            weakref.finalize(self, _release_context, self._gl, self._pid, self._thread)
+            if self._owns_context
+            else None
+        )
 
     # ----------------------------------------------------------------- public
 
     @property
     def programs(self) -> Mapping[ShaderKey, moderngl.Program]:
-        """The compiled programs, by key (read-only)."""
-        return MappingProxyType(self._programs)
+        """The compiled programs kept, by key (read-only)."""
+        return MappingProxyType(self._programs.data)
+
+    @property
+    def cache_sizes(self) -> dict[str, int]:
+        """How many entries each cache holds now."""
+        return {
+            "targets": len(self._targets),
+            "plans": len(self._plans),
+            "meshes": len(self._meshes),
+            "programs": len(self._programs),
+        }
 
     @property
     def backend(self) -> str:
@@ -144,11 +221,12 @@ class Renderer:
 
     @property
     def info(self) -> dict[str, str]:
-        return {
-            "backend": self._gl.backend,
-            "GL_RENDERER": self._gl.renderer,
-            "GL_VERSION": self._gl.version,
-        }
+        with self._current():
+            return {
+                "backend": self._gl.backend,
+                "GL_RENDERER": self._gl.renderer,
+                "GL_VERSION": self._gl.version,
+            }
 
     def render(self, scene: Scene | str | os.PathLike, *, float_color: bool = False) -> Image:
         """Draw ``scene`` and read it back; with ``float_color`` also into an RGBA
@@ -156,18 +234,20 @@ class Renderer:
         with :func:`~glsl_fixedfunc.load_scene` first."""
         if not isinstance(scene, Scene):
             scene = _as_scene(scene)
-        self._check_open()
-        width, height = scene.output.size
-        self._check_size(scene)
-        self._gl.make_current()
-        color, depth = self._draw(scene, "f1")
-        float_img = None
-        if float_color:
-            float_img, _ = self._draw(scene, "f4")
+        with self._current():
+            self._check_size(scene)
+            color, depth = self._draw(scene, "f1")
+            float_img = None
+            if float_color:
+                float_img, _ = self._draw(scene, "f4")
         return Image(color, depth, float_img)
 
     def program(self, key: ShaderKey) -> moderngl.Program:
         """The compiled program for ``key``, compiled on first use."""
+        with self._current():
+            return self._program(key)
+
+    def _program(self, key: ShaderKey) -> moderngl.Program:
         prog = self._programs.get(key)
         if prog is None:
             vs, fs = assemble(key)
@@ -181,38 +261,46 @@ class Renderer:
             for name, binding in std140.BINDING.items():
                 if name in prog:
                     prog[name].binding = binding
-            self._programs[key] = prog
+            self._programs.put(key, prog)
             self.compile_count += 1
         return prog
 
+    def _evict_program(self, key: ShaderKey, prog: moderngl.Program) -> None:
+        for gm in self._meshes.values():
+            vao = gm.vaos.pop(key, None)
+            if vao is not None:
+                vao.release()
+        prog.release()
+
     def close(self) -> None:
+        """Release every GL object and the context (with it current, then put back
+        what was current before). In a process forked from the one that made the
+        Renderer nothing is touched: the GL objects are the parent's."""
         if self._closed:
             return
         self._closed = True
+        if self._finalizer is not None:
+            self._finalizer.detach()
         self._plans.clear()
+        if os.getpid() != self._pid:
+            return
+        token = self._gl.activate() if self._gl.binding is not None else None
         try:
-            for gm in self._meshes.values():
-                for vao in gm.vaos.values():
-                    vao.release()
-                gm.vbo.release()
-                gm.ibo.release()
-            for t in self._targets.values():
-                t.fbo.release()
-                if t.resolve is not None:
-                    t.resolve.release()
-            for p in self._programs.values():
-                p.release()
+            self._meshes.clear()
+            self._targets.clear()
+            self._programs.clear()
             for b in self._frame_ubos.values():
                 b.release()
             for bufs in self._object_ubos:
                 for b in bufs:
                     b.release()
         finally:
-            self._meshes.clear()
-            self._targets.clear()
-            self._programs.clear()
+            self._object_ubos.clear()
+            self._contents.clear()
             if self._owns_context:
                 self._gl.release()
+            else:
+                self._gl.restore(token)
 
     def __enter__(self) -> Renderer:
         return self
@@ -222,9 +310,28 @@ class Renderer:
 
     # --------------------------------------------------------------- internals
 
+    @contextmanager
+    def _current(self) -> Iterator[None]:
+        """This Renderer's context current for the duration (and what was current
+        before put back afterwards)."""
+        self._check_open()
+        token = self._gl.activate()
+        try:
+            if self._dead_meshes:
+                self._release_dead_meshes()
+            yield
+        finally:
+            self._gl.restore(token)
+
     def _check_open(self) -> None:
         if self._closed:
             raise RenderError("this Renderer is closed")
+        if os.getpid() != self._pid:
+            raise RenderError(
+                FORK_MESSAGE.format(
+                    what="a Renderer made before fork() cannot be used in the child process"
+                )
+            )
         if threading.get_ident() != self._thread:
             raise RenderError(
                 "this Renderer belongs to the thread that created it (its OpenGL context "
@@ -272,34 +379,39 @@ class Renderer:
                 depth_attachment=ctx.depth_texture(size),
             )
             resolve = None
-        t = _Target(fbo, resolve)
-        self._targets[key] = t
+        t = _Target(fbo, resolve, (*fbo.color_attachments, fbo.depth_attachment))
+        if resolve is not None:
+            t.attachments += (*resolve.color_attachments, resolve.depth_attachment)
+        self._targets.put(key, t)
         return t
 
     def _gpu_mesh(self, mesh: VertexArrays) -> _GPUMesh:
-        gm = self._meshes.get(id(mesh))
+        key = id(mesh)
+        gm = self._meshes.get(key)
         if gm is not None and gm.mesh() is mesh:
             return gm
-        if gm is not None:  # the id was reused by a new mesh
-            self._drop_mesh(id(mesh))
+        if gm is not None:  # the id was reused by a new mesh: the old one is gone
+            self._meshes.pop(key)
+            gm.release()
         data = np.hstack([a for _, a in _attributes(mesh)]).astype(np.float32)
+        dead = self._dead_meshes
         gm = _GPUMesh(
-            weakref.ref(mesh),
+            weakref.ref(mesh, lambda _: dead.append(key)),
             self.ctx.buffer(data.tobytes()),
             self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32).tobytes()),
         )
-        self._meshes[id(mesh)] = gm
-        weakref.finalize(mesh, self._drop_mesh, id(mesh))
+        self._meshes.put(key, gm)
         return gm
 
-    def _drop_mesh(self, mesh_id: int) -> None:
-        gm = self._meshes.pop(mesh_id, None)
-        if gm is None or self._closed:
-            return
-        for vao in gm.vaos.values():
-            vao.release()
-        gm.vbo.release()
-        gm.ibo.release()
+    def _release_dead_meshes(self) -> None:
+        """Release the buffers of meshes collected since the last operation (the
+        collector may run in any context, so it only notes them)."""
+        while self._dead_meshes:
+            key = self._dead_meshes.pop()
+            gm = self._meshes.data.get(key)
+            if gm is not None and gm.mesh() is None:
+                self._meshes.pop(key)
+                gm.release()
 
     def _vao(self, gm: _GPUMesh, key: ShaderKey, prog: moderngl.Program) -> moderngl.VertexArray:
         vao = gm.vaos.get(key)
@@ -371,9 +483,7 @@ class Renderer:
                 )
             )
         plan = _Plan(frame, tuple(objects), _mesh_files(scene))
-        if len(self._plans) >= 64:
-            self._plans.clear()
-        self._plans[original] = plan
+        self._plans.put(original, plan)
         return plan
 
     def _write(self, buf: moderngl.Buffer, data: bytes) -> None:
@@ -401,7 +511,7 @@ class Renderer:
         fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
 
         for i, op in enumerate(plan.objects):
-            prog = self.program(op.key)
+            prog = self._program(op.key)
             for name, value in op.switches.items():
                 if name in prog:
                     prog[name].value = value

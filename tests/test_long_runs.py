@@ -3,20 +3,87 @@ spawned workers, the thread rule."""
 
 from __future__ import annotations
 
+import functools
+import gc
+import random
 import threading
+import weakref
 
 import numpy as np
 import pytest
 
+from glsl_fixedfunc import geometry
+from glsl_fixedfunc import renderer as renderer_module
 from glsl_fixedfunc.errors import RenderError
 from glsl_fixedfunc.renderer import Renderer
-from glsl_fixedfunc.tools.soak import create_close_cycles, mixed_scenes, render_loop, worker_renders
+from glsl_fixedfunc.tools.soak import (
+    create_close_cycles,
+    mixed_scenes,
+    random_scene,
+    render_loop,
+    worker_renders,
+)
 
 
 def test_many_renders_do_not_grow_memory():
     rep = render_loop(600, warmup=100)
     assert rep.renders == 600
     assert rep.growth < 0.05, f"RSS grew {rep.growth:.2%}"
+
+
+@pytest.fixture
+def small_caches(monkeypatch):
+    """Cache sizes small enough that a short run fills and cycles every cache."""
+    for name, size in [
+        ("MAX_TARGETS", 3),
+        ("MAX_PLANS", 4),
+        ("MAX_MESHES", 6),
+        ("MAX_PROGRAMS", 2),
+    ]:
+        monkeypatch.setattr(renderer_module, name, size)
+    small = functools.lru_cache(maxsize=16)(geometry.primitive_triangles.__wrapped__)
+    monkeypatch.setattr(geometry, "primitive_triangles", small)
+
+
+def test_renders_at_random_sizes_with_new_meshes_do_not_grow_memory(small_caches):
+    rep = render_loop(300, warmup=200, seed=2)
+    assert rep.growth < 0.05, f"RSS grew {rep.growth:.2%}"
+
+
+def test_every_cache_is_bounded_and_evictions_keep_images_right(small_caches, renderer):
+    rng = random.Random(5)
+    scenes = mixed_scenes()
+    with Renderer() as r:
+        for _ in range(40):
+            scene = random_scene(rng, scenes)
+            assert np.array_equal(r.render(scene).color, renderer.render(scene).color)
+        assert r.cache_sizes == {"targets": 3, "plans": 4, "meshes": 6, "programs": 2}
+        assert len(r.programs) == 2 and r.compile_count > 2
+        for scene in scenes:  # evicted programs, meshes and targets come back right
+            assert np.array_equal(r.render(scene).color, renderer.render(scene).color)
+    assert len(geometry._mesh_cache) <= 16  # vertex arrays live as long as their triangles
+
+
+def test_closed_renderers_are_collected():
+    refs = []
+    for scene in mixed_scenes()[:3]:
+        r = Renderer()
+        r.render(scene)
+        r.close()
+        refs.append(weakref.ref(r))
+        del r
+    gc.collect()
+    assert [ref() for ref in refs] == [None, None, None]
+
+
+def test_an_unclosed_renderer_is_collected_and_its_context_destroyed():
+    r = Renderer()
+    r.render(mixed_scenes()[0])
+    gl, ref = r._gl, weakref.ref(r)
+    del r
+    gc.collect()
+    assert ref() is None
+    assert gl.binding is None  # released
 
 
 def test_renderer_create_close_cycles():

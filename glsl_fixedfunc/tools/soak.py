@@ -1,11 +1,13 @@
 """Long runs: many renders in one process, many Renderer lifetimes, renders in
 worker processes. ``python -m glsl_fixedfunc.tools.soak`` runs the full version
-(10,000 renders); the test suite runs a short one.
+(10,000 renders of a few scenes, then 2,000 at random sizes with ever new
+meshes); the test suite runs a short one.
 
 The rule for threads: a Renderer belongs to the thread that created it (its
 OpenGL context is current there). Create one Renderer per thread, or one per
-worker process; with the ``spawn`` start method each worker makes its own
-context. Rendering from another thread raises a RenderError that says so.
+worker process, made with the ``spawn`` or ``forkserver`` start method: a
+process forked from one that had a context gets a RenderError that says so.
+Rendering from another thread raises a RenderError that says so.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import argparse
 import gc
 import multiprocessing as mp
+import random
 import time
 from dataclasses import dataclass, replace
 
@@ -59,6 +62,23 @@ def mixed_scenes() -> list[Scene]:
     ]
 
 
+def random_scene(rng: random.Random, base: list[Scene]) -> Scene:
+    """One of ``base`` at a random size between 16 and 384 pixels a side, and
+    every other time with a mesh no earlier scene had (a new tessellation)."""
+    scene = base[rng.randrange(len(base))]
+    size = (rng.randint(16, 384), rng.randint(16, 384))
+    if rng.random() < 0.5:
+        radius = round(rng.uniform(0.5, 1.5), 6)
+        obj = Object(
+            primitive=Primitive.make(
+                "uv_sphere", rings=rng.randint(4, 24), segments=rng.randint(4, 24), radius=radius
+            ),
+            shading=rng.choice(("flat", "gouraud", "phong")),
+        )
+        scene = replace(scene, objects=(obj,))
+    return replace(scene, output=replace(scene.output, size=size))
+
+
 @dataclass(frozen=True)
 class LoopReport:
     renders: int
@@ -71,20 +91,28 @@ class LoopReport:
         return (self.rss_end - self.rss_after_warmup) / max(self.rss_after_warmup, 1)
 
 
-def render_loop(renders: int, warmup: int = 200, backend: str = "egl") -> LoopReport:
+def render_loop(
+    renders: int, warmup: int = 200, backend: str = "egl", *, seed: int | None = None
+) -> LoopReport:
     """``renders`` renders of mixed scenes and sizes in one Renderer; RSS after the
-    warm-up and at the end."""
+    warm-up and at the end. With ``seed``, every render is a :func:`random_scene`
+    (random sizes, new meshes), the pattern that fills unbounded caches."""
     from ..renderer import Renderer
 
     scenes = mixed_scenes()
+    rng = random.Random(seed)
+
+    def scene(i: int) -> Scene:
+        return scenes[i % len(scenes)] if seed is None else random_scene(rng, scenes)
+
     with Renderer(backend) as r:
         for i in range(warmup):
-            r.render(scenes[i % len(scenes)])
+            r.render(scene(i))
         gc.collect()
         start_rss = rss_bytes()
         t0 = time.perf_counter()
         for i in range(renders):
-            img = r.render(scenes[i % len(scenes)])
+            img = r.render(scene(i))
             if img.color.shape[2] != 4:  # pragma: no cover - a sanity check that reads the result
                 raise AssertionError("bad image")
         seconds = time.perf_counter() - t0
@@ -134,6 +162,7 @@ def worker_renders(workers: int = 2, jobs: int = 4, renders: int = 5) -> list[tu
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m glsl_fixedfunc.tools.soak", description=__doc__)
     p.add_argument("--renders", type=int, default=10_000)
+    p.add_argument("--random-renders", type=int, default=2_000)
     p.add_argument("--cycles", type=int, default=100)
     p.add_argument("--workers", type=int, default=2)
     args = p.parse_args(argv)
@@ -143,6 +172,12 @@ def main(argv: list[str] | None = None) -> int:
         f"{rep.rss_after_warmup / 2**20:.1f} MiB, at the end {rep.rss_end / 2**20:.1f} MiB "
         f"({rep.growth:+.2%})"
     )
+    rnd = render_loop(args.random_renders, warmup=1000, seed=1)
+    print(
+        f"{rnd.renders} renders at random sizes (16-384) with new meshes in {rnd.seconds:.1f} s; "
+        f"RSS after warm-up {rnd.rss_after_warmup / 2**20:.1f} MiB, at the end "
+        f"{rnd.rss_end / 2**20:.1f} MiB ({rnd.growth:+.2%})"
+    )
     first, last = create_close_cycles(args.cycles)
     print(
         f"{args.cycles} Renderer create/close cycles: RSS {first / 2**20:.1f} MiB after 5, "
@@ -151,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     res = worker_renders(args.workers, jobs=2 * args.workers)
     pids = {pid for _, pid, _ in res}
     print(f"{len(res)} jobs rendered in {len(pids)} spawned worker processes")
-    ok = rep.growth < 0.05
+    ok = rep.growth < 0.05 and rnd.growth < 0.05
     print("RSS growth under 5%: " + ("yes" if ok else "NO"))
     return 0 if ok else 1
 

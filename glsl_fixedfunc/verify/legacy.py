@@ -36,10 +36,11 @@ from typing import Any
 import numpy as np
 
 from ..auto import resolve as resolve_auto
-from ..context import egl_error_name
+from ..context import check_not_forked, egl_error_name, note_context_made
 from ..errors import ContextError, RenderError, SceneError
 from ..geometry import build_mesh
 from ..image import Image
+from ..lru import LRU
 from ..scene import MAX_LIGHTS, Light, Material, Object, Scene
 from ..transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 
@@ -87,6 +88,18 @@ class _Target:
     resolve: int | None  # single-sample framebuffer the MSAA one is blitted into
 
 
+MAX_TARGETS = 8
+"""Framebuffers kept, one per (size, samples): the most recently used."""
+
+
+def _delete_target(_key: object, t: _Target) -> None:
+    """Delete one target's GL objects (the oracle's context is current)."""
+    GL.glDeleteFramebuffers(1, [t.fbo])
+    if t.resolve is not None:
+        GL.glDeleteFramebuffers(1, [t.resolve])
+    GL.glDeleteRenderbuffers(len(t.renderbuffers), list(t.renderbuffers))
+
+
 def _f32(values: Any) -> np.ndarray:
     return np.ascontiguousarray(values, dtype=np.float32)
 
@@ -121,7 +134,7 @@ class LegacyRenderer:
                 "libraries (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)"
             )
         self._closed = True
-        self._targets: dict[tuple[int, int, int], _Target] = {}
+        self._targets: LRU[tuple[int, int, int], _Target] = LRU(MAX_TARGETS, _delete_target)
         self.last_notes: tuple[str, ...] = ()
         previous = _current_egl()
         self._display, self._context = _create_compat_context()
@@ -198,15 +211,11 @@ class LegacyRenderer:
         previous = _current_egl()
         try:
             self._make_current()
-            for t in self._targets.values():
-                GL.glDeleteFramebuffers(1, [t.fbo])
-                if t.resolve is not None:
-                    GL.glDeleteFramebuffers(1, [t.resolve])
-                GL.glDeleteRenderbuffers(len(t.renderbuffers), list(t.renderbuffers))
+            self._targets.clear()
             # PyOpenGL keeps the client arrays it was given per context
             contextdata.cleanupContext()
         finally:
-            self._targets.clear()
+            self._targets.data.clear()  # what is left is destroyed with the context
             if _is_current(previous, self._context):
                 previous = None
             _restore_egl(previous, self._display)
@@ -287,7 +296,7 @@ class LegacyRenderer:
         resolve = framebuffer(0) if samples > 0 else None
         fbo = framebuffer(samples)
         t = _Target(fbo, tuple(rbs), resolve)
-        self._targets[key] = t
+        self._targets.put(key, t)
         return t
 
     def _draw(self, scene: Scene) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
@@ -616,6 +625,8 @@ def _egl_display() -> Any:
 def _create_compat_context() -> tuple[Any, Any]:
     """An OpenGL (not ES) context with no profile attributes: EGL 1.5 section 3.7.1
     makes that a compatibility-profile context where the driver has one."""
+    check_not_forked("cannot create the legacy oracle's context here")
+    note_context_made()
     dpy = _egl_display()
     try:
         if not EGL.eglBindAPI(EGL.EGL_OPENGL_API):

@@ -1,0 +1,152 @@
+"""Which OpenGL context is current in this thread, and switching between them.
+
+A context is current per thread (EGL 1.4 section 3.7.3, ``eglMakeCurrent``;
+OSMesa's ``OSMesaMakeCurrent``), and every GL call goes to the current one.
+Each :class:`Binding` makes one context current and, afterwards, puts back
+what was current before where that is cheap:
+
+- an EGL context that this process did not make through this package (a
+  moderngl context of the application, say) is restored as EGL reports it;
+- a context of this package (EGL or OSMesa) is restored through its Binding;
+- where nothing was current, the context just used stays current (binding it
+  again on the next call would cost a switch and gain nothing).
+
+Mesa's EGL and OSMesa share one GL dispatch, so an EGL context that EGL still
+reports as current may have been displaced by an OSMesa context; the binding
+last made current in this thread is remembered for that reason.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import threading
+import weakref
+from collections.abc import Callable
+
+_EGL_DRAW = 0x3059
+_EGL_READ = 0x305A
+
+_tls = threading.local()
+_known: weakref.WeakValueDictionary[int, Binding] = weakref.WeakValueDictionary()
+_egl_lib: ctypes.CDLL | None = None
+
+
+def egl_library() -> ctypes.CDLL | None:
+    """libEGL with the four queries of the current context set up (None where it
+    cannot be loaded)."""
+    global _egl_lib
+    if _egl_lib is None:
+        name = ctypes.util.find_library("EGL") or "libEGL.so.1"
+        try:
+            lib = ctypes.CDLL(name)
+            for fn in ("eglGetCurrentContext", "eglGetCurrentDisplay", "eglGetCurrentSurface"):
+                getattr(lib, fn).restype = ctypes.c_void_p
+            lib.eglGetCurrentSurface.argtypes = [ctypes.c_int]
+            lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
+            lib.eglMakeCurrent.restype = ctypes.c_uint
+        except (OSError, AttributeError):
+            return None
+        _egl_lib = lib
+    return _egl_lib
+
+
+def egl_current() -> tuple[int | None, int | None, int | None, int | None]:
+    """(display, draw surface, read surface, context) current in this thread."""
+    lib = _egl_lib
+    if lib is None:
+        return (None, None, None, None)
+    return (
+        lib.eglGetCurrentDisplay(),
+        lib.eglGetCurrentSurface(_EGL_DRAW),
+        lib.eglGetCurrentSurface(_EGL_READ),
+        lib.eglGetCurrentContext(),
+    )
+
+
+def _last() -> Binding | None:
+    ref = getattr(_tls, "last", None)
+    b = ref() if ref is not None else None
+    return b if b is not None and b.alive else None
+
+
+class Binding:
+    """One context and how to make it current.
+
+    ``handle`` identifies the context (EGLContext or OSMesaContext); ``bind``
+    makes it current unconditionally; ``is_current`` asks the library whether it
+    is current. :meth:`activate` and :meth:`restore` bracket every operation.
+    """
+
+    def __init__(
+        self,
+        backend: str,
+        handle: int,
+        bind: Callable[[], None],
+        is_current: Callable[[], bool],
+    ) -> None:
+        self.backend = backend
+        self.handle = handle
+        self._bind = bind
+        self._is_current = is_current
+        self.alive = True
+        _known[handle] = self
+
+    def bind(self) -> None:
+        self._bind()
+        _tls.last = weakref.ref(self)
+
+    def activate(self) -> object:
+        """Make this context current; a token for :meth:`restore` (None where it
+        already was)."""
+        last = _last()
+        if last is self and self._is_current():
+            return None
+        token = (egl_current(), last)
+        self.bind()
+        return token
+
+    def restore(self, token: object) -> None:
+        """Put back what was current before the :meth:`activate` that gave ``token``."""
+        if token is None:
+            return
+        egl, last = token  # type: ignore[misc]
+        if last is not None and last is not self and last.alive:
+            if last.backend == "osmesa" or last.handle == egl[3]:
+                last.bind()
+                return
+        ctx = egl[3]
+        if ctx and ctx != self.handle and ctx not in _known and _egl_lib is not None:
+            # someone else's EGL context: put it back as EGL reported it
+            _egl_lib.eglMakeCurrent(egl[0], egl[1], egl[2], ctx)
+            _tls.last = None
+
+    def retire(self) -> None:
+        """The context is destroyed: never bind it again."""
+        self.alive = False
+        _known.pop(self.handle, None)
+        if getattr(_tls, "last", None) is not None and _tls.last() is self:
+            _tls.last = None
+
+
+class EGLBinding(Binding):
+    """An EGL context, made current with the surfaces it was made current with first."""
+
+    def __init__(self, display: int, draw: int | None, read: int | None, handle: int) -> None:
+        lib = egl_library()
+        if lib is None:  # pragma: no cover - the context was made through libEGL
+            raise OSError("libEGL cannot be loaded")
+
+        def bind() -> None:
+            if lib.eglGetCurrentContext() == handle:
+                # EGL reports this context, yet it is being bound: OSMesa (or a
+                # destroyed context of this package) took the GL dispatch since,
+                # and eglMakeCurrent of the current context changes nothing
+                lib.eglMakeCurrent(display, None, None, None)
+            if not lib.eglMakeCurrent(display, draw, read, handle):
+                raise OSError("eglMakeCurrent failed")
+
+        def is_current() -> bool:
+            return lib.eglGetCurrentContext() == handle
+
+        super().__init__("egl", handle, bind, is_current)

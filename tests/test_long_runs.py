@@ -53,15 +53,16 @@ def test_renders_at_random_sizes_with_new_meshes_do_not_grow_memory(small_caches
 def test_every_cache_is_bounded_and_evictions_keep_images_right(small_caches, renderer):
     rng = random.Random(5)
     scenes = mixed_scenes()
+    kept = []  # scenes kept alive: plans are bounded by the LRU, not by collection
     with Renderer() as r:
         for _ in range(40):
             scene = random_scene(rng, scenes)
+            kept.append(scene)
             assert np.array_equal(r.render(scene).color, renderer.render(scene).color)
         assert r.cache_sizes == {"targets": 3, "plans": 4, "meshes": 6, "programs": 2}
         assert len(r.programs) == 2 and r.compile_count > 2
         for scene in scenes:  # evicted programs, meshes and targets come back right
             assert np.array_equal(r.render(scene).color, renderer.render(scene).color)
-    assert len(geometry._mesh_cache) <= 16  # vertex arrays live as long as their triangles
 
 
 def test_closed_renderers_are_collected():

@@ -97,6 +97,9 @@ def test_gpu_buffers_are_kept_per_mesh_and_dropped_with_it(renderer) -> None:
     del mesh, other, box
     gc.collect()
     assert [r() for r in refs] == [None, None, None]  # nothing kept them alive
+    # the collector only notes them; the next operation, with the renderer's own
+    # context current, releases the buffers
+    assert renderer.info["backend"] == "egl"
     assert not (first | second | third) & set(renderer._meshes)  # their buffers are gone
 
 

@@ -40,11 +40,13 @@ __all__ = [
     "OutputError",
     "Primitive",
     "RenderError",
+    "RenderResult",
     "Renderer",
     "Scene",
     "SceneError",
     "SceneFileError",
     "load_scene",
+    "orbit",
 ]
 
 
@@ -54,10 +56,14 @@ def __getattr__(name: str):
         from .renderer import Renderer
 
         return Renderer
-    if name == "Image":
+    if name in ("Image", "RenderResult"):
         from .image import Image
 
         return Image
+    if name == "orbit":
+        from .camera import orbit
+
+        return orbit
     if name == "load_scene":
         from .loader import load_scene
 

@@ -166,6 +166,8 @@ def _scene(data: dict[str, Any], source: str | None, base_dir: str) -> Scene:
         fmt = data["format"]
         if isinstance(fmt, bool) or not isinstance(fmt, (int, float)) or fmt != FORMAT_VERSION:
             raise SceneError("format", f"{FORMAT_VERSION} (the only format version)", fmt)
+    if "camera" in data:
+        _camera_matrices(_table(data["camera"], "camera"))
     kwargs: dict[str, Any] = {
         name: _build(cls, data[name], name) for name, cls in SECTIONS.items() if name in data
     }
@@ -205,6 +207,24 @@ def _object(value: Any, path: str, materials: dict[str, Material], base_dir: str
     if "transform" in table:
         table["matrix"] = _transform(table.pop("transform"), f"{path}.transform")
     return _make(path, Object, **table)
+
+
+CAMERA_MATRICES = {
+    "view": ("eye", "target", "up"),
+    "projection_matrix": ("projection", "fovy", "ortho", "near", "far"),
+}
+"""Each camera matrix and the keys it replaces (the format allows one or the other)."""
+
+
+def _camera_matrices(table: dict[str, Any]) -> None:
+    for matrix, replaced in CAMERA_MATRICES.items():
+        if matrix in table and any(k in table for k in replaced):
+            raise SceneError(
+                f"camera.{matrix}",
+                f"{'a view matrix' if matrix == 'view' else 'a projection matrix'} or "
+                f"{'/'.join(replaced)}, not both",
+                detail="both given",
+            )
 
 
 def _primitive(value: Any, path: str) -> Primitive:

@@ -93,6 +93,46 @@ def save_png(path: str | os.PathLike, rgba: np.ndarray) -> None:
     write_atomic(path, lambda f: img.save(f, format="PNG"))
 
 
+_WITH_ALPHA = ("PNG", "WEBP", "TIFF")
+"""Formats written with the alpha channel; the others get RGB (alpha dropped)."""
+
+
+def image_format(path: str | os.PathLike) -> str:
+    """The Pillow format the suffix of ``path`` names (``out.jpg``: JPEG); PNG for a
+    name without a suffix. A suffix Pillow cannot write is an OutputError, before
+    any work is done: never PNG bytes under another format's name."""
+    suffix = Path(path).suffix.lower()
+    if not suffix:
+        return "PNG"
+    from PIL import Image as PILImage
+
+    fmt = PILImage.registered_extensions().get(suffix)
+    if fmt is None or fmt not in PILImage.SAVE:
+        raise OutputError(
+            f"{path}: expected an image file name Pillow can write (.png, .jpg, .webp, .tiff, "
+            f".bmp, ...), got the suffix {suffix!r}"
+        )
+    return fmt
+
+
+def save_image(path: str | os.PathLike, rgba: np.ndarray) -> None:
+    """An (H, W, 4) uint8 array in the format the suffix names (:func:`image_format`),
+    row 0 at the top: with alpha for PNG, WebP and TIFF, RGB for the others (JPEG at
+    quality 95 without chroma subsampling, WebP lossless)."""
+    from PIL import Image as PILImage
+
+    fmt = image_format(path)
+    if fmt == "PNG":
+        save_png(path, rgba)
+        return
+    arr = np.ascontiguousarray(rgba)
+    img = PILImage.fromarray(arr, "RGBA" if arr.shape[2] == 4 else "RGB")
+    if fmt not in _WITH_ALPHA:
+        img = img.convert("RGB")
+    options = {"JPEG": {"quality": 95, "subsampling": 0}, "WEBP": {"lossless": True}}.get(fmt, {})
+    write_atomic(path, lambda f: img.save(f, format=fmt, **options))
+
+
 def save_npy(path: str | os.PathLike, array: np.ndarray) -> None:
     write_atomic(path, lambda f: np.save(f, array))
 

@@ -240,7 +240,7 @@ class Renderer:
             float_img = None
             if float_color:
                 float_img, _ = self._draw(scene, "f4")
-        return Image(color, depth, float_img)
+        return Image(color, depth, float_img, camera=scene.camera)
 
     def program(self, key: ShaderKey) -> moderngl.Program:
         """The compiled program for ``key``, compiled on first use."""

@@ -363,7 +363,15 @@ class Fog:
 @keyword_errors
 @dataclass(frozen=True)
 class Camera:
-    """gluLookAt followed by gluPerspective or glOrtho."""
+    """gluLookAt followed by gluPerspective or glOrtho, or matrices given outright.
+
+    ``view`` (row-major 4x4, world -> eye, GL's convention: the camera looks down
+    -z with y up) replaces eye/target/up, as glLoadMatrix would; any invertible
+    matrix. ``projection_matrix`` (row-major 4x4, eye -> clip) replaces
+    projection/fovy/ortho/near/far. Giving a matrix together with the values it
+    replaces is an error. :meth:`look_at`, :meth:`from_intrinsics` and
+    :meth:`fit` build cameras from other descriptions (:mod:`glsl_fixedfunc.camera`).
+    """
 
     eye: Vec3 = (0.0, 0.0, 3.0)
     target: Vec3 = (0.0, 0.0, 0.0)
@@ -373,6 +381,8 @@ class Camera:
     ortho: Vec4 = (-1.0, 1.0, -1.0, 1.0)
     near: float = 0.1
     far: float = 100.0
+    view: Matrix4 | None = None
+    projection_matrix: Matrix4 | None = None
 
     def __post_init__(self) -> None:
         for name in ("eye", "target", "up"):
@@ -397,6 +407,29 @@ class Camera:
             raise SceneError("far", f"a number != near ({_num(near)})", self.far)
         _checked(self, "near", near)
         _checked(self, "far", far)
+        if self.view is not None:
+            _checked(self, "view", _check_invertible("view", self.view))
+            if (self.eye, self.target, self.up) != _LOOK_AT_DEFAULTS:
+                raise SceneError(
+                    "view", "a view matrix or eye/target/up, not both", detail="both given"
+                )
+        else:
+            self._check_look_at()
+        if self.projection_matrix is not None:
+            _checked(
+                self,
+                "projection_matrix",
+                _check_invertible("projection_matrix", self.projection_matrix),
+            )
+            given = (self.projection, self.fovy, self.ortho, self.near, self.far)
+            if given != _PROJECTION_DEFAULTS:
+                raise SceneError(
+                    "projection_matrix",
+                    "a projection matrix or projection/fovy/ortho/near/far, not both",
+                    detail="both given",
+                )
+
+    def _check_look_at(self) -> None:
         if self.eye == self.target:
             raise SceneError("target", "a point other than eye", list(self.target))
         # up must not be parallel to the viewing direction
@@ -407,6 +440,56 @@ class Camera:
             math.sqrt(sum(c * c for c in u)), 1e-300
         ):
             raise SceneError("up", "a vector not parallel to target - eye", list(self.up))
+
+    @classmethod
+    def look_at(
+        cls, eye: Any, target: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0), **kwargs: Any
+    ) -> Camera:
+        """gluLookAt(eye, target, up) with the other fields as given."""
+        return cls(eye=eye, target=target, up=up, **kwargs)
+
+    @classmethod
+    def from_intrinsics(
+        cls,
+        fx: float,
+        fy: float,
+        cx: float,
+        cy: float,
+        width: int,
+        height: int,
+        near: float = 0.1,
+        far: float = 100.0,
+        pose: Any = None,
+        convention: str = "opencv",
+    ) -> Camera:
+        """A pinhole camera from calibration intrinsics; see
+        :func:`glsl_fixedfunc.camera.from_intrinsics`."""
+        from .camera import from_intrinsics
+
+        return from_intrinsics(fx, fy, cx, cy, width, height, near, far, pose, convention)
+
+    @classmethod
+    def fit(cls, what: Any, **kwargs: Any) -> Camera:
+        """A camera that frames ``what`` (objects, a scene, a mesh or bounds); see
+        :func:`glsl_fixedfunc.camera.fit`."""
+        from .camera import fit
+
+        return fit(what, **kwargs)
+
+
+_LOOK_AT_DEFAULTS = ((0.0, 0.0, 3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+_PROJECTION_DEFAULTS = ("perspective", 45.0, (-1.0, 1.0, -1.0, 1.0), 0.1, 100.0)
+
+
+def _check_invertible(key: str, v: Any) -> Matrix4:
+    m = check_matrix(key, v)
+    try:
+        inverse = np.linalg.inv(np.array(m, dtype=np.float64))
+    except np.linalg.LinAlgError:
+        inverse = None
+    if inverse is None or not np.isfinite(inverse).all():
+        raise SceneError(key, "an invertible 4x4 matrix", detail="it is singular")
+    return m
 
 
 @keyword_errors

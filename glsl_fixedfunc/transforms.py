@@ -101,12 +101,17 @@ def rescale_factor(modelview: np.ndarray) -> float:
 
 
 def view_matrix(camera) -> np.ndarray:  # noqa: ANN001 - scene.Camera
-    """The camera's viewing transform (gluLookAt)."""
+    """The camera's viewing transform: its view matrix, or gluLookAt."""
+    if camera.view is not None:
+        return np.array(camera.view, dtype=np.float64)
     return look_at(camera.eye, camera.target, camera.up)
 
 
 def projection_matrix(camera, width: int, height: int) -> np.ndarray:  # noqa: ANN001
-    """gluPerspective with aspect width/height, or glOrtho with the camera's box."""
+    """The camera's projection matrix, or gluPerspective with aspect width/height,
+    or glOrtho with the camera's box."""
+    if camera.projection_matrix is not None:
+        return np.array(camera.projection_matrix, dtype=np.float64)
     if camera.projection == "perspective":
         return perspective(camera.fovy, width / height, camera.near, camera.far)
     left, right, bottom, top = camera.ortho

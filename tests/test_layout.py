@@ -21,6 +21,7 @@ import glsl_fixedfunc.verify
 CORE = [
     "glsl_fixedfunc",
     "glsl_fixedfunc.auto",
+    "glsl_fixedfunc.camera",
     "glsl_fixedfunc.context",
     "glsl_fixedfunc.current",
     "glsl_fixedfunc.encoding",

@@ -9,9 +9,12 @@ adds the traceback.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import threading
 import traceback
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import replace
 
 from .errors import ContextError, FixedFuncError, RenderError
@@ -102,7 +105,7 @@ def _add_optional_commands(sub: argparse._SubParsersAction) -> None:
 
 def cmd_render(args: argparse.Namespace) -> int:
     from .loader import load_scene
-    from .output import check_writable
+    from .output import check_outputs, npy_writer, png_writer, write_all
     from .renderer import Renderer
 
     scene = load_scene(args.scene)
@@ -112,16 +115,16 @@ def cmd_render(args: argparse.Namespace) -> int:
         scene = scene.with_shading(args.shading)
     if args.error_budget is not None:
         scene = replace(scene, error_budget=args.error_budget)
-    outputs = [args.output] + [p for p in (args.depth, args.float_out) if p]
-    for path in outputs:
-        check_writable(path)
+    paths = [args.output] + [p for p in (args.depth, args.float_out) if p]
+    check_outputs(paths)  # before any work: writable, regular, no path twice
     with Renderer(args.backend) as r:
         image = r.render(scene, float_color=bool(args.float_out))
-    image.save(args.output)
+    outputs = [(args.output, png_writer(image.color))]
     if args.depth:
-        image.save_depth(args.depth)
+        outputs.append((args.depth, npy_writer(image.depth)))
     if args.float_out:
-        image.save_float(args.float_out)
+        outputs.append((args.float_out, npy_writer(image.float_color)))
+    write_all(outputs)  # all written first, then all renamed
     return EXIT_OK
 
 
@@ -137,19 +140,51 @@ def cmd_info(args: argparse.Namespace) -> int:
 COMMANDS = {"render": cmd_render, "info": cmd_info}
 
 
+class Terminated(BaseException):
+    """SIGTERM or SIGHUP arrived: unwind like Ctrl-C, so temporary files go."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated(signum)
+
+
+@contextmanager
+def _signals_unwind() -> Iterator[None]:
+    """SIGTERM and SIGHUP raise :class:`Terminated` for the duration (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {sig: signal.signal(sig, _terminate) for sig in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     handler = getattr(args, "handler", None) or COMMANDS[args.command]
     try:
-        return int(handler(args) or 0)
+        with _signals_unwind():
+            return int(handler(args) or 0)
     except (ContextError, RenderError) as e:
         return _fail(args, e, EXIT_CONTEXT)
+    except MemoryError:
+        return _fail(args, RenderError("out of memory"), EXIT_CONTEXT)
     except FixedFuncError as e:
         return _fail(args, e, EXIT_INPUT)
     except KeyboardInterrupt:
         print("glsl-fixedfunc: interrupted", file=sys.stderr)
         return 130
+    except Terminated as e:
+        print(f"glsl-fixedfunc: {signal.Signals(e.signum).name}: stopped", file=sys.stderr)
+        return 128 + e.signum
 
 
 def _fail(args: argparse.Namespace, e: BaseException, code: int) -> int:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import errno
 import os
 import signal
+import stat
 import subprocess
 import sys
 import textwrap
@@ -123,11 +124,17 @@ def test_a_fifo_is_refused(tmp_path, capsys):
 
 
 def test_a_device_node_is_refused(tmp_path, capsys):
-    assert main(["render", DEMO, *SMALL, "-o", "/dev/null"]) == 2
+    # a node of its own (the null device's numbers): never the system's /dev/null
+    node = tmp_path / "null.png"
+    try:
+        os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    except PermissionError:
+        pytest.skip("making a device node needs root")
+    assert main(["render", DEMO, *SMALL, "-o", str(node)]) == 2
     assert capsys.readouterr().err.strip() == (
-        f"{ERR}/dev/null: not a regular file (a character device): only regular files are replaced"
+        f"{ERR}{node}: not a regular file (a character device): only regular files are replaced"
     )
-    assert Path("/dev/null").is_char_device()
+    assert node.is_char_device()
 
 
 def test_a_symlink_is_followed(tmp_path):

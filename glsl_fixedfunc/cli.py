@@ -91,7 +91,7 @@ def _add_optional_commands(sub: argparse._SubParsersAction) -> None:
     """Commands whose modules register themselves (compare, bench, stability)."""
     import importlib
 
-    for name in ("verify.compare", "verify.agreement", "tools.bench", "tools.stability"):
+    for name in ("export", "verify.compare", "verify.agreement", "tools.bench", "tools.stability"):
         try:
             module = importlib.import_module(f"glsl_fixedfunc.{name}")
         except ModuleNotFoundError as e:

@@ -239,17 +239,38 @@ class _EGLLoader:
         pass
 
 
-def create_surfaceless_context() -> GLContext:
-    """An OpenGL 3.3 core context on EGL's surfaceless platform (Mesa's
-    EGL_MESA_platform_surfaceless), through ctypes: no device, no surface."""
+_EGL_OPENGL_ES_API = 0x30A0
+_EGL_OPENGL_ES3_BIT = 0x0040
+
+
+@dataclass
+class SurfacelessEGL:
+    """A current context on EGL's surfaceless platform, without moderngl:
+    ``binding.bind()`` makes it current again, ``destroy`` ends it, ``proc``
+    finds a GL entry point."""
+
+    api: str
+    lib: ctypes.CDLL
+    binding: EGLBinding
+    destroy: object
+
+    def proc(self, name: str) -> int:
+        return self.lib.eglGetProcAddress(name.encode()) or 0
+
+
+def surfaceless_egl(api: str = "opengl") -> SurfacelessEGL:
+    """A current context on EGL's surfaceless platform (Mesa's
+    EGL_MESA_platform_surfaceless), through ctypes: no device, no surface.
+    ``api`` "opengl": OpenGL 3.3 core profile; "gles": OpenGL ES 3.0
+    (``eglBindAPI(EGL_OPENGL_ES_API)``)."""
     check_not_forked()
     try:
-        return _create_surfaceless()
+        return _surfaceless(api)
     except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
         raise ContextError(f"libEGL lacks a function: {e}") from None
 
 
-def _create_surfaceless() -> GLContext:
+def _surfaceless(api: str) -> SurfacelessEGL:
     name = ctypes.util.find_library("EGL") or "libEGL.so.1"
     try:
         lib = ctypes.CDLL(name)
@@ -282,22 +303,29 @@ def _create_surfaceless() -> GLContext:
     major, minor = ctypes.c_int(), ctypes.c_int()
     if not lib.eglInitialize(dpy, ctypes.byref(major), ctypes.byref(minor)):
         raise fail("eglInitialize")
-    if not lib.eglBindAPI(_EGL_OPENGL_API):
-        raise fail("eglBindAPI(EGL_OPENGL_API)")
+    gles = api == "gles"
+    if not lib.eglBindAPI(_EGL_OPENGL_ES_API if gles else _EGL_OPENGL_API):
+        raise fail("eglBindAPI(EGL_OPENGL_ES_API)" if gles else "eglBindAPI(EGL_OPENGL_API)")
+    renderable = _EGL_OPENGL_ES3_BIT if gles else _EGL_OPENGL_BIT
     attrs = (ctypes.c_int * 5)(
-        _EGL_SURFACE_TYPE, _EGL_PBUFFER_BIT, _EGL_RENDERABLE_TYPE, _EGL_OPENGL_BIT, _EGL_NONE
+        _EGL_SURFACE_TYPE, _EGL_PBUFFER_BIT, _EGL_RENDERABLE_TYPE, renderable, _EGL_NONE
     )
     config, count = ctypes.c_void_p(), ctypes.c_int()
     if not lib.eglChooseConfig(dpy, attrs, ctypes.byref(config), 1, ctypes.byref(count)):
         raise fail("eglChooseConfig")
     if count.value < 1:
-        raise ContextError("eglChooseConfig found no OpenGL config")
-    ctx_attrs = (ctypes.c_int * 7)(
-        _EGL_CONTEXT_MAJOR_VERSION, 3,
-        _EGL_CONTEXT_MINOR_VERSION, 3,
-        _EGL_CONTEXT_OPENGL_PROFILE_MASK, _EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-        _EGL_NONE,
-    )  # fmt: skip
+        raise ContextError(f"eglChooseConfig found no {'OpenGL ES 3' if gles else 'OpenGL'} config")
+    if gles:
+        ctx_attrs = (ctypes.c_int * 5)(
+            _EGL_CONTEXT_MAJOR_VERSION, 3, _EGL_CONTEXT_MINOR_VERSION, 0, _EGL_NONE
+        )
+    else:
+        ctx_attrs = (ctypes.c_int * 7)(
+            _EGL_CONTEXT_MAJOR_VERSION, 3,
+            _EGL_CONTEXT_MINOR_VERSION, 3,
+            _EGL_CONTEXT_OPENGL_PROFILE_MASK, _EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+            _EGL_NONE,
+        )  # fmt: skip
     handle = lib.eglCreateContext(dpy, config, None, ctx_attrs)
     if not handle:
         raise fail("eglCreateContext")
@@ -308,14 +336,25 @@ def _create_surfaceless() -> GLContext:
         lib.eglDestroyContext(dpy, handle)
 
     note_context_made()
+    binding = EGLBinding(dpy, None, None, handle)
     try:
-        binding = EGLBinding(dpy, None, None, handle)
         binding.bind()
-        ctx = _attach(_EGLLoader(lib))
-    except Exception as e:
+    except Exception:
         destroy()
+        raise
+    return SurfacelessEGL(api, lib, binding, destroy)
+
+
+def create_surfaceless_context() -> GLContext:
+    """An OpenGL 3.3 core context on EGL's surfaceless platform with moderngl
+    attached (:func:`surfaceless_egl`)."""
+    egl = surfaceless_egl("opengl")
+    try:
+        ctx = _attach(_EGLLoader(egl.lib))
+    except Exception as e:
+        egl.destroy()
         raise ContextError(f"cannot attach moderngl to the surfaceless context: {e}") from None
-    return GLContext(ctx, "egl", binding, _release=destroy)
+    return GLContext(ctx, "egl", egl.binding, _release=egl.destroy)
 
 
 def egl_diagnose() -> str | None:

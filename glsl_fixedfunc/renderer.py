@@ -29,19 +29,15 @@ import moderngl
 import numpy as np
 
 from . import std140, uniforms
-from .auto import resolve as resolve_auto
 from .context import FORK_MESSAGE, GLContext, create_context
 from .errors import RenderError, SceneError
-from .geometry import VertexArrays, build_mesh
+from .fixed_function import compile_program
+from .geometry import VertexArrays
 from .image import Image
 from .lru import LRU
+from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, ObjectPlan, mesh_attributes, plan_scene, vertex_data
 from .scene import Scene
 from .shader_key import ShaderKey
-from .shaders import SOURCE_NUMBERS, assemble
-from .transforms import projection_matrix, view_matrix
-
-OBJECT_BLOCKS = ("Transform", "Materials", "Products")
-"""The uniform blocks written per object (the others once per frame)."""
 
 MAX_TARGETS = 8
 """Framebuffers kept, one per (size, samples, color type): the most recently used."""
@@ -70,21 +66,12 @@ class _Target:
 
 
 @dataclass(frozen=True, eq=False)
-class _ObjectPlan:
-    key: ShaderKey
-    switches: dict[str, int]
-    mesh: VertexArrays
-    transform: bytes
-    materials: bytes
-    products: bytes
-    front_face: str
-    cull: str
-
-
-@dataclass(frozen=True, eq=False)
 class _Plan:
+    """A :class:`~glsl_fixedfunc.plan.ScenePlan`'s blocks and objects, without the
+    scene itself (the plans are kept per scene)."""
+
     frame: dict[str, bytes]
-    objects: tuple[_ObjectPlan, ...]
+    objects: tuple[ObjectPlan, ...]
     files: tuple[tuple[str, int, int], ...]  # mesh files as they were: path, mtime, size
 
 
@@ -124,16 +111,6 @@ def _release_context(gl: GLContext, pid: int, thread: int) -> None:
     process and thread it belongs to (elsewhere its GL objects must not be touched)."""
     if os.getpid() == pid and threading.get_ident() == thread and gl.binding is not None:
         gl.release()
-
-
-def _attributes(mesh: VertexArrays) -> list[tuple[str, np.ndarray]]:
-    """The vertex attributes of ``mesh``, in their interleaved order in its buffer."""
-    out = [("in_position", mesh.positions), ("in_normal", mesh.normals)]
-    if mesh.colors is not None:
-        out.append(("in_color", mesh.colors))
-    if mesh.uv is not None:
-        out.append(("in_uv", mesh.uv))
-    return out
 
 
 def _as_scene(value: object) -> Scene:
@@ -187,7 +164,7 @@ class Renderer:
         try:
             self._frame_ubos = {
                 name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
-                for name in ("Lights", "LightModel", "FogParams")
+                for name in FRAME_BLOCKS
             }
         finally:
             self._gl.restore(token)
@@ -250,17 +227,7 @@ class Renderer:
     def _program(self, key: ShaderKey) -> moderngl.Program:
         prog = self._programs.get(key)
         if prog is None:
-            vs, fs = assemble(key)
-            try:
-                prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
-            except moderngl.Error as e:
-                msg = str(e)
-                for n, name in SOURCE_NUMBERS.items():
-                    msg = msg.replace(f"{n}:", f"{name}:")
-                raise RenderError(f"shader variant {key} failed to compile: {msg}") from None
-            for name, binding in std140.BINDING.items():
-                if name in prog:
-                    prog[name].binding = binding
+            prog = compile_program(self.ctx, key)
             self._programs.put(key, prog)
             self.compile_count += 1
         return prog
@@ -393,7 +360,7 @@ class Renderer:
         if gm is not None:  # the id was reused by a new mesh: the old one is gone
             self._meshes.pop(key)
             gm.release()
-        data = np.hstack([a for _, a in _attributes(mesh)]).astype(np.float32)
+        data = vertex_data(mesh)
         dead = self._dead_meshes
         gm = _GPUMesh(
             weakref.ref(mesh, lambda _: dead.append(key)),
@@ -417,15 +384,10 @@ class Renderer:
         vao = gm.vaos.get(key)
         if vao is None:
             # the interleaved attributes the program reads; the others are skipped
-            fmt, names = [], []
-            for name, array in _attributes(gm.mesh()):
-                n = array.shape[1]
-                if name in prog:
-                    fmt.append(f"{n}f")
-                    names.append(name)
-                else:
-                    fmt.append(f"{4 * n}x")
-            content = [(gm.vbo, " ".join(fmt), *names)]
+            present = [a for a, _ in mesh_attributes(gm.mesh())]
+            fmt = " ".join(a.format if a.name in prog else f"{4 * a.components}x" for a in present)
+            names = [a.name for a in present if a.name in prog]
+            content = [(gm.vbo, fmt, *names)]
             vao = self.ctx.vertex_array(prog, content, index_buffer=gm.ibo, index_element_size=4)
             gm.vaos[key] = vao
         return vao
@@ -448,42 +410,9 @@ class Renderer:
         plan = self._plans.get(scene)
         if plan is not None and plan.files == _mesh_files(scene):
             return plan
-        original, scene = scene, resolve_auto(scene)
-        width, height = scene.output.size
-        view = view_matrix(scene.camera)
-        projection = projection_matrix(scene.camera, width, height)
-        frame = {
-            "Lights": uniforms.lights_block(scene, view),
-            "LightModel": uniforms.light_model_block(scene.light_model),
-            "FogParams": uniforms.fog_block(scene.fog),
-        }
-        objects = []
-        for i, obj in enumerate(scene.objects):
-            shading = obj.shading_mode(scene.shading)
-            try:
-                mesh = build_mesh(obj, shading)
-            except SceneError as e:
-                raise e.located(scene.source, f"objects[{i}]") from None
-            key = ShaderKey.for_object(scene, obj, vertex_colors=mesh.colors is not None)
-            switches: dict[str, int] = {}
-            if self.uber:
-                switches = key.uber_uniforms()
-                key = ShaderKey.uber_key(shading, key.vertex_color)
-            matrices = uniforms.object_matrices(obj, view, projection)
-            objects.append(
-                _ObjectPlan(
-                    key,
-                    switches,
-                    mesh,
-                    uniforms.transform_block(obj, matrices),
-                    uniforms.materials_block(obj),
-                    uniforms.products_block(scene, obj),
-                    obj.front_face,
-                    obj.cull,
-                )
-            )
-        plan = _Plan(frame, tuple(objects), _mesh_files(scene))
-        self._plans.put(original, plan)
+        full = plan_scene(scene, uber=self.uber)  # glsl_fixedfunc/plan.py
+        plan = _Plan(full.frame, full.objects, _mesh_files(full.scene))
+        self._plans.put(scene, plan)
         return plan
 
     def _write(self, buf: moderngl.Buffer, data: bytes) -> None:
@@ -517,10 +446,8 @@ class Renderer:
                     prog[name].value = value
             vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
             buffers = self._object_buffers(i)
-            for buf, data, block in zip(
-                buffers, (op.transform, op.materials, op.products), OBJECT_BLOCKS
-            ):
-                self._write(buf, data)
+            for buf, block in zip(buffers, OBJECT_BLOCKS):
+                self._write(buf, op.blocks[block])
                 buf.bind_to_uniform_block(std140.BINDING[block])
             ctx.front_face = op.front_face
             if op.cull == "none":

@@ -8,6 +8,7 @@ top-level ``shaders/`` folder.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -15,6 +16,39 @@ from pathlib import Path
 from .shader_key import ShaderKey
 
 GLSL_VERSION = "#version 330 core\n"
+
+
+@dataclass(frozen=True)
+class Attribute:
+    """One vertex attribute of ``shaders/vertex.glsl``: its name, the location
+    the shader declares (``layout(location = NAME_LOCATION)``, emitted by
+    :func:`attribute_defines`), its float count and the field of
+    :class:`~glsl_fixedfunc.geometry.VertexArrays` it comes from."""
+
+    name: str
+    location: int
+    components: int
+    field: str
+
+    @property
+    def format(self) -> str:
+        """moderngl's format string for it (``"3f"``)."""
+        return f"{self.components}f"
+
+
+ATTRIBUTES = (
+    Attribute("in_position", 0, 3, "positions"),
+    Attribute("in_normal", 1, 3, "normals"),
+    Attribute("in_color", 2, 4, "colors"),
+    Attribute("in_uv", 3, 2, "uv"),
+)
+"""Every vertex attribute a program may read, with its fixed location. A mesh's
+buffer interleaves, as float32 and in this order, those it has."""
+
+
+def attribute_defines() -> str:
+    """The #defines that give vertex.glsl its attribute locations."""
+    return "".join(f"#define {a.name.upper()}_LOCATION {a.location}\n" for a in ATTRIBUTES)
 
 
 def shader_dir() -> Path:
@@ -35,6 +69,7 @@ def assemble(key: ShaderKey) -> tuple[str, str]:
     common = (
         GLSL_VERSION
         + key.defines()
+        + attribute_defines()
         + "#line 1 1\n"
         + source("blocks.glsl")
         + "#line 1 2\n"

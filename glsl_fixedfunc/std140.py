@@ -27,6 +27,11 @@ _BASIC: dict[str, tuple[int, int, int]] = {
 }
 
 
+def _short(x: np.float32) -> float:
+    """The shortest decimal that reads back as the float32 ``x``."""
+    return float(str(np.float32(x)))
+
+
 def _round_up(x: int, a: int) -> int:
     return (x + a - 1) // a * a
 
@@ -140,6 +145,31 @@ class BlockLayout:
                 n = _BASIC[m.kind][2]
                 buf[i : i + n] = np.asarray(value, dtype=np.float32)[:n]
         return buf.tobytes()
+
+    def unpack(self, data: bytes) -> dict[str, Any]:
+        """The member values held in ``data``, by leaf path, the inverse of
+        :meth:`pack`: floats and ints as numbers, vectors as lists, matrices as
+        row-major nested lists; each float as the shortest decimal that reads
+        back as the same float32."""
+        if len(data) != self.size:
+            raise ValueError(f"{self.name} is {self.size} bytes, got {len(data)}")
+        buf = np.frombuffer(data, dtype=np.float32)
+        ints = buf.view(np.int32)
+        out: dict[str, Any] = {}
+        for m in self.members:
+            i = m.offset // 4
+            if m.kind == "int":
+                out[m.path] = int(ints[i])
+            elif m.kind == "float":
+                out[m.path] = _short(buf[i])
+            elif m.kind in ("mat4", "mat3"):
+                n = 4 if m.kind == "mat4" else 3
+                rows = np.stack([buf[i + 4 * c : i + 4 * c + n] for c in range(n)], axis=1)
+                out[m.path] = [[_short(x) for x in row] for row in rows]
+            else:
+                n = _BASIC[m.kind][2]
+                out[m.path] = [_short(x) for x in buf[i : i + n]]
+        return out
 
 
 LIGHT_SOURCE = Struct(

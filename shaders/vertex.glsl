@@ -1,10 +1,12 @@
 // Vertex stage of every variant. Flat and Gouraud shading light here, once per
 // vertex; Phong shading passes the eye-space position and normal on.
 
-in vec3 in_position;
-in vec3 in_normal;
+// attribute locations: glsl_fixedfunc/shaders.py (ATTRIBUTES)
+layout(location = IN_POSITION_LOCATION) in vec3 in_position;
+layout(location = IN_NORMAL_LOCATION) in vec3 in_normal;
 #ifdef VERTEX_COLOR
-in vec4 in_color;  // the current color at this vertex (glColorPointer)
+// the current color at this vertex (glColorPointer)
+layout(location = IN_COLOR_LOCATION) in vec4 in_color;
 #define CURRENT_COLOR in_color
 #else
 #define CURRENT_COLOR u_color

@@ -33,6 +33,7 @@ CORE = [
     "glsl_fixedfunc.materials",
     "glsl_fixedfunc.mesh",
     "glsl_fixedfunc.output",
+    "glsl_fixedfunc.plan",
     "glsl_fixedfunc.renderer",
     "glsl_fixedfunc.scene",
     "glsl_fixedfunc.shader_key",
@@ -41,6 +42,17 @@ CORE = [
     "glsl_fixedfunc.transforms",
     "glsl_fixedfunc.uniforms",
 ]
+
+CORE_PACKAGES = [
+    "glsl_fixedfunc.export",
+    "glsl_fixedfunc.export.legacy_calls",
+    "glsl_fixedfunc.export.page",
+    "glsl_fixedfunc.export.preprocess",
+    "glsl_fixedfunc.export.readme",
+    "glsl_fixedfunc.export.sources",
+    "glsl_fixedfunc.export.values",
+]
+"""Core subpackages (the shader export), module by module."""
 
 WITHOUT_MODERNGL = [
     "glsl_fixedfunc.encoding",
@@ -76,7 +88,7 @@ def test_core_list_is_every_top_level_module():
     assert _top_level_modules() == sorted(CORE[1:])
 
 
-@pytest.mark.parametrize("module", CORE)
+@pytest.mark.parametrize("module", CORE + CORE_PACKAGES)
 def test_core_imports_neither_verify_nor_tools(module):
     loaded = _loaded_after_import(module)
     offending = [

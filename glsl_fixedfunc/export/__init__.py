@@ -1,0 +1,129 @@
+"""Shader export for porting legacy OpenGL: a scene's specialized programs as
+standalone GLSL (``glsl330``, ``es300``) or a self-contained WebGL 2 page
+(``webgl2``), with the uniform values that reproduce the fixed-function result.
+
+Everything comes from the renderer's own plan and assembly, so the export is
+what the renderer draws: :func:`~glsl_fixedfunc.plan.plan_scene` gives the keys,
+meshes and std140 bytes, :func:`~glsl_fixedfunc.shaders.assemble` the source,
+which :mod:`.preprocess` resolves into one readable file per stage.
+
+``glsl-fixedfunc export SCENE --target glsl330|es300|webgl2 --out DIR`` writes:
+
+- glsl330, es300: ``<variant>.vert`` and ``<variant>.frag`` per distinct
+  variant, ``uniforms.json`` (per object: the variant, every uniform block's
+  name, binding, std140 bytes in hex and member values; the attributes; the
+  matrices; the draw state), ``object<i>.vertices.f32`` and
+  ``object<i>.indices.u32`` (the vertex data the renderer draws), ``README.md``;
+- webgl2: ``index.html`` (everything inline) and ``README.md``.
+
+``glsl-fixedfunc export --legacy-calls SCENE`` prints the equivalent
+fixed-function calls instead (:mod:`.legacy_calls`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from ..output import make_folder, write_atomic
+from ..plan import ScenePlan, plan_scene
+from ..scene import Scene
+from .legacy_calls import legacy_calls
+from .page import page
+from .readme import readme
+from .sources import TARGETS, Variant, variants
+from .values import document, dumps, mesh_arrays
+
+__all__ = ["TARGETS", "export_files", "export_scene", "legacy_calls", "scene_variants"]
+
+
+def scene_variants(plan: ScenePlan, target: str) -> dict:
+    """The scene's distinct variants, by key, in the order objects use them."""
+    return variants([op.key for op in plan.objects], target)
+
+
+def export_files(scene: Scene, target: str) -> dict[str, bytes]:
+    """The files of an export, by name, in memory."""
+    if target not in TARGETS:
+        raise ValueError(f"unknown target {target!r}: expected one of {', '.join(TARGETS)}")
+    plan = plan_scene(scene)
+    found = scene_variants(plan, target)
+    title = Path(scene.source).stem if scene.source else "scene"
+    files: dict[str, bytes] = {}
+    if target == "webgl2":
+        files["index.html"] = page(plan, found, title).encode("utf-8")
+    else:
+        v: Variant
+        for v in found.values():
+            files[f"{v.name}.vert"] = v.vertex.encode("utf-8")
+            files[f"{v.name}.frag"] = v.fragment.encode("utf-8")
+        meshes = []
+        for op in plan.objects:
+            vertices, indices = mesh_arrays(op)
+            stem = f"object{op.index}"
+            files[f"{stem}.vertices.f32"] = vertices
+            files[f"{stem}.indices.u32"] = indices
+            meshes.append(
+                {
+                    "vertices": f"{stem}.vertices.f32",
+                    "indices": f"{stem}.indices.u32",
+                    "vertex_count": int(op.mesh.positions.shape[0]),
+                    "index_count": int(op.mesh.indices.size),
+                    "index_type": "uint32",
+                }
+            )
+        doc = document(plan, target, found, meshes)
+        files["uniforms.json"] = (dumps(doc) + "\n").encode("utf-8")
+    files["README.md"] = readme(plan, found, target, title).encode("utf-8")
+    return files
+
+
+def export_scene(scene: Scene, target: str, out: str | os.PathLike) -> list[Path]:
+    """Write the export of ``scene`` for ``target`` into the folder ``out``
+    (made where missing); returns the paths written. Every file is prepared
+    before the first is written, and each is written atomically."""
+    files = export_files(scene, target)
+    folder = make_folder(out)
+    written = []
+    for name, data in files.items():
+        path = folder / name
+        write_atomic(path, lambda f, data=data: f.write(data))
+        written.append(path)
+    return written
+
+
+def add_cli(sub: argparse._SubParsersAction) -> None:
+    e = sub.add_parser(
+        "export",
+        help="write a scene's shaders and uniform values for GLSL 3.30, GLSL ES 3.00 or WebGL 2",
+        description="Export the specialized shaders and the uniform values that reproduce "
+        "a scene's fixed-function lighting, or print the equivalent legacy OpenGL calls.",
+    )
+    e.add_argument("scene", help="scene file (.toml or .json)")
+    e.add_argument("--target", choices=TARGETS, help="GLSL dialect (with --out)")
+    e.add_argument("--out", metavar="DIR", help="folder to write into (made where missing)")
+    e.add_argument(
+        "--legacy-calls",
+        action="store_true",
+        help="print the equivalent glLight/glMaterial/... calls instead",
+    )
+    e.add_argument(
+        "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+    )
+    e.set_defaults(handler=cmd_export, parser=e)
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from ..loader import load_scene
+
+    if not args.legacy_calls and (args.target is None or args.out is None):
+        args.parser.error("export needs --target and --out (or --legacy-calls)")
+    scene = load_scene(args.scene)
+    if args.legacy_calls:
+        print(legacy_calls(plan_scene(scene)), end="")
+        if args.target is None or args.out is None:
+            return 0
+    written = export_scene(scene, args.target, args.out)
+    print(f"wrote {len(written)} files to {args.out}")
+    return 0

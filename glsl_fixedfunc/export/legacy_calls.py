@@ -1,0 +1,261 @@
+"""The legacy OpenGL calls a scene stands for, as C source, for porters.
+
+``glsl-fixedfunc export --legacy-calls SCENE`` prints the OpenGL 2.1
+fixed-function state of the scene (glLight, glLightModel, glMaterial,
+glColorMaterial, glShadeModel, glFog, GL_NORMALIZE / GL_RESCALE_NORMAL, the
+matrices, facing and culling) in the order an application would issue it, each
+call commented with the exported uniform that replaces it. Values are printed
+as the scene holds them (shortest round-trip form); the renderer converts them
+to float32 as glLightfv and glMaterialfv do.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..plan import ObjectPlan, ScenePlan
+from ..scene import Light, Material, Scene
+from .sources import variant_name
+
+_FOG = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
+_COLOR_MATERIAL = {
+    "emission": "GL_EMISSION",
+    "ambient": "GL_AMBIENT",
+    "diffuse": "GL_DIFFUSE",
+    "specular": "GL_SPECULAR",
+    "ambient_and_diffuse": "GL_AMBIENT_AND_DIFFUSE",
+}
+
+
+def _num(x: float) -> str:
+    x = float(x)
+    if x == int(x) and abs(x) < 1e15:
+        return f"{int(x)}.0f"
+    return f"{x!r}f"
+
+
+def _vec(v: Sequence[float]) -> str:
+    return "{" + ", ".join(_num(c) for c in v) + "}"
+
+
+def _matrix(m: np.ndarray) -> str:
+    """A matrix as glLoadMatrixf / glMultMatrixf take it: 16 floats, column-major."""
+    cols = np.asarray(m, dtype=np.float64).T.reshape(-1)
+    return "{" + ", ".join(_num(c) for c in cols) + "}"
+
+
+class _Out:
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+
+    def call(self, text: str, replaces: str = "") -> None:
+        self.lines.append(f"{text:<72} // {replaces}" if replaces else text)
+
+    def blank(self, comment: str = "") -> None:
+        self.lines.append("")
+        if comment:
+            self.lines.append(f"/* {comment} */")
+
+
+def legacy_calls(plan: ScenePlan) -> str:
+    """C source of the scene's fixed-function state and draws."""
+    scene = plan.scene
+    out = _Out()
+    width, height = scene.output.size
+    out.lines.append(
+        f"/* {scene.source or 'scene'}: the OpenGL 2.1 fixed-function state that the exported "
+        "shaders and uniform blocks replace (each call: the uniform that holds it) */"
+    )
+    out.call(f"glViewport(0, 0, {width}, {height});", "state.viewport")
+    out.call(f"glClearColor{tuple(float(c) for c in scene.output.background)};", "state")
+    out.call("glEnable(GL_DEPTH_TEST); glDepthFunc(GL_LESS);", "state.depth_test")
+    out.call("glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);")
+    _camera(out, plan)
+    _lights(out, scene)
+    _light_model(out, scene)
+    _fog(out, scene)
+    for op in plan.objects:
+        _object(out, scene, op)
+    return "\n".join(out.lines) + "\n"
+
+
+def _camera(out: _Out, plan: ScenePlan) -> None:
+    cam = plan.scene.camera
+    width, height = plan.scene.output.size
+    out.blank("section 2.11: the projection and the viewing transformation")
+    out.call("glMatrixMode(GL_PROJECTION);")
+    if cam.projection == "perspective":
+        out.call(
+            f"gluPerspective({cam.fovy!r}, {width}.0 / {height}.0, {cam.near!r}, {cam.far!r});",
+            "matrices.projection (in Transform.u_mvp)",
+        )
+    else:
+        left, right, bottom, top = cam.ortho
+        out.call(
+            f"glOrtho({left!r}, {right!r}, {bottom!r}, {top!r}, {cam.near!r}, {cam.far!r});",
+            "matrices.projection (in Transform.u_mvp)",
+        )
+    out.call("glMatrixMode(GL_MODELVIEW);")
+    out.call(
+        f"gluLookAt({', '.join(repr(float(c)) for c in (*cam.eye, *cam.target, *cam.up))});",
+        "matrices.view",
+    )
+
+
+def _lights(out: _Out, scene: Scene) -> None:
+    out.blank(
+        "section 2.14.1: lights; GL_POSITION and GL_SPOT_DIRECTION are transformed by the "
+        "modelview in force (the view for world-space lights, the identity for eye-space ones)"
+    )
+    for i, light in enumerate(scene.lights):
+        _light(out, i, light)
+
+
+def _light(out: _Out, i: int, light: Light) -> None:
+    gl = f"GL_LIGHT{i}"
+    u = f"Lights.u_light[{i}]"
+    if light.space == "eye":
+        out.call("glPushMatrix(); glLoadIdentity();", f"light {i} is fixed to the eye")
+    out.call(f"glLightfv({gl}, GL_AMBIENT, (GLfloat[]){_vec(light.ambient)});", f"{u}.ambient")
+    out.call(f"glLightfv({gl}, GL_DIFFUSE, (GLfloat[]){_vec(light.diffuse)});", f"{u}.diffuse")
+    out.call(f"glLightfv({gl}, GL_SPECULAR, (GLfloat[]){_vec(light.specular)});", f"{u}.specular")
+    out.call(
+        f"glLightfv({gl}, GL_POSITION, (GLfloat[]){_vec(light.position)});",
+        f"{u}.position, .half_vector (eye space)",
+    )
+    out.call(
+        f"glLightfv({gl}, GL_SPOT_DIRECTION, (GLfloat[]){_vec(light.spot_direction)});",
+        f"{u}.spot_direction.xyz (eye space)",
+    )
+    out.call(
+        f"glLightf({gl}, GL_SPOT_EXPONENT, {_num(light.spot_exponent)});", f"{u}.attenuation.w"
+    )
+    out.call(
+        f"glLightf({gl}, GL_SPOT_CUTOFF, {_num(light.spot_cutoff)});",
+        f"{u}.spot_direction.w = cos(cutoff); spot: in the variant",
+    )
+    for j, (name, value) in enumerate(
+        (
+            ("GL_CONSTANT_ATTENUATION", light.constant_attenuation),
+            ("GL_LINEAR_ATTENUATION", light.linear_attenuation),
+            ("GL_QUADRATIC_ATTENUATION", light.quadratic_attenuation),
+        )
+    ):
+        out.call(f"glLightf({gl}, {name}, {_num(value)});", f"{u}.attenuation.{'xyz'[j]}")
+    if light.space == "eye":
+        out.call("glPopMatrix();")
+
+
+def _light_model(out: _Out, scene: Scene) -> None:
+    m = scene.light_model
+    out.blank("section 2.14.1: the light model")
+    out.call("glEnable(GL_LIGHTING);", "the variant (unlit objects: no lighting code)")
+    out.call(
+        f"glLightModelfv(GL_LIGHT_MODEL_AMBIENT, (GLfloat[]){_vec(m.ambient)});",
+        "LightModel.u_scene_ambient",
+    )
+    out.call(
+        f"glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, {_bool(m.local_viewer)});",
+        "the variant (localviewer)",
+    )
+    out.call(
+        f"glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, {_bool(m.two_side)});", "the variant (twoside)"
+    )
+    mode = "GL_SEPARATE_SPECULAR_COLOR" if m.separate_specular else "GL_SINGLE_COLOR"
+    out.call(
+        f"glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, {mode});",
+        "the variant (separatespecular)",
+    )
+
+
+def _fog(out: _Out, scene: Scene) -> None:
+    fog = scene.fog
+    out.blank("section 3.10: fog (fog coordinate |z_eye|)")
+    if fog is None:
+        out.call("glDisable(GL_FOG);", "the variant (no fog code)")
+        return
+    out.call("glEnable(GL_FOG);", f"the variant (fog-{fog.mode})")
+    out.call(f"glFogi(GL_FOG_MODE, {_FOG[fog.mode]});", f"the variant (fog-{fog.mode})")
+    out.call(f"glFogfv(GL_FOG_COLOR, (GLfloat[]){_vec(fog.color)});", "FogParams.u_fog_color")
+    out.call(f"glFogf(GL_FOG_DENSITY, {_num(fog.density)});", "FogParams.u_fog.zw")
+    out.call(f"glFogf(GL_FOG_START, {_num(fog.start)});", "FogParams.u_fog.xy")
+    out.call(f"glFogf(GL_FOG_END, {_num(fog.end)});", "FogParams.u_fog.xy")
+
+
+def _material(out: _Out, face: str, prefix: str, m: Material) -> None:
+    for name, value in (
+        ("EMISSION", m.emission),
+        ("AMBIENT", m.ambient),
+        ("DIFFUSE", m.diffuse),
+        ("SPECULAR", m.specular),
+    ):
+        product = {"AMBIENT": "ambient", "DIFFUSE": "diffuse", "SPECULAR": "specular"}.get(name)
+        where = f"Materials.{prefix}.{name.lower()}"
+        if product:
+            where += f", Products.u_{product}_product[]"
+        out.call(f"glMaterialfv({face}, GL_{name}, (GLfloat[]){_vec(value)});", where)
+    out.call(
+        f"glMaterialf({face}, GL_SHININESS, {_num(m.shininess)});", f"Materials.{prefix}.shininess"
+    )
+
+
+def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
+    i, obj, variant, index_count = op.index, op.object, variant_name(op.key), op.mesh.indices.size
+    shading = obj.shading_mode(scene.shading)
+    out.blank(f"objects[{i}]: variant {variant}")
+    if shading == "phong":
+        out.call(
+            "glShadeModel(GL_SMOOTH);",
+            "Phong shading has no fixed-function equivalent: per-fragment lighting",
+        )
+    else:
+        model = "GL_FLAT" if shading == "flat" else "GL_SMOOTH"
+        out.call(f"glShadeModel({model});", f"the variant ({shading})")
+    chosen = set(scene.object_lights(obj)) if obj.lighting else set()
+    for k in range(len(scene.lights)):
+        verb = "glEnable" if k in chosen else "glDisable"
+        out.call(f"{verb}(GL_LIGHT{k});", "the variant (which lights are compiled in)")
+    out.call(f"{'glEnable' if obj.lighting else 'glDisable'}(GL_LIGHTING);", "the variant")
+    out.call("glDisable(GL_COLOR_MATERIAL);")
+    if obj.back_material is None:
+        _material(out, "GL_FRONT_AND_BACK", "u_front and u_back", obj.material)
+    else:
+        _material(out, "GL_FRONT", "u_front", obj.material)
+        _material(out, "GL_BACK", "u_back", obj.back_material)
+    if obj.lighting and obj.color_material != "none":
+        out.call(
+            f"glColorMaterial(GL_FRONT_AND_BACK, {_COLOR_MATERIAL[obj.color_material]});",
+            "folded into Materials and Products on the CPU",
+        )
+        out.call("glEnable(GL_COLOR_MATERIAL);", "folded into Materials and Products")
+    out.call(f"glColor4f{tuple(float(c) for c in obj.color)};", "Transform.u_color")
+    out.call(
+        f"{'glEnable' if obj.normalize == 'normalize' else 'glDisable'}(GL_NORMALIZE);",
+        "the variant (normalize)",
+    )
+    out.call(
+        f"{'glEnable' if obj.normalize == 'rescale' else 'glDisable'}(GL_RESCALE_NORMAL);",
+        "the variant (normalize-rescale); factor: Transform.u_normal_scale",
+    )
+    out.call(f"glFrontFace({'GL_CCW' if obj.front_face == 'ccw' else 'GL_CW'});", "front_face")
+    if obj.cull == "none":
+        out.call("glDisable(GL_CULL_FACE);", "cull")
+    else:
+        face = "GL_BACK" if obj.cull == "back" else "GL_FRONT"
+        out.call(f"glEnable(GL_CULL_FACE); glCullFace({face});", "cull")
+    out.call("glPushMatrix();")
+    out.call(
+        f"glMultMatrixf((GLfloat[]){_matrix(op.model)});",
+        "Transform.u_modelview, u_mvp, u_normal_matrix",
+    )
+    out.call(
+        f"glDrawElements(GL_TRIANGLES, {index_count}, GL_UNSIGNED_INT, indices);",
+        f"mesh: object{i}.vertices.f32 / object{i}.indices.u32",
+    )
+    out.call("glPopMatrix();")
+
+
+def _bool(v: bool) -> str:
+    return "GL_TRUE" if v else "GL_FALSE"

@@ -1,0 +1,196 @@
+"""The WebGL 2 page: one self-contained ``index.html`` that draws an exported scene.
+
+Everything is inline (shaders, the std140 bytes of every block and the vertex
+data in base64), so the page needs no network and no server. It draws exactly
+as the renderer does: into an RGBA8 + DEPTH_COMPONENT24 framebuffer of the
+scene's output size (multisampled where the scene asks for samples), depth
+test LESS, the scene's clear color, each object with its variant, its blocks
+bound to their std140 bindings, its front face and culling; then blits the
+result into the canvas. The canvas's context keeps its drawing buffer
+(``preserveDrawingBuffer``) and stores straight alpha (``premultipliedAlpha:
+false``), so ``toDataURL`` gives the framebuffer's bytes unchanged.
+
+With ``#dump`` at the end of the URL the PNG data URL is written into the
+element with id ``result`` once drawn (``chromium --headless --dump-dom``
+reads it); an error is written there as ``error: ...``.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+
+from .. import std140, uniforms
+from ..plan import ScenePlan
+from . import values
+
+_SCRIPT = r"""
+"use strict";
+(function () {
+  const result = document.getElementById("result");
+  const dump = window.location.hash === "#dump";
+  function report(text) {
+    if (dump) result.textContent = text;
+    else if (text.startsWith("error")) result.textContent = text;
+  }
+  try {
+    const data = JSON.parse(document.getElementById("scene-data").textContent);
+    const bytes = (s) => Uint8Array.from(atob(s), (c) => c.charCodeAt(0));
+    const [width, height] = data.size;
+    const canvas = document.getElementById("canvas");
+    const gl = canvas.getContext("webgl2", {
+      alpha: true, antialias: false, depth: false, stencil: false,
+      premultipliedAlpha: false, preserveDrawingBuffer: true,
+    });
+    if (!gl) throw new Error("this browser has no WebGL 2");
+
+    // the framebuffer the renderer draws into: RGBA8 color, 24-bit depth
+    const samples = Math.min(data.samples, gl.getParameter(gl.MAX_SAMPLES));
+    const fbo = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+    for (const [format, attachment] of [[gl.RGBA8, gl.COLOR_ATTACHMENT0],
+                                        [gl.DEPTH_COMPONENT24, gl.DEPTH_ATTACHMENT]]) {
+      const rb = gl.createRenderbuffer();
+      gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
+      if (samples > 0) {
+        gl.renderbufferStorageMultisample(gl.RENDERBUFFER, samples, format, width, height);
+      } else {
+        gl.renderbufferStorage(gl.RENDERBUFFER, format, width, height);
+      }
+      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, rb);
+    }
+    if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) {
+      throw new Error("the framebuffer is incomplete");
+    }
+
+    function compile(type, source, name) {
+      const s = gl.createShader(type);
+      gl.shaderSource(s, source);
+      gl.compileShader(s);
+      if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) {
+        throw new Error(name + ": " + gl.getShaderInfoLog(s));
+      }
+      return s;
+    }
+    const programs = {};
+    for (const [name, v] of Object.entries(data.variants)) {
+      const p = gl.createProgram();
+      gl.attachShader(p, compile(gl.VERTEX_SHADER, v.vertex, name + ".vert"));
+      gl.attachShader(p, compile(gl.FRAGMENT_SHADER, v.fragment, name + ".frag"));
+      gl.linkProgram(p);
+      if (!gl.getProgramParameter(p, gl.LINK_STATUS)) {
+        throw new Error(name + ": " + gl.getProgramInfoLog(p));
+      }
+      for (const [block, binding] of Object.entries(data.bindings)) {
+        const index = gl.getUniformBlockIndex(p, block);
+        if (index !== gl.INVALID_INDEX) gl.uniformBlockBinding(p, index, binding);
+      }
+      programs[name] = p;
+    }
+
+    gl.viewport(0, 0, width, height);
+    gl.disable(gl.BLEND);
+    gl.disable(gl.DITHER);
+    gl.enable(gl.DEPTH_TEST);
+    gl.depthFunc(gl.LESS);
+    gl.clearColor(...data.background);
+    gl.clearDepth(1.0);
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+
+    for (const obj of data.objects) {
+      gl.useProgram(programs[obj.variant]);
+      for (const block of obj.blocks) {
+        const ubo = gl.createBuffer();
+        gl.bindBuffer(gl.UNIFORM_BUFFER, ubo);
+        gl.bufferData(gl.UNIFORM_BUFFER, bytes(block.std140_base64), gl.STATIC_DRAW);
+        gl.bindBufferBase(gl.UNIFORM_BUFFER, block.binding, ubo);
+      }
+      const vao = gl.createVertexArray();
+      gl.bindVertexArray(vao);
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, bytes(obj.vertices), gl.STATIC_DRAW);
+      for (const a of obj.attributes) {
+        gl.enableVertexAttribArray(a.location);
+        gl.vertexAttribPointer(a.location, a.components, gl.FLOAT, false, a.stride, a.offset);
+      }
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, bytes(obj.indices), gl.STATIC_DRAW);
+      gl.frontFace(obj.front_face === "CW" ? gl.CW : gl.CCW);
+      if (obj.cull === "NONE") {
+        gl.disable(gl.CULL_FACE);
+      } else {
+        gl.enable(gl.CULL_FACE);
+        gl.cullFace(obj.cull === "FRONT" ? gl.FRONT : gl.BACK);
+      }
+      gl.drawElements(gl.TRIANGLES, obj.index_count, gl.UNSIGNED_INT, 0);
+    }
+
+    // resolve (where multisampled) straight into the canvas
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, fbo);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+    gl.blitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                       gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    const error = gl.getError();
+    if (error !== gl.NO_ERROR) throw new Error("GL error 0x" + error.toString(16));
+    report(canvas.toDataURL("image/png"));
+  } catch (e) {
+    report("error: " + e.message);
+  }
+})();
+"""
+
+
+def page_data(plan: ScenePlan, variants: dict) -> dict:
+    """What the page's script draws, as one JSON object."""
+    objects = []
+    for op in plan.objects:
+        vertices, indices = values.mesh_arrays(op)
+        objects.append(
+            {
+                "variant": variants[op.key].name,
+                "front_face": op.front_face.upper(),
+                "cull": op.cull.upper(),
+                "blocks": values.blocks(plan, op.index, encoding="base64"),
+                "vertices": base64.b64encode(vertices).decode("ascii"),
+                "indices": base64.b64encode(indices).decode("ascii"),
+                "index_count": int(op.mesh.indices.size),
+                "attributes": values.attributes(op),
+            }
+        )
+    return {
+        "size": list(plan.scene.output.size),
+        "samples": plan.scene.output.samples,
+        "background": list(uniforms.clamped_color(plan.scene.output.background)),
+        "bindings": dict(std140.BINDING),
+        "variants": {
+            var.name: {"vertex": var.vertex, "fragment": var.fragment} for var in variants.values()
+        },
+        "objects": objects,
+    }
+
+
+def page(plan: ScenePlan, variants: dict, title: str) -> str:
+    """The page's HTML."""
+    width, height = plan.scene.output.size
+    data = json.dumps(page_data(plan, variants), separators=(",", ":"))
+    data = data.replace("</", "<\\/")  # keep "</script>" out of the JSON
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{html.escape(title)}</title>
+<style>body {{ background: #444; color: #ddd; font: 14px sans-serif; margin: 1em; }}
+canvas {{ display: block; }} #result {{ white-space: pre-wrap; word-break: break-all; }}</style>
+</head>
+<body>
+<canvas id="canvas" width="{width}" height="{height}"></canvas>
+<p>{html.escape(title)}: OpenGL fixed-function lighting in WebGL 2 (glsl_fixedfunc).
+Append <code>#dump</code> to the URL to get the image as a PNG data URL below.</p>
+<pre id="result"></pre>
+<script type="application/json" id="scene-data">{data}</script>
+<script>{_SCRIPT}</script>
+</body>
+</html>
+"""

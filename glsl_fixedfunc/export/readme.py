@@ -1,0 +1,90 @@
+"""The ``README.md`` written into an export folder: how to draw with its files."""
+
+from __future__ import annotations
+
+from .. import std140
+from ..plan import ATTRIBUTES, ScenePlan
+from .sources import describe
+
+
+def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
+    width, height = plan.scene.output.size
+    lines = [f"# {title}: OpenGL fixed-function lighting as {_DIALECT[target]}", ""]
+    lines += [
+        f"Exported by glsl_fixedfunc from `{plan.scene.source or 'a scene'}`: the programs "
+        "and uniform values that reproduce the scene's glLight / glMaterial / "
+        "glLightModel / glShadeModel / glFog result. Output size "
+        f"{width} x {height}, {len(plan.objects)} object(s), {len(variants)} variant(s):",
+        "",
+    ]
+    for v in variants.values():
+        lines.append(f"- `{v.name}`: {describe(v.key)}")
+    lines.append("")
+    if target == "webgl2":
+        lines += _WEBGL.splitlines()
+    else:
+        lines += _NATIVE.format(
+            version="#version 330 core" if target == "glsl330" else "#version 300 es"
+        ).splitlines()
+    lines += ["", "## Vertex attributes", "", "| name | location | type |"]
+    lines.append("| --- | ---: | --- |")
+    for a in ATTRIBUTES:
+        lines.append(f"| `{a.name}` | {a.location} | vec{a.components}, float32 |")
+    lines += [
+        "",
+        "Locations are fixed (`layout(location = ...)` in the vertex shader). A mesh's",
+        "vertex buffer interleaves, in this order, the attributes it has; each",
+        "object's `attributes` give their offsets and the stride.",
+        "",
+    ]
+    lines += ["## Uniform blocks (std140)", "", "| block | binding | bytes |"]
+    lines.append("| --- | ---: | ---: |")
+    for b in std140.BLOCKS:
+        lines.append(f"| `{b.name}` | {std140.BINDING[b.name]} | {b.size} |")
+    lines += ["", _STATE.format(width=width, height=height)]
+    return "\n".join(lines) + "\n"
+
+
+_DIALECT = {"glsl330": "GLSL 3.30 core", "es300": "GLSL ES 3.00", "webgl2": "WebGL 2"}
+
+_NATIVE = """## Files
+
+- `<variant>.vert`, `<variant>.frag`: one program per variant (`{version}`, no
+  includes, the variant's constants in place). Compile, link, then for every
+  block name in the table below call `glGetUniformBlockIndex` and
+  `glUniformBlockBinding(program, index, binding)` (blocks a variant does not use
+  are absent from it).
+- `uniforms.json`: per object (`objects[i]`) the variant, the draw state
+  (`front_face`, `cull`), the mesh files and every uniform block: `binding`,
+  `std140` (the exact bytes, hex) and `members` (the same values by name,
+  matrices row-major), and the matrices that went into them (`matrices`).
+  Upload each block's bytes to a uniform buffer (`glBufferData`) and bind it
+  with `glBindBufferBase(GL_UNIFORM_BUFFER, binding, buffer)`.
+- `object<i>.vertices.f32`, `object<i>.indices.u32`: the vertex data the
+  renderer draws, little-endian float32 (interleaved as below) and uint32
+  triangle indices; draw with `glDrawElements(GL_TRIANGLES, index_count,
+  GL_UNSIGNED_INT, 0)`.
+
+Where your application has its own matrices or light values, keep the
+variant and replace the values: the block layouts are in `members`, and a
+block's bytes are those values at the offsets std140 gives them."""
+
+_WEBGL = """## Files
+
+- `index.html`: a self-contained WebGL 2 page (shaders, uniform blocks and
+  vertex data inline, base64 where binary; no network). Open it in a browser.
+  With `#dump` at the end of its URL it writes the canvas as a PNG data URL
+  into the element `#result`, e.g.
+  `chromium-headless-shell --headless --use-angle=swiftshader
+  --enable-unsafe-swiftshader --dump-dom 'file:///.../index.html#dump'`.
+
+The page shows the porting steps in about 100 lines of JavaScript: compile each
+variant, `uniformBlockBinding` per block, one uniform buffer per block with
+its std140 bytes, a vertex array with the attributes below, then
+`drawElements`."""
+
+_STATE = """## Draw state
+
+Viewport 0, 0, {width}, {height}; an RGBA8 color buffer (no sRGB conversion)
+and a 24-bit depth buffer cleared to the scene's background and 1.0; depth
+test `LESS`; no blending; per object its front face and culling."""

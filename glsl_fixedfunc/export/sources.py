@@ -1,0 +1,132 @@
+"""Standalone shaders: the renderer's own assembled source for a variant,
+preprocessed into one readable file per stage for a target GLSL dialect.
+
+The text is ``shaders.assemble(key)``, the very source the renderer compiles,
+run through :func:`~glsl_fixedfunc.export.preprocess.resolve`: no includes, no
+``#define``s, the key's constants in place, ``shaders/*.glsl``'s comments
+kept. Only the ``#version`` line differs per target:
+
+- ``glsl330``: ``#version 330 core`` (OpenGL 3.3 core profile);
+- ``es300`` and ``webgl2``: ``#version 300 es`` (OpenGL ES 3.0, WebGL 2) with
+  ``highp`` default precision for float and int in both stages, so that the
+  lighting runs in 32-bit floats as on the desktop (GLSL ES 3.00 section 4.5:
+  the fragment stage has no default float precision; ``mediump`` would be
+  allowed 16 bits).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from dataclasses import dataclass
+
+from ..shader_key import ShaderKey
+from ..shaders import GLSL_VERSION, assemble
+from .preprocess import resolve
+
+TARGETS = ("glsl330", "es300", "webgl2")
+
+ES_HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One exported program: its file stem and its two stages."""
+
+    name: str
+    key: ShaderKey
+    vertex: str
+    fragment: str
+
+
+def version_header(target: str) -> str:
+    if target not in TARGETS:
+        raise ValueError(f"unknown target {target!r}: expected one of {', '.join(TARGETS)}")
+    return GLSL_VERSION if target == "glsl330" else ES_HEADER
+
+
+def standalone(key: ShaderKey, target: str, name: str | None = None) -> tuple[str, str]:
+    """The (vertex, fragment) source of ``key``'s program for ``target``."""
+    header = version_header(target)
+    about = describe(key)
+    out = []
+    for stage, text in zip(("vertex", "fragment"), assemble(key)):
+        if not text.startswith(GLSL_VERSION):
+            raise ValueError("assembled shaders start with the #version line")
+        body = resolve(text[len(GLSL_VERSION) :])
+        banner = (
+            f"// glsl_fixedfunc {stage} shader, variant {name or variant_name(key)}: {about}.\n"
+            "// Generated from shaders/*.glsl with this variant's constants in place;\n"
+            "// uniform blocks: std140, bindings in uniforms.json.\n"
+        )
+        out.append(header + banner + "\n" + body)
+    return out[0], out[1]
+
+
+def describe(key: ShaderKey) -> str:
+    """The key in words: what the program has compiled in."""
+    if not key.lighting:
+        parts = ["unlit"]
+    else:
+        parts = [f"{key.shading} shading"]
+        for s in key.lights:
+            kind = "positional" if s.positional else "directional"
+            extra = [w for w, on in (("spot", s.spot), ("attenuated", s.attenuated)) if on]
+            if not s.specular:
+                extra.append("no specular")
+            parts.append(f"light {s.index} {kind}" + (f" ({', '.join(extra)})" if extra else ""))
+        if not key.lights:
+            parts.append("no lights")
+    defaults = ShaderKey(shading=key.shading)
+    for f in dataclasses.fields(key):
+        if f.name in ("shading", "lighting", "lights"):
+            continue
+        value = getattr(key, f.name)
+        if value != getattr(defaults, f.name):
+            parts.append(f.name.replace("_", " ") + ("" if value is True else f" {value}"))
+    return ", ".join(parts)
+
+
+def variant_name(key: ShaderKey) -> str:
+    """A readable file stem for ``key``, generic over its fields: the shading
+    mode, each light (``l<i>`` then p positional, s spot, a attenuated, n no
+    specular) and every other field that differs from its default."""
+    parts = [key.shading if key.lighting else "unlit"]
+    for s in key.lights:
+        flags = "".join(
+            c
+            for c, on in (
+                ("p", s.positional),
+                ("s", s.spot),
+                ("a", s.attenuated),
+                ("n", not s.specular),
+            )
+            if on
+        )
+        parts.append(f"l{s.index}{flags}")
+    defaults = ShaderKey(shading=key.shading)
+    for f in dataclasses.fields(key):
+        if f.name in ("shading", "lighting", "lights"):
+            continue
+        value = getattr(key, f.name)
+        if value != getattr(defaults, f.name):
+            short = f.name.replace("_", "")
+            parts.append(short if value is True else f"{short}-{value}")
+    return "_".join(parts)
+
+
+def variants(keys: list[ShaderKey], target: str) -> dict[ShaderKey, Variant]:
+    """One :class:`Variant` per distinct key, in first-use order, with unique names
+    (a short hash of the key is added should two names collide)."""
+    out: dict[ShaderKey, Variant] = {}
+    names: set[str] = set()
+    for key in keys:
+        if key in out:
+            continue
+        name = variant_name(key)
+        if name in names:
+            name += "_" + hashlib.sha1(repr(key).encode()).hexdigest()[:6]
+        names.add(name)
+        vs, fs = standalone(key, target, name)
+        out[key] = Variant(name, key, vs, fs)
+    return out

@@ -1,0 +1,437 @@
+"""Drawing an exported scene from its files alone, as a porter's program would.
+
+:func:`draw_export` reads an export folder (``glsl-fixedfunc export --target
+glsl330|es300``): ``uniforms.json``, the ``.vert``/``.frag`` files and the
+vertex data. It compiles every variant and draws every object through the raw
+OpenGL entry points (ctypes, no moderngl, none of the renderer's code), in an
+OpenGL 3.3 core context for glsl330 and an OpenGL ES 3.0 context
+(``eglBindAPI(EGL_OPENGL_ES_API)``) for es300, both on Mesa's surfaceless
+EGL platform. The image is then compared with ``Renderer.render``.
+
+:func:`browser_images` loads WebGL 2 exports (``index.html``) in headless
+Chromium, all in one browser launch, and decodes each page's ``#dump`` PNG.
+"""
+
+from __future__ import annotations
+
+import base64
+import ctypes
+import io
+import json
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..context import surfaceless_egl
+from ..errors import RenderError
+
+GL_FLOAT = 0x1406
+GL_UNSIGNED_BYTE = 0x1401
+GL_UNSIGNED_INT = 0x1405
+GL_TRIANGLES = 0x0004
+GL_VERTEX_SHADER = 0x8B31
+GL_FRAGMENT_SHADER = 0x8B30
+GL_COMPILE_STATUS = 0x8B81
+GL_LINK_STATUS = 0x8B82
+GL_ARRAY_BUFFER = 0x8892
+GL_ELEMENT_ARRAY_BUFFER = 0x8893
+GL_UNIFORM_BUFFER = 0x8A11
+GL_STATIC_DRAW = 0x88E4
+GL_FRAMEBUFFER = 0x8D40
+GL_READ_FRAMEBUFFER = 0x8CA8
+GL_DRAW_FRAMEBUFFER = 0x8CA9
+GL_RENDERBUFFER = 0x8D41
+GL_RGBA8 = 0x8058
+GL_DEPTH_COMPONENT24 = 0x81A6
+GL_COLOR_ATTACHMENT0 = 0x8CE0
+GL_DEPTH_ATTACHMENT = 0x8D00
+GL_FRAMEBUFFER_COMPLETE = 0x8CD5
+GL_DEPTH_TEST = 0x0B71
+GL_CULL_FACE = 0x0B44
+GL_BLEND = 0x0BE2
+GL_DITHER = 0x0BD0
+GL_LESS = 0x0201
+GL_CW = 0x0900
+GL_CCW = 0x0901
+GL_FRONT = 0x0404
+GL_BACK = 0x0405
+GL_COLOR_BUFFER_BIT = 0x4000
+GL_DEPTH_BUFFER_BIT = 0x0100
+GL_NEAREST = 0x2600
+GL_RGBA = 0x1908
+GL_PACK_ALIGNMENT = 0x0D05
+GL_INVALID_INDEX = 0xFFFFFFFF
+
+_u = ctypes.c_uint
+_i = ctypes.c_int
+_f = ctypes.c_float
+_p = ctypes.c_void_p
+_SIGNATURES: dict[str, tuple[object, tuple[object, ...]]] = {
+    "glCreateShader": (_u, (_u,)),
+    "glShaderSource": (None, (_u, _i, _p, _p)),
+    "glCompileShader": (None, (_u,)),
+    "glGetShaderiv": (None, (_u, _u, _p)),
+    "glGetShaderInfoLog": (None, (_u, _i, _p, ctypes.c_char_p)),
+    "glCreateProgram": (_u, ()),
+    "glAttachShader": (None, (_u, _u)),
+    "glLinkProgram": (None, (_u,)),
+    "glGetProgramiv": (None, (_u, _u, _p)),
+    "glGetProgramInfoLog": (None, (_u, _i, _p, ctypes.c_char_p)),
+    "glGetUniformBlockIndex": (_u, (_u, ctypes.c_char_p)),
+    "glUniformBlockBinding": (None, (_u, _u, _u)),
+    "glUseProgram": (None, (_u,)),
+    "glGenBuffers": (None, (_i, _p)),
+    "glBindBuffer": (None, (_u, _u)),
+    "glBufferData": (None, (_u, ctypes.c_ssize_t, _p, _u)),
+    "glBindBufferBase": (None, (_u, _u, _u)),
+    "glGenVertexArrays": (None, (_i, _p)),
+    "glBindVertexArray": (None, (_u,)),
+    "glEnableVertexAttribArray": (None, (_u,)),
+    "glVertexAttribPointer": (None, (_u, _i, _u, ctypes.c_ubyte, _i, _p)),
+    "glGenFramebuffers": (None, (_i, _p)),
+    "glBindFramebuffer": (None, (_u, _u)),
+    "glGenRenderbuffers": (None, (_i, _p)),
+    "glBindRenderbuffer": (None, (_u, _u)),
+    "glRenderbufferStorageMultisample": (None, (_u, _i, _u, _i, _i)),
+    "glFramebufferRenderbuffer": (None, (_u, _u, _u, _u)),
+    "glCheckFramebufferStatus": (_u, (_u,)),
+    "glViewport": (None, (_i, _i, _i, _i)),
+    "glEnable": (None, (_u,)),
+    "glDisable": (None, (_u,)),
+    "glDepthFunc": (None, (_u,)),
+    "glClearColor": (None, (_f, _f, _f, _f)),
+    "glClearDepthf": (None, (_f,)),
+    "glClear": (None, (_u,)),
+    "glFrontFace": (None, (_u,)),
+    "glCullFace": (None, (_u,)),
+    "glDrawElements": (None, (_u, _i, _u, _p)),
+    "glBlitFramebuffer": (None, (_i, _i, _i, _i, _i, _i, _i, _i, _u, _u)),
+    "glPixelStorei": (None, (_u, _i)),
+    "glReadPixels": (None, (_i, _i, _i, _i, _u, _u, _p)),
+    "glGetError": (_u, ()),
+    "glGetString": (ctypes.c_char_p, (_u,)),
+}
+
+
+class _GL:
+    """The entry points above, from eglGetProcAddress of the current context."""
+
+    def __init__(self, proc) -> None:
+        for name, (restype, argtypes) in _SIGNATURES.items():
+            addr = proc(name)
+            if not addr:
+                raise RenderError(f"{name} is not available")
+            setattr(self, name[2:], ctypes.CFUNCTYPE(restype, *argtypes)(addr))
+
+    def gen(self, what: str) -> int:
+        out = _u()
+        getattr(self, f"Gen{what}")(1, ctypes.byref(out))
+        return out.value
+
+
+def _compile(gl: _GL, kind: int, source: str, name: str) -> int:
+    shader = gl.CreateShader(kind)
+    text = ctypes.c_char_p(source.encode())
+    gl.ShaderSource(shader, 1, ctypes.byref(text), None)
+    gl.CompileShader(shader)
+    ok = _i()
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, ctypes.byref(ok))
+    if not ok.value:
+        log = ctypes.create_string_buffer(8192)
+        gl.GetShaderInfoLog(shader, 8192, None, log)
+        raise RenderError(f"{name} does not compile: {log.value.decode(errors='replace')}")
+    return shader
+
+
+def _program(gl: _GL, folder: Path, variant: dict, bindings: dict[str, int]) -> int:
+    prog = gl.CreateProgram()
+    for kind, key in ((GL_VERTEX_SHADER, "vertex"), (GL_FRAGMENT_SHADER, "fragment")):
+        name = variant[key]
+        source = (folder / name).read_text(encoding="utf-8")
+        gl.AttachShader(prog, _compile(gl, kind, source, name))
+    gl.LinkProgram(prog)
+    ok = _i()
+    gl.GetProgramiv(prog, GL_LINK_STATUS, ctypes.byref(ok))
+    if not ok.value:
+        log = ctypes.create_string_buffer(8192)
+        gl.GetProgramInfoLog(prog, 8192, None, log)
+        raise RenderError(f"{variant['vertex']}: link failed: {log.value.decode()}")
+    for block, binding in bindings.items():
+        index = gl.GetUniformBlockIndex(prog, block.encode())
+        if index != GL_INVALID_INDEX:
+            gl.UniformBlockBinding(prog, index, binding)
+    return prog
+
+
+def _buffer(gl: _GL, target: int, data: bytes) -> int:
+    buf = gl.gen("Buffers")
+    gl.BindBuffer(target, buf)
+    gl.BufferData(target, len(data), data, GL_STATIC_DRAW)
+    return buf
+
+
+def draw_export(folder: str | os.PathLike, api: str | None = None) -> np.ndarray:
+    """The (H, W, 4) uint8 image, row 0 at the top, that the export in
+    ``folder`` draws; ``api`` "opengl" or "gles" (default: from the target)."""
+    folder = Path(folder)
+    doc = json.loads((folder / "uniforms.json").read_text(encoding="utf-8"))
+    api = api or ("opengl" if doc["target"] == "glsl330" else "gles")
+    egl = surfaceless_egl(api)
+    try:
+        return _draw(_GL(egl.proc), folder, doc)
+    finally:
+        egl.destroy()
+
+
+def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
+    width, height = doc["output"]["size"]
+    samples = doc["output"]["samples"]
+
+    def framebuffer(n: int) -> int:
+        fbo = gl.gen("Framebuffers")
+        gl.BindFramebuffer(GL_FRAMEBUFFER, fbo)
+        for fmt, attachment in ((GL_RGBA8, GL_COLOR_ATTACHMENT0),
+                                (GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT)):  # fmt: skip
+            rb = gl.gen("Renderbuffers")
+            gl.BindRenderbuffer(GL_RENDERBUFFER, rb)
+            gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, n, fmt, width, height)
+            gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb)
+        if gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE:
+            raise RenderError("the framebuffer is incomplete")
+        return fbo
+
+    resolve = framebuffer(0) if samples else None
+    fbo = framebuffer(samples)
+    bindings = (
+        {b["name"]: b["binding"] for b in doc["objects"][0]["blocks"]} if doc["objects"] else {}
+    )
+    programs = {name: _program(gl, folder, v, bindings) for name, v in doc["variants"].items()}
+    gl.Viewport(0, 0, width, height)
+    gl.Disable(GL_BLEND)
+    gl.Disable(GL_DITHER)
+    gl.Enable(GL_DEPTH_TEST)
+    gl.DepthFunc(GL_LESS)
+    gl.ClearColor(*doc["state"]["clear_color"])
+    gl.ClearDepthf(doc["state"]["clear_depth"])
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
+    for obj in doc["objects"]:
+        gl.UseProgram(programs[obj["variant"]])
+        for block in obj["blocks"]:
+            ubo = _buffer(gl, GL_UNIFORM_BUFFER, bytes.fromhex(block["std140"]))
+            gl.BindBufferBase(GL_UNIFORM_BUFFER, block["binding"], ubo)
+        gl.BindVertexArray(gl.gen("VertexArrays"))
+        mesh = obj["mesh"]
+        _buffer(gl, GL_ARRAY_BUFFER, (folder / mesh["vertices"]).read_bytes())
+        for a in obj["attributes"]:
+            gl.EnableVertexAttribArray(a["location"])
+            gl.VertexAttribPointer(
+                a["location"], a["components"], GL_FLOAT, 0, a["stride"], a["offset"]
+            )
+        _buffer(gl, GL_ELEMENT_ARRAY_BUFFER, (folder / mesh["indices"]).read_bytes())
+        gl.FrontFace(GL_CW if obj["front_face"] == "CW" else GL_CCW)
+        if obj["cull"] == "NONE":
+            gl.Disable(GL_CULL_FACE)
+        else:
+            gl.Enable(GL_CULL_FACE)
+            gl.CullFace(GL_FRONT if obj["cull"] == "FRONT" else GL_BACK)
+        gl.DrawElements(GL_TRIANGLES, mesh["index_count"], GL_UNSIGNED_INT, None)
+    if resolve is not None:
+        gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo)
+        gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve)
+        gl.BlitFramebuffer(
+            0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST
+        )
+        fbo = resolve
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo)
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1)
+    color = np.empty((height, width, 4), dtype=np.uint8)
+    gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, color.ctypes.data)
+    error = gl.GetError()
+    if error:
+        raise RenderError(f"GL error 0x{error:04X} drawing {folder}")
+    return np.ascontiguousarray(color[::-1])
+
+
+# ------------------------------------------------------------------ the browser
+
+BROWSERS = ("chromium-headless-shell", "chromium", "chrome-headless-shell")
+BROWSER_FLAGS = (
+    "--headless",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--no-sandbox",
+    "--allow-file-access-from-files",
+    "--disable-gpu-compositing",
+)
+
+
+def find_browser() -> str | None:
+    for name in BROWSERS:
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def browser_images(
+    pages: Sequence[str | os.PathLike], browser: str | None = None, timeout: float = 300
+) -> list[np.ndarray]:
+    """The images the WebGL 2 pages draw, decoded from their ``#dump`` PNGs, in
+    one headless browser launch: a frame page holds every page in an iframe,
+    and copies each page's ``#result`` into its own DOM once all have loaded."""
+    browser = browser or find_browser()
+    if browser is None:
+        raise RenderError(f"no headless Chromium found ({', '.join(BROWSERS)})")
+    urls = [Path(p).resolve().as_uri() + "#dump" for p in pages]
+    frames = "\n".join(
+        f'<iframe id="f{i}" src="{u}" width="8" height="8"></iframe>' for i, u in enumerate(urls)
+    )
+    harness = f"""<!DOCTYPE html><html><body>{frames}
+<script>
+window.addEventListener("load", () => {{
+  for (let i = 0; i < {len(urls)}; ++i) {{
+    const out = document.createElement("pre");
+    out.id = "out" + i;
+    try {{
+      out.textContent = document.getElementById("f" + i).contentDocument
+        .getElementById("result").textContent;
+    }} catch (e) {{ out.textContent = "error: " + e.message; }}
+    document.body.appendChild(out);
+  }}
+}});
+</script></body></html>"""
+    with tempfile.TemporaryDirectory(prefix="gff-browser-") as tmp:
+        frame_page = Path(tmp) / "frames.html"
+        frame_page.write_text(harness, encoding="utf-8")
+        run = subprocess.run(
+            [browser, *BROWSER_FLAGS, f"--user-data-dir={tmp}/profile", "--dump-dom",
+             frame_page.as_uri()],
+            capture_output=True, text=True, timeout=timeout,
+        )  # fmt: skip
+    out = []
+    for i, page in enumerate(pages):
+        m = re.search(rf'<pre id="out{i}">(.*?)</pre>', run.stdout, re.S)
+        if m is None:
+            raise RenderError(f"{page}: the browser gave no result ({run.stderr.strip()[-300:]})")
+        out.append(decode_data_url(m.group(1).strip(), str(page)))
+    return out
+
+
+def decode_data_url(text: str, what: str) -> np.ndarray:
+    from PIL import Image
+
+    prefix = "data:image/png;base64,"
+    if not text.startswith(prefix):
+        raise RenderError(f"{what}: {text[:300] or 'an empty result'}")
+    img = Image.open(io.BytesIO(base64.b64decode(text[len(prefix) :])))
+    return np.asarray(img.convert("RGBA"))
+
+
+# ------------------------------------------------------------- the comparison
+
+
+def marked_background(scene):
+    """``scene`` with the clear color's alpha set to 0: uncovered pixels are then
+    told apart from drawn ones by alpha alone (no object here is drawn with
+    alpha 0), while RGB, and so every drawn pixel, stays as it was."""
+    from dataclasses import replace
+
+    r, g, b, _ = scene.output.background
+    return replace(scene, output=replace(scene.output, background=(r, g, b, 0.0)))
+
+
+def agreement(ours: np.ndarray, theirs: np.ndarray, background) -> dict:
+    """Figures of ``theirs`` against ``ours`` (both drawn on a background of alpha
+    0, :func:`marked_background`): the largest difference and the share of pixels
+    more than 1 and 2 LSB off on the scene's own background, the pixels whose
+    coverage differs, and how many of the other pixels more than 2 LSB off lie
+    beside an edge: on a silhouette (a neighbour in ``ours`` is uncovered: the
+    colour is interpolated at a sample near or beyond the triangle's edge) or
+    taking a value that ``ours`` has within one pixel (a sample that fell to the
+    other side of an edge between triangles); and how many lie elsewhere."""
+    covered_a, covered_b = ours[..., 3] > 0, theirs[..., 3] > 0
+    bg = np.round(np.asarray(background, dtype=np.float64) * 255).astype(int)
+    a = np.where(covered_a[..., None], ours.astype(int), bg)
+    b = np.where(covered_b[..., None], theirs.astype(int), bg)
+    d = np.abs(a - b).max(axis=2)
+    same_coverage = covered_a == covered_b
+    ys, xs = np.nonzero((d > 2) & same_coverage)
+    at_edge = 0
+    for y, x in zip(ys, xs):
+        window = np.s_[max(y - 1, 0) : y + 2, max(x - 1, 0) : x + 2]
+        silhouette = not covered_a[window].all()
+        values = a[window].reshape(-1, 4)
+        if silhouette or (np.abs(values - b[y, x]).max(axis=1) <= 2).any():
+            at_edge += 1
+    return {
+        "pixels": int(d.size),
+        "max_lsb": int(d.max()),
+        "over_1": float((d > 1).mean()),
+        "over_2": float((d > 2).mean()),
+        "coverage_differs": int((covered_a != covered_b).sum()),
+        "over_2_coverage": int(((d > 2) & ~same_coverage).sum()),
+        "over_2_at_edges": at_edge,
+        "over_2_elsewhere": int(len(ys)) - at_edge,
+    }
+
+
+def measure_browser(scene_files: Sequence[str | os.PathLike], folder: str | os.PathLike) -> list:
+    """Export every scene for webgl2 into ``folder``, draw all pages in one
+    browser launch and compare each with ``Renderer.render``: a list of
+    (scene name, figures)."""
+    from ..export import export_scene
+    from ..loader import load_scene
+    from ..renderer import Renderer
+
+    folder = Path(folder)
+    scenes = [marked_background(load_scene(p)) for p in scene_files]
+    pages = []
+    for path, scene in zip(scene_files, scenes):
+        out = folder / Path(path).stem
+        export_scene(scene, "webgl2", out)
+        pages.append(out / "index.html")
+    images = browser_images(pages)
+    rows = []
+    with Renderer() as r:
+        for path, scene, img in zip(scene_files, scenes, images):
+            ours = r.render(scene).color
+            rows.append((Path(path).stem, agreement(ours, img, load_scene(path).output.background)))
+    return rows
+
+
+def markdown_table(rows: list) -> str:
+    lines = [
+        "| scene | max LSB | > 1 LSB | > 2 LSB | coverage differs (pixels) "
+        "| > 2 LSB: coverage / beside an edge / elsewhere |",
+        "| --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for name, f in rows:
+        lines.append(
+            f"| {name} | {f['max_lsb']} | {100 * f['over_1']:.3f}% | {100 * f['over_2']:.3f}% "
+            f"| {f['coverage_differs']} | {f['over_2_coverage']} / {f['over_2_at_edges']} "
+            f"/ {f['over_2_elsewhere']} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m glsl_fixedfunc.verify.exported [SCENE...]``: the WebGL 2 page of
+    every scene in headless Chromium against the renderer, as a Markdown table."""
+    import sys
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    files = args or sorted(str(p) for p in Path("scenes").glob("*.toml"))
+    with tempfile.TemporaryDirectory(prefix="gff-webgl-") as tmp:
+        rows = measure_browser(files, tmp)
+    print(markdown_table(rows), end="")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

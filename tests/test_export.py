@@ -1,0 +1,246 @@
+"""Shader export: the standalone GLSL of every variant of every scene compiles in
+an OpenGL 3.3 core and an OpenGL ES 3.0 context and, drawn from the exported
+files alone, gives the renderer's pixels; the WebGL 2 page does the same in
+headless Chromium; the values in uniforms.json are the scene's."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from glsl_fixedfunc import std140
+from glsl_fixedfunc.cli import main
+from glsl_fixedfunc.export import export_files, export_scene
+from glsl_fixedfunc.export.preprocess import PreprocessError, resolve
+from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.shaders import shader_dir
+from glsl_fixedfunc.verify.exported import (
+    agreement,
+    draw_export,
+    find_browser,
+    marked_background,
+    measure_browser,
+)
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+
+
+# ------------------------------------------------------------ the preprocessor
+
+
+def test_preprocessor_decides_conditionals_and_expands_macros():
+    src = (
+        "#define A 2\n#define F(x, y) g(x, y);\n#define EACH(X) X(1, a) X(2, b)\n"
+        "#if A == 2 && defined(A) && !defined(B)\nint yes; // kept comment\n#else\nint no;\n"
+        "#endif\n#ifdef B\nint b;\n#elif A > 1\nint elif_taken;\n#endif\n"
+        "    EACH(F)  // two statements\n/* F(3, 4) stays in a comment */\n"
+    )
+    out = resolve(src)
+    assert "int yes; // kept comment" in out
+    assert "int no" not in out and "int b;" not in out and "int elif_taken;" in out
+    assert "    g(1, a);\n    g(2, b);  // two statements" in out
+    assert "/* F(3, 4) stays in a comment */" in out
+    assert "#define" not in out
+
+
+def test_preprocessor_refuses_an_undefined_name_in_if():
+    with pytest.raises(PreprocessError, match="undefined name C"):
+        resolve("#if C == 1\n#endif\n")
+    with pytest.raises(PreprocessError, match="#if without #endif"):
+        resolve("#if 1\n")
+
+
+# ------------------------------------------------------- the standalone files
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    """Every scene exported for glsl330 and es300."""
+    base = tmp_path_factory.mktemp("export")
+    out = {}
+    for target in ("glsl330", "es300"):
+        for path in SCENES:
+            folder = base / target / path.stem
+            export_scene(load_scene(path), target, folder)
+            out[target, path.stem] = folder
+    return out
+
+
+def test_standalone_shaders_are_resolved_and_keep_the_comments(exported):
+    lighting_comments = [
+        line.strip()
+        for line in (shader_dir() / "lighting.glsl").read_text().splitlines()
+        if line.strip().startswith("//") and "#define" not in line
+    ]
+    # the one comment that explains a #define goes with it
+    kept = [c for c in lighting_comments if "line continuation" not in c]
+    for (target, _), folder in exported.items():
+        for f in list(folder.glob("*.vert")) + list(folder.glob("*.frag")):
+            text = f.read_text()
+            first = "#version 330 core" if target == "glsl330" else "#version 300 es"
+            assert text.splitlines()[0] == first, f
+            if target == "es300":
+                assert "precision highp float;" in text and "precision highp int;" in text
+            assert not re.search(r"^\s*#\s*(define|if|ifdef|line|include|endif)", text, re.M), f
+            code = "\n".join(line.split("//")[0] for line in text.splitlines())
+            for macro in ("FOR_EACH_LIGHT", "ADD_LIGHT", "HAS_LOCAL_VIEWER", "NORMALIZE_MODE"):
+                assert macro not in code, (f, macro)
+            if "shade(" in text:
+                missing = [c for c in kept if c not in text]
+                assert not missing, (f, missing[:3])
+
+
+@pytest.mark.parametrize("target", ["glsl330", "es300"])
+def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, target):
+    """Compiled from the files in a context of the target's API and drawn with
+    the exported values, without the renderer: at most 1 LSB on 99.9% of pixels
+    (measured: identical, 0 LSB, in every scene)."""
+    for path in SCENES:
+        ours = renderer.render(load_scene(path)).color
+        theirs = draw_export(exported[target, path.stem])
+        d = np.abs(ours.astype(int) - theirs.astype(int)).max(axis=2)
+        assert (d > 1).mean() <= 0.001, (path.stem, int(d.max()))
+        assert d.max() == 0, (path.stem, int(d.max()))
+
+
+def test_the_es300_files_run_in_an_opengl_es_context():
+    from glsl_fixedfunc.context import surfaceless_egl
+    from glsl_fixedfunc.verify.exported import _GL
+
+    egl = surfaceless_egl("gles")
+    try:
+        version = _GL(egl.proc).GetString(0x1F02).decode()  # GL_VERSION
+    finally:
+        egl.destroy()
+    assert version.startswith("OpenGL ES 3."), version
+
+
+def test_uniforms_json_holds_the_scenes_values(exported):
+    scene = load_scene(ROOT / "scenes" / "spot.toml")
+    doc = json.loads((exported["glsl330", "spot"] / "uniforms.json").read_text())
+    obj = doc["objects"][0]
+    assert obj["variant"] == "gouraud_l0ps" and obj["variant"] in doc["variants"]
+    blocks = {b["name"]: b for b in obj["blocks"]}
+    assert [b["binding"] for b in obj["blocks"]] == list(range(len(std140.BLOCKS)))
+    for b in obj["blocks"]:  # the members are the bytes, by name
+        layout = std140.BLOCKS[b["binding"]]
+        assert layout.pack(b["members"]).hex() == b["std140"]
+    light = blocks["Lights"]["members"]
+    assert light["u_light[0].diffuse"] == [1.0, 0.95, 0.8, 1.0]
+    assert light["u_light[0].attenuation"][3] == 8.0  # spot exponent
+    assert light["u_light[0].spot_direction"][3] == pytest.approx(np.cos(np.radians(25)), 1e-7)
+    mat = blocks["Materials"]["members"]
+    assert mat["u_front.diffuse"] == [0.7, 0.7, 0.7, 1.0] and mat["u_front.shininess"] == 20.0
+    product = np.float32(blocks["Products"]["members"]["u_diffuse_product[0]"])
+    expected = np.float32([1.0, 0.95, 0.8, 1.0]) * np.float32([0.7, 0.7, 0.7, 1.0])
+    assert np.array_equal(product, expected)  # Dcli * Dcm in float32
+    m = obj["matrices"]
+    mvp = np.array(m["projection"]) @ np.array(m["view"]) @ np.array(m["model"])
+    assert np.allclose(np.array(blocks["Transform"]["members"]["u_mvp"]), mvp, atol=1e-6)
+    assert [a["name"] for a in obj["attributes"]] == ["in_position", "in_normal"]
+    assert [(a["location"], a["offset"], a["stride"]) for a in obj["attributes"]] == [
+        (0, 0, 24),
+        (1, 12, 24),
+    ]
+    assert doc["output"]["size"] == list(scene.output.size)
+    verts = np.fromfile(exported["glsl330", "spot"] / obj["mesh"]["vertices"], dtype="<f4")
+    assert verts.size == obj["mesh"]["vertex_count"] * 6
+    # a floor at z = 0 of size 4
+    assert np.allclose(verts.reshape(-1, 6)[:, 2], 0) and verts.reshape(-1, 6)[:, 0].max() == 2
+
+
+def test_one_file_pair_per_distinct_variant(exported):
+    folder = exported["glsl330", "shading_modes"]
+    doc = json.loads((folder / "uniforms.json").read_text())
+    names = sorted(doc["variants"])
+    assert names == ["flat_l0", "gouraud_l0", "phong_l0"]
+    assert sorted(p.stem for p in folder.glob("*.vert")) == names
+    assert (folder / "README.md").read_text().count("glUniformBlockBinding") == 1
+
+
+# ------------------------------------------------------------------- WebGL 2
+
+
+@pytest.fixture(scope="module")
+def browser_rows(tmp_path_factory):
+    if find_browser() is None:
+        pytest.skip(
+            "no headless Chromium (scripts/system-deps.sh installs chromium-headless-shell)"
+        )
+    return measure_browser(SCENES, tmp_path_factory.mktemp("webgl"))
+
+
+def test_the_webgl2_page_draws_every_scene_as_the_renderer_does(browser_rows):
+    """Every scene in one browser launch (SwiftShader's WebGL 2). Measured: at most
+    0.167% of pixels more than 2 LSB off (spot: one row of pixels along the
+    floor's far edge, which passes 0.01 px from the pixel centres and falls to
+    the other side in a rasterizer with 4 subpixel bits); every difference over
+    2 LSB lies on an edge but for at most 4 pixels a scene."""
+    assert len(browser_rows) == len(SCENES)
+    for name, f in browser_rows:
+        assert f["over_2"] <= 0.0017, (name, f)
+        assert f["coverage_differs"] <= 0.0017 * f["pixels"], (name, f)
+        assert f["over_2_elsewhere"] <= 4, (name, f)
+    by_name = dict(browser_rows)
+    assert by_name["local_viewer"]["max_lsb"] <= 1  # no edges in view: rounding only
+
+
+def test_agreement_counts_coverage_and_edges():
+    bg = (0, 0, 0, 1)
+    ours = np.zeros((4, 4, 4), np.uint8)
+    ours[1:3, 1:3] = (100, 100, 100, 255)
+    theirs = ours.copy()
+    theirs[1, 1] = (0, 0, 0, 0)  # not covered there
+    theirs[2, 2] = (110, 100, 100, 255)  # a silhouette pixel 10 LSB off
+    f = agreement(ours, theirs, bg)
+    assert f["max_lsb"] == 100 and f["coverage_differs"] == 1
+    assert f["over_2_coverage"] == 1 and f["over_2_at_edges"] == 1
+    assert f["over_2"] == 2 / 16
+
+
+def test_the_page_is_self_contained():
+    files = export_files(marked_background(load_scene(SCENES[0])), "webgl2")
+    assert sorted(files) == ["README.md", "index.html"]
+    page = files["index.html"].decode()
+    assert "http://" not in page and "https://" not in page and "src=" not in page
+    assert 'id="result"' in page and "preserveDrawingBuffer: true" in page
+    assert 'width="512" height="512"' in page
+
+
+# ------------------------------------------------------------------- the CLI
+
+
+def test_cli_export_and_legacy_calls(tmp_path, capsys):
+    out = tmp_path / "spot"
+    assert main(["export", str(ROOT / "scenes" / "spot.toml"), "--target", "es300",
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert (out / "gouraud_l0ps.vert").is_file() and (out / "uniforms.json").is_file()
+    capsys.readouterr()
+    assert main(["export", "--legacy-calls", str(ROOT / "scenes" / "spot.toml")]) == 0
+    text = capsys.readouterr().out
+    assert "glLightf(GL_LIGHT0, GL_SPOT_CUTOFF, 25.0f);" in text
+    assert "glLightfv(GL_LIGHT0, GL_DIFFUSE, (GLfloat[]){1.0f, 0.95f, 0.8f, 1.0f});" in text
+    assert "glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 20.0f);" in text
+    assert "gluLookAt(0.0, -3.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);" in text
+    assert "Lights.u_light[0].attenuation.w" in text  # what replaces the spot exponent
+
+
+def test_cli_export_bad_input(tmp_path, capsys):
+    scene = str(ROOT / "scenes" / "spot.toml")
+    with pytest.raises(SystemExit) as e:
+        main(["export", scene, "--target", "gles2", "--out", str(tmp_path)])
+    assert e.value.code == 2
+    with pytest.raises(SystemExit) as e:
+        main(["export", scene, "--target", "es300"])
+    assert e.value.code == 2
+    assert "export needs --target and --out" in capsys.readouterr().err
+    blocker = tmp_path / "file"
+    blocker.write_text("keep")
+    assert main(["export", scene, "--target", "es300", "--out", str(blocker)]) == 2
+    assert "expected a folder, got a file" in capsys.readouterr().err
+    assert blocker.read_text() == "keep"

@@ -230,7 +230,13 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
             "folded into Materials and Products on the CPU",
         )
         out.call("glEnable(GL_COLOR_MATERIAL);", "folded into Materials and Products")
-    out.call(f"glColor4f{tuple(float(c) for c in obj.color)};", "Transform.u_color")
+    if op.mesh.colors is not None:
+        out.call(
+            "glEnableClientState(GL_COLOR_ARRAY); glColorPointer(4, GL_FLOAT, 0, colors);",
+            "in_color (the current color per vertex)",
+        )
+    else:
+        out.call(f"glColor4f{tuple(float(c) for c in obj.color)};", "Transform.u_color")
     out.call(
         f"{'glEnable' if obj.normalize == 'normalize' else 'glDisable'}(GL_NORMALIZE);",
         "the variant (normalize)",

@@ -26,6 +26,7 @@ CORE = [
     "glsl_fixedfunc.current",
     "glsl_fixedfunc.encoding",
     "glsl_fixedfunc.errors",
+    "glsl_fixedfunc.fixed_function",
     "glsl_fixedfunc.geometry",
     "glsl_fixedfunc.image",
     "glsl_fixedfunc.loader",

@@ -1,0 +1,130 @@
+"""Fixed-function lighting in a moderngl context you own.
+
+For applications that have their own context, framebuffers and vertex arrays
+(moderngl-window, a Qt or GLFW window): :class:`FixedFunction` compiles each
+object's specialized program and packs and binds its uniform blocks, exactly as
+:class:`~glsl_fixedfunc.renderer.Renderer` does (it uses the same plan,
+:func:`~glsl_fixedfunc.plan.plan_scene`, and the same assembly). Drawing,
+depth testing, culling and the vertex arrays stay yours::
+
+    ff = FixedFunction(ctx)
+    prog = ff.program(scene, 0)               # object 0's variant
+    vbo = ctx.buffer(ff.vertex_data(scene, 0))  # or your own buffer, same layout
+    vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "in_position", "in_normal")])
+    ff.bind(scene, 0)                         # every uniform block, at its binding
+    vao.render(moderngl.TRIANGLES)
+
+Vertex attributes (``glsl_fixedfunc.shaders.ATTRIBUTES``), float32:
+``in_position`` vec3 at location 0, ``in_normal`` vec3 at 1, ``in_color``
+vec4 at 2 (objects with per-vertex colors). The uniform blocks use the
+bindings of ``glsl_fixedfunc.std140.BINDING`` (0 to 5); :meth:`bind` binds
+its own buffers there, so rebind yours afterwards if you share those
+bindings. An object is given by its index in ``scene.objects`` or as the
+object itself.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from . import std140
+from .errors import RenderError
+from .plan import ObjectPlan, ScenePlan, mesh_attributes, plan_scene, vertex_data
+from .scene import Object, Scene
+from .shader_key import ShaderKey
+from .shaders import SOURCE_NUMBERS, assemble
+
+
+def compile_program(ctx: moderngl.Context, key: ShaderKey) -> moderngl.Program:
+    """``key``'s program in ``ctx``, its uniform blocks set to their bindings;
+    compiler messages name the source files."""
+    vs, fs = assemble(key)
+    try:
+        prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
+    except moderngl.Error as e:
+        msg = str(e)
+        for n, name in SOURCE_NUMBERS.items():
+            msg = msg.replace(f"{n}:", f"{name}:")
+        raise RenderError(f"shader variant {key} failed to compile: {msg}") from None
+    for name, binding in std140.BINDING.items():
+        if name in prog:
+            prog[name].binding = binding
+    return prog
+
+
+class FixedFunction:
+    """Programs and uniform blocks for scenes' objects, in the context ``ctx``."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self._programs: dict[ShaderKey, moderngl.Program] = {}
+        self._plans: dict[Scene, ScenePlan] = {}
+        self._buffers = {
+            b.name: ctx.buffer(reserve=b.size) for b in std140.BLOCKS
+        }  # one buffer per block
+
+    def plan(self, scene: Scene) -> ScenePlan:
+        """The scene's plan (kept per scene; "auto" shading resolved)."""
+        plan = self._plans.get(scene)
+        if plan is None:
+            if len(self._plans) >= 64:
+                self._plans.clear()
+            plan = self._plans[scene] = plan_scene(scene)
+        return plan
+
+    def object_plan(self, scene: Scene, obj: int | Object) -> ObjectPlan:
+        plan = self.plan(scene)
+        if isinstance(obj, Object):
+            matches = [i for i, o in enumerate(scene.objects) if o is obj]
+            matches = matches or [i for i, o in enumerate(scene.objects) if o == obj]
+            if not matches:
+                raise ValueError("the object is not in the scene")
+            obj = matches[0]
+        return plan.objects[obj]
+
+    def program(self, scene: Scene, obj: int | Object) -> moderngl.Program:
+        """The object's program, compiled on first use of its variant, with its
+        uniform blocks set to their bindings."""
+        key = self.object_plan(scene, obj).key
+        prog = self._programs.get(key)
+        if prog is None:
+            prog = self._programs[key] = compile_program(self.ctx, key)
+        return prog
+
+    def bind(self, scene: Scene, obj: int | Object) -> None:
+        """Pack the object's uniform blocks (the scene's lights, light model and
+        fog, the object's transform, materials and products) into this
+        instance's buffers and bind each at its binding."""
+        op = self.object_plan(scene, obj)
+        for name, data in self.plan(scene).blocks(op.index).items():
+            buf = self._buffers[name]
+            buf.write(data)
+            buf.bind_to_uniform_block(std140.BINDING[name])
+
+    def vertex_data(self, scene: Scene, obj: int | Object) -> bytes:
+        """The vertices the renderer draws for the object, interleaved float32."""
+        return vertex_data(self.object_plan(scene, obj).mesh).tobytes()
+
+    def index_data(self, scene: Scene, obj: int | Object) -> bytes:
+        """The object's triangle indices, uint32."""
+        indices = self.object_plan(scene, obj).mesh.indices
+        return np.ascontiguousarray(indices, dtype=np.uint32).tobytes()
+
+    def vertex_format(self, scene: Scene, obj: int | Object) -> tuple[str, ...]:
+        """moderngl's buffer format and attribute names for :meth:`vertex_data`
+        (``("3f 3f", "in_position", "in_normal")``), where the program reads
+        them; the others are skipped."""
+        op = self.object_plan(scene, obj)
+        prog = self.program(scene, obj)
+        present = [a for a, _ in mesh_attributes(op.mesh)]
+        fmt = " ".join(a.format if a.name in prog else f"{4 * a.components}x" for a in present)
+        return (fmt, *[a.name for a in present if a.name in prog])
+
+    def release(self) -> None:
+        for p in self._programs.values():
+            p.release()
+        for b in self._buffers.values():
+            b.release()
+        self._programs.clear()
+        self._plans.clear()

@@ -1,0 +1,92 @@
+"""FixedFunction in a moderngl context of the application's own: the same pixels
+as Renderer.render, with the application's framebuffer and vertex arrays."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import moderngl
+import numpy as np
+import pytest
+
+from glsl_fixedfunc import std140
+from glsl_fixedfunc.fixed_function import FixedFunction
+from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.uniforms import clamped_color
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+
+
+@pytest.fixture(scope="module")
+def own_context():
+    try:
+        ctx = moderngl.create_standalone_context(backend="egl", require=330)
+    except Exception as e:  # no EGL device: the renderer falls back, this test cannot
+        pytest.skip(f"no standalone EGL context: {e}")
+    yield ctx
+    ctx.release()
+
+
+def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
+    """What an application does: its framebuffer, its buffers, its state."""
+    width, height = scene.output.size
+    fbo = ctx.framebuffer(
+        color_attachments=[ctx.renderbuffer((width, height), 4)],
+        depth_attachment=ctx.depth_renderbuffer((width, height)),
+    )
+    fbo.use()
+    ctx.viewport = (0, 0, width, height)
+    ctx.enable_only(moderngl.DEPTH_TEST)
+    ctx.depth_func = "<"
+    fbo.clear(*clamped_color(scene.output.background), depth=1.0)
+    for i, obj in enumerate(scene.objects):
+        prog = ff.program(scene, i)
+        vbo = ctx.buffer(ff.vertex_data(scene, i))
+        ibo = ctx.buffer(ff.index_data(scene, i))
+        vao = ctx.vertex_array(
+            prog, [(vbo, *ff.vertex_format(scene, i))], index_buffer=ibo, index_element_size=4
+        )
+        ff.bind(scene, obj)
+        ctx.front_face = obj.front_face
+        if obj.cull == "none":
+            ctx.disable(moderngl.CULL_FACE)
+        else:
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = obj.cull
+        vao.render(moderngl.TRIANGLES)
+        for o in (vao, vbo, ibo):
+            o.release()
+    color = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
+    fbo.release()
+    return color[::-1]
+
+
+def test_fixed_function_in_an_own_context_gives_the_renderers_pixels(renderer, own_context):
+    with own_context:
+        ff = FixedFunction(own_context)
+    for path in SCENES:
+        scene = load_scene(path)
+        ours = renderer.render(scene).color
+        with own_context:  # the application's context is current while it draws
+            theirs = _draw(own_context, ff, scene)
+        assert np.array_equal(ours, theirs), path.stem
+    with own_context:
+        ff.release()
+
+
+def test_bind_puts_every_block_at_its_binding(own_context):
+    scene = load_scene(ROOT / "scenes" / "spot.toml")
+    with own_context:
+        ff = FixedFunction(own_context)
+        prog = ff.program(scene, 0)
+        assert {name: prog[name].binding for name in std140.BINDING if name in prog} == {
+            name: b for name, b in std140.BINDING.items() if name in prog
+        }
+        assert "Lights" in prog and "Transform" in prog
+        ff.bind(scene, scene.objects[0])
+        assert ff._buffers["Lights"].read() == ff.plan(scene).frame["Lights"]
+        assert ff.program(scene, scene.objects[0]) is prog  # one program per variant
+        with pytest.raises(ValueError, match="not in the scene"):
+            ff.program(scene, load_scene(ROOT / "scenes" / "two_sided.toml").objects[0])
+        ff.release()

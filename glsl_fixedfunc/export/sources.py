@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import textwrap
 from dataclasses import dataclass
 
 from ..shader_key import ShaderKey
@@ -54,8 +55,8 @@ def standalone(key: ShaderKey, target: str, name: str | None = None) -> tuple[st
         if not text.startswith(GLSL_VERSION):
             raise ValueError("assembled shaders start with the #version line")
         body = resolve(text[len(GLSL_VERSION) :])
-        banner = (
-            f"// glsl_fixedfunc {stage} shader, variant {name or variant_name(key)}: {about}.\n"
+        title = f"glsl_fixedfunc {stage} shader, variant {name or variant_name(key)}: {about}."
+        banner = "".join(f"// {line}\n" for line in textwrap.wrap(title, 92)) + (
             "// Generated from shaders/*.glsl with this variant's constants in place;\n"
             "// uniform blocks: std140, bindings in uniforms.json.\n"
         )

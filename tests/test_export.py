@@ -244,3 +244,22 @@ def test_cli_export_bad_input(tmp_path, capsys):
     assert main(["export", scene, "--target", "es300", "--out", str(blocker)]) == 2
     assert "expected a folder, got a file" in capsys.readouterr().err
     assert blocker.read_text() == "keep"
+
+
+def test_legacy_calls_load_a_cameras_own_matrices():
+    from dataclasses import replace
+
+    from glsl_fixedfunc.export import legacy_calls
+    from glsl_fixedfunc.plan import plan_scene
+    from glsl_fixedfunc.scene import Camera
+
+    view = np.eye(4)
+    view[2, 3] = -4.0  # the camera 4 units back: a translation, column 3
+    scene = replace(load_scene(SCENES[0]), camera=Camera(view=view.tolist()))
+    text = legacy_calls(plan_scene(scene))
+    # glLoadMatrixf takes columns: the translation comes last
+    assert (
+        "glLoadMatrixf((GLfloat[]){1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, "
+        "0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, -4.0f, 1.0f});" in text
+    )
+    assert "gluLookAt" not in text and "gluPerspective(45.0" in text

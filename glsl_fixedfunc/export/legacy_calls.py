@@ -86,22 +86,28 @@ def _camera(out: _Out, plan: ScenePlan) -> None:
     width, height = plan.scene.output.size
     out.blank("section 2.11: the projection and the viewing transformation")
     out.call("glMatrixMode(GL_PROJECTION);")
-    if cam.projection == "perspective":
+    where = "matrices.projection (in Transform.u_mvp)"
+    if cam.projection_matrix is not None:
+        out.call(f"glLoadMatrixf((GLfloat[]){_matrix(plan.projection)});", where)
+    elif cam.projection == "perspective":
         out.call(
             f"gluPerspective({cam.fovy!r}, {width}.0 / {height}.0, {cam.near!r}, {cam.far!r});",
-            "matrices.projection (in Transform.u_mvp)",
+            where,
         )
     else:
         left, right, bottom, top = cam.ortho
         out.call(
             f"glOrtho({left!r}, {right!r}, {bottom!r}, {top!r}, {cam.near!r}, {cam.far!r});",
-            "matrices.projection (in Transform.u_mvp)",
+            where,
         )
     out.call("glMatrixMode(GL_MODELVIEW);")
-    out.call(
-        f"gluLookAt({', '.join(repr(float(c)) for c in (*cam.eye, *cam.target, *cam.up))});",
-        "matrices.view",
-    )
+    if cam.view is not None:
+        out.call(f"glLoadMatrixf((GLfloat[]){_matrix(plan.view)});", "matrices.view")
+    else:
+        out.call(
+            f"gluLookAt({', '.join(repr(float(c)) for c in (*cam.eye, *cam.target, *cam.up))});",
+            "matrices.view",
+        )
 
 
 def _lights(out: _Out, scene: Scene) -> None:

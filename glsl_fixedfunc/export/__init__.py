@@ -26,7 +26,7 @@ import argparse
 import os
 from pathlib import Path
 
-from ..output import make_folder, write_atomic
+from ..output import make_folder, write_all
 from ..plan import ScenePlan, plan_scene
 from ..scene import Scene
 from .legacy_calls import legacy_calls
@@ -81,16 +81,14 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
 
 def export_scene(scene: Scene, target: str, out: str | os.PathLike) -> list[Path]:
     """Write the export of ``scene`` for ``target`` into the folder ``out``
-    (made where missing); returns the paths written. Every file is prepared
-    before the first is written, and each is written atomically."""
+    (made where missing); returns the paths written. Every file is prepared in
+    memory first, then all are written as one (:func:`~glsl_fixedfunc.output.write_all`):
+    on a failure none is replaced."""
     files = export_files(scene, target)
     folder = make_folder(out)
-    written = []
-    for name, data in files.items():
-        path = folder / name
-        write_atomic(path, lambda f, data=data: f.write(data))
-        written.append(path)
-    return written
+    paths = [folder / name for name in files]
+    write_all([(p, lambda f, data=data: f.write(data)) for p, data in zip(paths, files.values())])
+    return paths
 
 
 def add_cli(sub: argparse._SubParsersAction) -> None:

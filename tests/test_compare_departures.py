@@ -24,8 +24,8 @@ SPOT_SCENE = """format = 1
 [output]
 size = [64, 64]
 [[lights]]
-position = [0.0, 0.6, 0.8, 0.0]
-spot_direction = [0.0, -0.6, -0.8]
+position = [0.13, 0.57, 0.81, 0.0]
+spot_direction = [-0.13, -0.57, -0.81]
 spot_cutoff = 30.0
 [materials.matte]
 diffuse = [0.2, 0.2, 0.2, 1.0]
@@ -91,8 +91,13 @@ def test_attenuated_light_keys(light):
         ),
         lights=(light,),
     )
-    (d,) = find_departures(scene)
+    d, edge = find_departures(scene)
     assert d.keys == ("objects[0].material.shininess = 0", "lights[0].linear_attenuation = 0.3")
+    # the light lies in the tangent plane of the vertex (0, 1, 0): n.L = 0 there exactly
+    assert edge.name == "shininess 0 with the light grazing the surface"
+    assert edge.keys == (
+        "objects[0].material.shininess = 0 with lights[0] (n.L = 0 at 1 of 42 vertices)",
+    )
     # without a specular term, shininess does not matter: nothing to note
     dull = replace(scene, objects=(replace(scene.objects[0], material=Material()),))
     assert find_departures(dull) == ()
@@ -168,3 +173,35 @@ def test_the_text_output_lists_each_note(renderer, oracle, spot_file):
     text = format_text(cmp)
     assert text.count("  note: ") == len(cmp.all_notes()) == 1
     assert figures(cmp.ours, cmp.reference).max_lsb == cmp.figures.max_lsb
+
+
+def test_a_grazing_light_at_shininess_0_is_noted_as_a_knife_edge(renderer, oracle):
+    """A light along a symmetry of the icosphere: some faces have n.L = 0 exactly,
+    where at shininess 0 the specular term jumps from 0 to its full value; float32
+    rounding gives some of those faces the term in one pipeline and not in the
+    other. Not a departure of Mesa's: noted as a knife edge. With shininess 10 the
+    term is continuous there and the pipelines agree."""
+    material = Material(diffuse=(0.6, 0.6, 0.6, 1.0), specular=(0.7, 0.7, 0.7, 1.0), shininess=0.0)
+    scene = Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("icosphere", subdivisions=2),
+                material=material,
+                shading="flat",
+            ),
+        ),
+        lights=(Light(position=(0.4, 0.6, 1.0, 0.0)),),
+        output=Output(size=(48, 48)),
+    )
+    cmp = compare(scene, "legacy", renderer=renderer, reference=oracle)
+    (note,) = cmp.departures
+    assert not note.departure.mesa_departs and note.at_limit is None
+    assert note.departure.keys == (
+        "objects[0].material.shininess = 0 with lights[0] (n.L = 0 at 6 of 960 vertices)",
+    )
+    assert note.text().startswith("A knife edge of the specification, not an error")
+    assert cmp.figures.max_lsb > 100 and cmp.figures.share_over_1 < 0.01
+    smooth = replace(
+        scene, objects=(replace(scene.objects[0], material=replace(material, shininess=10.0)),)
+    )
+    assert compare(smooth, "legacy", renderer=renderer, reference=oracle).figures.max_lsb <= 1

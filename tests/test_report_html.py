@@ -23,8 +23,8 @@ SCENE = """format = 1
 size = [64, 64]
 background = [0.0, 0.0, 1.0, 1.0]
 [[lights]]
-position = [0.0, 0.6, 0.8, 0.0]
-spot_direction = [0.0, -0.6, -0.8]
+position = [0.13, 0.57, 0.81, 0.0]
+spot_direction = [-0.13, -0.57, -0.81]
 spot_cutoff = 30.0
 [materials.matte]
 diffuse = [0.2, 0.2, 0.2, 1.0]

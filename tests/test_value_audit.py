@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -68,6 +69,7 @@ class Row:
     message: str = ""
     gl_probe: Callable[[], None] | None = None  # the GL call with the refused value
     gl_error: int | None = None  # GL_INVALID_VALUE, GL_INVALID_ENUM or None (accepted)
+    at_render: bool = False  # refused when drawn (it depends on the context), not when read
 
 
 def _set(data: dict[str, Any], key: str, value: Any) -> None:
@@ -101,6 +103,19 @@ SPOT = {
     "lights[0].spot_exponent": 2.0,
 }
 ORTHO = {"camera": {"projection": "ortho", "ortho": [-1.5, 1.5, -1.5, 1.5]}}
+
+
+_T90 = 0.1 * math.tan(math.radians(90.0))  # gluPerspective's top at fovy 180, near 0.1
+
+
+def _multisample(samples: int) -> None:
+    rb = GL.glGenRenderbuffers(1)
+    GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rb)
+    try:
+        GL.glRenderbufferStorageMultisample(GL.GL_RENDERBUFFER, samples, GL.GL_RGBA8, 4, 4)
+    finally:
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
+        GL.glDeleteRenderbuffers(1, [rb])
 
 
 def _light(pname: str, value: float) -> Callable[[], None]:
@@ -290,6 +305,33 @@ ROWS = [
         message="audit.toml: lights[0].spot_exponent: expected a finite number, got nan",
         gl_probe=_light("GL_SPOT_EXPONENT", math.nan),
     ),
+    Row(
+        "camera.fovy",
+        "gluPerspective (its glFrustum), fovy 180",
+        "refused here",
+        180.0,
+        message="audit.toml: camera.fovy: expected a number in (0, 180), got 180.0",
+        gl_probe=lambda: GL.glFrustum(-_T90, _T90, -_T90, _T90, 0.1, 100.0),
+    ),
+    Row(
+        "camera.target",
+        "gluLookAt (its glMultMatrix), eye = target",
+        "refused here",
+        [0.0, 0.0, 3.0],
+        message="audit.toml: camera.target: expected a point other than eye, got [0.0, 0.0, 3.0]",
+        gl_probe=lambda: GL.glLoadMatrixf(np.full(16, np.nan, np.float32)),
+    ),
+    Row(
+        "output.samples",
+        "glRenderbufferStorageMultisample, more than the maximum",
+        "GL error",
+        64,
+        message="audit.toml: output.samples: expected at most {max} samples "
+        "(this context's maximum), got 64",
+        gl_probe=lambda: _multisample(64),
+        gl_error=0x0502,
+        at_render=True,
+    ),
 ]
 
 RENDERED = [r for r in ROWS if r.treatment in ("clamped", "unclamped", "any finite")]
@@ -311,9 +353,14 @@ def test_the_documented_table_lists_every_row():
 
     doc = (Path(__file__).resolve().parent.parent / "docs" / "SCENE_FORMAT.md").read_text()
     table = doc.split("## Values: clamped, unclamped, refused", 1)[1].split("\n## ", 1)[0]
-    for row in ROWS:
-        generic = row.key.replace("[0]", "[i]").replace(".m.", ".NAME.")
-        assert f"`{generic}`" in table, generic
+    tested = {row.key.replace("[0]", "[i]").replace(".m.", ".NAME.") for row in ROWS}
+    for key in tested:
+        assert f"`{key}`" in table, key
+    lines = [line for line in table.splitlines() if line.startswith("| `")]
+    assert len(lines) >= 20
+    for line in lines:  # a test per row: one of the row's keys is tried here
+        keys = set(re.findall(r"`([^`]+)`", line.split(" | ")[0]))
+        assert keys & tested, line
 
 
 @pytest.mark.parametrize("row", RENDERED, ids=_id)
@@ -338,7 +385,7 @@ def test_rendered_values_match_mesa(renderer, oracle, row):
 
 
 @pytest.mark.parametrize("row", REFUSED, ids=_id)
-def test_refused_values(oracle, row):
+def test_refused_values(renderer, oracle, row):
     with oracle.current():
         try:
             row.gl_probe()  # type: ignore[misc]
@@ -347,6 +394,14 @@ def test_refused_values(oracle, row):
             code = int(e.err)
         GL.glGetError()
     assert code == row.gl_error, f"Mesa: {code!r} for {row.gl_call}"
+    if row.at_render:  # the maximum is the renderer's context's
+        scene = parse_scene(scene_data(row, row.value), source=SOURCE)
+        with pytest.raises(SceneError) as err:
+            renderer.render(scene)
+        pattern = re.escape(row.message).replace(re.escape("{max}"), r"(\d+)")
+        match = re.fullmatch(pattern, str(err.value))
+        assert match and int(match.group(1)) < row.value, str(err.value)
+        return
     with pytest.raises(SceneError) as err:
         parse_scene(scene_data(row, row.value), source=SOURCE)
     assert str(err.value) == row.message

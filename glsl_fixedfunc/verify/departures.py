@@ -20,7 +20,11 @@ The cases, each seen in Mesa 22.3.6 (llvmpipe) and pinned down by the tests:
 
 For other lights Mesa 22.3 gives the factor 1 at shininess 0, also where
 n.h <= 0 < n.L (measured on a plane where that holds on every pixel), so that is
-not a departure.
+not a departure. What does differ there is a knife edge of the specification:
+at shininess 0 the specular term jumps from 0 to its full value where n.L
+passes 0, so a vertex with n.L = 0 exactly (a light along a symmetry of the
+mesh) gets it or not as float32 rounding decides, in either pipeline; that is
+noted too, as not a departure.
 
 The vertex tests use the vertex arrays every renderer draws and the float64
 eye-space positions and normals; only the sign of n.L matters, so the normalize
@@ -45,7 +49,8 @@ LIMIT_SHININESS = 1e-6
 
 @dataclass(frozen=True)
 class Departure:
-    """One case of Mesa departing from the specification in a scene.
+    """One case of Mesa departing from the specification in a scene (or, with
+    ``mesa_departs`` False, of a result that float rounding decides).
 
     ``name``: the case; ``keys``: the scene keys that trigger it (``objects[0]``,
     ``lights[1].linear_attenuation = 0.3``, ...); ``what``: what Mesa does
@@ -58,10 +63,17 @@ class Departure:
     what: str
     limit: str = ""
     limit_scene: Scene | None = None
+    mesa_departs: bool = True  # False: a knife edge of the specification itself
+
+    @property
+    def heading(self) -> str:
+        if self.mesa_departs:
+            return "Mesa 22.3 departs from the specification"
+        return "A knife edge of the specification, not an error of either pipeline"
 
     def note(self) -> str:
         keys = ", ".join(self.keys)
-        return f"Mesa 22.3 departs from the specification ({self.name}): {keys}; {self.what}"
+        return f"{self.heading} ({self.name}): {keys}; {self.what}"
 
 
 def _num(x: float) -> str:
@@ -140,6 +152,7 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
     zero_faces: list[str] = []  # objects[i].material.shininess = 0, ...
     zero_lights: list[str] = []  # the spot and attenuated lights lighting them
     zero_objects: set[int] = set()
+    grazing: list[str] = []
     at_vertex: list[str] = []
     singular: list[str] = []
     for i, obj in enumerate(scene.objects):
@@ -154,10 +167,20 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
                 continue
             for j in chosen:
                 light = scene.lights[j]
-                if not (light.spot or light.attenuated) or not _has_specular(light, m):
+                if not _has_specular(light, m):
                     continue
                 vp, _ = _directions(scene, lights[j], geometry.positions)
-                if not (np.einsum("ij,ij->i", sign * geometry.normals, vp) > 0.0).any():
+                n = sign * geometry.normals
+                n_l = np.einsum("ij,ij->i", n, vp)
+                edge = int((np.abs(n_l) <= 1e-6 * np.linalg.norm(n, axis=1)).sum())
+                if edge:
+                    grazing.append(
+                        f"objects[{i}].{label}.shininess = 0 with lights[{j}] "
+                        f"(n.L = 0 at {edge} of {len(n_l)} vertices)"
+                    )
+                if not (light.spot or light.attenuated):
+                    continue
+                if not (n_l > 0.0).any():
                     continue  # no vertex faces the light: no specular term anywhere
                 _add(zero_faces, f"objects[{i}].{label}.shininess = 0")
                 for key in _light_keys(j, light):
@@ -186,6 +209,17 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
                 "Mesa evaluates (n.L)^(n.L) where the specification's factor (n.h)^0 is 1",
                 f"Mesa with shininess {LIMIT_SHININESS:g} for 0",
                 replace(scene, objects=objs),
+            )
+        )
+    if grazing:
+        out.append(
+            Departure(
+                "shininess 0 with the light grazing the surface",
+                tuple(grazing),
+                "at shininess 0 the specular factor steps from 0 to 1 where n.L passes 0 "
+                "(section 2.14.1), so float32 rounding of n.L = 0 decides whether those "
+                "vertices get the whole specular term, in either pipeline",
+                mesa_departs=False,
             )
         )
     if at_vertex:

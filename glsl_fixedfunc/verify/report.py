@@ -157,7 +157,7 @@ def _notes(cmp: Comparison) -> str:
                 "covered in one image only."
             )
         items.append(
-            f"<li><b>Mesa 22.3 departs from the specification: {html.escape(dep.name)}.</b> "
+            f"<li><b>{html.escape(dep.heading)}: {html.escape(dep.name)}.</b> "
             f"{html.escape(dep.what)}.{limit}<br>Triggered by:<ul>{keys}</ul></li>"
         )
     return "<ul>" + ("".join(items) or "<li>none</li>") + "</ul>"

@@ -43,12 +43,12 @@ class SceneError(FixedFuncError, ValueError):
 
     def _message(self) -> str:
         where = f"{self.file}: " if self.file else ""
-        key = f"{self.key}: " if self.key else ""
+        key = f"{shorten(self.key, SHOWN_KEY)}: " if self.key else ""
         text = f"{where}{key}expected {self.expected}"
         if self.got is not None:
             text += f", got {_show(self.got)}"
         if self.detail:
-            text += f" ({self.detail})"
+            text += f" ({shorten(self.detail, SHOWN_DETAIL)})"
         return text
 
     def located(self, file: str | None, prefix: str = "") -> SceneError:
@@ -72,7 +72,7 @@ class SceneFileError(SceneError):
         where = f"{self.file}: " if self.file else ""
         text = f"{where}{self.expected}"
         if self.detail:
-            text += f": {self.detail}"
+            text += f": {shorten(self.detail, SHOWN_DETAIL)}"
         return text
 
 
@@ -90,7 +90,7 @@ class UnknownKeyError(SceneError, TypeError):
         if not self.detail:
             return super()._message()
         where = f"{self.file}: " if self.file else ""
-        return f"{where}{self.key}: unknown key; did you mean {self.detail!r}?"
+        return f"{where}{shorten(self.key, SHOWN_KEY)}: unknown key; did you mean {self.detail!r}?"
 
 
 class MeshError(SceneError):
@@ -114,7 +114,11 @@ def unknown_key(
 ) -> UnknownKeyError:
     """The error for a key ``name`` (at key path ``key``) that is not one of
     ``allowed``, suggesting the closest allowed key where one is close (difflib)."""
-    close = difflib.get_close_matches(name, allowed, n=1) if isinstance(name, str) else []
+    close = (
+        difflib.get_close_matches(name, allowed, n=1)
+        if isinstance(name, str) and len(name) <= SHOWN_CHARS
+        else []
+    )
     return UnknownKeyError(
         key, f"{noun} of {where}: {', '.join(allowed)}", name, detail=close[0] if close else None
     )
@@ -140,20 +144,49 @@ def keyword_errors(cls: type) -> type:
     return cls
 
 
+SHOWN_CHARS = 80
+"""Values in messages are cut to about this many characters (a 100 MB string in a
+scene file gives a one-line message, not a 100 MB one)."""
+SHOWN_KEY = 160
+SHOWN_DETAIL = 400
+SHOWN_ITEMS = 8
+
+
+def shorten(text: str, limit: int = SHOWN_CHARS) -> str:
+    """``text``, or its start and its length where it is longer than ``limit``."""
+    if len(text) <= limit:
+        return text
+    return f"{text[: max(limit - 24, 8)]}... ({len(text):,} characters)"
+
+
 def _show(value: object) -> str:
+    return shorten(_show_value(value), SHOWN_DETAIL)
+
+
+def _show_value(value: object, depth: int = 0) -> str:
     shape = getattr(value, "shape", None)
     if shape is not None and hasattr(value, "dtype"):  # a numpy array or scalar
         if shape == ():
-            return _show(value.item())  # type: ignore[attr-defined]
+            return _show_value(value.item())  # type: ignore[attr-defined]
         return f"an array of shape {tuple(shape)} ({value.dtype})"  # type: ignore[attr-defined]
     if isinstance(value, str):
+        if len(value) > SHOWN_CHARS:
+            return f"{value[: SHOWN_CHARS - 24]!r}... ({len(value):,} characters)"
         return repr(value)
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, int) and value.bit_length() > 128:
+        digits = int(value.bit_length() * 0.30103) + 1
+        return f"an integer of about {digits:,} digits"
     if isinstance(value, float):
         return repr(value)
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_show(v) for v in value) + "]"
+        if depth >= 4:
+            return "[...]"
+        shown = [_show_value(v, depth + 1) for v in value[:SHOWN_ITEMS]]
+        if len(value) > SHOWN_ITEMS:
+            shown.append(f"... ({len(value):,} items)")
+        return "[" + ", ".join(shown) + "]"
     if isinstance(value, dict):
         return "a table"
-    return repr(value)
+    return shorten(repr(value), SHOWN_DETAIL)

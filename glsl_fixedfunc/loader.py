@@ -17,17 +17,21 @@ key where one is close (difflib)::
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import re
+import stat
 import tomllib
 from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
 
-from .errors import MeshError, SceneError, SceneFileError
+from .errors import MeshError, SceneError, SceneFileError, shorten
 from .scene import (
+    MAX_LIGHTS,
+    MAX_OBJECTS,
     PRIMITIVE_DEFAULTS,
     Camera,
     Fog,
@@ -49,6 +53,11 @@ __all__ = ["FORMAT_VERSION", "load_scene", "parse_scene"]
 
 FORMAT_VERSION = 1
 """The only value ``format`` may have."""
+
+MAX_SCENE_BYTES = 16 * 2**20
+"""The largest scene file read (16 MiB); mesh files have no such limit."""
+MAX_NESTING = 32
+"""The deepest nesting of tables and lists a scene may have (the format needs 5)."""
 
 TOP_KEYS = (
     "format",
@@ -116,20 +125,48 @@ def load_scene(path: str | os.PathLike[str]) -> Scene:
     """
     source = os.fsdecode(path)
     is_json = source.lower().endswith(".json")
+    raw = _read_scene_file(source)
+    kind = "JSON" if is_json else "TOML"
     try:
-        with open(source, "rb") as f:
-            raw = f.read()
-    except (OSError, ValueError) as e:
-        detail = getattr(e, "strerror", None) or str(e)
-        raise SceneFileError("", "cannot read the scene file", file=source, detail=detail) from None
-    try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # a byte order mark is accepted, as by most editors
         data = json.loads(text, object_pairs_hook=_json_object) if is_json else tomllib.loads(text)
     except ValueError as e:  # UnicodeDecodeError, TOMLDecodeError, JSONDecodeError, duplicates
-        kind = "JSON" if is_json else "TOML"
         raise SceneFileError("", f"invalid {kind}", file=source, detail=_syntax_detail(e)) from None
+    except RecursionError:
+        raise SceneFileError(
+            "", f"invalid {kind}", file=source, detail=f"nested more than {MAX_NESTING} levels deep"
+        ) from None
     base_dir = os.path.dirname(os.path.abspath(source))
     return parse_scene(data, source=source, base_dir=base_dir)
+
+
+def _read_scene_file(source: str) -> bytes:
+    """The bytes of a regular file of at most MAX_SCENE_BYTES (a FIFO or a device
+    such as /dev/zero is refused before any read, so nothing blocks or runs away)."""
+
+    def fail(detail: str) -> SceneFileError:
+        return SceneFileError("", "cannot read the scene file", file=source, detail=detail)
+
+    try:
+        fd = os.open(source, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except (OSError, ValueError) as e:
+        raise fail(getattr(e, "strerror", None) or str(e)) from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            what = os.strerror(errno.EISDIR) if stat.S_ISDIR(st.st_mode) else "not a regular file"
+            raise fail(what)
+        if st.st_size > MAX_SCENE_BYTES:
+            raise fail(f"{st.st_size:,} bytes; scene files may have at most {MAX_SCENE_BYTES:,}")
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            raw = f.read(MAX_SCENE_BYTES + 1)
+    except OSError as e:
+        raise fail(e.strerror or str(e)) from None
+    finally:
+        os.close(fd)
+    if len(raw) > MAX_SCENE_BYTES:
+        raise fail(f"more than {MAX_SCENE_BYTES:,} bytes, the most a scene file may have")
+    return raw
 
 
 def parse_scene(
@@ -150,7 +187,12 @@ def parse_scene(
             detail=f"the top level must be an object (a table), got {_json_kind(data)}",
         )
     try:
-        return _scene(_nulls(data), source, base_dir or os.getcwd())
+        _check_counts(data)
+        try:
+            clean = _nulls(data)
+        except _TooDeep as e:
+            raise e.error() from None
+        return _scene(clean, source, base_dir or os.getcwd())
     except SceneError as e:
         raise e.located(source) from None
 
@@ -328,14 +370,57 @@ def _join(path: str, key: Any) -> str:
     return f"{path}.{name}" if path else name
 
 
-def _nulls(value: Any) -> Any:
-    """A copy of ``value`` with every None replaced by NULL, which messages show as null."""
+def _check_counts(data: dict[str, Any]) -> None:
+    """The number of lights and objects, checked before any of them is built."""
+    for key, limit, what in (
+        ("lights", MAX_LIGHTS, f"at most {MAX_LIGHTS} lights (GL_MAX_LIGHTS)"),
+        ("objects", MAX_OBJECTS, f"at most {MAX_OBJECTS:,} objects"),
+    ):
+        items = data.get(key)
+        if isinstance(items, (list, tuple)) and len(items) > limit:
+            raise SceneError(key, what, len(items))
+
+
+class _TooDeep(Exception):
+    """Nesting beyond MAX_NESTING; ``parts`` collects the key path on the way out."""
+
+    def __init__(self) -> None:
+        self.parts: list[Any] = []
+
+    def error(self) -> SceneError:
+        path = ""
+        for part in reversed(self.parts):
+            path = f"{path}[{part}]" if isinstance(part, int) else _join(path, part)
+        return SceneError(path, f"at most {MAX_NESTING} levels of nested tables and lists")
+
+
+def _nulls(value: Any, depth: int = 0) -> Any:
+    """A copy of ``value`` with every None replaced by NULL, which messages show as
+    null; nesting deeper than MAX_NESTING is refused."""
     if value is None:
         return NULL
     if isinstance(value, dict):
-        return {k: _nulls(v) for k, v in value.items()}
+        if depth >= MAX_NESTING:
+            raise _TooDeep()
+        out = {}
+        for k, v in value.items():
+            try:
+                out[k] = _nulls(v, depth + 1)
+            except _TooDeep as e:
+                e.parts.append(k)
+                raise
+        return out
     if isinstance(value, (list, tuple)):
-        return [_nulls(v) for v in value]
+        if depth >= MAX_NESTING:
+            raise _TooDeep()
+        items = []
+        for i, v in enumerate(value):
+            try:
+                items.append(_nulls(v, depth + 1))
+            except _TooDeep as e:
+                e.parts.append(i)
+                raise
+        return items
     return value
 
 
@@ -344,7 +429,7 @@ def _json_object(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     obj: dict[str, Any] = {}
     for key, value in pairs:
         if key in obj:
-            raise ValueError(f"duplicate key {json.dumps(key)}")
+            raise ValueError(f"duplicate key {shorten(json.dumps(key))}")
         obj[key] = value
     return obj
 

@@ -24,6 +24,10 @@ from .encoding import MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
 from .errors import SceneError, keyword_errors, unknown_key
 from .mesh import Mesh
 
+MAX_OBJECTS = 10_000
+"""The most objects a scene may have (each is one draw call with uniform buffers
+of its own)."""
+
 Color = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
@@ -85,12 +89,22 @@ def _as_list(v: Any) -> Any:
     return v
 
 
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+"""The largest float32: every number is drawn in float32, a larger one would be
+infinite there (a blank image), so it is refused."""
+
+
 def check_float(key: str, v: Any, *, finite: bool = True) -> float:
     if not _is_number(v):
         raise SceneError(key, "a number", v)
-    f = float(v)
+    try:
+        f = float(v)
+    except OverflowError:  # an integer beyond float64
+        f = math.inf if v > 0 else -math.inf
     if finite and not math.isfinite(f):
         raise SceneError(key, "a finite number", v)
+    if math.isfinite(f) and abs(f) > FLOAT32_MAX:
+        raise SceneError(key, f"a number of magnitude at most {FLOAT32_MAX:.8g} (float32)", v)
     return f
 
 
@@ -752,6 +766,8 @@ class Scene:
         if not isinstance(objects, (list, tuple)):
             raise SceneError("objects", "a list of objects", self.objects)
         objects = tuple(objects)
+        if len(objects) > MAX_OBJECTS:
+            raise SceneError("objects", f"at most {MAX_OBJECTS:,} objects", len(objects))
         for i, obj in enumerate(objects):
             if not isinstance(obj, Object):
                 raise SceneError(f"objects[{i}]", "an Object", obj)

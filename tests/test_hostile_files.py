@@ -1,0 +1,183 @@
+"""Hostile scene files: deep nesting, huge numbers, huge strings, devices, FIFOs,
+files too large, a byte order mark, too many lights or objects, values beyond
+float32. Each gives one line naming the file and the key, exit 2, quickly."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from glsl_fixedfunc.cli import main
+from glsl_fixedfunc.errors import SceneError
+from glsl_fixedfunc.loader import MAX_SCENE_BYTES, load_scene
+from glsl_fixedfunc.scene import MAX_OBJECTS, Camera, LightModel, Object, Output, Primitive, Scene
+
+ROOT = Path(__file__).resolve().parent.parent
+ERR = "glsl-fixedfunc: error: "
+SPHERE = '[[objects]]\nprimitive = { kind = "icosphere", subdivisions = 0 }\n'
+
+
+def _cli(tmp_path: Path, name: str, content: str | bytes, capsys) -> tuple[int, str, Path]:
+    path = tmp_path / name
+    if isinstance(content, str):
+        content = content.encode()
+    path.write_bytes(content)
+    code = main(["render", str(path), "-o", str(tmp_path / "out.png"), "--size", "8x8"])
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err[:500]  # one line
+    assert not (tmp_path / "out.png").exists()
+    return code, err.strip(), path
+
+
+def test_json_nested_400_deep(tmp_path, capsys):
+    code, err, path = _cli(
+        tmp_path, "deep.json", '{"objects": ' + "[" * 400 + "]" * 400 + "}", capsys
+    )
+    assert code == 2
+    assert err.startswith(f"{ERR}{path}: objects[0][0]")
+    assert err.endswith(": expected at most 32 levels of nested tables and lists")
+
+
+def test_toml_nested_500_deep(tmp_path, capsys):
+    code, err, path = _cli(tmp_path, "deep.toml", "x = " + "[" * 500 + "]" * 500 + "\n", capsys)
+    assert (code, err) == (2, f"{ERR}{path}: invalid TOML: nested more than 32 levels deep")
+
+
+def test_a_400_digit_integer(tmp_path, capsys):
+    text = "[[lights]]\nspot_exponent = " + "9" * 400 + "\n"
+    code, err, path = _cli(tmp_path, "big.toml", text, capsys)
+    assert (code, err) == (
+        2,
+        f"{ERR}{path}: lights[0].spot_exponent: expected a finite number, "
+        "got an integer of about 401 digits",
+    )
+
+
+def test_a_huge_string_value_is_cut_in_the_message(tmp_path, capsys):
+    text = SPHERE + 'shading = "' + "x" * 1_000_000 + '"\n'
+    code, err, path = _cli(tmp_path, "long.toml", text, capsys)
+    assert code == 2
+    assert err == (
+        f"{ERR}{path}: objects[0].shading: expected one of "
+        f'"flat", "gouraud", "phong", "auto", got {"x" * 56!r}... (1,000,000 characters)'
+    )
+
+
+def test_a_huge_unknown_key_is_cut_in_the_message(tmp_path, capsys):
+    code, err, path = _cli(tmp_path, "key.toml", '"' + "k" * 100_000 + '" = 1\n', capsys)
+    assert code == 2 and len(err) < 800
+    assert err.startswith(f"{ERR}{path}: kkkk") and err.endswith("... (100,000 characters)")
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
+def test_a_device_as_the_scene_file(device, capsys):
+    if not os.path.exists(device):
+        pytest.skip(f"no {device}")
+    assert main(["render", device, "-o", "/nonexistent/out.png"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"{ERR}{device}: cannot read the scene file: not a regular file"
+    )
+
+
+def test_a_fifo_as_the_scene_file_does_not_block(tmp_path):
+    fifo = tmp_path / "scene.toml"
+    os.mkfifo(fifo)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "glsl_fixedfunc",
+            "render",
+            str(fifo),
+            "-o",
+            str(tmp_path / "o.png"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,  # before the fix this blocked for ever
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == f"{ERR}{fifo}: cannot read the scene file: not a regular file"
+
+
+def test_a_scene_file_beyond_16_mib(tmp_path, capsys):
+    path = tmp_path / "huge.toml"
+    with open(path, "wb") as f:
+        f.truncate(MAX_SCENE_BYTES + 1)  # sparse: no disk used
+    assert main(["render", str(path), "-o", str(tmp_path / "o.png")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"{ERR}{path}: cannot read the scene file: 16,777,217 bytes; "
+        "scene files may have at most 16,777,216"
+    )
+
+
+@pytest.mark.parametrize("name", ["bom.toml", "bom.json"])
+def test_a_byte_order_mark_is_accepted(tmp_path, name):
+    text = (
+        SPHERE
+        if name.endswith(".toml")
+        else json.dumps({"objects": [{"primitive": {"kind": "box"}}]})
+    )
+    plain, bom = tmp_path / f"plain-{name}", tmp_path / name
+    plain.write_text(text, encoding="utf-8")
+    bom.write_bytes(b"\xef\xbb\xbf" + text.encode())
+    assert load_scene(bom) == load_scene(plain)
+
+
+def test_too_many_lights_are_refused_before_any_is_built(tmp_path, capsys):
+    text = json.dumps({"lights": [{}] * 100_000})
+    code, err, path = _cli(tmp_path, "lights.json", text, capsys)
+    assert (code, err) == (
+        2,
+        f"{ERR}{path}: lights: expected at most 8 lights (GL_MAX_LIGHTS), got 100000",
+    )
+
+
+def test_too_many_objects_are_refused(tmp_path, capsys):
+    text = json.dumps({"objects": [{}] * (MAX_OBJECTS + 1)})
+    code, err, path = _cli(tmp_path, "objects.json", text, capsys)
+    assert (code, err) == (2, f"{ERR}{path}: objects: expected at most 10,000 objects, got 10001")
+    sphere = Object(primitive=Primitive.make("icosphere", subdivisions=0))
+    with pytest.raises(SceneError, match=r"^objects: expected at most 10,000 objects, got 10001$"):
+        Scene(objects=(sphere,) * (MAX_OBJECTS + 1))
+
+
+@pytest.mark.parametrize(
+    "text,key",
+    [
+        ("[camera]\nfar = 1e308\n" + SPHERE, "camera.far"),
+        (SPHERE + "matrix = [[1e308, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n",
+         "objects[0].matrix[0][0]"),
+        ("[[lights]]\ndiffuse = [1e39, 1, 1, 1]\n", "lights[0].diffuse[0]"),
+    ],
+)  # fmt: skip
+def test_values_beyond_float32_are_refused(tmp_path, capsys, text, key):
+    code, err, path = _cli(tmp_path, "f32.toml", text, capsys)
+    got = "1e+39" if "1e39" in text else "1e+308"
+    assert (code, err) == (
+        2,
+        f"{ERR}{path}: {key}: expected a number of magnitude at most "
+        f"3.4028235e+38 (float32), got {got}",
+    )
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"camera": "x"}, "camera: expected a Camera, got 'x'"),
+        ({"output": None}, "output: expected an Output, got None"),
+        ({"light_model": 1}, "light_model: expected a LightModel, got 1"),
+    ],
+)
+def test_scene_parts_of_the_wrong_type_are_refused_at_once(kwargs, message):
+    with pytest.raises(SceneError) as info:
+        Scene(**kwargs)
+    assert str(info.value) == message
+    # and the right types are accepted
+    Scene(camera=Camera(), output=Output(), light_model=LightModel())

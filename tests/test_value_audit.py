@@ -171,6 +171,23 @@ ROWS = [
         [[1.5, 0.0, 0.0, 0.0], [0.0, -0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
         {"objects[0].normalize": "none"},
     ),
+    Row(
+        "camera.view",
+        "glLoadMatrix (the viewing part of the modelview)",
+        "any finite",
+        [[0.8, 0.0, 0.0, 0.1], [0.0, 0.8, 0.0, 0.0], [0.0, 0.0, 0.8, -2.6], [0.0, 0.0, 0.0, 1.0]],
+    ),
+    Row(
+        "camera.projection_matrix",
+        "glLoadMatrix (GL_PROJECTION)",
+        "any finite",
+        [
+            [2.0, 0.0, 0.2, 0.0],
+            [0.0, 2.2, 0.0, 0.0],
+            [0.0, 0.0, -1.02, -0.202],
+            [0.0, 0.0, -1.0, 0.0],
+        ],
+    ),
     # ------------------------------------------------------- GL errors
     Row(
         "materials.m.shininess",
@@ -320,6 +337,14 @@ ROWS = [
         [0.0, 0.0, 3.0],
         message="audit.toml: camera.target: expected a point other than eye, got [0.0, 0.0, 3.0]",
         gl_probe=lambda: GL.glLoadMatrixf(np.full(16, np.nan, np.float32)),
+    ),
+    Row(
+        "camera.view",
+        "glLoadMatrix, a singular matrix",
+        "refused here",
+        [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, -3.0], [0.0, 0.0, 0.0, 1.0]],
+        message="audit.toml: camera.view: expected an invertible 4x4 matrix (it is singular)",
+        gl_probe=lambda: GL.glLoadMatrixf(np.diag([1.0, 1.0, 0.0, 1.0]).astype(np.float32)),
     ),
     Row(
         "output.samples",

@@ -202,13 +202,43 @@ def _stat(path: str) -> os.stat_result:
 def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
     import trimesh
 
+    if path.lower().endswith(".stl"):
+        _check_binary_stl(path, size)
     try:
         m = trimesh.load(path, force="mesh", process=False)
+    except ImportError:  # trimesh guessing the text encoding of what is no text
+        kind = os.path.splitext(path)[1].lstrip(".").upper() or "mesh"
+        raise MeshError(
+            "mesh", "a mesh file trimesh can read", path, detail=f"not a valid {kind} file"
+        ) from None
     except Exception as e:  # trimesh raises many kinds of errors for bad files
         raise MeshError(
             "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
         ) from None
     return triangles_from_trimesh(m, path, path)
+
+
+def _check_binary_stl(path: str, size: int) -> None:
+    """A binary STL is an 80-byte header, a triangle count n and n records of 50
+    bytes; one shorter than its count says is truncated. (A file that starts with
+    ``solid`` is taken for ASCII STL unless its size fits the binary layout.)"""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(84)
+    except OSError:
+        return  # reported by the load
+    if len(head) < 84 or head[:5].lower() == b"solid":
+        return
+    count = int.from_bytes(head[80:84], "little")
+    needed = 84 + 50 * count
+    if size < needed:
+        raise MeshError(
+            "mesh",
+            "a valid STL file",
+            path,
+            detail=f"a truncated binary STL: its header counts {count:,} triangles "
+            f"({needed:,} bytes), the file has {size:,} bytes",
+        )
 
 
 def triangles_from_trimesh(m: object, what: str | None, path: str | None = None) -> Triangles:

@@ -24,6 +24,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -329,26 +330,35 @@ class Renderer:
         t = self._targets.get(key)
         if t is not None:
             return t
+        made: list = []  # everything created so far, released if a step fails
+
+        def keep(obj: Any) -> Any:
+            made.append(obj)
+            return obj
+
         ctx = self.ctx
         size = (width, height)
-        if samples > 0:
-            fbo = ctx.framebuffer(
-                color_attachments=[ctx.renderbuffer(size, 4, samples=samples, dtype=dtype)],
-                depth_attachment=ctx.depth_renderbuffer(size, samples=samples),
-            )
-            resolve = ctx.framebuffer(
-                color_attachments=[ctx.renderbuffer(size, 4, dtype=dtype)],
-                depth_attachment=ctx.depth_texture(size),
-            )
-        else:
-            fbo = ctx.framebuffer(
-                color_attachments=[ctx.renderbuffer(size, 4, dtype=dtype)],
-                depth_attachment=ctx.depth_texture(size),
-            )
+        try:
+            color = keep(ctx.renderbuffer(size, 4, samples=samples, dtype=dtype))
+            if samples > 0:
+                depth = keep(ctx.depth_renderbuffer(size, samples=samples))
+            else:
+                depth = keep(ctx.depth_texture(size))
+            fbo = keep(ctx.framebuffer(color_attachments=[color], depth_attachment=depth))
             resolve = None
-        t = _Target(fbo, resolve, (*fbo.color_attachments, fbo.depth_attachment))
-        if resolve is not None:
-            t.attachments += (*resolve.color_attachments, resolve.depth_attachment)
+            if samples > 0:
+                rcolor = keep(ctx.renderbuffer(size, 4, dtype=dtype))
+                rdepth = keep(ctx.depth_texture(size))
+                resolve = keep(ctx.framebuffer(color_attachments=[rcolor], depth_attachment=rdepth))
+        except (moderngl.Error, MemoryError) as e:
+            for obj in reversed(made):
+                obj.release()
+            mib = width * height * (4 if dtype == "f1" else 16) * max(samples, 1) / 2**20
+            raise RenderError(
+                f"cannot make a {width}x{height} framebuffer ({samples} samples, "
+                f"{mib:,.0f} MiB of color): {e or type(e).__name__}; out of memory?"
+            ) from None
+        t = _Target(fbo, resolve, tuple(o for o in made if o is not fbo and o is not resolve))
         self._targets.put(key, t)
         return t
 
@@ -462,8 +472,11 @@ class Renderer:
             ctx.copy_framebuffer(target.resolve, fbo)
             read_from = target.resolve
         # fresh arrays each frame: the Image owns them, nothing is copied again
-        color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
-        depth = np.empty((height, width), dtype=np.float32)
+        try:
+            color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
+            depth = np.empty((height, width), dtype=np.float32)
+        except MemoryError:
+            raise RenderError(f"out of memory for a {width}x{height} image") from None
         read_from.read_into(color, components=4, dtype=dtype)
         read_from.read_into(depth, components=1, attachment=-1, dtype="f4")
         return color[::-1], depth[::-1]

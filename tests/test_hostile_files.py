@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -181,3 +182,51 @@ def test_scene_parts_of_the_wrong_type_are_refused_at_once(kwargs, message):
     assert str(info.value) == message
     # and the right types are accepted
     Scene(camera=Camera(), output=Output(), light_model=LightModel())
+
+
+def _binary_stl(count: int, records: int) -> bytes:
+    record = struct.pack("<12fH", 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0)
+    return b"binary".ljust(80, b"\0") + struct.pack("<I", count) + record * records
+
+
+@pytest.mark.parametrize(
+    "data,detail",
+    [
+        (
+            _binary_stl(10, 2),
+            "a truncated binary STL: its header counts 10 triangles (584 bytes), "
+            "the file has 184 bytes",
+        ),
+        (b"solid " + _binary_stl(10, 2)[6:], "not a valid STL file"),
+    ],
+)
+def test_a_truncated_binary_stl(tmp_path, capsys, data, detail):
+    (tmp_path / "part.stl").write_bytes(data)
+    text = '[[objects]]\nmesh = "part.stl"\n'
+    code, err, path = _cli(tmp_path, "stl.toml", text, capsys)
+    expected = "a valid STL file" if "truncated" in detail else "a mesh file trimesh can read"
+    assert (code, err) == (
+        2,
+        f"{ERR}{path}: objects[0].mesh: expected {expected}, got '{tmp_path / 'part.stl'}' "
+        f"({detail})",
+    )
+
+
+TOLERANCE = "argument --tolerance: expected an integer in [0, 255] (LSB), got "
+SHARE = "argument --max-share: expected a fraction of the pixels in [0, 1], got "
+
+
+@pytest.mark.parametrize(
+    "option,message",
+    [
+        (["--tolerance", "-1"], f"{TOLERANCE}'-1'"),
+        (["--max-share", "nan"], f"{SHARE}'nan'"),
+        (["--max-share", "1.5"], f"{SHARE}'1.5'"),
+    ],
+)
+def test_bad_compare_options_exit_2(option, message, capsys):
+    scene = str(ROOT / "scenes" / "gold_sphere.toml")
+    with pytest.raises(SystemExit) as info:
+        main(["compare", scene, "--against", "reference", "--size", "8x8", *option])
+    assert info.value.code == 2
+    assert capsys.readouterr().err.strip().endswith(f"glsl-fixedfunc compare: error: {message}")

@@ -264,14 +264,42 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
         "--out", metavar="DIR", help="write ours.png, reference.png, diff.png, report.html"
     )
     p.add_argument("--json", action="store_true", help="print the figures as one JSON object")
-    p.add_argument("--tolerance", type=int, default=1, metavar="LSB")
-    p.add_argument("--max-share", type=float, default=0.005, metavar="FRACTION")
+    p.add_argument("--tolerance", type=_tolerance_arg, default=1, metavar="LSB")
+    p.add_argument("--max-share", type=_share_arg, default=0.005, metavar="FRACTION")
     p.add_argument("--size", type=_size_arg, help="override output.size, as WIDTHxHEIGHT")
     p.add_argument("--shading", choices=("flat", "gouraud", "phong"))
     p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_compare)
+
+
+def _tolerance_arg(text: str) -> int:
+    """--tolerance: an integer number of LSB in [0, 255]."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= 255:
+        raise argparse.ArgumentTypeError(f"expected an integer in [0, 255] (LSB), got {text!r}")
+    return value
+
+
+def _share_arg(text: str) -> float:
+    """--max-share: a fraction of the pixels, a number in [0, 1]."""
+    import argparse
+
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not 0.0 <= value <= 1.0:  # NaN fails too
+        raise argparse.ArgumentTypeError(
+            f"expected a fraction of the pixels in [0, 1], got {text!r}"
+        )
+    return value
 
 
 def _size_arg(text: str) -> tuple[int, int]:

@@ -1,6 +1,8 @@
 """Fuzzing, bounded in time: random scene files into the loader give a valid
 scene or a SceneError (never another exception); random valid scenes render
-without exceptions and without NaN or Inf in the float target."""
+without exceptions and without NaN or Inf in the float target. Hostile input
+(integers beyond int64 and float64, nesting 700 deep, strings of thousands of
+characters, keys in any script) gives a scene or a one-line SceneError."""
 
 from __future__ import annotations
 
@@ -192,3 +194,121 @@ def test_valid_scenes_render_without_nan(data, renderer):
     assert np.isfinite(image.depth).all()
     assert ((0.0 <= image.float_color) & (image.float_color <= 1.0)).all()
     assert not math.isnan(float(image.depth.min()))
+
+
+# ---------------------------------------------------------------- hostile input
+
+HOSTILE = settings(
+    max_examples=80,
+    derandomize=True,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+
+# beyond int64 and float64, strings far longer than any value, keys in any script
+huge_ints = st.integers(min_value=-(10**450), max_value=10**450)
+long_strings = st.text(min_size=100, max_size=5_000)
+unicode_keys = st.text(st.characters(codec="utf-8"), max_size=30)
+hostile_scalars = st.one_of(
+    scalars,
+    huge_ints,
+    long_strings,
+    st.sampled_from([1e308, -1e308, 3.5e38, -3.5e38, 2**64, -(2**63) - 1, 5e-324]),
+)
+hostile_values = st.recursive(
+    hostile_scalars,
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=5),
+        st.dictionaries(
+            st.one_of(st.sampled_from(KEYS + OBJECT_KEYS), unicode_keys), inner, max_size=4
+        ),
+    ),
+    max_leaves=16,
+)
+hostile_scenes = st.fixed_dictionaries(
+    {},
+    optional={
+        **{k: hostile_values for k in KEYS},
+        "objects": st.lists(
+            st.dictionaries(
+                st.one_of(st.sampled_from(OBJECT_KEYS), unicode_keys), hostile_values, max_size=5
+            ),
+            max_size=3,
+        ),
+    },
+)
+
+
+def _one_line(e: SceneError, source: str) -> None:
+    text = str(e)
+    assert text.startswith(f"{source}: ")
+    assert "\n" not in text and len(text) < 2_000, text[:300]
+
+
+@HOSTILE
+@given(data=hostile_scenes)
+def test_hostile_values_give_a_scene_or_a_one_line_scene_error(data):
+    try:
+        scene = parse_scene(data, source="fuzz.toml")
+    except SceneError as e:
+        _one_line(e, "fuzz.toml")
+        return
+    assert isinstance(scene, Scene)
+
+
+@HOSTILE
+@given(data=hostile_scenes)
+def test_hostile_json_files(data, tmp_path_factory):
+    path = tmp_path_factory.mktemp("fuzz") / "scene.json"
+    path.write_text(json.dumps(data, allow_nan=True), encoding="utf-8")
+    try:
+        load_scene(path)
+    except SceneError as e:
+        _one_line(e, str(path))
+
+
+@st.composite
+def deep_nesting(draw):
+    """A list or table nested up to 700 deep, at a key where any value may go."""
+    depth = draw(st.integers(1, 700))
+    where = draw(st.sampled_from(["x", "objects", "lights", "camera", "materials"]))
+    opener, closer = draw(st.sampled_from([("[", "]"), ("{", "}")]))
+    return where, depth, opener, closer
+
+
+@HOSTILE
+@given(spec=deep_nesting(), fmt=st.sampled_from(["json", "toml"]))
+def test_deep_nesting_in_files(spec, fmt, tmp_path_factory):
+    where, depth, opener, closer = spec
+    path = tmp_path_factory.mktemp("fuzz") / f"scene.{fmt}"
+    if fmt == "json":
+        inner = '{"a": ' * depth + "1" + "}" * depth if opener == "{" else "[" * depth + "]" * depth
+        path.write_text(f'{{"{where}": {inner}}}', encoding="utf-8")
+    else:
+        inner = (
+            "{ a = " * depth + "1" + " }" * depth if opener == "{" else "[" * depth + "]" * depth
+        )
+        path.write_text(f"{where} = {inner}\n", encoding="utf-8")
+    try:
+        load_scene(path)
+    except SceneError as e:
+        _one_line(e, str(path))
+
+
+NUMBER_KEYS = [
+    ("camera", "far"), ("camera", "near"), ("camera", "fovy"), ("output", "samples"),
+    ("fog", "density"), ("fog", "start"), ("light_model", "ambient"),
+]  # fmt: skip
+
+
+@HOSTILE
+@given(key=st.sampled_from(NUMBER_KEYS), n=huge_ints, as_list=st.booleans())
+def test_huge_integers_in_toml(key, n, as_list, tmp_path_factory):
+    section, name = key
+    value = f"[{n}, 0, 0, 1]" if as_list or name == "ambient" else str(n)
+    path = tmp_path_factory.mktemp("fuzz") / "scene.toml"
+    path.write_text(f"[{section}]\n{name} = {value}\n", encoding="utf-8")
+    try:
+        load_scene(path)
+    except SceneError as e:
+        _one_line(e, str(path))

@@ -36,7 +36,7 @@ from .fixed_function import compile_program
 from .geometry import VertexArrays
 from .image import Image
 from .lru import LRU
-from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, ObjectPlan, mesh_attributes, plan_scene, vertex_data
+from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
 from .scene import Scene
 from .shader_key import ShaderKey
 
@@ -64,28 +64,6 @@ class _Target:
             self.resolve.release()
         for a in self.attachments:
             a.release()
-
-
-@dataclass(frozen=True, eq=False)
-class _Plan:
-    """A :class:`~glsl_fixedfunc.plan.ScenePlan`'s blocks and objects, without the
-    scene itself (the plans are kept per scene)."""
-
-    frame: dict[str, bytes]
-    objects: tuple[ObjectPlan, ...]
-    files: tuple[tuple[str, int, int], ...]  # mesh files as they were: path, mtime, size
-
-
-def _mesh_files(scene: Scene) -> tuple[tuple[str, int, int], ...]:
-    out = []
-    for obj in scene.objects:
-        if isinstance(obj.mesh, str):
-            try:
-                st = os.stat(obj.mesh)
-                out.append((obj.mesh, st.st_mtime_ns, st.st_size))
-            except OSError:
-                out.append((obj.mesh, -1, -1))
-    return tuple(out)
 
 
 @dataclass
@@ -157,8 +135,8 @@ class Renderer:
             MAX_TARGETS, lambda _, t: t.release()
         )
         self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
-        # weak keys: a plan (and the meshes it draws) lives only as long as its scene
-        self._plans: LRU[Scene, _Plan] = LRU(MAX_PLANS, weak_keys=True)
+        # plans by scene identity, holding scenes weakly (glsl_fixedfunc/plan.py)
+        self._planner = Planner(self.uber, max_plans=MAX_PLANS)
         self._contents: dict[int, bytes] = {}
         self._dead_meshes: list[int] = []
         token = self._gl.activate()
@@ -188,7 +166,7 @@ class Renderer:
         """How many entries each cache holds now."""
         return {
             "targets": len(self._targets),
-            "plans": len(self._plans),
+            "plans": len(self._planner),
             "meshes": len(self._meshes),
             "programs": len(self._programs),
         }
@@ -249,7 +227,7 @@ class Renderer:
         self._closed = True
         if self._finalizer is not None:
             self._finalizer.detach()
-        self._plans.clear()
+        self._planner.clear()
         if os.getpid() != self._pid:
             return
         token = self._gl.activate() if self._gl.binding is not None else None
@@ -413,18 +391,6 @@ class Renderer:
             )
         return self._object_ubos[i]
 
-    def _plan(self, scene: Scene) -> _Plan:
-        """Everything the CPU prepares for a scene: variant keys, meshes and the
-        bytes of every uniform block. Kept per scene (scenes are frozen and
-        hashable), so rendering the same scene again only draws."""
-        plan = self._plans.get(scene)
-        if plan is not None and plan.files == _mesh_files(scene):
-            return plan
-        full = plan_scene(scene, uber=self.uber)  # glsl_fixedfunc/plan.py
-        plan = _Plan(full.frame, full.objects, _mesh_files(full.scene))
-        self._plans.put(scene, plan)
-        return plan
-
     def _write(self, buf: moderngl.Buffer, data: bytes) -> None:
         """Upload ``data`` unless the buffer already holds exactly it."""
         if self._contents.get(buf.glo) != data:
@@ -435,7 +401,7 @@ class Renderer:
         ctx = self.ctx
         width, height = scene.output.size
         target = self._target(width, height, scene.output.samples, dtype)
-        plan = self._plan(scene)
+        plan = self._planner.plan(scene)
 
         for name, data in plan.frame.items():
             buf = self._frame_ubos[name]

@@ -286,6 +286,8 @@ class Light:
 
     def for_index(self, index: int) -> Light:
         """This light with unset colors filled in with OpenGL's defaults for GL_LIGHT<index>."""
+        if self.diffuse is not None and self.specular is not None:
+            return self  # nothing to fill in (a Scene rebuilt from another's lights)
         default = WHITE if index == 0 else BLACK
         return replace(
             self,

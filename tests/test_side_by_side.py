@@ -94,7 +94,7 @@ def test_meshes_collected_while_another_renderer_is_current(renderer):
     with Renderer() as first, Renderer() as second:
         assert np.array_equal(first.render(scene).color, want)
         assert _same(_images(second), others)  # the second's context is current
-        first._plans.clear()
+        first._planner.clear()
         geometry.primitive_triangles.cache_clear()
         geometry._mesh_cache.clear()
         gc.collect()

@@ -30,7 +30,7 @@ from __future__ import annotations
 import os
 import weakref
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -222,9 +222,12 @@ class Planner:
         again and its meshes are unchanged (:func:`mesh_files`)."""
         hit = self._plans.get(scene)
         if hit is not None and hit[0] == mesh_files(scene.objects):
-            return hit[1]
+            kept = hit[1]
+            return kept if kept.scene is not None else replace(kept, scene=scene)
         plan = self._build(resolve_auto(scene))
-        self._plans.put(scene, (mesh_files(scene.objects), plan))
+        # the cache holds its scene weakly: the kept plan does not refer to it
+        kept = replace(plan, scene=None) if plan.scene is scene else plan
+        self._plans.put(scene, (mesh_files(scene.objects), kept))
         return plan
 
     # ------------------------------------------------------------- internals

@@ -70,7 +70,8 @@ def test_what_did_not_change_is_reused():
     planner = Planner()
     base = _scene()
     first = planner.plan(base)
-    assert planner.plan(base) is first  # the same scene: the same plan
+    again = planner.plan(base)  # the same scene: the same blocks and objects
+    assert again.frame is first.frame and again.objects is first.objects
     moved = _changes(base)["camera"]
     plan = planner.plan(moved)
     assert plan is not first

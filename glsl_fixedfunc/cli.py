@@ -17,7 +17,9 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import replace
 
-from .errors import ContextError, FixedFuncError, RenderError
+from . import __version__
+from .errors import ContextError, FixedFuncError, OutputError, RenderError
+from .image import DEPTH_KINDS
 
 EXIT_OK = 0
 EXIT_TOLERANCE = 1
@@ -38,6 +40,30 @@ def _size(text: str) -> tuple[int, int]:
     return size
 
 
+def _frames(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a number of frames >= 1, got {text!r}")
+    return n
+
+
+def _vector3(text: str) -> tuple[float, float, float]:
+    try:
+        x, y, z = (float(t) for t in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y,Z (e.g. 0,1,0), got {text!r}") from None
+    if not any((x, y, z)):
+        raise argparse.ArgumentTypeError(f"expected a non-zero axis, got {text!r}")
+    return (x, y, z)
+
+
+BACKENDS = ("egl", "osmesa")
+BACKEND_HELP = "egl (default): a GPU or llvmpipe; osmesa: Mesa's software context"
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # exit 2 with one line, as for other bad input
         self.print_usage(sys.stderr)
@@ -51,11 +77,20 @@ def build_parser() -> argparse.ArgumentParser:
         description="Render scenes with OpenGL's fixed-function lighting reproduced in GLSL.",
     )
     p.add_argument("--debug", action="store_true", help="show tracebacks on errors")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = p.add_subparsers(
+        dest="command", required=True, parser_class=_Parser, help="what to do (each has --help)"
+    )
 
-    r = sub.add_parser("render", help="render a scene file to a PNG")
+    r = sub.add_parser("render", help="render a scene file to an image (or a turntable)")
     r.add_argument("scene", help="scene file (.toml or .json)")
-    r.add_argument("-o", "--output", required=True, help="PNG file to write")
+    r.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="image file to write, in the format its suffix names (.png, .jpg, ...); with "
+        "--orbit an animated .gif or a numbered pattern such as frames/%%03d.png",
+    )
     r.add_argument("--size", type=_size, help="override output.size, as WIDTHxHEIGHT")
     r.add_argument(
         "--shading",
@@ -68,17 +103,44 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="LSB",
         help='the error "auto" shading may make against the exact surface (default 2)',
     )
-    r.add_argument("--depth", metavar="OUT.npy", help="also write the float32 depth buffer")
+    r.add_argument("--depth", metavar="OUT.npy", help="also write the float32 depth (.npy)")
+    r.add_argument(
+        "--depth-kind",
+        choices=DEPTH_KINDS,
+        default="window",
+        help="what --depth holds: window depth in [0, 1] (default) or eye: the distance "
+        "along the view axis in scene units, 0 where nothing was drawn",
+    )
     r.add_argument(
         "--float", dest="float_out", metavar="OUT.npy", help="also write RGBA float32 color"
     )
-    r.add_argument("--backend", choices=("egl", "osmesa"), default="egl")
+    r.add_argument(
+        "--orbit",
+        type=_frames,
+        metavar="FRAMES",
+        help="render FRAMES views with the camera turned about --orbit-axis through its "
+        "target, a full turn in all",
+    )
+    r.add_argument(
+        "--orbit-axis",
+        type=_vector3,
+        default=(0.0, 1.0, 0.0),
+        metavar="X,Y,Z",
+        help="the axis --orbit turns about (default 0,1,0)",
+    )
+    r.add_argument(
+        "--fps",
+        type=float,
+        default=12.0,
+        help="frames per second of an animated GIF (default 12)",
+    )
+    r.add_argument("--backend", choices=BACKENDS, default="egl", help=BACKEND_HELP)
     r.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
 
     i = sub.add_parser("info", help="print the OpenGL backend, renderer and version")
-    i.add_argument("--backend", choices=("egl", "osmesa"), default="egl")
+    i.add_argument("--backend", choices=BACKENDS, default="egl", help=BACKEND_HELP)
     i.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
@@ -105,7 +167,7 @@ def _add_optional_commands(sub: argparse._SubParsersAction) -> None:
 
 def cmd_render(args: argparse.Namespace) -> int:
     from .loader import load_scene
-    from .output import check_outputs, npy_writer, png_writer, write_all
+    from .output import check_outputs, image_format, image_writer, npy_writer, write_all
     from .renderer import Renderer
 
     scene = load_scene(args.scene)
@@ -115,16 +177,63 @@ def cmd_render(args: argparse.Namespace) -> int:
         scene = scene.with_shading(args.shading)
     if args.error_budget is not None:
         scene = replace(scene, error_budget=args.error_budget)
+    if args.orbit is not None:
+        return _render_orbit(args, scene)
+    image_format(args.output)
     paths = [args.output] + [p for p in (args.depth, args.float_out) if p]
     check_outputs(paths)  # before any work: writable, regular, no path twice
     with Renderer(args.backend) as r:
         image = r.render(scene, float_color=bool(args.float_out))
-    outputs = [(args.output, png_writer(image.color))]
+    outputs = [(args.output, image_writer(args.output, image.color))]
     if args.depth:
-        outputs.append((args.depth, npy_writer(image.depth)))
+        outputs.append((args.depth, npy_writer(image.depth_of(args.depth_kind))))
     if args.float_out:
         outputs.append((args.float_out, npy_writer(image.float_color)))
     write_all(outputs)  # all written first, then all renamed
+    return EXIT_OK
+
+
+def _render_orbit(args: argparse.Namespace, scene: object) -> int:
+    """``render --orbit N``: an animated GIF, or numbered files from a %-pattern; all
+    frames are rendered before anything is written."""
+    from pathlib import Path
+
+    from .camera import orbit
+    from .output import check_outputs, image_format, image_writer, make_folder, save_gif
+    from .output import write_all
+    from .renderer import Renderer
+
+    out = args.output
+    if args.depth or args.float_out:
+        raise OutputError("--depth and --float write one frame: they do not go with --orbit")
+    if args.fps <= 0:
+        raise OutputError(f"--fps: expected a number > 0, got {args.fps}")
+    names: list[str] = []
+    if "%" in out:
+        try:
+            names = [out % k for k in range(args.orbit)]
+        except (TypeError, ValueError):
+            raise OutputError(
+                f"{out}: expected one number pattern such as frames/%03d.png"
+            ) from None
+        if len(set(names)) != len(names):
+            raise OutputError(f"{out}: expected a pattern that numbers the frames (%03d)")
+        image_format(names[0])
+        make_folder(Path(names[0]).parent if str(Path(names[0]).parent) else ".")
+        check_outputs(names)
+    elif image_format(out) == "GIF":
+        check_outputs([out])
+    else:
+        raise OutputError(
+            f"{out}: with --orbit, expected an animated .gif or a numbered pattern such as "
+            "frames/%03d.png"
+        )
+    with Renderer(args.backend) as r:
+        frames = [r.render(view).color for view in orbit(scene, args.orbit, args.orbit_axis)]  # type: ignore[arg-type]
+    if names:
+        write_all([(n, image_writer(n, c)) for n, c in zip(names, frames, strict=True)])
+    else:
+        save_gif(out, frames, 1000.0 / args.fps)
     return EXIT_OK
 
 

@@ -282,22 +282,45 @@ def image_format(path: str | os.PathLike) -> str:
     return fmt
 
 
-def save_image(path: str | os.PathLike, rgba: np.ndarray) -> None:
-    """An (H, W, 4) uint8 array in the format the suffix names (:func:`image_format`),
-    row 0 at the top: with alpha for PNG, WebP and TIFF, RGB for the others (JPEG at
-    quality 95 without chroma subsampling, WebP lossless)."""
+def image_writer(path: str | os.PathLike, rgba: np.ndarray) -> Writer:
+    """A writer of an (H, W, 4) uint8 array in the format the suffix of ``path`` names
+    (:func:`image_format`), row 0 at the top: with alpha for PNG, WebP and TIFF, RGB
+    for the others (JPEG at quality 95 without chroma subsampling, WebP lossless)."""
     from PIL import Image as PILImage
 
     fmt = image_format(path)
     if fmt == "PNG":
-        save_png(path, rgba)
-        return
+        return png_writer(rgba)
     arr = np.ascontiguousarray(rgba)
     img = PILImage.fromarray(arr, "RGBA" if arr.shape[2] == 4 else "RGB")
     if fmt not in _WITH_ALPHA:
         img = img.convert("RGB")
     options = {"JPEG": {"quality": 95, "subsampling": 0}, "WEBP": {"lossless": True}}.get(fmt, {})
-    write_atomic(path, lambda f: img.save(f, format=fmt, **options))
+    return lambda f: img.save(f, format=fmt, **options)
+
+
+def save_image(path: str | os.PathLike, rgba: np.ndarray) -> None:
+    """:func:`image_writer`'s file, written atomically."""
+    write_atomic(path, image_writer(path, rgba))
+
+
+def save_gif(path: str | os.PathLike, frames: list[np.ndarray], duration_ms: float) -> None:
+    """(H, W, 4) uint8 frames as an animated GIF that loops, written atomically (alpha
+    dropped; Pillow picks each frame's palette)."""
+    from PIL import Image as PILImage
+
+    images = [PILImage.fromarray(np.ascontiguousarray(f[..., :3]), "RGB") for f in frames]
+    write_atomic(
+        path,
+        lambda f: images[0].save(
+            f,
+            format="GIF",
+            save_all=True,
+            append_images=images[1:],
+            duration=max(int(round(duration_ms)), 10),
+            loop=0,
+        ),
+    )
 
 
 def save_npy(path: str | os.PathLike, array: np.ndarray) -> None:

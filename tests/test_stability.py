@@ -325,12 +325,16 @@ def test_cli_quick_writes_report_and_charts(tmp_path, capsys):
         assert section in report
     assert report["checks"] and all(report["checks"].values()), report["checks"]
     assert (out / "lost_highlights.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    text = capsys.readouterr().out
-    assert "lost highlight" in text and "numerical edges: ok" in text
+    printed = capsys.readouterr()
+    assert "lost highlight" in printed.out and "numerical edges: ok" in printed.out
+    # progress on stderr: each measurement as it starts, with the time so far
+    lines = printed.err.splitlines()
+    assert lines[0].startswith("[0/5]") and lines[0].endswith("lost_highlights ...")
+    assert lines[-1].startswith("[5/5]") and lines[-1].endswith("done") and len(lines) == 6
 
 
 def test_cli_exit_status_1_when_an_edge_case_fails(monkeypatch, tmp_path, capsys):
     fake = {"numerical_edges": {"ok": False, "size": 8, "cases": {}}, "checks": {}}
-    monkeypatch.setattr(stability, "run", lambda out, quick: fake)
+    monkeypatch.setattr(stability, "run", lambda out, quick, progress: fake)
     assert main(["stability", "--out", str(tmp_path)]) == 1
     assert "FAILED" in capsys.readouterr().out

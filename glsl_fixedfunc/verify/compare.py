@@ -259,15 +259,37 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
 
     p = sub.add_parser("compare", help="compare our render of a scene with a reference")
     p.add_argument("scene", help="scene file (.toml or .json)")
-    p.add_argument("--against", choices=AGAINST, default="legacy")
+    p.add_argument(
+        "--against",
+        choices=AGAINST,
+        default="legacy",
+        help="legacy: Mesa's fixed-function pipeline; reference: the float64 rasterizer; "
+        "analytic: the ray-cast exact surface (default legacy)",
+    )
     p.add_argument(
         "--out", metavar="DIR", help="write ours.png, reference.png, diff.png, report.html"
     )
     p.add_argument("--json", action="store_true", help="print the figures as one JSON object")
-    p.add_argument("--tolerance", type=_tolerance_arg, default=1, metavar="LSB")
-    p.add_argument("--max-share", type=_share_arg, default=0.005, metavar="FRACTION")
+    p.add_argument(
+        "--tolerance",
+        type=_tolerance_arg,
+        default=1,
+        metavar="LSB",
+        help="per-pixel difference (8-bit steps) a pixel may have and still agree (default 1)",
+    )
+    p.add_argument(
+        "--max-share",
+        type=_share_arg,
+        default=0.005,
+        metavar="FRACTION",
+        help="share of pixels that may differ by more than --tolerance (and a fifth of it "
+        "by more than --tolerance + 1) for the comparison to pass; exit 1 otherwise "
+        "(default 0.005)",
+    )
     p.add_argument("--size", type=_size_arg, help="override output.size, as WIDTHxHEIGHT")
-    p.add_argument("--shading", choices=("flat", "gouraud", "phong"))
+    p.add_argument(
+        "--shading", choices=("flat", "gouraud", "phong"), help="shading for every object"
+    )
     p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )

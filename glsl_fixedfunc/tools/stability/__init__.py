@@ -37,6 +37,7 @@ import argparse
 import json
 import math
 import os
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -227,10 +228,17 @@ def run(
     timings: dict[str, float] = {}
     start = time.perf_counter()
 
+    names = ("lost_highlights", "temporal", "normals", "numerical_edges", "continuity")
+
     def step(name: str, fn: Callable[[], dict[str, Any]]) -> None:
         t0 = time.perf_counter()
         if progress:
-            print(f"  {name} ...", flush=True)
+            done = names.index(name)
+            print(
+                f"[{done}/{len(names)}] {t0 - start:6.1f} s  {name} ...",
+                file=sys.stderr,
+                flush=True,
+            )
         report[name] = fn()
         timings[name] = round(time.perf_counter() - t0, 3)
 
@@ -282,6 +290,9 @@ def run(
             if oracle is not None:
                 oracle.close()
         info = renderer.info
+    if progress:
+        elapsed = time.perf_counter() - start
+        print(f"[{len(names)}/{len(names)}] {elapsed:6.1f} s  done", file=sys.stderr, flush=True)
     report["checks"] = checks(report)
     report["meta"] = {
         "quick": quick,
@@ -417,13 +428,19 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
     )
     p.add_argument("--quick", action="store_true", help="a small sweep (well under 20 seconds)")
     p.add_argument(
+        "--no-progress",
+        dest="progress",
+        action="store_false",
+        help="do not print each measurement as it starts, with the time taken so far",
+    )
+    p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_stability)
 
 
 def _cmd_stability(args: argparse.Namespace) -> int:
-    report = run(args.out, args.quick)
+    report = run(args.out, args.quick, progress=args.progress)
     print(summary_text(report))
     print(f"Wrote report.json, lost_highlights.png, temporal.png, normals.png in {args.out}")
     edges = report.get("numerical_edges", {})

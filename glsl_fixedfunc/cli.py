@@ -199,8 +199,7 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     from pathlib import Path
 
     from .camera import orbit
-    from .output import check_outputs, image_format, image_writer, make_folder, save_gif
-    from .output import write_all
+    from .output import check_outputs, image_format, image_writer, make_folder, save_gif, write_all
     from .renderer import Renderer
 
     out = args.output

@@ -7,9 +7,10 @@ what was current before where that is cheap:
 
 - an EGL context that this process did not make through this package (a
   moderngl context of the application, say) is restored as EGL reports it;
-- a context of this package (EGL or OSMesa) is restored through its Binding;
-- where nothing was current, the context just used stays current (binding it
-  again on the next call would cost a switch and gain nothing).
+- a context of this package is not switched back to: each makes itself
+  current when it is used, and switching back would double the switches
+  (about 0.15 ms each on llvmpipe) when Renderers alternate;
+- where nothing was current, the context just used stays current.
 
 Mesa's EGL and OSMesa share one GL dispatch, so an EGL context that EGL still
 reports as current may have been displaced by an OSMesa context; the binding
@@ -64,12 +65,6 @@ def egl_current() -> tuple[int | None, int | None, int | None, int | None]:
     )
 
 
-def _last() -> Binding | None:
-    ref = getattr(_tls, "last", None)
-    b = ref() if ref is not None else None
-    return b if b is not None and b.alive else None
-
-
 class Binding:
     """One context and how to make it current.
 
@@ -99,26 +94,27 @@ class Binding:
     def activate(self) -> object:
         """Make this context current; a token for :meth:`restore` (None where it
         already was)."""
-        last = _last()
-        if last is self and self._is_current():
+        ref = getattr(_tls, "last", None)
+        if ref is not None and ref() is self and self._is_current():
             return None
-        token = (egl_current(), last)
+        egl = egl_current()
         self.bind()
-        return token
+        return egl
 
     def restore(self, token: object) -> None:
-        """Put back what was current before the :meth:`activate` that gave ``token``."""
+        """Put back what was current before the :meth:`activate` that gave ``token``:
+        an EGL context made elsewhere in the process. A context of this package is
+        not switched back to (that would cost a second switch per operation; every
+        Binding makes its own context current when it is used)."""
         if token is None:
             return
-        egl, last = token  # type: ignore[misc]
-        if last is not None and last is not self and last.alive:
-            if last.backend == "osmesa" or last.handle == egl[3]:
-                last.bind()
-                return
-        ctx = egl[3]
+        dpy, draw, read, ctx = token  # type: ignore[misc]
         if ctx and ctx != self.handle and ctx not in _known and _egl_lib is not None:
-            # someone else's EGL context: put it back as EGL reported it
-            _egl_lib.eglMakeCurrent(egl[0], egl[1], egl[2], ctx)
+            if self.backend != "egl":
+                # OSMesa took the GL dispatch while EGL still reports ``ctx``:
+                # rebinding the current context would change nothing
+                _egl_lib.eglMakeCurrent(dpy, None, None, None)
+            _egl_lib.eglMakeCurrent(dpy, draw, read, ctx)
             _tls.last = None
 
     def retire(self) -> None:

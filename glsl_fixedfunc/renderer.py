@@ -190,12 +190,15 @@ class Renderer:
         with :func:`~glsl_fixedfunc.load_scene` first."""
         if not isinstance(scene, Scene):
             scene = _as_scene(scene)
-        with self._current():
+        token = self._enter()  # not the context manager: this is the per-frame path
+        try:
             self._check_size(scene)
             color, depth = self._draw(scene, "f1")
             float_img = None
             if float_color:
                 float_img, _ = self._draw(scene, "f4")
+        finally:
+            self._gl.restore(token)
         return Image(color, depth, float_img, camera=scene.camera)
 
     def program(self, key: ShaderKey) -> moderngl.Program:
@@ -260,14 +263,24 @@ class Renderer:
     def _current(self) -> Iterator[None]:
         """This Renderer's context current for the duration (and what was current
         before put back afterwards)."""
-        self._check_open()
-        token = self._gl.activate()
+        token = self._enter()
         try:
-            if self._dead_meshes:
-                self._release_dead_meshes()
             yield
         finally:
             self._gl.restore(token)
+
+    def _enter(self) -> object:
+        """Check that this Renderer may be used here, make its context current and
+        release what the collector noted; the token for ``self._gl.restore``."""
+        self._check_open()
+        token = self._gl.activate()
+        if self._dead_meshes:
+            try:
+                self._release_dead_meshes()
+            except BaseException:
+                self._gl.restore(token)
+                raise
+        return token
 
     def _check_open(self) -> None:
         if self._closed:

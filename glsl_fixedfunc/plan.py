@@ -270,7 +270,7 @@ class Planner:
 
     def _projection(self, scene: Scene, width: int, height: int) -> np.ndarray:
         c = scene.camera
-        key = (c.projection, c.fovy, c.near, c.far, c.ortho, width, height)
+        key = (c.projection_matrix, c.projection, c.fovy, c.near, c.far, c.ortho, width, height)
         m = self._projections.get(key)
         if m is None:
             if len(self._projections) >= MAX_STATICS:

@@ -82,3 +82,13 @@ def test_what_did_not_change_is_reused():
     assert plan.objects[0].blocks["Transform"] != first.objects[0].blocks["Transform"]
     changed = planner.plan(_changes(base)["material"])
     assert changed.objects[0].blocks["Materials"] != first.objects[0].blocks["Materials"]
+
+
+def test_an_explicit_projection_matrix_is_not_confused_with_the_parameters():
+    planner = Planner()
+    base = replace(_scene(), camera=Camera())  # the default parameters
+    first = planner.plan(base).projection
+    m = ((2.0, 0, 0, 0), (0, 2.0, 0, 0), (0, 0, -1.0, -0.2), (0, 0, -1.0, 0))
+    explicit = replace(base, camera=Camera(projection_matrix=m))
+    assert np.array_equal(planner.plan(explicit).projection, np.array(m))
+    assert np.array_equal(planner.plan(base).projection, first)

@@ -209,3 +209,11 @@ def test_orbit_errors() -> None:
         next(orbit(lit_scene(Camera()), 3, (0, 0, 0)))
     with pytest.raises(SceneError, match=r"^frames: expected an integer >= 1"):
         next(orbit(lit_scene(Camera()), 0))
+
+
+def test_a_projection_matrix_is_not_taken_for_the_default_projection(renderer) -> None:
+    # the default camera first, then a matrix camera whose other fields are the defaults
+    renderer.render(lit_scene(Camera(eye=EYE)))
+    narrow = renderer.render(lit_scene(Camera(eye=EYE, fovy=30)))
+    given = Camera(eye=EYE, projection_matrix=perspective(30, 48 / 40, 0.1, 100))
+    np.testing.assert_array_equal(renderer.render(lit_scene(given)).color, narrow.color)

@@ -178,6 +178,10 @@ def check_color(key: str, v: Any) -> Color:
 
 
 def check_matrix(key: str, v: Any) -> Matrix4:
+    if isinstance(v, np.ndarray) and v.shape == (4, 4) and v.dtype.kind in "fiu":
+        a = v.astype(np.float64)  # the common case from numpy, checked at once
+        if np.isfinite(a).all():
+            return tuple(map(tuple, a.tolist()))  # type: ignore[return-value]
     given, v = v, _as_list(v)
     if (
         not isinstance(v, (list, tuple))

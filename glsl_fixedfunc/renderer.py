@@ -202,7 +202,9 @@ class Renderer:
         return Image(color, depth, float_img, camera=scene.camera)
 
     def program(self, key: ShaderKey) -> moderngl.Program:
-        """The compiled program for ``key``, compiled on first use."""
+        """The compiled program for ``key``, compiled on first use. It stays valid
+        while it is among the MAX_PROGRAMS most recently used (an evicted program is
+        released; asking again compiles it anew)."""
         with self._current():
             return self._program(key)
 

@@ -388,8 +388,9 @@ class Camera:
     ``view`` (row-major 4x4, world -> eye, GL's convention: the camera looks down
     -z with y up) replaces eye/target/up, as glLoadMatrix would; any invertible
     matrix. ``projection_matrix`` (row-major 4x4, eye -> clip) replaces
-    projection/fovy/ortho/near/far. Giving a matrix together with the values it
-    replaces is an error. :meth:`look_at`, :meth:`from_intrinsics` and
+    projection/fovy/ortho/near/far. Giving a matrix together with values other
+    than the defaults for the fields it replaces is an error (a scene file's
+    loader also refuses the keys given at all). :meth:`look_at`, :meth:`from_intrinsics` and
     :meth:`fit` build cameras from other descriptions (:mod:`glsl_fixedfunc.camera`).
     """
 

@@ -115,6 +115,7 @@ class GLContext:
     binding: Binding | None = field(default=None, repr=False)
     _keep: list = field(default_factory=list, repr=False)
     _release: object = field(default=None, repr=False)
+    _loader: object = field(default=None, repr=False)
 
     @property
     def renderer(self) -> str:
@@ -149,6 +150,22 @@ class GLContext:
         ``token`` (where that is cheap; see :mod:`glsl_fixedfunc.current`)."""
         if self.binding is not None:
             self.binding.restore(token)
+
+    @property
+    def max_texture_size(self) -> int:
+        """GL_MAX_TEXTURE_SIZE: the largest width or height of a texture image."""
+        return int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
+
+    def proc_address(self, name: str) -> int:
+        """The address of the OpenGL function ``name`` in this context (0 if none),
+        for the few calls moderngl does not wrap."""
+        if self._loader is None:
+            name_egl = ctypes.util.find_library("EGL") or "libEGL.so.1"
+            lib = ctypes.CDLL(name_egl)
+            lib.eglGetProcAddress.restype = ctypes.c_void_p
+            lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+            self._loader = _EGLLoader(lib)
+        return int(self._loader.load_opengl_function(name))  # type: ignore[attr-defined]
 
     def make_current(self) -> None:
         self.activate()
@@ -349,12 +366,13 @@ def create_surfaceless_context() -> GLContext:
     """An OpenGL 3.3 core context on EGL's surfaceless platform with moderngl
     attached (:func:`surfaceless_egl`)."""
     egl = surfaceless_egl("opengl")
+    loader = _EGLLoader(egl.lib)
     try:
-        ctx = _attach(_EGLLoader(egl.lib))
+        ctx = _attach(loader)
     except Exception as e:
         egl.destroy()
         raise ContextError(f"cannot attach moderngl to the surfaceless context: {e}") from None
-    return GLContext(ctx, "egl", egl.binding, _release=egl.destroy)
+    return GLContext(ctx, "egl", egl.binding, _release=egl.destroy, _loader=loader)
 
 
 def egl_diagnose() -> str | None:
@@ -480,8 +498,9 @@ def _create_osmesa_with(lib: ctypes.CDLL) -> GLContext:
         binding.retire()
         lib.OSMesaDestroyContext(handle)
         raise ContextError("cannot create an OSMesa context: OSMesaMakeCurrent failed") from None
+    loader = _OSMesaLoader(lib)
     try:
-        ctx = _attach(_OSMesaLoader(lib))
+        ctx = _attach(loader)
     except Exception as e:
         binding.retire()
         lib.OSMesaDestroyContext(handle)
@@ -490,7 +509,7 @@ def _create_osmesa_with(lib: ctypes.CDLL) -> GLContext:
     def destroy() -> None:
         lib.OSMesaDestroyContext(handle)
 
-    return GLContext(ctx, "osmesa", binding, _keep=[pixel], _release=destroy)
+    return GLContext(ctx, "osmesa", binding, _keep=[pixel], _release=destroy, _loader=loader)
 
 
 def _attach(loader: object) -> moderngl.Context:

@@ -32,6 +32,8 @@ PRODUCTS = len(FACES) * MAX_LIGHTS
 SHADING_IDS = {"flat": 0, "gouraud": 1, "phong": 2}
 NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
 FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
+TEXENV_IDS = {"none": 0, "modulate": 1, "replace": 2, "decal": 3, "blend": 4, "add": 5}
+"""GL_TEXTURE_ENV_MODE as the shaders number it; "none": no texture."""
 NORMALIZE_RUNTIME = len(NORMALIZE_IDS)
 """The uber-shader's normalize mode: read from the uniform ``u_normalize``."""
 FOG_RUNTIME = len(FOG_IDS)
@@ -86,7 +88,12 @@ def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
         "#define PRODUCT_INDEX(face, light) ((face) * MAX_LIGHTS + (light))",
     ]
     lines += [f"#define FACE_{name.upper()} {i}" for i, name in enumerate(FACES)]
-    for prefix, ids in (("SHADING", SHADING_IDS), ("NORMALIZE", NORMALIZE_IDS), ("FOG", FOG_IDS)):
+    for prefix, ids in (
+        ("SHADING", SHADING_IDS),
+        ("NORMALIZE", NORMALIZE_IDS),
+        ("FOG", FOG_IDS),
+        ("TEXENV", TEXENV_IDS),
+    ):
         lines += [f"#define {prefix}_{name.upper()} {i}" for name, i in ids.items()]
     lines += [
         f"#define NORMALIZE_RUNTIME {NORMALIZE_RUNTIME}",

@@ -149,7 +149,9 @@ def plane(size: float, subdivisions: int) -> Triangles:
     t2 = np.stack([v(i, j), v(i + 1, j + 1), v(i, j + 1)], axis=1)
     faces = np.stack([t1, t2], axis=1).reshape(-1, 3)
     normals = np.tile([0.0, 0.0, 1.0], (vertices.shape[0], 1))
-    return Triangles(vertices, faces, normals)
+    # texture coordinates: (0, 0) at (-size/2, -size/2) to (1, 1) at (+size/2, +size/2)
+    uv = np.stack([xs.ravel(), ys.ravel()], axis=1) / size + 0.5
+    return Triangles(vertices, faces, normals, uv=uv)
 
 
 @lru_cache(maxsize=64)
@@ -390,10 +392,22 @@ def memory_triangles(mesh: object) -> Triangles:
 
 def build_mesh(obj: Object, shading: str) -> VertexArrays:
     """The vertex arrays an object is drawn with, for its effective shading mode:
-    with the mesh's vertex colors unless ``vertex_colors = "none"``."""
+    with the mesh's vertex colors unless ``vertex_colors = "none"``, and with its
+    texture coordinates where the object has a texture."""
     tri = object_triangles(obj)
     colors = obj.vertex_colors == "mesh" and tri.colors is not None
-    return _build(tri, obj.normal_source(shading), colors)
+    textured = obj.texture is not None
+    if textured and tri.uv is None:
+        kind = obj.primitive.kind if obj.primitive is not None else ""
+        what = obj.mesh if obj.mesh is not None else f'primitive "{kind}"'
+        raise MeshError(
+            "texture",
+            "texture coordinates for a textured object (OBJ vt, PLY s/t or u/v, glTF "
+            'TEXCOORD_0; of the primitives only "plane" has them)',
+            what,
+            detail="the mesh has none",
+        )
+    return _build(tri, obj.normal_source(shading), colors, textured)
 
 
 _mesh_cache: weakref.WeakKeyDictionary[Triangles, dict[tuple[str, bool, bool], VertexArrays]] = (

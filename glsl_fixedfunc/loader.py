@@ -32,6 +32,7 @@ from .errors import MeshError, SceneError, SceneFileError, shorten
 from .scene import (
     MAX_LIGHTS,
     MAX_OBJECTS,
+    MESH_IMAGE,
     PRIMITIVE_DEFAULTS,
     Camera,
     Fog,
@@ -43,6 +44,7 @@ from .scene import (
     Output,
     Primitive,
     Scene,
+    Texture,
     check_vector,
     field_names,
     unknown_key,
@@ -248,6 +250,8 @@ def _object(value: Any, path: str, materials: dict[str, Material], base_dir: str
             table[key] = _material_ref(table[key], f"{path}.{key}", materials)
     if "transform" in table:
         table["matrix"] = _transform(table.pop("transform"), f"{path}.transform")
+    if "texture" in table:
+        table["texture"] = _texture(table["texture"], f"{path}.texture", base_dir)
     return _make(path, Object, **table)
 
 
@@ -267,6 +271,20 @@ def _camera_matrices(table: dict[str, Any]) -> None:
                 f"{'/'.join(replaced)}, not both",
                 detail="both given",
             )
+
+
+def _texture(value: Any, path: str, base_dir: str) -> Texture:
+    """A texture table; its image path (unless "mesh") relative to the scene file."""
+    table = dict(_table(value, path))
+    _check_keys(table, field_names(Texture), path)
+    if "image" not in table:
+        raise SceneError(
+            f"{path}.image", f'an image file (a path) or "{MESH_IMAGE}"', detail="missing"
+        )
+    image = table["image"]
+    if isinstance(image, str) and image and image != MESH_IMAGE:
+        table["image"] = _existing_file(image, f"{path}.image", base_dir, "image")
+    return _make(path, Texture, **table)
 
 
 def _primitive(value: Any, path: str) -> Primitive:
@@ -290,6 +308,10 @@ def _material_ref(value: Any, path: str, materials: dict[str, Material]) -> Mate
 def _mesh_path(value: Any, path: str, base_dir: str) -> str:
     if not isinstance(value, str):
         raise SceneError(path, "a path (string)", value)
+    return _existing_file(value, path, base_dir, "mesh")
+
+
+def _existing_file(value: str, path: str, base_dir: str, what: str) -> str:
     full = os.path.abspath(os.path.join(base_dir, value))
     if not os.path.exists(full):
         problem = "no such file"
@@ -299,7 +321,7 @@ def _mesh_path(value: Any, path: str, base_dir: str) -> str:
         problem = "permission denied"
     else:
         return full
-    raise MeshError(path, "a readable mesh file", value, detail=f"{full}: {problem}")
+    raise MeshError(path, f"a readable {what} file", value, detail=f"{full}: {problem}")
 
 
 def _transform(value: Any, path: str) -> Matrix4:

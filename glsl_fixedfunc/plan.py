@@ -44,6 +44,7 @@ from .mesh import Mesh
 from .scene import Object, Scene
 from .shader_key import ShaderKey
 from .shaders import ATTRIBUTES, Attribute
+from .textures import TextureImage, texture_image
 from .transforms import model_matrix, projection_matrix, view_matrix
 
 FRAME_BLOCKS = ("Lights", "LightModel", "FogParams")
@@ -99,6 +100,7 @@ class ObjectPlan:
     model: np.ndarray
     front_face: str
     cull: str
+    texture: TextureImage | None = None  # the texels of ``object.texture``
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,6 +143,7 @@ class _Static:
     mesh: VertexArrays
     materials: bytes
     products: bytes
+    texture: TextureImage | None = None
 
 
 def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
@@ -158,6 +161,12 @@ def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
                 out.append((mesh, -1, -1))
         elif mesh is not None and not isinstance(mesh, Mesh):
             out.append((id(mesh), hash(mesh)))
+        if obj.texture is not None and not obj.texture.from_mesh:
+            try:
+                st = os.stat(obj.texture.image)
+                out.append((obj.texture.image, st.st_mtime_ns, st.st_size))
+            except OSError:
+                out.append((obj.texture.image, -1, -1))
     return tuple(out)
 
 
@@ -264,6 +273,7 @@ class Planner:
                     model_matrix(obj),
                     obj.front_face,
                     obj.cull,
+                    static.texture,
                 )
             )
         return ScenePlan(scene, view, projection, frame, tuple(objects))
@@ -301,7 +311,13 @@ class Planner:
         switches: dict[str, int] = {}
         if self.uber:
             switches = key.uber_uniforms()
-            key = ShaderKey.uber_key(shading, key.vertex_color)
+            key = ShaderKey.uber_key(shading, key.vertex_color, key.texture_env != "none")
+        texture = None
+        if obj.texture is not None:
+            try:
+                texture = texture_image(obj)
+            except SceneError as e:
+                raise e.located(scene.source, f"objects[{i}]") from None
         static = _Static(
             depends,
             values,
@@ -310,6 +326,7 @@ class Planner:
             mesh,
             uniforms.materials_block(obj),
             uniforms.products_block(scene, obj),
+            texture,
         )
         self._statics.put(obj, static)
         return static

@@ -39,6 +39,8 @@ from .lru import LRU
 from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
 from .scene import Scene
 from .shader_key import ShaderKey
+from .texture_cache import TextureCache
+from .textures import TextureImage
 
 MAX_TARGETS = 8
 """Framebuffers kept, one per (size, samples, color type): the most recently used."""
@@ -139,6 +141,7 @@ class Renderer:
         self._planner = Planner(self.uber, max_plans=MAX_PLANS)
         self._contents: dict[int, bytes] = {}
         self._dead_meshes: list[int] = []
+        self._textures = TextureCache(self._gl)
         token = self._gl.activate()
         try:
             self._frame_ubos = {
@@ -169,7 +172,13 @@ class Renderer:
             "plans": len(self._planner),
             "meshes": len(self._meshes),
             "programs": len(self._programs),
+            "textures": len(self._textures),
         }
+
+    @property
+    def texture_uploads(self) -> int:
+        """How many texture images this renderer has uploaded (glTexImage2D)."""
+        return self._textures.uploads
 
     @property
     def backend(self) -> str:
@@ -240,6 +249,7 @@ class Renderer:
             self._meshes.clear()
             self._targets.clear()
             self._programs.clear()
+            self._textures.release()
             for b in self._frame_ubos.values():
                 b.release()
             for bufs in self._object_ubos:
@@ -412,6 +422,25 @@ class Renderer:
             buf.write(data)
             self._contents[buf.glo] = data
 
+    def _bind_texture(self, scene: Scene, i: int, image: TextureImage, prog: Any) -> None:
+        """Object ``i``'s texture on unit 0 with its wrap, filter and environment
+        color; an image beyond GL_MAX_TEXTURE_SIZE is refused."""
+        limit = self._gl.max_texture_size
+        if image.width > limit or image.height > limit:
+            raise SceneError(
+                f"objects[{i}].texture.image",
+                f"an image of at most {limit} x {limit} pixels (this context's "
+                "GL_MAX_TEXTURE_SIZE)",
+                image.source,
+                file=scene.source,
+                detail=f"{image.width} x {image.height}",
+            )
+        tex = scene.objects[i].texture
+        assert tex is not None
+        self._textures.bind(image, tex.wrap, tex.filter)
+        if "u_env_color" in prog:
+            prog["u_env_color"].value = tex.env_color
+
     def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
         ctx = self.ctx
         width, height = scene.output.size
@@ -440,6 +469,8 @@ class Renderer:
             for buf, block in zip(buffers, OBJECT_BLOCKS):
                 self._write(buf, op.blocks[block])
                 buf.bind_to_uniform_block(std140.BINDING[block])
+            if op.texture is not None:
+                self._bind_texture(scene, op.index, op.texture, prog)
             ctx.front_face = op.front_face
             if op.cull == "none":
                 ctx.disable(moderngl.CULL_FACE)

@@ -53,6 +53,11 @@ PROJECTIONS = ("perspective", "ortho")
 FRONT_FACES = ("ccw", "cw")
 CULL_MODES = ("none", "back", "front")
 VERTEX_COLOR_SOURCES = ("mesh", "none")
+TEXTURE_ENV_MODES = ("modulate", "replace", "decal", "blend", "add")
+TEXTURE_WRAP_MODES = ("repeat", "clamp_to_edge", "mirrored_repeat")
+TEXTURE_FILTERS = ("linear", "nearest", "mipmap")
+MESH_IMAGE = "mesh"
+"""``Texture.image`` for the mesh file's own material image."""
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
 
 IDENTITY: Matrix4 = (
@@ -630,6 +635,39 @@ def _kind_of(value: Any) -> Any:
 
 @keyword_errors
 @dataclass(frozen=True)
+class Texture:
+    """One texture unit (OpenGL 2.1 sections 3.8 and 3.8.13).
+
+    ``image`` is a PNG/JPEG file (a path) or ``"mesh"``: the mesh file's own
+    material image. ``env`` is GL_TEXTURE_ENV_MODE, ``env_color``
+    GL_TEXTURE_ENV_COLOR, ``wrap`` GL_TEXTURE_WRAP_S and _T, ``filter``
+    "linear" (min and mag GL_LINEAR), "nearest" or "mipmap" (min
+    GL_LINEAR_MIPMAP_LINEAR after glGenerateMipmap, mag GL_LINEAR).
+    """
+
+    image: str
+    env: str = "modulate"
+    env_color: Color = (0.0, 0.0, 0.0, 0.0)
+    wrap: str = "repeat"
+    filter: str = "linear"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.image, str) or not self.image:
+            raise SceneError("image", f'an image file (a path) or "{MESH_IMAGE}"', self.image)
+        check_choice("env", self.env, TEXTURE_ENV_MODES)
+        # GL clamps GL_TEXTURE_ENV_COLOR to [0, 1] when it is specified (table 3.22)
+        color = check_color("env_color", self.env_color)
+        _checked(self, "env_color", tuple(min(max(c, 0.0), 1.0) for c in color))
+        check_choice("wrap", self.wrap, TEXTURE_WRAP_MODES)
+        check_choice("filter", self.filter, TEXTURE_FILTERS)
+
+    @property
+    def from_mesh(self) -> bool:
+        return self.image == MESH_IMAGE
+
+
+@keyword_errors
+@dataclass(frozen=True)
 class Object:
     """One drawn object: geometry, materials and per-object GL state.
 
@@ -645,7 +683,7 @@ class Object:
     picks the cheapest mode within ``error_budget`` LSB (default: the scene's;
     see :mod:`glsl_fixedfunc.auto`). ``vertex_colors`` "mesh" makes a mesh's
     per-vertex colors the current color at each vertex (glColorPointer), "none"
-    ignores them.
+    ignores them. ``texture`` is the object's one texture unit, or None.
     """
 
     mesh: str | Mesh | Any | None = None
@@ -660,6 +698,7 @@ class Object:
     color: Color = WHITE
     color_material: str = "none"
     vertex_colors: str = "mesh"
+    texture: Texture | None = None
     front_face: str = "ccw"
     cull: str = "none"
     matrix: Matrix4 = IDENTITY
@@ -700,6 +739,8 @@ class Object:
         _checked(self, "color", check_color("color", self.color))
         check_choice("color_material", self.color_material, COLOR_MATERIAL_MODES)
         check_choice("vertex_colors", self.vertex_colors, VERTEX_COLOR_SOURCES)
+        if self.texture is not None:
+            check_instance("texture", self.texture, Texture, "a Texture or None")
         check_choice("front_face", self.front_face, FRONT_FACES)
         check_choice("cull", self.cull, CULL_MODES)
         _checked(self, "matrix", check_matrix("matrix", self.matrix))

@@ -18,7 +18,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from . import encoding
-from .encoding import COLOR_MATERIAL_BITS, FEATURE_BITS, FOG_IDS, NORMALIZE_IDS, SHADING_IDS
+from .encoding import (
+    COLOR_MATERIAL_BITS,
+    FEATURE_BITS,
+    FOG_IDS,
+    NORMALIZE_IDS,
+    SHADING_IDS,
+    TEXENV_IDS,
+)
 from .scene import Object, Scene
 
 
@@ -49,13 +56,21 @@ class ShaderKey:
     fog: str = "none"  # "none" | "linear" | "exp" | "exp2"
     vertex_color: bool = False  # the current color is a vertex attribute
     color_material: str = "none"  # the property it tracks (only with vertex_color)
+    texture_env: str = "none"  # "none" (no texture) or the GL_TEXTURE_ENV_MODE
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
 
     @classmethod
-    def uber_key(cls, shading: str, vertex_color: bool = False) -> ShaderKey:
+    def uber_key(cls, shading: str, vertex_color: bool = False, texture: bool = False) -> ShaderKey:
         """The one program per shading mode with every feature as a runtime branch
-        (and per vertex-color input, which changes the vertex inputs)."""
-        return cls(shading=shading, lighting=True, uber=True, vertex_color=vertex_color)
+        (and per vertex input: a color per vertex, texture coordinates; the texture
+        environment is a switch uniform)."""
+        return cls(
+            shading=shading,
+            lighting=True,
+            uber=True,
+            vertex_color=vertex_color,
+            texture_env="modulate" if texture else "none",
+        )
 
     @classmethod
     def for_object(cls, scene: Scene, obj: Object, vertex_colors: bool = False) -> ShaderKey:
@@ -63,13 +78,16 @@ class ShaderKey:
         carry a color per vertex (the geometry decides, see geometry.build_mesh)."""
         shading = obj.shading_mode(scene.shading)
         fog = scene.fog.mode if scene.fog is not None else "none"
+        env = obj.texture.env if obj.texture is not None else "none"
         if not obj.lighting:
             if vertex_colors:
                 # unlit vertex colors: flat takes the provoking vertex's, else interpolated
                 mode = "flat" if shading == "flat" else "gouraud"
-                return cls(shading=mode, lighting=False, fog=fog, vertex_color=True)
+                return cls(
+                    shading=mode, lighting=False, fog=fog, vertex_color=True, texture_env=env
+                )
             # unlit: the color is constant, so every shading mode is the same program
-            return cls(shading="gouraud", lighting=False, fog=fog)
+            return cls(shading="gouraud", lighting=False, fog=fog, texture_env=env)
         model = scene.light_model
         faces = (obj.material, obj.back) if model.two_side else (obj.material,)
         tracked = obj.color_material if vertex_colors else "none"
@@ -97,6 +115,7 @@ class ShaderKey:
             fog=fog,
             vertex_color=vertex_colors,
             color_material=tracked,
+            texture_env=env,
         )
 
     def defines(self) -> str:
@@ -107,13 +126,16 @@ class ShaderKey:
         switch uniforms in the uber-shader; the shaders test it with plain
         ``if``. Only what changes a stage's interface is a preprocessor switch:
         the shading mode (what each stage computes, how the varyings are
-        interpolated) and a color per vertex (an extra vertex input)."""
+        interpolated), a color per vertex (an extra vertex input) and a texture
+        (texture coordinates in, a sampler)."""
         lines = [
             encoding.glsl_defines().rstrip("\n"),
             f"#define SHADING {SHADING_IDS[self.shading]}",
         ]
         if self.vertex_color:
             lines.append("#define VERTEX_COLOR 1")
+        if self.texture_env != "none":
+            lines.append("#define TEXTURE 1")
         if self.uber:
             # every switch reads a uniform (blocks.glsl)
             lines += [
@@ -128,6 +150,7 @@ class ShaderKey:
                 "#define HAS_TWO_SIDE ((u_features & FEATURE_TWO_SIDE) != 0)",
                 "#define NORMALIZE_MODE u_normalize",
                 "#define FOG_MODE u_fog_mode",
+                "#define TEXENV_MODE u_texenv_mode",
                 "#define FOR_EACH_LIGHT(X) for (int li = 0; li < MAX_LIGHTS; ++li) { "
                 "if ((u_light_mask & (1 << li)) != 0) { X(li, "
                 "LIGHT_POSITIONAL(u_light[li]), LIGHT_SPOT(u_light[li]), "
@@ -141,6 +164,7 @@ class ShaderKey:
         lines += [
             f"#define NORMALIZE_MODE {NORMALIZE_IDS[self.normalize]}",
             f"#define FOG_MODE {FOG_IDS[self.fog]}",
+            f"#define TEXENV_MODE {TEXENV_IDS[self.texture_env]}",
             f"#define LIGHTING_ON {_b(self.lighting)}",
             f"#define HAS_LOCAL_VIEWER {_b(self.local_viewer)}",
             f"#define HAS_SEPARATE_SPECULAR {_b(self.separate_specular)}",
@@ -167,6 +191,7 @@ class ShaderKey:
             "u_light_mask": mask,
             "u_normalize": NORMALIZE_IDS[self.normalize],
             "u_fog_mode": FOG_IDS[self.fog],
+            "u_texenv_mode": TEXENV_IDS[self.texture_env],
             "u_color_material": sum(
                 bit
                 for name, bit in COLOR_MATERIAL_BITS.items()

@@ -66,4 +66,5 @@ uniform int u_light_mask;       // bit i: light i is enabled and lights this obj
 uniform int u_normalize;        // NORMALIZE_*
 uniform int u_fog_mode;         // FOG_*
 uniform int u_color_material;   // CM_BIT_*: the properties that track the per-vertex color
+uniform int u_texenv_mode;      // TEXENV_*
 #endif

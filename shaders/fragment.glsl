@@ -1,7 +1,13 @@
 // Fragment stage of every variant: picks the face's color (or lights the
-// fragment, for Phong shading), adds the secondary color, applies fog.
+// fragment, for Phong shading), applies the texture, adds the secondary color,
+// applies fog.
 
 out vec4 frag_color;
+
+#ifdef TEXTURE
+uniform sampler2D u_texture;  // texture unit 0
+uniform vec4 u_env_color;     // GL_TEXTURE_ENV_COLOR
+#endif
 
 #ifdef VERTEX_COLOR
 #define CURRENT_COLOR v_color
@@ -38,6 +44,22 @@ void main() {
     }
 
     vec4 color = primary;
+#ifdef TEXTURE
+    // Texture environment (section 3.8.13, table 3.22 for an RGBA texture): Cf, Af
+    // the primary color, Cs, As the texel, Cc the environment color.
+    vec4 texel = texture(u_texture, v_uv);
+    if (TEXENV_MODE == TEXENV_MODULATE) {
+        color = primary * texel;
+    } else if (TEXENV_MODE == TEXENV_REPLACE) {
+        color = texel;
+    } else if (TEXENV_MODE == TEXENV_DECAL) {
+        color = vec4(mix(primary.rgb, texel.rgb, texel.a), primary.a);
+    } else if (TEXENV_MODE == TEXENV_BLEND) {
+        color = vec4(mix(primary.rgb, u_env_color.rgb, texel.rgb), primary.a * texel.a);
+    } else if (TEXENV_MODE == TEXENV_ADD) {
+        color = vec4(min(primary.rgb + texel.rgb, 1.0), primary.a * texel.a);
+    }
+#endif
     if (HAS_SEPARATE_SPECULAR) {
         color.rgb += secondary.rgb;  // color sum (section 3.9)
     }

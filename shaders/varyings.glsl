@@ -28,3 +28,8 @@ SHADED vec4 v_color;
 #endif
 
 VARYING_IO float v_fog_coord;
+
+#ifdef TEXTURE
+// texture coordinates are interpolated in every shading mode (GL_FLAT shades colors only)
+VARYING_IO vec2 v_uv;
+#endif

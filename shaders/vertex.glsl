@@ -11,10 +11,17 @@ layout(location = IN_COLOR_LOCATION) in vec4 in_color;
 #else
 #define CURRENT_COLOR u_color
 #endif
+#ifdef TEXTURE
+// glTexCoordPointer; the texture matrix is the identity
+layout(location = IN_UV_LOCATION) in vec2 in_uv;
+#endif
 
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;
+#ifdef TEXTURE
+    v_uv = in_uv;
+#endif
 #ifdef VERTEX_COLOR
     v_color = in_color;  // read where the object is unlit or lit per fragment
 #endif

@@ -74,11 +74,12 @@ def test_the_glsl_spells_out_no_limit(name):
 def test_features_are_switched_one_way(name):
     """Features are folded constants tested with `if`; the preprocessor only
     picks what changes a stage's interface (the shading mode, a color per
-    vertex) and declares the uber-shader's switch uniforms."""
+    vertex, texture coordinates and a sampler) and declares the uber-shader's
+    switch uniforms."""
     for line in source(name).splitlines():
         if re.match(r"\s*#\s*(if|ifdef|ifndef|elif)\b", line):
             assert re.fullmatch(
-                r"\s*#\s*(if SHADING [!=]= SHADING_\w+|ifdef (UBER|VERTEX_COLOR))\s*", line
+                r"\s*#\s*(if SHADING [!=]= SHADING_\w+|ifdef (UBER|VERTEX_COLOR|TEXTURE))\s*", line
             ), f"{name}: {line}"
 
 

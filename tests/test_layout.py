@@ -40,6 +40,8 @@ CORE = [
     "glsl_fixedfunc.shader_key",
     "glsl_fixedfunc.shaders",
     "glsl_fixedfunc.std140",
+    "glsl_fixedfunc.texture_cache",
+    "glsl_fixedfunc.textures",
     "glsl_fixedfunc.transforms",
     "glsl_fixedfunc.uniforms",
 ]

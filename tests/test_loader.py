@@ -503,7 +503,8 @@ LIGHT = (
 MATERIAL = "emission, ambient, diffuse, specular, shininess"
 OBJECT = (
     "mesh, primitive, material, back_material, shading, normals, normalize, lights, lighting, "
-    "color, color_material, vertex_colors, front_face, cull, error_budget, transform, matrix"
+    "color, color_material, vertex_colors, texture, front_face, cull, error_budget, "
+    "transform, matrix"
 )
 KINDS = '"icosphere", "uv_sphere", "box", "torus", "cylinder", "plane"'
 SHADINGS = '"flat", "gouraud", "phong", "auto"'

@@ -59,7 +59,13 @@ def test_every_cache_is_bounded_and_evictions_keep_images_right(small_caches, re
             scene = random_scene(rng, scenes)
             kept.append(scene)
             assert np.array_equal(r.render(scene).color, renderer.render(scene).color)
-        assert r.cache_sizes == {"targets": 3, "plans": 4, "meshes": 6, "programs": 2}
+        assert r.cache_sizes == {
+            "targets": 3,
+            "plans": 4,
+            "meshes": 6,
+            "programs": 2,
+            "textures": 0,  # the mixed scenes have no textures
+        }
         assert len(r.programs) == 2 and r.compile_count > 2
         for scene in scenes:  # evicted programs, meshes and targets come back right
             assert np.array_equal(r.render(scene).color, renderer.render(scene).color)
@@ -150,3 +156,22 @@ def test_closed_renderer_raises():
     with pytest.raises(RenderError, match="this Renderer is closed"):
         r.render(mixed_scenes()[0])
     r.close()  # closing twice is harmless
+
+
+def test_closing_a_renderer_leaves_another_intact(renderer):
+    """GL deletes names in the current context: a Renderer closed while another
+    one's context is current must not delete that one's buffers."""
+    from glsl_fixedfunc.renderer import Renderer
+    from glsl_fixedfunc.scene import Light, Object, Output, Primitive, Scene
+
+    s = Scene(
+        objects=(Object(primitive=Primitive.make("icosphere", subdivisions=2)),),
+        lights=(Light(),),
+        output=Output(size=(48, 48)),
+    )
+    before = renderer.render(s).color
+    other = Renderer(uber=True)
+    other.render(s)
+    renderer.render(s)  # the session renderer's context is current now
+    other.close()
+    assert (renderer.render(s).color == before).all()

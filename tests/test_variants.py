@@ -129,14 +129,19 @@ def test_uber_shader_draws_the_same_images():
     from glsl_fixedfunc.verify.compare import figures
     from glsl_fixedfunc.verify.feature_matrix import configurations
 
+    inputs = set()  # (color per vertex, textured) of every object drawn
     with Renderer() as special, Renderer(uber=True) as uber:
         for name, s in configurations(48):
+            for o in s.objects:
+                colored = o.mesh is not None and o.mesh.endswith("colored_sphere.ply")
+                inputs.add((colored, o.texture is not None))
             for shading in ("flat", "gouraud", "phong"):
                 sc = s.with_shading(shading)
                 f = figures(special.render(sc), uber.render(sc))
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
-        # one per shading mode and vertex input (with or without a color per vertex)
-        assert len(uber.programs) == 6
+        # one per shading mode and vertex input (a color per vertex or not,
+        # texture coordinates or not); the texture environment is a switch
+        assert len(uber.programs) == 3 * len(inputs)
         assert len(special.programs) > 40
 
 

@@ -845,7 +845,9 @@ def run_bench(
 ) -> list[dict[str, Any]]:
     """Run the sweep (``quick``, or the full one; ``plan`` overrides both) and write
     ``bench.csv``, ``speed_vs_accuracy.png``, ``bench.md`` and ``error_curves.json``
-    into ``out_dir`` (made if missing). Returns the rows of ``bench.csv``."""
+    into ``out_dir`` (made if missing), and, except for the tests' tiny plan, the
+    textures-and-vertex-colors point in ``assets.md``
+    (:mod:`glsl_fixedfunc.tools.bench_assets`). Returns the rows of ``bench.csv``."""
     from ..output import make_folder, save_text
 
     if plan is None:
@@ -857,6 +859,11 @@ def run_bench(
     write_chart(run.rows, out / "speed_vs_accuracy.png")
     save_text(out / "error_curves.json", _curves_json(run.rows))
     save_text(out / "bench.md", _markdown(run))
+    if plan.name != "tiny":
+        from .bench_assets import assets_markdown, measure_assets
+
+        frames = 5 if plan.name == "quick" else plan.frames
+        save_text(out / "assets.md", assets_markdown(measure_assets(frames=frames)) + "\n")
     return run.rows
 
 
@@ -882,5 +889,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
     run_bench(args.quick, args.out)
     print((Path(args.out) / "bench.md").read_text(encoding="utf-8"))
-    print(f"Wrote bench.csv, speed_vs_accuracy.png, bench.md, error_curves.json in {args.out}")
+    assets = Path(args.out) / "assets.md"
+    if assets.is_file():
+        print(assets.read_text(encoding="utf-8"))
+    print(
+        "Wrote bench.csv, speed_vs_accuracy.png, bench.md, assets.md, error_curves.json "
+        f"in {args.out}"
+    )
     return 0

@@ -21,6 +21,7 @@ from ..scene import (
     Output,
     Primitive,
     Scene,
+    Texture,
 )
 from ..transforms import rotate, scale, translate
 
@@ -81,6 +82,32 @@ def _vertex_colors(mode: str, lighting: bool = True) -> Callable[[Scene], Scene]
         return replace(s, objects=(sphere, *s.objects[1:]))
 
     return make
+
+
+def _textured(**texture: object) -> Callable[[Scene], Scene]:
+    """The floor drawn from an OBJ whose texture coordinates run from -1 to 2, so
+    that every wrap mode shows, with the checker texture and ``texture``'s keys."""
+
+    def make(s: Scene) -> Scene:
+        params = {"image": data_file("checker.png"), "env_color": (0.9, 0.1, 0.5, 0.7)}
+        params.update(texture)
+        floor = s.objects[1]
+        floor = replace(
+            floor,
+            primitive=None,
+            mesh=data_file("tiled_quad.obj"),
+            matrix=_m(_arr(floor.matrix) @ scale(2.0, 2.0, 1.0)),
+            texture=Texture(**params),  # type: ignore[arg-type]
+        )
+        return replace(s, objects=(s.objects[0], floor, *s.objects[2:]))
+
+    return make
+
+
+def _textured_plane(s: Scene) -> Scene:
+    """The floor plane primitive itself textured (its own texture coordinates)."""
+    floor = replace(s.objects[1], texture=Texture(image=data_file("checker.png"), filter="nearest"))
+    return replace(s, objects=(s.objects[0], floor, *s.objects[2:]))
 
 
 def _color_material(mode: str) -> Callable[[Scene], Scene]:
@@ -223,6 +250,22 @@ SINGLE: dict[str, Callable[[Scene], Scene]] = {
         for mode in ("ambient_and_diffuse", "ambient", "diffuse", "specular", "emission")
     },
     "vertex colors, unlit": _vertex_colors("none", lighting=False),
+    **{
+        f"texture env {env}": _textured(env=env)
+        for env in ("modulate", "replace", "decal", "blend", "add")
+    },
+    **{
+        f"texture wrap {wrap}": _textured(wrap=wrap, filter="nearest")
+        for wrap in ("repeat", "clamp_to_edge", "mirrored_repeat")
+    },
+    **{
+        f"texture filter {f}": _textured(wrap="mirrored_repeat", filter=f)
+        for f in ("nearest", "linear", "mipmap")
+    },
+    "texture on the plane primitive": _textured_plane,
+    "texture, unlit": lambda s: _objects(
+        _textured(env="decal")(s), lambda o: replace(o, lighting=False, color=(0.3, 0.7, 0.2, 1))
+    ),
 }
 
 COMBINED: dict[str, tuple[str, ...]] = {
@@ -267,6 +310,24 @@ COMBINED: dict[str, tuple[str, ...]] = {
     ),
     "vertex colors + msaa": ("vertex colors, color material emission", "msaa 4"),
     "unlit vertex colors + fog linear": ("vertex colors, unlit", "fog linear"),
+    "texture + fog exp": ("texture env modulate", "fog exp"),
+    "texture + separate specular": ("texture env modulate", "separate specular"),
+    "texture add + separate specular + fog linear": (
+        "texture env add",
+        "separate specular",
+        "fog linear",
+    ),
+    "texture + two-sided (back faces)": ("texture env blend", "front face cw"),
+    "texture + msaa": ("texture filter linear", "msaa 4"),
+    "texture + vertex colors": (
+        "vertex colors, color material ambient_and_diffuse",
+        "texture env modulate",
+    ),
+    "texture mipmap + eight lights + separate specular": (
+        "texture filter mipmap",
+        "eight lights",
+        "separate specular",
+    ),
 }
 
 

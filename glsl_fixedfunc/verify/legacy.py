@@ -42,6 +42,7 @@ from ..geometry import build_mesh
 from ..image import Image
 from ..lru import LRU
 from ..scene import MAX_LIGHTS, Light, Material, Object, Scene
+from ..textures import texture_image
 from ..transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 
 # PyOpenGL picks its platform once, when OpenGL is first imported.
@@ -65,6 +66,24 @@ _COLOR_MATERIAL_MODES = {
     "diffuse": "GL_DIFFUSE",
     "specular": "GL_SPECULAR",
     "emission": "GL_EMISSION",
+}
+
+_ENV_MODES = {
+    "modulate": "GL_MODULATE",
+    "replace": "GL_REPLACE",
+    "decal": "GL_DECAL",
+    "blend": "GL_BLEND",
+    "add": "GL_ADD",
+}
+_WRAP_MODES = {
+    "repeat": "GL_REPEAT",
+    "clamp_to_edge": "GL_CLAMP_TO_EDGE",
+    "mirrored_repeat": "GL_MIRRORED_REPEAT",
+}
+_FILTERS = {
+    "nearest": ("GL_NEAREST", "GL_NEAREST"),
+    "linear": ("GL_LINEAR", "GL_LINEAR"),
+    "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
 }
 
 PHONG_NOTE = "phong has no fixed-function equivalent: drawn with Gouraud shading (GL_SMOOTH)"
@@ -486,6 +505,7 @@ class LegacyRenderer:
         GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
         GL.glVertexPointer(3, GL.GL_FLOAT, 0, positions)
         GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
+        uv = self._set_texture(obj, mesh)
         colors = None
         if mesh.colors is not None:
             # the current color of each vertex, tracked by glColorMaterial (2.14.3)
@@ -498,8 +518,66 @@ class LegacyRenderer:
             GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
             GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
             GL.glDisableClientState(GL.GL_COLOR_ARRAY)
+            GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+            GL.glDisable(GL.GL_TEXTURE_2D)
+            if self._texture is not None:
+                GL.glDeleteTextures(1, [self._texture])
+                self._texture = None
         # the arrays are referenced up to here, so they outlive the draw
-        del positions, normals, indices, colors
+        del positions, normals, indices, colors, uv
+
+    _texture: int | None = None
+
+    def _set_texture(self, obj: Object, mesh: Any) -> np.ndarray | None:
+        """Texture unit 0 for ``obj`` (sections 3.8.1, 3.8.4, 3.8.7-3.8.10, 3.8.13):
+        glTexImage2D with the RGBA8 texels (bottom row first), glTexParameteri for
+        wrap and filter (glGenerateMipmap for "mipmap"), glTexEnv, and the texture
+        coordinates as a client array. Returns the coordinate array (kept alive for
+        the draw), or None for an untextured object."""
+        GL.glDisable(GL.GL_TEXTURE_2D)
+        tex = obj.texture
+        if tex is None:
+            return None
+        image = texture_image(obj)
+        limit = int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE))
+        if image.width > limit or image.height > limit:
+            raise SceneError(
+                "texture.image",
+                f"an image of at most {limit} x {limit} pixels (GL_MAX_TEXTURE_SIZE)",
+                image.source,
+            )
+        name = int(GL.glGenTextures(1))
+        self._texture = name
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, name)
+        GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+        GL.glTexImage2D(
+            GL.GL_TEXTURE_2D,
+            0,
+            GL.GL_RGBA8,
+            image.width,
+            image.height,
+            0,
+            GL.GL_RGBA,
+            GL.GL_UNSIGNED_BYTE,
+            np.ascontiguousarray(image.pixels),
+        )
+        wrap = _enum(_WRAP_MODES[tex.wrap])
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, wrap)
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, wrap)
+        minify, magnify = _FILTERS[tex.filter]
+        if tex.filter == "mipmap":
+            GL.glGenerateMipmap(GL.GL_TEXTURE_2D)
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, _enum(minify))
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, _enum(magnify))
+        GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, _enum(_ENV_MODES[tex.env]))
+        GL.glTexEnvfv(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_COLOR, _f32(tex.env_color))
+        GL.glEnable(GL.GL_TEXTURE_2D)
+        uv = np.ascontiguousarray(mesh.uv, dtype=np.float32)
+        GL.glClientActiveTexture(GL.GL_TEXTURE0)
+        GL.glEnableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+        GL.glTexCoordPointer(2, GL.GL_FLOAT, 0, uv)
+        return uv
 
 
 def _flush_material() -> None:

@@ -69,6 +69,7 @@ from ..auto import resolve as resolve_auto
 from ..geometry import VertexArrays, build_mesh
 from ..image import Image
 from ..scene import Object, Scene
+from ..textures import texture_image
 from ..transforms import model_matrix, projection_matrix, view_matrix
 from . import spec
 
@@ -380,7 +381,8 @@ def _lit(
 ) -> np.ndarray:
     """Equation 2.2 at points ``V`` with normals ``n``: primary and secondary colors
     each clamped (section 2.14.6), back faces with the back material and -n where
-    two-sided lighting is on; returns the color sum (section 3.9), RGBA.
+    two-sided lighting is on; returns both, (N, 8): primary RGBA then secondary
+    RGBA, summed after texturing (section 3.9).
     ``current``: the current color per point (a color array), or None."""
     primary = np.zeros((V.shape[0], 4))
     secondary = np.zeros((V.shape[0], 4))
@@ -393,8 +395,7 @@ def _lit(
         p, s = spec.light_equation(scene, obj, lights, material, V[sel], sign * n[sel], c)
         primary[sel] = _clamp(p)
         secondary[sel] = _clamp(s)
-    primary[:, :3] += secondary[:, :3]
-    return primary
+    return np.hstack([primary, secondary])
 
 
 def _shade(
@@ -426,6 +427,7 @@ def _shade(
             color = _clamp(colors[idx[:, 2]])  # the provoking vertex's (table 2.12)
         else:
             color = interp(_clamp(colors))  # perspective-correct (equation 3.6)
+        color = np.hstack([color, np.zeros_like(color)])  # no secondary color
     else:
         normals = spec.eye_normals(obj, modelview, mesh.normals.astype(np.float64))
         if shading == "phong":
@@ -442,18 +444,107 @@ def _shade(
             color = _lit(scene, obj, lights, eye[prov], normals[prov], front, current)
         else:
             nv = eye.shape[0]
-            color = np.zeros((tri.size, 4))
+            color = np.zeros((tri.size, 8))
             sides = (True, False) if scene.light_model.two_side else (True,)
             for is_front in sides:
                 vc = _lit(scene, obj, lights, eye, normals, np.full(nv, is_front), colors)
-                # clamped per vertex (done in _lit), interpolated, summed: the sum of
-                # the interpolated primary and secondary equals the interpolated sum
+                # clamped per vertex (done in _lit), then interpolated
                 sel = front == is_front if len(sides) == 2 else slice(None)
                 color[sel] = interp(vc)[sel]
+    primary, secondary = color[:, :4], color[:, 4:]
+    if obj.texture is not None:
+        uv = interp(mesh.uv.astype(np.float64))  # perspective-correct (equation 3.6)
+        texel = sample_texture(_texels(obj), uv, obj.texture.wrap, obj.texture.filter)
+        primary = texture_env(obj.texture.env, primary, texel, obj.texture.env_color)
+    color = primary.copy()
+    color[:, :3] += secondary[:, :3]  # the color sum, after texturing (section 3.9)
     if scene.fog is not None:
         z = interp(np.abs(eye[:, 2]))
         color = spec.apply_fog(scene.fog, color, z)
     return _clamp(color)
+
+
+# -------------------------------------------------------------------- texturing
+# Written from OpenGL 2.1 sections 3.8.7-3.8.8 and 3.8.13, independently of the
+# renderer (which leaves sampling to GL and writes the environment in GLSL).
+
+
+def _texels(obj: Object) -> np.ndarray:
+    """The texture image as floats (H, W, 4), row 0 at t = 0 (section 3.8.1: the
+    8-bit components / 255)."""
+    return texture_image(obj).pixels.astype(np.float64) / 255.0
+
+
+def _wrap_coordinate(s: np.ndarray, size: int, wrap: str) -> np.ndarray:
+    """Section 3.8.7: s after TEXTURE_WRAP (repeat: the fraction; mirrored repeat:
+    the fraction, reflected where the integer part is odd; clamp to edge: clamped
+    to [1 / 2N, 1 - 1 / 2N])."""
+    if wrap == "repeat":
+        return s - np.floor(s)
+    if wrap == "mirrored_repeat":
+        f = s - np.floor(s)
+        return np.where(np.floor(s) % 2 == 1, 1.0 - f, f)
+    half = 0.5 / size
+    return np.clip(s, half, 1.0 - half)
+
+
+def _texel_index(i: np.ndarray, size: int, wrap: str) -> np.ndarray:
+    """A texel index in range: modulo the size for repeat, clamped otherwise."""
+    if wrap == "repeat":
+        return np.mod(i, size)
+    return np.clip(i, 0, size - 1)
+
+
+def sample_texture(texels: np.ndarray, uv: np.ndarray, wrap: str, filter: str) -> np.ndarray:
+    """The texture value at coordinates ``uv`` (n, 2) (section 3.8.8): GL_NEAREST
+    takes the texel containing u = s W, v = t H; GL_LINEAR weights the four texels
+    whose centers surround (u, v) (texel centers at half-integers). "mipmap" is
+    sampled as GL_LINEAR on level 0: the reference does not select levels."""
+    H, W = texels.shape[:2]
+    s = _wrap_coordinate(uv[:, 0], W, wrap)
+    t = _wrap_coordinate(uv[:, 1], H, wrap)
+    u = s * W
+    v = t * H
+    if filter == "nearest":
+        i = _texel_index(np.floor(u).astype(np.int64), W, wrap)
+        j = _texel_index(np.floor(v).astype(np.int64), H, wrap)
+        return texels[j, i]
+    u0 = np.floor(u - 0.5)
+    v0 = np.floor(v - 0.5)
+    a = (u - 0.5 - u0)[:, None]
+    b = (v - 0.5 - v0)[:, None]
+    i0 = _texel_index(u0.astype(np.int64), W, wrap)
+    i1 = _texel_index(u0.astype(np.int64) + 1, W, wrap)
+    j0 = _texel_index(v0.astype(np.int64), H, wrap)
+    j1 = _texel_index(v0.astype(np.int64) + 1, H, wrap)
+    return (
+        (1 - a) * (1 - b) * texels[j0, i0]
+        + a * (1 - b) * texels[j0, i1]
+        + (1 - a) * b * texels[j1, i0]
+        + a * b * texels[j1, i1]
+    )
+
+
+def texture_env(env: str, cf: np.ndarray, cs: np.ndarray, env_color: tuple) -> np.ndarray:
+    """Table 3.22 (an RGBA texture): the fragment's primary color Cf, Af combined
+    with the texture value Cs, As and the environment color Cc."""
+    cc = np.asarray(env_color[:3], np.float64)
+    out = np.empty_like(cf)
+    if env == "replace":
+        out[:] = cs
+    elif env == "modulate":
+        out[:] = cf * cs
+    elif env == "decal":
+        a = cs[:, 3:4]
+        out[:, :3] = cf[:, :3] * (1.0 - a) + cs[:, :3] * a
+        out[:, 3] = cf[:, 3]
+    elif env == "blend":
+        out[:, :3] = cf[:, :3] * (1.0 - cs[:, :3]) + cc * cs[:, :3]
+        out[:, 3] = cf[:, 3] * cs[:, 3]
+    else:  # add
+        out[:, :3] = np.minimum(cf[:, :3] + cs[:, :3], 1.0)
+        out[:, 3] = cf[:, 3] * cs[:, 3]
+    return out
 
 
 # ------------------------------------------------------------------- renderer
@@ -501,11 +592,12 @@ class ReferenceRenderer:
             color[sel] = _shade(
                 scene, obj, mesh, modelview, lights, tri, frags.bary[sel], frags.front[sel]
             )
-        self.last_notes = (
-            ("the reference renderer samples once per pixel (no MSAA)",)
-            if scene.output.samples
-            else ()
-        )
+        notes = []
+        if scene.output.samples:
+            notes.append("the reference renderer samples once per pixel (no MSAA)")
+        if any(o.texture is not None and o.texture.filter == "mipmap" for o in scene.objects):
+            notes.append("the reference renderer samples mipmapped textures as GL_LINEAR, level 0")
+        self.last_notes = tuple(notes)
         return spec.window_image(color, frags.depth, width, height)
 
     def close(self) -> None:

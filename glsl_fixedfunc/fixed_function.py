@@ -34,6 +34,7 @@ from .plan import ObjectPlan, ScenePlan, mesh_attributes, plan_scene, vertex_dat
 from .scene import Object, Scene
 from .shader_key import ShaderKey
 from .shaders import SOURCE_NUMBERS, assemble
+from .textures import refuse_textures
 
 
 def compile_program(ctx: moderngl.Context, key: ShaderKey) -> moderngl.Program:
@@ -70,6 +71,7 @@ class FixedFunction:
         if plan is None:
             if len(self._plans) >= 64:
                 self._plans.clear()
+            refuse_textures(scene, "FixedFunction")
             plan = self._plans[scene] = plan_scene(scene)
         return plan
 

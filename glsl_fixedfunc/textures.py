@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import MeshError, SceneError
 from .geometry import load_mesh_file, object_triangles
-from .scene import Object
+from .scene import Object, Scene
 
 IMAGE_EXPECTED = "a PNG or JPEG image Pillow can read"
 
@@ -41,6 +41,18 @@ class TextureImage:
     @property
     def height(self) -> int:
         return int(self.pixels.shape[0])
+
+
+def refuse_textures(scene: Scene, what: str) -> None:
+    """Raise SceneError at the first textured object of ``scene``: ``what`` (the
+    shader export, FixedFunction) draws no textures; the Renderer does."""
+    for i, obj in enumerate(scene.objects):
+        if obj.texture is not None:
+            raise SceneError(
+                f"objects[{i}].texture",
+                f"no texture: {what} does not draw textures (the Renderer does)",
+                file=scene.source,
+            )
 
 
 def texture_key(obj: Object) -> tuple[str, int, int]:

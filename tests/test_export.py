@@ -27,7 +27,12 @@ from glsl_fixedfunc.verify.exported import (
 )
 
 ROOT = Path(__file__).resolve().parent.parent
-SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+# the scenes without textures (textures are drawn by the Renderer only)
+SCENES = [
+    p
+    for p in sorted((ROOT / "scenes").glob("*.toml"))
+    if all(o.texture is None for o in load_scene(p).objects)
+]
 
 
 # ------------------------------------------------------------ the preprocessor

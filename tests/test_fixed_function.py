@@ -15,7 +15,12 @@ from glsl_fixedfunc.loader import load_scene
 from glsl_fixedfunc.uniforms import clamped_color
 
 ROOT = Path(__file__).resolve().parent.parent
-SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+# the scenes without textures (textures are drawn by the Renderer only)
+SCENES = [
+    p
+    for p in sorted((ROOT / "scenes").glob("*.toml"))
+    if all(o.texture is None for o in load_scene(p).objects)
+]
 
 
 @pytest.fixture(scope="module")

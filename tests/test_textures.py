@@ -335,3 +335,21 @@ def test_the_texture_cache_is_bounded(tmp_path, monkeypatch):
         for k, s in enumerate(scenes + scenes[:1]):
             assert (r.render(s).color == (40 * (k % 4), 10, 200, 255)).all()
         assert r.cache_sizes["textures"] == 2 and r.texture_uploads == 5
+
+
+def test_export_and_fixed_function_refuse_textures(renderer):
+    """The shader export and FixedFunction draw no textures: a clear error, not an
+    untextured image."""
+    from glsl_fixedfunc.export import export_files
+    from glsl_fixedfunc.fixed_function import FixedFunction
+
+    path = ROOT / "scenes" / "textured_crate.toml"
+    scene = load_scene(path)
+    with pytest.raises(SceneError) as info:
+        export_files(scene, "glsl330")
+    assert str(info.value) == (
+        f"{path.resolve()}: objects[0].texture: expected no texture: the shader export "
+        "does not draw textures (the Renderer does)"
+    )
+    with pytest.raises(SceneError, match="FixedFunction does not draw textures"):
+        FixedFunction(renderer.ctx).plan(scene)

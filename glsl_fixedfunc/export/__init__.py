@@ -29,6 +29,7 @@ from pathlib import Path
 from ..output import make_folder, write_all
 from ..plan import ScenePlan, plan_scene
 from ..scene import Scene
+from ..textures import refuse_textures
 from .legacy_calls import legacy_calls
 from .page import page
 from .readme import readme
@@ -47,6 +48,7 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
     """The files of an export, by name, in memory."""
     if target not in TARGETS:
         raise ValueError(f"unknown target {target!r}: expected one of {', '.join(TARGETS)}")
+    refuse_textures(scene, "the shader export")
     plan = plan_scene(scene)
     found = scene_variants(plan, target)
     title = Path(scene.source).stem if scene.source else "scene"

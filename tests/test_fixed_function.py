@@ -95,3 +95,15 @@ def test_bind_puts_every_block_at_its_binding(own_context):
         with pytest.raises(ValueError, match="not in the scene"):
             ff.program(scene, load_scene(ROOT / "scenes" / "two_sided.toml").objects[0])
         ff.release()
+
+
+def test_textured_objects_are_refused(own_context):
+    """FixedFunction draws no textures (the Renderer does): a clear error."""
+    from glsl_fixedfunc.errors import SceneError
+
+    scene = load_scene(ROOT / "scenes" / "textured_crate.toml")
+    with own_context:
+        ff = FixedFunction(own_context)
+        with pytest.raises(SceneError, match="FixedFunction does not draw textures"):
+            ff.plan(scene)
+        ff.release()

@@ -337,11 +337,10 @@ def test_the_texture_cache_is_bounded(tmp_path, monkeypatch):
         assert r.cache_sizes["textures"] == 2 and r.texture_uploads == 5
 
 
-def test_export_and_fixed_function_refuse_textures(renderer):
-    """The shader export and FixedFunction draw no textures: a clear error, not an
-    untextured image."""
+def test_export_refuses_textures():
+    """The shader export draws no textures: a clear error, not an untextured
+    image (tests/test_fixed_function.py checks FixedFunction likewise)."""
     from glsl_fixedfunc.export import export_files
-    from glsl_fixedfunc.fixed_function import FixedFunction
 
     path = ROOT / "scenes" / "textured_crate.toml"
     scene = load_scene(path)
@@ -351,5 +350,3 @@ def test_export_and_fixed_function_refuse_textures(renderer):
         f"{path.resolve()}: objects[0].texture: expected no texture: the shader export "
         "does not draw textures (the Renderer does)"
     )
-    with pytest.raises(SceneError, match="FixedFunction does not draw textures"):
-        FixedFunction(renderer.ctx).plan(scene)

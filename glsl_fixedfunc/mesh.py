@@ -152,6 +152,11 @@ class Mesh:
         object.__setattr__(self, "_trimesh", m)
         return m
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickled (for worker processes) as its arrays: made, checked and frozen again
+        # on the other side, without the caches
+        return (Mesh, (self.vertices, self.faces, self.normals, self.colors, self.uv, self.texture))
+
     def __repr__(self) -> str:
         parts = [f"{len(self.vertices)} vertices", f"{len(self.faces)} faces"]
         parts += [k for k in ("normals", "colors", "uv", "texture") if getattr(self, k) is not None]

@@ -234,3 +234,18 @@ def test_vertex_colors_from_memory_are_the_files(renderer) -> None:
     )
     plain = renderer.render(scene_of(Mesh(loaded.vertices, loaded.faces), **kw)).color
     assert not np.array_equal(plain, renderer.render(from_file).color)  # the colors count
+
+
+def test_a_mesh_pickles_as_its_arrays(renderer) -> None:
+    import pickle
+
+    loaded = trimesh.load(str(TUBE), force="mesh", process=False)
+    mesh = Mesh(loaded.vertices, loaded.faces)
+    scene = scene_of(mesh)
+    renderer.render(scene)  # caches made on the mesh
+    copy = pickle.loads(pickle.dumps(scene))
+    again = copy.objects[0].mesh
+    assert again is not mesh and "_triangles" not in again.__dict__
+    assert not again.vertices.flags.writeable
+    np.testing.assert_array_equal(again.vertices, mesh.vertices)
+    same_pixels(renderer, scene, copy)

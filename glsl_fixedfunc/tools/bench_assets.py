@@ -11,7 +11,7 @@ one directional light, side by side in one frame:
 A mesh carries either vertex colors or texture coordinates (the scene format),
 so the two features are on two objects of one frame. Both scenes are timed
 through the GLSL renderer and through Mesa's fixed-function pipeline in the same
-run (warm medians, render and read back); the target is
+run, frame by frame in turn (warm medians of render and read back); the target is
 ``assets`` (ours) <= 1.2 x ``plain`` (Mesa's pipeline).
 """
 
@@ -96,18 +96,32 @@ def measure_assets(
     size: int = 512, subdivisions: int = 5, warmup: int = 2, frames: int = 15
 ) -> dict[str, Any]:
     """Warm median frame times (ms) of both scenes through both pipelines."""
+    import statistics
+    import time
+
     from ..renderer import Renderer
     from ..verify.legacy import LegacyRenderer
-    from .bench import _median_ms
 
     with tempfile.TemporaryDirectory() as tmp:
         scenes = asset_scenes(Path(tmp), size, subdivisions)
         out: dict[str, Any] = {"size": size, "triangles": 2 * 20 * 4**subdivisions}
         with Renderer() as ours, LegacyRenderer() as mesa:
-            # interleaved, so that both pipelines see the same machine load
-            for name, scene in scenes.items():
-                out[f"ours {name}"] = _median_ms(ours.render, scene, warmup, frames)
-                out[f"legacy {name}"] = _median_ms(mesa.render, scene, warmup, frames)
+            runs = [
+                (f"{who} {name}", r.render, scene)
+                for name, scene in scenes.items()
+                for who, r in (("ours", ours), ("legacy", mesa))
+            ]
+            for _, render, scene in runs:
+                for _ in range(warmup):
+                    render(scene)
+            times: dict[str, list[float]] = {label: [] for label, _, _ in runs}
+            # round robin, frame by frame: every case sees the same machine load
+            for _ in range(frames):
+                for label, render, scene in runs:
+                    t0 = time.perf_counter()
+                    render(scene)
+                    times[label].append((time.perf_counter() - t0) * 1e3)
+        out.update({label: statistics.median(t) for label, t in times.items()})
     return out
 
 

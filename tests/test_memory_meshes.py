@@ -249,3 +249,19 @@ def test_a_mesh_pickles_as_its_arrays(renderer) -> None:
     assert not again.vertices.flags.writeable
     np.testing.assert_array_equal(again.vertices, mesh.vertices)
     same_pixels(renderer, scene, copy)
+
+
+def test_textured_meshes_from_memory_are_the_files(renderer) -> None:
+    from glsl_fixedfunc.scene import Texture
+
+    obj_file = ROOT / "scenes" / "meshes" / "crate.obj"  # uv and its own image (crate.mtl)
+    loaded = trimesh.load(str(obj_file), force="mesh", process=False)
+    image = loaded.visual.material.image
+    kw = {"texture": Texture("mesh"), "shading": "phong"}
+    from_file = scene_of(str(obj_file), **kw)
+    same_pixels(renderer, from_file, scene_of(loaded, **kw))
+    for texture in (image, np.asarray(image.convert("RGBA"))):
+        mesh = Mesh(loaded.vertices, loaded.faces, uv=loaded.visual.uv, texture=texture)
+        same_pixels(renderer, from_file, scene_of(mesh, **kw))
+    bare = renderer.render(scene_of(Mesh(loaded.vertices, loaded.faces), shading="phong")).color
+    assert not np.array_equal(bare, renderer.render(from_file).color)  # the texture counts

@@ -350,3 +350,27 @@ def test_export_refuses_textures():
         f"{path.resolve()}: objects[0].texture: expected no texture: the shader export "
         "does not draw textures (the Renderer does)"
     )
+
+
+def test_gltf_base_color_texture(tmp_path):
+    """``image = "mesh"`` on a glTF binary: its base color texture, as trimesh loads it."""
+    import trimesh
+
+    from glsl_fixedfunc.textures import texture_image
+
+    texels = np.zeros((4, 4, 3), np.uint8)
+    texels[0, :] = (250, 20, 20)  # the top row
+    m = trimesh.Trimesh(
+        vertices=[[0, 0, 0], [1, 0, 0], [0, 1, 0]], faces=[[0, 1, 2]], process=False
+    )
+    m.visual = trimesh.visual.TextureVisuals(
+        uv=[[0, 0], [1, 0], [0, 1]], image=Image.fromarray(texels)
+    )
+    path = tmp_path / "tri.glb"
+    m.export(path)
+    img = texture_image(Object(mesh=str(path), texture=Texture(image="mesh")))
+    assert img.pixels.shape == (4, 4, 4)
+    assert tuple(img.pixels[-1, 0]) == (250, 20, 20, 255)  # bottom row first: the top is last
+    assert (
+        build_mesh(Object(mesh=str(path), texture=Texture(image="mesh")), "gouraud").uv is not None
+    )

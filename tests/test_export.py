@@ -15,7 +15,7 @@ import pytest
 from glsl_fixedfunc import std140
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.export import export_files, export_scene
-from glsl_fixedfunc.export.preprocess import PreprocessError, resolve
+from glsl_fixedfunc.export.preprocess import PreprocessError, fold_constant_branches, resolve
 from glsl_fixedfunc.loader import load_scene
 from glsl_fixedfunc.shaders import shader_dir
 from glsl_fixedfunc.verify.exported import (
@@ -51,6 +51,21 @@ def test_preprocessor_decides_conditionals_and_expands_macros():
     assert "    g(1, a);\n    g(2, b);  // two statements" in out
     assert "/* F(3, 4) stays in a comment */" in out
     assert "#define" not in out
+
+
+def test_constant_branches_are_folded():
+    src = (
+        "void f() {\n    if (0 != 0) {\n        dead();\n    } else if (1 == 1) {\n"
+        "        // taken\n        live(false ? a.x : b.y);\n        if (x > 0.0) {\n"
+        "            kept();\n        }\n    } else {\n        dead2();\n    }\n"
+        "    if (true && !false) {\n        both();\n    }\n    if (false) {\n"
+        "        gone();\n    }\n}"
+    )
+    out = fold_constant_branches(src)
+    assert out == (
+        "void f() {\n    // taken\n    live(b.y);\n    if (x > 0.0) {\n        kept();\n"
+        "    }\n    both();\n}"
+    )
 
 
 def test_preprocessor_refuses_an_undefined_name_in_if():

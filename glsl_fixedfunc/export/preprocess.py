@@ -309,3 +309,97 @@ def _squeeze_blank_lines(lines: list[str]) -> str:
     while out and not out[-1]:
         out.pop()
     return "\n".join(out) + "\n"
+
+
+# ------------------------------------------------ folding constant branches
+
+_IF = re.compile(r"^(\s*)(\} else )?if \((.*)\) \{\s*(//.*)?$")
+_CONSTANT_TOKEN = re.compile(r"true|false|\d+|&&|\|\||==|!=|<=|>=|[<>!()]")
+_TERNARY = re.compile(r"\b(true|false) \? ([\w.\[\]]+) : ([\w.\[\]]+)")
+
+
+def _constant(expr: str) -> bool | None:
+    """The value of a condition made of literals only (``0 != 0``, ``true && true``),
+    else None."""
+    tokens = _TOKEN.findall(expr)
+    if not tokens or any(not _CONSTANT_TOKEN.fullmatch(t) for t in tokens):
+        return None
+    if "".join(tokens) != re.sub(r"\s+", "", expr):
+        return None
+    python = []
+    for t in tokens:
+        python.append(
+            {"true": "1", "false": "0", "&&": " and ", "||": " or ", "!": " not "}.get(t, t)
+        )
+    try:
+        return bool(eval("".join(python), {"__builtins__": {}}, {}))  # noqa: S307 - literals only
+    except Exception:
+        return None
+
+
+def _code(line: str) -> str:
+    return line.split("//", 1)[0]
+
+
+def _block_end(lines: list[str], start: int) -> int:
+    """The line that closes the block opened at the end of ``lines[start]``."""
+    depth = 1
+    for k in range(start + 1, len(lines)):
+        code = _code(lines[k])
+        for c in code:
+            if c == "{":
+                depth += 1
+            elif c == "}":
+                depth -= 1
+                if depth == 0:
+                    return k
+    raise PreprocessError("unbalanced braces")
+
+
+def _dedent(lines: list[str]) -> list[str]:
+    return [line[4:] if line.startswith("    ") else line.lstrip() for line in lines]
+
+
+def fold_constant_branches(text: str) -> str:
+    """``if`` statements whose condition the constants decided (``if (false)``,
+    ``if (0 != 0)``) replaced by the branch taken, and ``true ? a : b`` by its
+    operand: what the compiler folds anyway, left out so the file shows only
+    the code this variant runs. Braced ``if`` / ``else if`` / ``else`` chains
+    with each brace on the line of its keyword, as ``shaders/*.glsl`` writes them."""
+    lines = text.split("\n")
+    while True:
+        for i, line in enumerate(lines):
+            m = _IF.match(line)
+            if m is None or m.group(2):
+                continue
+            value = _constant(m.group(3))
+            if value is None:
+                continue
+            indent, comment = m.group(1), m.group(4)
+            end = _block_end(lines, i)
+            body = _dedent(lines[i + 1 : end])
+            if comment:
+                body.insert(0, f"{indent}{comment}")
+            closing = lines[end].strip()
+            if value:
+                # the taken branch replaces the whole chain
+                last = end
+                while _code(lines[last]).strip() != "}":
+                    last = _block_end(lines, last)
+                lines[i : last + 1] = body
+            elif closing == "}":
+                lines[i : end + 1] = []
+            elif closing.startswith("} else if ("):
+                lines[i : end + 1] = [indent + closing[len("} else ") :]]
+            else:  # "} else {"
+                last = _block_end(lines, end)
+                lines[i : last + 1] = _dedent(lines[end + 1 : last])
+            break
+        else:
+            break
+    out = "\n".join(lines)
+    while True:
+        folded = _TERNARY.sub(lambda m: m.group(2) if m.group(1) == "true" else m.group(3), out)
+        if folded == out:
+            return folded
+        out = folded

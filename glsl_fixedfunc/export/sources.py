@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 from ..shader_key import ShaderKey
 from ..shaders import GLSL_VERSION, assemble
-from .preprocess import resolve
+from .preprocess import fold_constant_branches, resolve
 
 TARGETS = ("glsl330", "es300", "webgl2")
 
@@ -54,7 +54,7 @@ def standalone(key: ShaderKey, target: str, name: str | None = None) -> tuple[st
     for stage, text in zip(("vertex", "fragment"), assemble(key)):
         if not text.startswith(GLSL_VERSION):
             raise ValueError("assembled shaders start with the #version line")
-        body = resolve(text[len(GLSL_VERSION) :])
+        body = fold_constant_branches(resolve(text[len(GLSL_VERSION) :]))
         title = f"glsl_fixedfunc {stage} shader, variant {name or variant_name(key)}: {about}."
         banner = "".join(f"// {line}\n" for line in textwrap.wrap(title, 92)) + (
             "// Generated from shaders/*.glsl with this variant's constants in place;\n"

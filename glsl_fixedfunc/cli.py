@@ -18,7 +18,7 @@ from contextlib import contextmanager
 from dataclasses import replace
 
 from . import __version__
-from .errors import ContextError, FixedFuncError, OutputError, RenderError
+from .errors import ContextError, FixedFuncError, OutputError, RenderError, UsageError
 from .image import DEPTH_KINDS
 
 EXIT_OK = 0
@@ -82,14 +82,24 @@ def build_parser() -> argparse.ArgumentParser:
         dest="command", required=True, parser_class=_Parser, help="what to do (each has --help)"
     )
 
-    r = sub.add_parser("render", help="render a scene file to an image (or a turntable)")
-    r.add_argument("scene", help="scene file (.toml or .json)")
+    r = sub.add_parser(
+        "render",
+        help="render scene files to images (one with -o, many with --out-dir, or a turntable)",
+        description="Render one scene (-o OUT.png) or many (--out-dir DIR: DIR/<stem>.png each).",
+    )
+    r.add_argument(
+        "scene", nargs="+", help="scene files (.toml or .json); a folder means its scene files"
+    )
     r.add_argument(
         "-o",
         "--output",
-        required=True,
-        help="image file to write, in the format its suffix names (.png, .jpg, ...); with "
-        "--orbit an animated .gif or a numbered pattern such as frames/%%03d.png",
+        help="image file to write (one scene), in the format its suffix names (.png, .jpg, "
+        "...); with --orbit an animated .gif or a numbered pattern such as frames/%%03d.png",
+    )
+    r.add_argument(
+        "--out-dir",
+        metavar="DIR",
+        help="folder for the outputs of many scenes: DIR/<stem>.png for each scene file",
     )
     r.add_argument("--size", type=_size, help="override output.size, as WIDTHxHEIGHT")
     r.add_argument(
@@ -103,7 +113,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="LSB",
         help='the error "auto" shading may make against the exact surface (default 2)',
     )
-    r.add_argument("--depth", metavar="OUT.npy", help="also write the float32 depth (.npy)")
+    r.add_argument(
+        "--depth",
+        metavar="OUT.npy",
+        nargs="?",
+        const=True,
+        help="also write the float32 depth (.npy); with --out-dir no file name: <stem>.depth.npy",
+    )
     r.add_argument(
         "--depth-kind",
         choices=DEPTH_KINDS,
@@ -112,7 +128,12 @@ def build_parser() -> argparse.ArgumentParser:
         "along the view axis in scene units, 0 where nothing was drawn",
     )
     r.add_argument(
-        "--float", dest="float_out", metavar="OUT.npy", help="also write RGBA float32 color"
+        "--float",
+        dest="float_out",
+        metavar="OUT.npy",
+        nargs="?",
+        const=True,
+        help="also write RGBA float32 color; with --out-dir no file name: <stem>.float.npy",
     )
     r.add_argument(
         "--orbit",
@@ -136,11 +157,40 @@ def build_parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--backend", choices=BACKENDS, default="egl", help=BACKEND_HELP)
     r.add_argument(
+        "--device", type=_count(0), metavar="N", help="EGL device number (info --devices)"
+    )
+    batch = r.add_argument_group("many scenes (with --out-dir)")
+    batch.add_argument(
+        "--jobs", type=_count(1), default=1, metavar="N", help="worker processes (default 1)"
+    )
+    batch.add_argument(
+        "--devices",
+        type=_device_list,
+        metavar="0,1",
+        help="EGL devices to spread the workers over (worker i on the i-th, in turn)",
+    )
+    batch.add_argument(
+        "--scheduler", metavar="ADDRESS", help="render on this Dask scheduler's workers"
+    )
+    batch.add_argument(
+        "--manifest", metavar="FILE.jsonl", help="one JSON line per scene: outputs, status, time"
+    )
+    batch.add_argument(
+        "--skip-existing",
+        action="store_true",
+        help="skip scenes whose outputs are newer than the scene, mesh and texture files",
+    )
+    batch.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    r.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
 
     i = sub.add_parser("info", help="print the OpenGL backend, renderer and version")
     i.add_argument("--backend", choices=BACKENDS, default="egl", help=BACKEND_HELP)
+    i.add_argument("--device", type=_count(0), metavar="N", help="EGL device number")
+    i.add_argument(
+        "--devices", action="store_true", help="list the EGL devices (EGL_EXT_device_enumeration)"
+    )
     i.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
@@ -165,12 +215,56 @@ def _add_optional_commands(sub: argparse._SubParsersAction) -> None:
             register(sub)
 
 
+def _count(low: int):  # noqa: ANN202 - an argparse type
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            n = low - 1
+        if n < low:
+            raise argparse.ArgumentTypeError(f"expected a whole number >= {low}, got {text!r}")
+        return n
+
+    return parse
+
+
+def _device_list(text: str) -> tuple[int, ...]:
+    try:
+        devices = tuple(int(t) for t in text.split(","))
+    except ValueError:
+        devices = ()
+    if not devices or min(devices) < 0:
+        raise argparse.ArgumentTypeError(
+            f"expected EGL device numbers separated by commas (e.g. 0,1), got {text!r}"
+        )
+    return devices
+
+
 def cmd_render(args: argparse.Namespace) -> int:
+    if args.out_dir is not None or len(args.scene) > 1:
+        from .batch_cli import render_batch
+
+        return render_batch(args)
+    for name in ("jobs", "devices", "scheduler", "manifest", "skip_existing"):
+        value = getattr(args, name)
+        if value not in (None, False, 1):
+            flag = "--" + name.replace("_", "-")
+            raise UsageError(f"{flag} applies to --out-dir batches")
+    if args.output is None:
+        raise UsageError("give -o OUT.png for one scene, or --out-dir DIR")
+    for flag, value in (("--depth", args.depth), ("--float", args.float_out)):
+        if value is True:
+            raise UsageError(f"{flag} needs a file name with -o (OUT.npy)")
+    return _render_one(args)
+
+
+def _render_one(args: argparse.Namespace) -> int:
     from .loader import load_scene
     from .output import check_outputs, image_format, image_writer, npy_writer, write_all
     from .renderer import Renderer
 
-    scene = load_scene(args.scene)
+    (path,) = args.scene
+    scene = load_scene(path)
     if args.size:
         scene = scene.with_size(*args.size)
     if args.shading:
@@ -182,7 +276,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     image_format(args.output)
     paths = [args.output] + [p for p in (args.depth, args.float_out) if p]
     check_outputs(paths)  # before any work: writable, regular, no path twice
-    with Renderer(args.backend) as r:
+    with Renderer(args.backend, device=args.device) as r:
         image = r.render(scene, float_color=bool(args.float_out))
     outputs = [(args.output, image_writer(args.output, image.color))]
     if args.depth:
@@ -227,7 +321,7 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
             f"{out}: with --orbit, expected an animated .gif or a numbered pattern such as "
             "frames/%03d.png"
         )
-    with Renderer(args.backend) as r:
+    with Renderer(args.backend, device=args.device) as r:
         frames = [r.render(view).color for view in orbit(scene, args.orbit, args.orbit_axis)]  # type: ignore[arg-type]
     if names:
         write_all([(n, image_writer(n, c)) for n, c in zip(names, frames, strict=True)])
@@ -237,9 +331,17 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
+    if args.devices:
+        from .devices import list_devices
+
+        if args.backend != "egl":
+            raise UsageError("--devices lists EGL devices: use it with --backend egl")
+        for device in list_devices():
+            print(device.describe())
+        return EXIT_OK
     from .renderer import Renderer
 
-    with Renderer(args.backend) as r:
+    with Renderer(args.backend, device=args.device) as r:
         for k, v in r.info.items():
             print(f"{k}: {v}")
     return EXIT_OK

@@ -191,21 +191,55 @@ class GLContext:
             binding.restore(token)
 
 
-def create_context(backend: str = "egl") -> GLContext:
-    """A new headless context on ``backend`` ("egl" or "osmesa"), current.
+def create_context(backend: str = "egl", device: int | None = None) -> GLContext:
+    """A new headless context on ``backend`` ("egl" or "osmesa"), current;
+    ``device`` picks EGL device number ``device`` of those
+    EGL_EXT_device_enumeration lists (``glsl-fixedfunc info --devices``),
+    ``None`` the first (with the surfaceless platform as fallback).
 
     Raises RenderError in a process forked from one that had a context."""
     if backend not in BACKENDS:
         raise ContextError(f"unknown backend {backend!r}: expected one of {', '.join(BACKENDS)}")
+    if device is not None and backend != "egl":
+        raise ContextError(f"a device number applies to the egl backend only, not {backend}")
     check_not_forked()
-    gl = _create_egl() if backend == "egl" else _create_osmesa()
+    gl = _create_egl(device) if backend == "egl" else _create_osmesa()
     note_context_made()
     return gl
 
 
-def _create_egl() -> GLContext:
+def _create_egl(device: int | None = None) -> GLContext:
+    if device is not None:
+        ctx = _create_egl_on_device(device)
+    else:
+        ctx = _create_egl_default()
+        if isinstance(ctx, GLContext):  # the surfaceless fallback
+            return ctx
+    note_context_made()
+    dpy, draw, read, handle = egl_current() if egl_library() else (None,) * 4
+    if not handle:
+        ctx.release()
+        raise ContextError("cannot create an EGL context: it is not current after creation")
+    return GLContext(ctx, "egl", EGLBinding(dpy, draw, read, handle))
+
+
+def _create_egl_on_device(device: int) -> moderngl.Context:
+    """EGL device ``device`` itself: no fallback to another device or platform."""
+    if isinstance(device, bool) or not isinstance(device, int) or device < 0:
+        raise ContextError(f"EGL device: expected a device number >= 0, got {device!r}")
     try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=330)
+        return moderngl.create_standalone_context(backend="egl", require=330, device_index=device)
+    except Exception as e:
+        text = _name_egl_codes(str(e)) or type(e).__name__
+        raise ContextError(
+            f"cannot create an EGL context on device {device}: {text} "
+            "(glsl-fixedfunc info --devices lists the devices)"
+        ) from None
+
+
+def _create_egl_default() -> moderngl.Context | GLContext:
+    try:
+        return moderngl.create_standalone_context(backend="egl", require=330)
     except Exception as e:  # glcontext raises plain Exceptions with EGL codes in them
         text = _name_egl_codes(str(e)) or type(e).__name__
         try:
@@ -222,12 +256,6 @@ def _create_egl() -> GLContext:
             f"(Debian: apt-get install {EGL_PACKAGES}) or try --backend osmesa "
             f"(apt-get install {OSMESA_PACKAGES})"
         ) from None
-    note_context_made()
-    dpy, draw, read, handle = egl_current() if egl_library() else (None,) * 4
-    if not handle:
-        ctx.release()
-        raise ContextError("cannot create an EGL context: it is not current after creation")
-    return GLContext(ctx, "egl", EGLBinding(dpy, draw, read, handle))
 
 
 _EGL_PLATFORM_SURFACELESS_MESA = 0x31DD

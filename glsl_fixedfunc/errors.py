@@ -64,6 +64,11 @@ class SceneError(FixedFuncError, ValueError):
         err = type(self)(key, self.expected, self.got, file=file or self.file, detail=self.detail)
         return err
 
+    def __reduce__(self):  # noqa: ANN204 - pickle's protocol
+        # travels between processes (worker pools, Dask) with every field intact
+        return (_rebuild_scene_error, (type(self), self.key, self.expected, self.got,
+                                       self.file, self.detail))  # fmt: skip
+
 
 class SceneFileError(SceneError):
     """The scene file itself cannot be read or parsed (missing, unreadable, bad syntax)."""
@@ -103,6 +108,10 @@ class ContextError(FixedFuncError, RuntimeError):
 
 class RenderError(FixedFuncError, RuntimeError):
     """The GPU side failed: a shader did not compile, a size is beyond the limits."""
+
+
+class UsageError(FixedFuncError, ValueError):
+    """Command-line options that do not go together (exit status 2)."""
 
 
 class OutputError(FixedFuncError, OSError):
@@ -157,6 +166,11 @@ def shorten(text: str, limit: int = SHOWN_CHARS) -> str:
     if len(text) <= limit:
         return text
     return f"{text[: max(limit - 24, 8)]}... ({len(text):,} characters)"
+
+
+def _rebuild_scene_error(cls: type[SceneError], *parts: object) -> SceneError:
+    key, expected, got, file, detail = parts
+    return cls(key, expected, got, file=file, detail=detail)  # type: ignore[arg-type]
 
 
 def _show(value: object) -> str:

@@ -108,7 +108,8 @@ def _as_scene(value: object) -> Scene:
 class Renderer:
     """Renders :class:`~glsl_fixedfunc.scene.Scene` objects offscreen.
 
-    ``backend`` is "egl" (default) or "osmesa". Use as a context manager or call
+    ``backend`` is "egl" (default) or "osmesa"; ``device`` picks an EGL device by
+    number (``glsl-fixedfunc info --devices``). Use as a context manager or call
     :meth:`close`. One Renderer belongs to the thread that created it.
     ``uber=True`` draws every object with one program per shading mode that has
     every feature as a runtime branch instead of the specialized variants: the
@@ -116,13 +117,18 @@ class Renderer:
     """
 
     def __init__(
-        self, backend: str = "egl", *, context: GLContext | None = None, uber: bool = False
+        self,
+        backend: str = "egl",
+        *,
+        device: int | None = None,
+        context: GLContext | None = None,
+        uber: bool = False,
     ) -> None:
         self.uber = uber
         self._closed = True
         self._pid = os.getpid()
         self._thread = threading.get_ident()
-        self._gl = context if context is not None else create_context(backend)
+        self._gl = context if context is not None else create_context(backend, device)
         self._owns_context = context is None
         self.ctx = self._gl.ctx
         self._programs: LRU[ShaderKey, moderngl.Program] = LRU(MAX_PROGRAMS, self._evict_program)

@@ -21,9 +21,13 @@ import glsl_fixedfunc.verify
 CORE = [
     "glsl_fixedfunc",
     "glsl_fixedfunc.auto",
+    "glsl_fixedfunc.batch",
+    "glsl_fixedfunc.batch_cli",
     "glsl_fixedfunc.camera",
     "glsl_fixedfunc.context",
     "glsl_fixedfunc.current",
+    "glsl_fixedfunc.dask_batch",
+    "glsl_fixedfunc.devices",
     "glsl_fixedfunc.encoding",
     "glsl_fixedfunc.errors",
     "glsl_fixedfunc.fixed_function",
@@ -31,10 +35,12 @@ CORE = [
     "glsl_fixedfunc.image",
     "glsl_fixedfunc.loader",
     "glsl_fixedfunc.lru",
+    "glsl_fixedfunc.manifest",
     "glsl_fixedfunc.materials",
     "glsl_fixedfunc.mesh",
     "glsl_fixedfunc.output",
     "glsl_fixedfunc.plan",
+    "glsl_fixedfunc.progress",
     "glsl_fixedfunc.renderer",
     "glsl_fixedfunc.scene",
     "glsl_fixedfunc.shader_key",
@@ -44,6 +50,7 @@ CORE = [
     "glsl_fixedfunc.textures",
     "glsl_fixedfunc.transforms",
     "glsl_fixedfunc.uniforms",
+    "glsl_fixedfunc.workers",
 ]
 
 CORE_PACKAGES = [

@@ -33,12 +33,15 @@ import threading
 from collections import deque
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from distributed import Client, WorkerPlugin, get_worker
 
 from .batch import BatchOptions, Job, Outcome, failed_outcome, prepare, run_job
 from .errors import FixedFuncError
+
+if TYPE_CHECKING:
+    from .renderer import Renderer
 
 PLUGIN_NAME = "glsl-fixedfunc-renderer"
 WINDOW_PER_WORKER = 4
@@ -50,6 +53,7 @@ class _RenderThread:
     def __init__(self, backend: str, device: int | None, threads: int | None) -> None:
         self._calls: queue.Queue[tuple[Callable[..., Any], tuple, Future] | None] = queue.Queue()
         self._ready: Future = Future()
+        self.renderer: Renderer | None = None
         self._thread = threading.Thread(
             target=self._main, args=(backend, device, threads), name="glsl-fixedfunc", daemon=True
         )
@@ -65,6 +69,7 @@ class _RenderThread:
         except FixedFuncError as e:
             self._ready.set_exception(e)
             return
+        self.renderer = renderer
         self._ready.set_result(renderer.info["GL_RENDERER"])
         with renderer:
             while (call := self._calls.get()) is not None:
@@ -87,12 +92,11 @@ class _RenderThread:
 
 
 class RendererPlugin(WorkerPlugin):
-    """One Renderer per Dask worker, made at worker start and closed at its stop.
+    """One Renderer per Dask worker, made at worker start (or when the plugin is
+    registered) and closed at its stop.
 
     ``threads``: ``LP_NUM_THREADS`` for llvmpipe in the worker (None: as the
     worker's environment has it)."""
-
-    name = PLUGIN_NAME
 
     def __init__(
         self, backend: str = "egl", device: int | None = None, threads: int | None = None
@@ -124,12 +128,22 @@ class RendererPlugin(WorkerPlugin):
         self.__init__(**state)
 
 
-def render_task(job: Job, options: BatchOptions) -> Outcome:
+def plugin_name(backend: str, device: int | None, threads: int | None) -> str:
+    """The plugin's name for these settings: registered once per cluster, so a
+    worker keeps its Renderer from batch to batch."""
+    return f"{PLUGIN_NAME}-{backend}-{device}-{threads}"
+
+
+def _has_plugin(dask_scheduler: Any, name: str) -> bool:
+    return name in dask_scheduler.worker_plugins
+
+
+def render_task(job: Job, options: BatchOptions, name: str) -> Outcome:
     """The Dask task of one scene: run on the worker's Renderer."""
     worker = get_worker()
-    plugin = worker.plugins.get(PLUGIN_NAME)
+    plugin = worker.plugins.get(name)
     if plugin is None:  # pragma: no cover - registered before any task is submitted
-        raise RuntimeError(f"the {PLUGIN_NAME} worker plugin is not registered")
+        raise RuntimeError(f"the {name} worker plugin is not registered")
     return plugin.run(job, options, worker.address)
 
 
@@ -148,7 +162,9 @@ def run_on_dask(
             "(one device number for all, or GLCONTEXT_DEVICE_INDEX in each worker's environment)"
         )
     device = devices[0] if devices else None
-    client.register_plugin(RendererPlugin(options.backend, device, threads), name=PLUGIN_NAME)
+    name = plugin_name(options.backend, device, threads)
+    if not client.run_on_scheduler(_has_plugin, name=name):
+        client.register_plugin(RendererPlugin(options.backend, device, threads), name=name)
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     window = WINDOW_PER_WORKER * workers
     in_flight: deque[tuple[Job, Any]] = deque()
@@ -159,7 +175,7 @@ def run_on_dask(
             if job is None:
                 exhausted = True
                 break
-            in_flight.append((job, _submit(client, job, options)))
+            in_flight.append((job, _submit(client, job, options, name)))
         if not in_flight:
             return
         job, future = in_flight.popleft()
@@ -174,7 +190,7 @@ def run_on_dask(
             future.release()
 
 
-def _submit(client: Client, job: Job, options: BatchOptions) -> Any:
+def _submit(client: Client, job: Job, options: BatchOptions, name: str) -> Any:
     """A future for ``job``; a scene file is loaded first, here (a failure to
     load is the job's Outcome at once)."""
     if not isinstance(job.scene, str) or job.refusal:
@@ -184,4 +200,4 @@ def _submit(client: Client, job: Job, options: BatchOptions) -> Any:
             shipped = Job(job.index, prepare(job.scene), job.stem)
         except FixedFuncError as e:
             return failed_outcome(job, e, worker="client")
-    return client.submit(render_task, shipped, options, pure=False)
+    return client.submit(render_task, shipped, options, name, pure=False)

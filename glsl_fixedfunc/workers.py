@@ -126,7 +126,7 @@ class _Pool:
             raise ContextError(f"worker {w.name} did not start in {READY_TIMEOUT_S:.0f} s")
         try:
             kind, detail = w.conn.recv()
-        except EOFError:
+        except (EOFError, OSError):
             raise RenderError(
                 f"worker {w.name} died while starting (exit code {w.process.exitcode})"
             ) from None
@@ -192,18 +192,18 @@ def _schedule(pool: _Pool, jobs: Iterator[Job], size: int) -> Iterator[Outcome]:
             break  # every job pulled is done and yielded, and there are no more
         ready = set(wait([w.conn for w in busy] + [w.process.sentinel for w in busy]))
         for w in busy:
-            outcome = None
+            outcome, broken = None, False
             if w.conn in ready or w.conn.poll():
                 try:
                     outcome = w.conn.recv()
-                except EOFError:
-                    outcome = None
+                except (EOFError, OSError):  # it died, perhaps in the middle of a message
+                    broken = True
             if outcome is not None:
                 done[outcome.index] = outcome
                 w.job = None
                 idle.append(w)
-            elif w.process.sentinel in ready or not w.process.is_alive():
-                w.process.join(timeout=1.0)
+            elif broken or w.process.sentinel in ready or not w.process.is_alive():
+                w.process.join(timeout=5.0)
                 error = BatchItemError(
                     f"the worker process died while rendering it (exit code {w.process.exitcode})"
                 )

@@ -77,13 +77,20 @@ def test_one_renderer_per_worker_for_its_lifetime(client):
     def renderers(dask_worker):
         (name,) = [n for n in dask_worker.plugins if n.startswith(PLUGIN_NAME)]
         r = dask_worker.plugins[name]._thread.renderer
-        return id(r), r.compile_count
+        return id(r), r.compile_count, set(r.programs)
 
-    list(render_many([_scene(i) for i in range(6)], client=client))
+    from glsl_fixedfunc.shader_key import ShaderKey
+
+    scenes = [_scene(i) for i in range(6)]
+    keys = {ShaderKey.for_object(s, o) for s in scenes for o in s.objects}
+    list(render_many(scenes, client=client))
     first = client.run(renderers)
-    list(render_many([_scene(i) for i in range(6)], client=client))
-    assert len(first) == 2
-    assert client.run(renderers) == first  # the same Renderer, nothing compiled again
+    list(render_many(scenes, client=client))
+    again = client.run(renderers)
+    assert len(first) == 2 and set(again) == set(first)
+    for w, (rid, count, programs) in first.items():
+        assert again[w][0] == rid  # the same Renderer in the second batch
+        assert again[w][1] - count <= len(keys - programs)  # what it had, it kept
 
 
 def test_plugin_closes_its_renderer_at_teardown(renderer):

@@ -879,12 +879,29 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
         "--out", metavar="DIR", default="bench-out", help="output folder (default bench-out)"
     )
     p.add_argument(
+        "--batch",
+        action="store_true",
+        help="instead: images per second for many scenes, per-process against one batch "
+        "command, --jobs 2 and a 2-worker Dask LocalCluster (writes batch.md)",
+    )
+    p.add_argument("--scenes", type=int, default=200, help="with --batch: scenes per size")
+    p.add_argument(
+        "--per-process",
+        type=int,
+        default=50,
+        help="with --batch: scenes timed one CLI process each (default 50)",
+    )
+    p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_bench)
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
+    if args.batch:
+        from .batch_bench import cmd_batch_bench
+
+        return cmd_batch_bench(args)
     # a cold shader compile for first_ms: Mesa reads this when a context is made
     os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
     run_bench(args.quick, args.out)

@@ -242,18 +242,18 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
 
 
 def write_outputs(image: Image, outputs: dict[str, str], depth_kind: str = "window") -> None:
-    """Write a scene's outputs, each atomically (a temporary file renamed into place)."""
-    from .output import save_npy, save_png
+    """Write a scene's outputs as one (output.write_all): all to temporary files
+    first, then all renamed, so a failure leaves every existing file as it was."""
+    from .output import npy_writer, png_writer, write_all
 
-    for kind, path in outputs.items():
-        if kind == "color":
-            save_png(path, image.color)
-        elif kind == "depth":
-            save_npy(path, image.depth)
-        else:
-            if image.float_color is None:  # pragma: no cover - asked for with the render
-                raise OutputError(f"{path}: no float image was rendered")
-            save_npy(path, image.float_color)
+    arrays = {"color": image.color, "float": image.float_color}
+    if "depth" in outputs:
+        arrays["depth"] = image.depth_of(depth_kind)
+    writers = [
+        (path, png_writer(arrays[kind]) if kind == "color" else npy_writer(arrays[kind]))
+        for kind, path in outputs.items()
+    ]
+    write_all(writers)
 
 
 def _name(job: Job) -> str:

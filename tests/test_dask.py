@@ -141,8 +141,12 @@ def test_a_killed_worker_loses_nothing(client, tmp_path, renderer):
     for k, item in enumerate(render_many(scenes, client=client, out_dir=tmp_path)):
         results.append(item)
         if k == 1:
-            victim, keys = next((w, ks) for w, ks in client.processing().items() if ks)
-            killed.append((victim, keys))
+            # the scenes a worker holds: being rendered, or done and not yet fetched
+            held = {w: set(ks) for w, ks in client.processing().items()}
+            for w, ks in client.has_what().items():
+                held.setdefault(w, set()).update(ks)
+            victim = max(held, key=lambda w: len(held[w]))
+            killed.append((victim, held[victim]))
             os.kill(pids[victim], signal.SIGKILL)
     assert killed and killed[0][1]  # it held scenes when it died
     assert [type(r) for _, r in results] == [Written] * 30

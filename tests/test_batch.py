@@ -105,6 +105,9 @@ def test_depth_and_float_outputs_beside_the_png(tmp_path, renderer):
     ref = renderer.render(load_scene(scene).with_size(48, 40), float_color=True)
     assert np.array_equal(np.load(out / "gold_sphere.depth.npy"), ref.depth)
     assert np.array_equal(np.load(out / "gold_sphere.float.npy"), ref.float_color)
+    eye = ["render", scene, "--out-dir", str(out), "--size", SIZE, "--depth", "--depth-kind", "eye"]
+    assert main(eye) == 0
+    assert np.array_equal(np.load(out / "gold_sphere.depth.npy"), ref.eye_depth)
 
 
 def _age(path: Path, seconds: float) -> None:

@@ -47,6 +47,7 @@ __all__ = [
     "SceneFileError",
     "load_scene",
     "orbit",
+    "render_many",
 ]
 
 
@@ -68,4 +69,8 @@ def __getattr__(name: str):
         from .loader import load_scene
 
         return load_scene
+    if name == "render_many":
+        from .batch import render_many
+
+        return render_many
     raise AttributeError(name)

@@ -216,6 +216,13 @@ class Renderer:
             self._gl.restore(token)
         return Image(color, depth, float_img, camera=scene.camera)
 
+    def prepare(self, scene: Scene) -> None:
+        """Do the CPU side of drawing ``scene`` now (its plan: variant keys, meshes,
+        uniform bytes; see :mod:`glsl_fixedfunc.plan`); a :meth:`render` of the same
+        scene object then only uploads, draws and reads back. What the benchmark
+        times as a frame's Python work."""
+        self._planner.plan(scene)
+
     def program(self, key: ShaderKey) -> moderngl.Program:
         """The compiled program for ``key``, compiled on first use. It stays valid
         while it is among the MAX_PROGRAMS most recently used (an evicted program is

@@ -892,6 +892,12 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
         help="with --batch: scenes timed one CLI process each (default 50)",
     )
     p.add_argument(
+        "--frames",
+        action="store_true",
+        help="a new Scene per frame (moving camera, moving light, changed material) "
+        "against Mesa's pipeline on the same frames; writes frames.md and frames.csv",
+    )
+    p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_bench)
@@ -904,6 +910,22 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         return cmd_batch_bench(args)
     # a cold shader compile for first_ms: Mesa reads this when a context is made
     os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
+    if getattr(args, "frames", False):
+        from . import frames
+
+        points = frames.quick_points() if args.quick else frames.full_points()
+        bar = _Progress(len(points), True)
+
+        def step(label: str) -> None:
+            bar.show(label)
+            bar.step()
+
+        try:
+            rows, scale, notes = frames.run_frames(points, progress=step)
+        finally:
+            bar.close()
+        print(frames.write_results(args.out, rows, scale, notes).read_text(encoding="utf-8"))
+        return 0
     run_bench(args.quick, args.out)
     print((Path(args.out) / "bench.md").read_text(encoding="utf-8"))
     assets = Path(args.out) / "assets.md"

@@ -1,0 +1,439 @@
+"""``glsl-fixedfunc bench --frames``: what a user's animation loop costs.
+
+Every frame is a new :class:`~glsl_fixedfunc.scene.Scene` made with
+``dataclasses.replace`` from the one before, drawn and read back (RGBA8 color
+and float32 depth), as an application that moves a camera does. The scene is
+an icosphere of radius 1 (subdivisions 3, 5, 7: 1,280, 20,480 and 327,680
+triangles) in a red material under a directional and a point light, the eye at
+distance 3 and elevation 0.35 rad. Three kinds of change:
+
+- ``camera``: the eye orbits the y axis by 1 degree a frame;
+- ``light``: the point light orbits the y axis by 1 degree a frame;
+- ``material``: the material's diffuse color changes a little every frame.
+
+For each point: 3 warm-up frames, then 50 timed ones; per frame, in turn
+(the order alternating), the GLSL renderer and Mesa's fixed-function pipeline
+(:class:`~glsl_fixedfunc.verify.legacy.LegacyRenderer`) draw the same scene, so
+both see the same load. Times are medians over the frames:
+
+- ``scene_ms``: building the frame's Scene (``dataclasses.replace``, with the
+  dataclasses' validation), the application's share;
+- ``python_ms``: :meth:`Renderer.prepare`, the renderer's CPU work in Python
+  (the plan: variant keys, meshes, uniform bytes), which a changed scene
+  redoes in part;
+- ``draw_ms``: :meth:`Renderer.render` of the prepared scene: uploads, draw
+  calls, llvmpipe's vertex and fragment work, the readback;
+- ``ours_ms`` = python + draw; ``legacy_ms``: the legacy pipeline's
+  ``render`` (its own Python calls included; it has no Phong shading and draws
+  Phong rows Gouraud, so Phong rows carry the legacy time of Gouraud shading).
+
+:func:`object_scaling` measures ``python_ms`` of a moving camera against the
+number of objects. The results are written as ``frames.csv`` and
+``frames.md``.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import math
+import os
+import statistics
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from ..scene import Camera, Light, LightModel, Material, Object, Output, Primitive, Scene
+
+CHANGES = ("camera", "light", "material")
+DISTANCE = 3.0
+ELEVATION = 0.35  # radians
+FRAMES = 50
+WARMUP = 3
+
+COLUMNS = (
+    "change",
+    "shading",
+    "subdivisions",
+    "triangles",
+    "size",
+    "samples",
+    "scene_ms",
+    "python_ms",
+    "draw_ms",
+    "ours_ms",
+    "legacy_ms",
+    "ratio",
+)
+
+
+# --------------------------------------------------------------------- scenes
+
+
+def frame_scene(subdivisions: int, size: int, shading: str = "gouraud", samples: int = 0) -> Scene:
+    """Frame 0: the sphere, a directional and a point light, the orbiting camera."""
+    red = Material(
+        ambient=(0.8, 0.3, 0.2, 1.0),
+        diffuse=(0.8, 0.3, 0.2, 1.0),
+        specular=(0.5, 0.5, 0.5, 1.0),
+        shininess=30.0,
+    )
+    s = 1.0 / math.sqrt(3.0)
+    return Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("icosphere", subdivisions=subdivisions, radius=1.0),
+                material=red,
+                shading=shading,
+            ),
+        ),
+        lights=(
+            Light(position=(s, s, s, 0.0), diffuse=(0.8, 0.8, 0.8, 1), specular=(0.6, 0.6, 0.6, 1)),
+            Light(
+                position=(2.0, 2.0, 2.0, 1.0), diffuse=(0.6,) * 3 + (1,), specular=(0.4,) * 3 + (1,)
+            ),
+        ),
+        light_model=LightModel(ambient=(0.05, 0.05, 0.05, 1.0)),
+        camera=Camera(eye=_orbit_eye(0), target=(0.0, 0.0, 0.0), fovy=45.0, near=0.5, far=10.0),
+        output=Output(size=(size, size), background=(0.1, 0.1, 0.15, 1.0), samples=samples),
+        shading=shading,
+    )
+
+
+def _orbit_eye(frame: int) -> tuple[float, float, float]:
+    a = math.radians(frame)
+    r = DISTANCE * math.cos(ELEVATION)
+    return (r * math.sin(a), DISTANCE * math.sin(ELEVATION), r * math.cos(a))
+
+
+def next_scene(scene: Scene, change: str, frame: int) -> Scene:
+    """Frame ``frame`` of ``change``, made from ``scene`` with ``dataclasses.replace``."""
+    if change == "camera":
+        return replace(scene, camera=replace(scene.camera, eye=_orbit_eye(frame)))
+    if change == "light":
+        point = scene.lights[1]
+        a = math.radians(frame)
+        x, y, z = 2.0 * math.cos(a) + 2.0 * math.sin(a), 2.0, 2.0 * math.cos(a) - 2.0 * math.sin(a)
+        return replace(scene, lights=(scene.lights[0], replace(point, position=(x, y, z, 1.0))))
+    if change == "material":
+        objects = tuple(
+            replace(
+                o,
+                material=replace(o.material, diffuse=(0.8, 0.3 + 0.002 * (frame % 100), 0.2, 1.0)),
+            )
+            for o in scene.objects
+        )
+        return replace(scene, objects=objects)
+    raise ValueError(f"unknown change {change!r}; expected one of {CHANGES}")
+
+
+# ------------------------------------------------------------------- measuring
+
+
+@dataclass(frozen=True)
+class Point:
+    change: str
+    shading: str
+    subdivisions: int
+    size: int
+    samples: int = 0
+
+
+def full_points() -> list[Point]:
+    points = [
+        Point("camera", shading, sub, size, samples)
+        for size in (512, 1024)
+        for samples in (0, 4)
+        for sub in (3, 5, 7)
+        for shading in ("gouraud", "phong")
+    ]
+    points += [Point(c, "gouraud", sub, 512) for c in ("light", "material") for sub in (3, 5, 7)]
+    return points
+
+
+def quick_points() -> list[Point]:
+    return [Point(c, "gouraud", 3, 256) for c in CHANGES] + [Point("camera", "phong", 3, 256)]
+
+
+def _median_ms(values: Iterable[float]) -> float:
+    return statistics.median(values) * 1e3
+
+
+def _time_ours(renderer: Any, scene: Scene) -> tuple[float, float]:
+    """Seconds in ``prepare`` (Python) and in ``render`` of the prepared scene."""
+    a = time.perf_counter()
+    renderer.prepare(scene)
+    b = time.perf_counter()
+    renderer.render(scene)
+    return b - a, time.perf_counter() - b
+
+
+def _time_legacy(legacy: Any, scene: Scene) -> float:
+    a = time.perf_counter()
+    legacy.render(scene)
+    return time.perf_counter() - a
+
+
+def measure_point(
+    renderer: Any, legacy: Any, point: Point, frames: int = FRAMES, warmup: int = WARMUP
+) -> dict[str, Any]:
+    """One row: ``renderer`` and ``legacy`` (None: not measured) frame by frame."""
+    from ..geometry import build_mesh
+
+    scene = frame_scene(point.subdivisions, point.size, point.shading, point.samples)
+    legacy_scene = frame_scene(point.subdivisions, point.size, "gouraud", point.samples)
+    times: dict[str, list[float]] = {"scene": [], "python": [], "draw": [], "legacy": []}
+    for i in range(warmup + frames):
+        t0 = time.perf_counter()
+        scene = next_scene(scene, point.change, i)
+        t1 = time.perf_counter()
+        legacy_scene = next_scene(legacy_scene, point.change, i)
+
+        if legacy is not None and i % 2:
+            lt = _time_legacy(legacy, legacy_scene)
+            py, dr = _time_ours(renderer, scene)
+        else:
+            py, dr = _time_ours(renderer, scene)
+            lt = _time_legacy(legacy, legacy_scene) if legacy is not None else math.nan
+        if i >= warmup:
+            times["scene"].append(t1 - t0)
+            times["python"].append(py)
+            times["draw"].append(dr)
+            times["legacy"].append(lt)
+    ours_ms = _median_ms(p + d for p, d in zip(times["python"], times["draw"]))
+    legacy_ms = _median_ms(times["legacy"]) if legacy is not None else None
+    return {
+        **dataclasses.asdict(point),
+        "triangles": build_mesh(scene.objects[0], point.shading).triangle_count,
+        "scene_ms": _median_ms(times["scene"]),
+        "python_ms": _median_ms(times["python"]),
+        "draw_ms": _median_ms(times["draw"]),
+        "ours_ms": ours_ms,
+        "legacy_ms": legacy_ms,
+        "ratio": ours_ms / legacy_ms if legacy_ms else None,
+    }
+
+
+def object_scaling(
+    renderer: Any, counts: Iterable[int] = (1, 2, 4, 8, 16), frames: int = 200
+) -> list[tuple[int, float]]:
+    """(objects, median ``prepare`` ms) of a moving camera over ``counts`` objects
+    (spheres of 80 triangles side by side, 64 x 64 pixels: Python's share only)."""
+    out = []
+    for n in counts:
+        base = frame_scene(1, 64)
+        sphere = base.objects[0]
+        objects = tuple(
+            replace(sphere, matrix=((1, 0, 0, k - n / 2), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1)))
+            for k in range(n)
+        )
+        scene = replace(base, objects=objects)
+        times = []
+        for i in range(frames):
+            scene = next_scene(scene, "camera", i)
+            t = time.perf_counter()
+            renderer.prepare(scene)
+            times.append(time.perf_counter() - t)
+        out.append((n, _median_ms(times[WARMUP:])))
+    return out
+
+
+def _block_ms(renderer: Any, scene: Scene, frames: int) -> float:
+    for _ in range(WARMUP):
+        renderer.render(scene)
+    times = []
+    for _ in range(frames):
+        t = time.perf_counter()
+        renderer.render(scene)
+        times.append(time.perf_counter() - t)
+    return _median_ms(times)
+
+
+def where_time_goes(renderer: Any, size: int = 512, frames: int = 20) -> list[tuple[str, float]]:
+    """Micro-measurements behind the targets (median ms of a static frame):
+    Phong with 0, 1 and 2 lights against Gouraud (the per-fragment cost of a
+    light), an empty frame with and without 4x MSAA (clear, resolve, readback),
+    and Phong with 4x MSAA with back faces culled or not (llvmpipe shades every
+    rasterized fragment when multisampling: see docs/bench/limits.md)."""
+    base = frame_scene(3, size, "phong")
+    out = [("gouraud, 2 lights", _block_ms(renderer, frame_scene(3, size, "gouraud"), frames))]
+    for n in (0, 1, 2):
+        out.append(
+            (
+                f"phong, {n} lights",
+                _block_ms(renderer, replace(base, lights=base.lights[:n]), frames),
+            )
+        )
+    for samples in (0, 4):
+        empty = replace(base, objects=(), output=replace(base.output, samples=samples))
+        out.append((f"empty frame, {samples} samples", _block_ms(renderer, empty, frames)))
+    msaa = frame_scene(3, size, "phong", samples=4)
+    out.append(("phong, 4 samples, cull none", _block_ms(renderer, msaa, frames)))
+    culled = replace(msaa, objects=tuple(replace(o, cull="back") for o in msaa.objects))
+    out.append(("phong, 4 samples, cull back", _block_ms(renderer, culled, frames)))
+    out.append(("phong, 0 samples, cull none", _block_ms(renderer, base, frames)))
+    return out
+
+
+def run_frames(
+    points: list[Point],
+    frames: int = FRAMES,
+    warmup: int = WARMUP,
+    progress: Callable[[str], None] | None = None,
+    scaling: bool = True,
+) -> tuple[list[dict[str, Any]], list[tuple[int, float]], dict[str, str]]:
+    """Measure ``points`` (and the object scaling); rows, scaling, machine."""
+    from ..errors import FixedFuncError
+    from ..renderer import Renderer
+
+    renderer = Renderer()
+    legacy = None
+    notes: dict[str, str] = {}
+    try:
+        try:
+            from ..verify.legacy import LegacyRenderer
+
+            legacy = LegacyRenderer()
+            notes["legacy"] = "{GL_RENDERER} ({GL_VERSION})".format(**legacy.info())
+        except FixedFuncError as e:
+            notes["legacy"] = f"not measured: {e}"
+        notes["renderer"] = "{GL_RENDERER} ({GL_VERSION})".format(**renderer.info)
+        rows = []
+        for point in points:
+            if progress is not None:
+                progress(f"{point.change} {point.shading} s{point.subdivisions} {point.size}px")
+            rows.append(measure_point(renderer, legacy, point, frames, warmup))
+        scale = object_scaling(renderer) if scaling else []
+        if scaling:
+            notes.update(
+                (f"static 512x512 frame, {k}", f"{v:.2f} ms") for k, v in where_time_goes(renderer)
+            )
+    finally:
+        renderer.close()
+        if legacy is not None:
+            legacy.close()
+    notes["load"] = _load()
+    return rows, scale, notes
+
+
+def _load() -> str:
+    try:
+        one, five, fifteen = os.getloadavg()
+    except OSError:
+        return "unknown"
+    return f"{one:.2f} {five:.2f} {fifteen:.2f} (1, 5, 15 min) on {os.cpu_count()} cores"
+
+
+# ---------------------------------------------------------------------- output
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return f"{v:.3f}" if abs(v) < 1 else f"{v:.2f}"
+    return str(v)
+
+
+def csv_text(rows: list[dict[str, Any]]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(COLUMNS)
+    for r in rows:
+        w.writerow([_fmt(r.get(c)) for c in COLUMNS])
+    return buf.getvalue()
+
+
+def ratio_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """The targets' ratios from one run's rows."""
+
+    def find(**want: Any) -> dict[str, Any] | None:
+        for r in rows:
+            if all(r[k] == v for k, v in want.items()):
+                return r
+        return None
+
+    out = []
+    for r in rows:
+        if r["shading"] == "gouraud" and r["samples"] == 0 and r["ratio"]:
+            out.append(
+                f"Gouraud / Mesa's pipeline, {r['change']}, {r['triangles']:,} triangles, "
+                f"{r['size']}px: {r['ratio']:.2f}x ({r['ours_ms']:.2f} / {r['legacy_ms']:.2f} ms)"
+            )
+    for r in rows:
+        if r["shading"] != "phong":
+            continue
+        g = find(
+            **{**{k: r[k] for k in ("change", "subdivisions", "size", "samples")}},
+            shading="gouraud",
+        )
+        if g:
+            out.append(
+                f"Phong / Gouraud, {r['triangles']:,} triangles, {r['size']}px, "
+                f"{r['samples']} samples: {r['ours_ms'] / g['ours_ms']:.2f}x"
+            )
+        if r["samples"]:
+            single = find(
+                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")}, samples=0
+            )
+            if single:
+                out.append(
+                    f"Phong {r['samples']}x MSAA / Phong, {r['triangles']:,} triangles, "
+                    f"{r['size']}px: {r['ours_ms'] / single['ours_ms']:.2f}x"
+                )
+    return out
+
+
+def markdown(
+    rows: list[dict[str, Any]], scale: list[tuple[int, float]], notes: dict[str, str]
+) -> str:
+    head = (
+        "| change | shading | triangles | size | samples | scene ms | python ms | draw ms "
+        "| ours ms | legacy ms | ours / legacy |"
+    )
+    lines = [
+        "# glsl-fixedfunc bench --frames",
+        "",
+        f"A new Scene per frame; medians of {FRAMES} frames after {WARMUP} warm-up frames, "
+        "the two pipelines in turn on the same frames.",
+        "",
+        *(f"- {k}: {v}" for k, v in notes.items()),
+        "",
+        head,
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['change']} | {r['shading']} | {r['triangles']:,} | {r['size']} | {r['samples']} "
+            f"| {_fmt(r['scene_ms'])} | {_fmt(r['python_ms'])} | {_fmt(r['draw_ms'])} "
+            f"| {_fmt(r['ours_ms'])} | {_fmt(r['legacy_ms']) or 'n/a'} "
+            f"| {_fmt(r['ratio']) or 'n/a'} |"
+        )
+    lines += ["", "## Ratios", "", *(f"- {line}" for line in ratio_lines(rows))]
+    if scale:
+        lines += [
+            "",
+            "## Python per frame against the number of objects (moving camera)",
+            "",
+            "| objects | prepare ms | per object ms |",
+            "| ---: | ---: | ---: |",
+            *(f"| {n} | {ms:.3f} | {ms / n:.3f} |" for n, ms in scale),
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def write_results(
+    out_dir: str | os.PathLike,
+    rows: list[dict[str, Any]],
+    scale: list[tuple[int, float]],
+    notes: dict[str, str],
+) -> Path:
+    from ..output import make_folder, save_text
+
+    out = make_folder(out_dir)
+    save_text(out / "frames.csv", csv_text(rows))
+    save_text(out / "frames.md", markdown(rows, scale, notes))
+    return out / "frames.md"

@@ -5,7 +5,8 @@ a forked child inherits a process whose llvmpipe threads and OpenGL state did
 not come along. Each worker makes its own context (on its EGL device where
 ``devices`` are given, worker ``i`` on ``devices[i % len(devices)]``) and, where
 there are several workers and ``LP_NUM_THREADS`` is not set, limits llvmpipe
-to its share of the cores so that N workers do not oversubscribe them.
+to its share of the cores (:func:`llvmpipe_threads`) so that N workers do not
+oversubscribe them.
 
 The parent hands each worker one job at a time over its own pipe, so it knows
 which scene a worker holds: a worker that dies (a crash in the driver, a kill)
@@ -41,11 +42,15 @@ def cpu_count() -> int:
 
 
 def llvmpipe_threads(workers: int) -> int | None:
-    """``LP_NUM_THREADS`` for each of ``workers`` workers: the cores shared out
-    (at least one), or None where one worker has the machine or the user chose."""
+    """``LP_NUM_THREADS`` for each of ``workers`` workers: the cores shared out,
+    or None where one worker has the machine or the user chose. Where a worker's
+    share is one core, 0: llvmpipe then rasterizes in the worker's own thread
+    rather than hand each draw to one thread of its own (measured faster here:
+    200 scenes at 256x256 with 2 workers, 2.1-2.7 s against 2.4-2.9 s)."""
     if workers <= 1 or "LP_NUM_THREADS" in os.environ:
         return None
-    return max(1, cpu_count() // workers)
+    share = cpu_count() // workers
+    return share if share > 1 else 0
 
 
 def _worker_main(

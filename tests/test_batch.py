@@ -162,7 +162,8 @@ def test_llvmpipe_threads_share_the_cores(monkeypatch):
     monkeypatch.setattr("glsl_fixedfunc.workers.cpu_count", lambda: 8)
     assert llvmpipe_threads(1) is None
     assert llvmpipe_threads(2) == 4
-    assert llvmpipe_threads(16) == 1
+    assert llvmpipe_threads(8) == 0  # a core each: drawn in the worker's own thread
+    assert llvmpipe_threads(16) == 0
     monkeypatch.setenv("LP_NUM_THREADS", "3")
     assert llvmpipe_threads(2) is None  # the user's choice stands
 

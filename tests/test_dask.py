@@ -32,7 +32,7 @@ def _cluster():
         processes=True,
         dashboard_address=":0",
         silence_logs=logging.CRITICAL,
-        env={"LP_NUM_THREADS": "1"},
+        env={"LP_NUM_THREADS": "0"},
     )
 
 

@@ -12,7 +12,7 @@ and varied materials, and renders them:
 - (b) one ``glsl-fixedfunc render DIR --out-dir OUT --jobs 1`` command;
 - (c) the same with ``--jobs 2``;
 - (d) the same with ``--scheduler`` on a ``distributed.LocalCluster`` of 2
-  worker processes (one thread each, ``LP_NUM_THREADS=1``), started before
+  worker processes (one thread each, ``LP_NUM_THREADS=0``), started before
   the timing (its start is reported apart); skipped without the dask extra.
 
 Every figure is the wall time of the whole command, process start included,
@@ -139,7 +139,7 @@ def _cluster() -> Any:
         processes=True,
         dashboard_address=":0",
         silence_logs=logging.CRITICAL,
-        env={"LP_NUM_THREADS": "1"},
+        env={"LP_NUM_THREADS": "0"},
     )
 
 

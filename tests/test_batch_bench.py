@@ -1,0 +1,38 @@
+"""bench --batch: its scenes load and vary as described, and its table says what it measured.
+(The timing itself is run by hand: speed is never asserted in tests.)"""
+
+from __future__ import annotations
+
+import tomllib
+
+from glsl_fixedfunc.loader import parse_scene
+from glsl_fixedfunc.tools import batch_bench
+
+
+def test_scenes_mix_shading_primitives_and_lights():
+    scenes = [parse_scene(tomllib.loads(batch_bench.scene_text(i, 256))) for i in range(30)]
+    assert {s.objects[0].shading for s in scenes} == {"flat", "gouraud", "phong"}
+    assert {s.objects[0].primitive.kind for s in scenes} == {
+        "icosphere",
+        "torus",
+        "uv_sphere",
+        "box",
+    }
+    assert {len(s.lights) for s in scenes} == {1, 2, 3}
+    assert {s.output.size for s in scenes} == {(256, 256)}
+    assert len(set(scenes)) == 30  # every scene its own
+
+
+def test_report_files(tmp_path):
+    rows = [
+        {"size": "256x256", "way": w, "what": batch_bench.WAYS[w], "images": 10,
+         "wall_s": t, "images_per_s": 10 / t, "vs_a": 4.0 / t, "vs_b": 1.0 / t}
+        for w, t in (("a", 4.0), ("b", 1.0))
+    ]  # fmt: skip
+    batch_bench.write_report(rows, {"load average before": "0.10 0.20 0.30"}, tmp_path)
+    md = (tmp_path / "batch.md").read_text()
+    assert (
+        "| 256x256 | (b) one --out-dir command, --jobs 1 | 10 | 1.00 | 10.0 | 4.0x | 1.00x |" in md
+    )
+    assert "- load average before: 0.10 0.20 0.30" in md
+    assert (tmp_path / "batch.csv").read_text().splitlines()[0] == ",".join(batch_bench.COLUMNS)

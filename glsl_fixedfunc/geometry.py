@@ -186,18 +186,32 @@ def load_mesh_file(path: str) -> Triangles:
     return _load_mesh_cached(path, stat.st_mtime_ns, stat.st_size)
 
 
-def _stat(path: str) -> os.stat_result:
+def mesh_file_problem(path: str) -> str | None:
+    """Why ``path`` cannot be read as a mesh file ("no such file", "not a regular
+    file", "permission denied", the OS's reason), or None where it can. The one
+    check of a mesh file, for the scene file loader and for drawing."""
     try:
-        st = os.stat(path)
+        os.stat(path)
     except FileNotFoundError:
-        raise MeshError("mesh", "an existing mesh file", path, detail="no such file") from None
+        return "no such file"
     except OSError as e:
-        raise MeshError("mesh", "a readable mesh file", path, detail=e.strerror) from None
+        return e.strerror or type(e).__name__
     if not os.path.isfile(path):
-        raise MeshError("mesh", "a mesh file", path, detail="not a regular file")
+        return "not a regular file"
     if not os.access(path, os.R_OK):
-        raise MeshError("mesh", "a readable mesh file", path, detail="permission denied")
-    return st
+        return "permission denied"
+    return None
+
+
+_PROBLEM_EXPECTED = {"no such file": "an existing mesh file", "not a regular file": "a mesh file"}
+
+
+def _stat(path: str) -> os.stat_result:
+    problem = mesh_file_problem(path)
+    if problem is not None:
+        expected = _PROBLEM_EXPECTED.get(problem, "a readable mesh file")
+        raise MeshError("mesh", expected, path, detail=problem)
+    return os.stat(path)
 
 
 @lru_cache(maxsize=16)

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .errors import MeshError, SceneError, SceneFileError, shorten
+from .geometry import mesh_file_problem
 from .scene import (
     MAX_LIGHTS,
     MAX_OBJECTS,
@@ -49,7 +50,7 @@ from .scene import (
     field_names,
     unknown_key,
 )
-from .transforms import rotate, scale, translate
+from .transforms import matrix_tuple, rotate, scale, translate
 
 __all__ = ["FORMAT_VERSION", "load_scene", "parse_scene"]
 
@@ -313,13 +314,8 @@ def _mesh_path(value: Any, path: str, base_dir: str) -> str:
 
 def _existing_file(value: str, path: str, base_dir: str, what: str) -> str:
     full = os.path.abspath(os.path.join(base_dir, value))
-    if not os.path.exists(full):
-        problem = "no such file"
-    elif not os.path.isfile(full):
-        problem = "not a regular file"
-    elif not os.access(full, os.R_OK):
-        problem = "permission denied"
-    else:
+    problem = mesh_file_problem(full)
+    if problem is None:
         return full
     raise MeshError(path, f"a readable {what} file", value, detail=f"{full}: {problem}")
 
@@ -343,7 +339,7 @@ def _transform(value: Any, path: str) -> Matrix4:
             raise SceneError(
                 f"{spath}.{name}", "[angle, x, y, z] with a non-zero axis", args
             ) from None
-    return tuple(tuple(float(x) for x in row) for row in m)  # type: ignore[return-value]
+    return matrix_tuple(m)  # type: ignore[return-value]
 
 
 # --------------------------------------------------------------------------

@@ -39,11 +39,10 @@ from .lru import LRU
 from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
 from .scene import Scene
 from .shader_key import ShaderKey
+from .targets import MAX_TARGETS, check_output, target_cache
 from .texture_cache import TextureCache
 from .textures import TextureImage
 
-MAX_TARGETS = 8
-"""Framebuffers kept, one per (size, samples, color type): the most recently used."""
 MAX_PLANS = 64
 """Scenes whose prepared uniform bytes and meshes are kept."""
 MAX_MESHES = 256
@@ -139,8 +138,8 @@ class Renderer:
             weigh=lambda gm: gm.nbytes,
             max_weight=MAX_MESH_BYTES,
         )
-        self._targets: LRU[tuple[int, int, int, str], _Target] = LRU(
-            MAX_TARGETS, lambda _, t: t.release()
+        self._targets: LRU[tuple[int, int, int, str], _Target] = target_cache(
+            _Target.release, MAX_TARGETS
         )
         self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
         # plans by scene identity, holding scenes weakly (glsl_fixedfunc/plan.py)
@@ -207,7 +206,7 @@ class Renderer:
             scene = _as_scene(scene)
         token = self._enter()  # not the context manager: this is the per-frame path
         try:
-            self._check_size(scene)
+            check_output(scene, self._gl.max_size, self._gl.max_samples)
             color, depth = self._draw(scene, "f1")
             float_img = None
             if float_color:
@@ -320,25 +319,6 @@ class Renderer:
             raise RenderError(
                 "this Renderer belongs to the thread that created it (its OpenGL context "
                 "is current there): create one Renderer per thread"
-            )
-
-    def _check_size(self, scene: Scene) -> None:
-        width, height = scene.output.size
-        limit = self._gl.max_size
-        if width > limit or height > limit:
-            raise SceneError(
-                "output.size",
-                f"a width and height of at most {limit} (this context's maximum)",
-                [width, height],
-                file=scene.source,
-            )
-        samples = scene.output.samples
-        if samples > self._gl.max_samples:
-            raise SceneError(
-                "output.samples",
-                f"at most {self._gl.max_samples} samples (this context's maximum)",
-                samples,
-                file=scene.source,
             )
 
     def _target(self, width: int, height: int, samples: int, dtype: str) -> _Target:

@@ -17,6 +17,24 @@ import numpy as np
 import pyrr
 
 
+def unit(v: Sequence[float] | np.ndarray) -> np.ndarray:
+    """``v`` scaled to unit length, row by row for a 2-D array; a zero vector (or
+    row) stays zero."""
+    a = np.asarray(v)
+    if a.dtype.kind != "f":
+        a = a.astype(np.float64)
+    if a.ndim == 1:
+        n = float(np.linalg.norm(a))
+        return a / n if n > 0.0 else a
+    n = np.linalg.norm(a, axis=-1, keepdims=True)
+    return np.divide(a, n, out=np.zeros_like(a), where=n > 0)
+
+
+def matrix_tuple(m: Sequence[Sequence[float]] | np.ndarray) -> tuple[tuple[float, ...], ...]:
+    """A matrix as the scene model stores it: a tuple of rows of plain floats."""
+    return tuple(tuple(float(x) for x in row) for row in np.asarray(m))
+
+
 def identity() -> np.ndarray:
     return np.eye(4)
 

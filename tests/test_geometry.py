@@ -68,3 +68,13 @@ def test_zero_area_triangles_add_no_normal():
     f = np.array([[0, 1, 2], [0, 1, 3]])  # the second is degenerate (collinear)
     n = smooth_normals(v, f)
     assert np.allclose(n[0], [0, 0, 1]) and np.allclose(n[3], [0, 0, 0])
+
+
+def test_one_check_names_what_is_wrong_with_a_mesh_file(tmp_path):
+    from glsl_fixedfunc.geometry import mesh_file_problem
+
+    good = tmp_path / "tri.obj"
+    good.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    assert mesh_file_problem(str(good)) is None
+    assert mesh_file_problem(str(tmp_path / "missing.obj")) == "no such file"
+    assert mesh_file_problem(str(tmp_path)) == "not a regular file"

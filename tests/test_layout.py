@@ -48,6 +48,7 @@ CORE = [
     "glsl_fixedfunc.std140",
     "glsl_fixedfunc.texture_cache",
     "glsl_fixedfunc.textures",
+    "glsl_fixedfunc.targets",
     "glsl_fixedfunc.transforms",
     "glsl_fixedfunc.uniforms",
     "glsl_fixedfunc.workers",

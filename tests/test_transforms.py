@@ -67,3 +67,20 @@ def test_rescale_factor_of_a_uniform_scale():
     assert math.isclose(f, 2.0)
     n = t.normal_matrix(m) @ np.array([0.0, 0.6, 0.8])
     assert math.isclose(float(np.linalg.norm(n * f)), 1.0)
+
+
+def test_unit_scales_vectors_and_rows_and_leaves_zero_alone():
+    from glsl_fixedfunc.transforms import unit
+
+    assert np.allclose(unit([3.0, 0.0, 4.0]), [0.6, 0.0, 0.8])
+    assert np.array_equal(unit([0.0, 0.0, 0.0]), [0.0, 0.0, 0.0])
+    rows = unit(np.array([[0.0, 2.0, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]))
+    assert np.allclose(rows, [[0, 1, 0], [0, 0, 0], [2**-0.5, 2**-0.5, 0]])
+
+
+def test_matrix_tuple_gives_rows_of_plain_floats():
+    from glsl_fixedfunc.transforms import matrix_tuple
+
+    m = matrix_tuple(np.arange(16, dtype=np.float32).reshape(4, 4))
+    assert m[1] == (4.0, 5.0, 6.0, 7.0)
+    assert all(type(x) is float for row in m for x in row)

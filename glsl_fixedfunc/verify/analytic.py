@@ -55,7 +55,7 @@ from ..auto import resolve as resolve_auto
 from ..errors import SceneError
 from ..image import Image
 from ..scene import Object, Scene
-from ..transforms import model_matrix, projection_matrix, view_matrix
+from ..transforms import model_matrix, projection_matrix, unit, view_matrix
 from . import spec
 
 EXACT_KINDS = ("icosphere", "uv_sphere", "plane", "torus", "cylinder")
@@ -87,11 +87,6 @@ class Hits:
     normal: Callable[[np.ndarray], np.ndarray]
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
-
-
 def _sqrt_or_nan(x: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore"):
         return np.where(x >= 0.0, np.sqrt(np.maximum(x, 0.0)), np.nan)
@@ -109,7 +104,7 @@ def sphere_hits(o: np.ndarray, d: np.ndarray, radius: float) -> Hits:
     q = o + t0[:, None] * d
     h = _sqrt_or_nan(radius * radius - np.sum(q * q, axis=1))
     t = np.stack([t0 - h, t0 + h], axis=1)
-    return Hits(t, _unit)
+    return Hits(t, unit)
 
 
 def plane_hits(o: np.ndarray, d: np.ndarray, size: float) -> Hits:
@@ -152,7 +147,7 @@ def cylinder_hits(o: np.ndarray, d: np.ndarray, radius: float, height: float) ->
     def normal(p: np.ndarray) -> np.ndarray:
         n = np.zeros_like(p)
         n[:, :2, :2] = p[:, :2, :2]  # the side hits: radial
-        n[:, :2] = _unit(n[:, :2])
+        n[:, :2] = unit(n[:, :2])
         n[:, 2, 2] = -1.0  # bottom cap
         n[:, 3, 2] = 1.0  # top cap
         return n
@@ -211,7 +206,7 @@ def torus_hits(o: np.ndarray, d: np.ndarray, major: float, minor: float) -> Hits
         with np.errstate(invalid="ignore", divide="ignore"):
             s = np.where(rho > 0.0, major / rho, 0.0)
         c = np.stack([p[..., 0] * s, p[..., 1] * s, np.zeros_like(rho)], axis=-1)
-        return _unit(p - c)
+        return unit(p - c)
 
     return Hits(t, normal)
 

@@ -40,7 +40,7 @@ import numpy as np
 from ..auto import resolve as resolve_auto
 from ..geometry import build_mesh
 from ..scene import Light, Material, Object, Scene
-from ..transforms import model_matrix, view_matrix
+from ..transforms import model_matrix, unit, view_matrix
 from . import spec
 
 LIMIT_SHININESS = 1e-6
@@ -129,12 +129,12 @@ def _directions(scene: Scene, sl: spec.SpecLight, eye: np.ndarray) -> tuple[np.n
         vp = p[:3] / p[3] - eye
     else:
         vp = np.broadcast_to(p[:3], eye.shape)
-    vp = spec._unit(np.asarray(vp, np.float64))
+    vp = unit(np.asarray(vp, np.float64))
     if scene.light_model.local_viewer:
-        to_eye = spec._unit(-eye)
+        to_eye = unit(-eye)
     else:
         to_eye = np.broadcast_to([0.0, 0.0, 1.0], eye.shape)
-    return vp, spec._unit(vp + to_eye)
+    return vp, unit(vp + to_eye)
 
 
 def _with_shininess(obj: Object, shininess: float) -> Object:

@@ -23,13 +23,9 @@ from ..scene import (
     Scene,
     Texture,
 )
-from ..transforms import rotate, scale, translate
+from ..transforms import matrix_tuple, rotate, scale, translate
 
 JADE_BACK = JADE
-
-
-def _m(a) -> tuple:  # noqa: ANN001
-    return tuple(tuple(float(x) for x in row) for row in a)
 
 
 def base_scene(size: int = 96) -> Scene:
@@ -37,14 +33,14 @@ def base_scene(size: int = 96) -> Scene:
     sphere = Object(
         primitive=Primitive.make("icosphere", subdivisions=3, radius=0.8),
         material=GOLD,
-        matrix=_m(translate(0.0, 0.0, 0.3)),
+        matrix=matrix_tuple(translate(0.0, 0.0, 0.3)),
     )
     floor = Object(
         primitive=Primitive.make("plane", size=4.0, subdivisions=12),
         material=Material(
             diffuse=(0.6, 0.6, 0.65, 1.0), specular=(0.3, 0.3, 0.3, 1.0), shininess=10
         ),
-        matrix=_m(translate(0.0, 0.0, -0.5)),
+        matrix=matrix_tuple(translate(0.0, 0.0, -0.5)),
     )
     return Scene(
         objects=(sphere, floor),
@@ -96,7 +92,7 @@ def _textured(**texture: object) -> Callable[[Scene], Scene]:
             floor,
             primitive=None,
             mesh=data_file("tiled_quad.obj"),
-            matrix=_m(_arr(floor.matrix) @ scale(2.0, 2.0, 1.0)),
+            matrix=matrix_tuple(_arr(floor.matrix) @ scale(2.0, 2.0, 1.0)),
             texture=Texture(**params),  # type: ignore[arg-type]
         )
         return replace(s, objects=(s.objects[0], floor, *s.objects[2:]))
@@ -223,7 +219,7 @@ SINGLE: dict[str, Callable[[Scene], Scene]] = {
     "non-uniform scale, normalize": lambda s: _scaled(s, (1.2, 0.7, 0.5), "normalize"),
     "non-uniform scale, rescale": lambda s: _scaled(s, (1.2, 0.7, 0.5), "rescale"),
     "rotated objects": lambda s: _objects(
-        s, lambda o: replace(o, matrix=_m(rotate(40.0, 1.0, 1.0, 0.0) @ _arr(o.matrix)))
+        s, lambda o: replace(o, matrix=matrix_tuple(rotate(40.0, 1.0, 1.0, 0.0) @ _arr(o.matrix)))
     ),
     "fog linear": lambda s: replace(
         s, fog=Fog(mode="linear", color=(0.5, 0.6, 0.7, 1), start=2, end=5)
@@ -339,7 +335,8 @@ def _arr(m):  # noqa: ANN001, ANN202
 
 def _scaled(s: Scene, k: tuple[float, float, float], normalize: str) -> Scene:
     return _objects(
-        s, lambda o: replace(o, normalize=normalize, matrix=_m(_arr(o.matrix) @ scale(*k)))
+        s,
+        lambda o: replace(o, normalize=normalize, matrix=matrix_tuple(_arr(o.matrix) @ scale(*k))),
     )
 
 

@@ -42,6 +42,7 @@ from ..geometry import build_mesh
 from ..image import Image
 from ..lru import LRU
 from ..scene import MAX_LIGHTS, Light, Material, Object, Scene
+from ..targets import MAX_TARGETS, check_output, target_cache
 from ..textures import texture_image
 from ..transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 
@@ -107,11 +108,7 @@ class _Target:
     resolve: int | None  # single-sample framebuffer the MSAA one is blitted into
 
 
-MAX_TARGETS = 8
-"""Framebuffers kept, one per (size, samples): the most recently used."""
-
-
-def _delete_target(_key: object, t: _Target) -> None:
+def _delete_target(t: _Target) -> None:
     """Delete one target's GL objects (the oracle's context is current)."""
     GL.glDeleteFramebuffers(1, [t.fbo])
     if t.resolve is not None:
@@ -153,7 +150,9 @@ class LegacyRenderer:
                 "libraries (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)"
             )
         self._closed = True
-        self._targets: LRU[tuple[int, int, int], _Target] = LRU(MAX_TARGETS, _delete_target)
+        self._targets: LRU[tuple[int, int, int], _Target] = target_cache(
+            _delete_target, MAX_TARGETS
+        )
         self.last_notes: tuple[str, ...] = ()
         previous = _current_egl()
         self._display, self._context = _create_compat_context()
@@ -206,7 +205,7 @@ class LegacyRenderer:
         scene = resolve_auto(scene)
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
-        self._check_size(scene)
+        check_output(scene, self._max_size, self._max_samples)
         previous = _current_egl()
         try:
             self._make_current()
@@ -262,23 +261,6 @@ class LegacyRenderer:
             raise ContextError(
                 "cannot make the legacy OpenGL context current: "
                 f"{egl_error_name(int(EGL.eglGetError()))}"
-            )
-
-    def _check_size(self, scene: Scene) -> None:
-        width, height = scene.output.size
-        if width > self._max_size or height > self._max_size:
-            raise SceneError(
-                "output.size",
-                f"a width and height of at most {self._max_size} (this context's maximum)",
-                [width, height],
-                file=scene.source,
-            )
-        if scene.output.samples > self._max_samples:
-            raise SceneError(
-                "output.samples",
-                f"at most {self._max_samples} samples (this context's maximum)",
-                scene.output.samples,
-                file=scene.source,
             )
 
     def _target(self, width: int, height: int, samples: int) -> _Target:

@@ -70,7 +70,7 @@ from ..geometry import VertexArrays, build_mesh
 from ..image import Image
 from ..scene import Object, Scene
 from ..textures import texture_image
-from ..transforms import model_matrix, projection_matrix, view_matrix
+from ..transforms import model_matrix, projection_matrix, unit, view_matrix
 from . import spec
 
 SUBPIXEL_BITS = 8
@@ -364,12 +364,6 @@ def _clamp(c: np.ndarray) -> np.ndarray:
     return np.clip(c, 0.0, 1.0)
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    """Rows of ``v`` scaled to unit length; zero rows stay zero."""
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
-
-
 def _lit(
     scene: Scene,
     obj: Object,
@@ -432,7 +426,7 @@ def _shade(
         normals = spec.eye_normals(obj, modelview, mesh.normals.astype(np.float64))
         if shading == "phong":
             V = interp(eye)
-            n = _unit(interp(normals))
+            n = unit(interp(normals))
             if obj.normalize != "normalize":
                 n = n * interp(np.linalg.norm(normals, axis=1))[:, None]
             current = None if colors is None else interp(colors)

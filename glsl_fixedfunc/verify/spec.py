@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..scene import Fog, Light, Material, Object, Scene
+from ..transforms import unit
 
 
 @dataclass(frozen=True)
@@ -34,11 +35,6 @@ class SpecLight:
 
 def eye_lights(scene: Scene, view: np.ndarray) -> list[SpecLight]:
     return [SpecLight.from_light(l, view) for l in scene.lights]
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
 
 _PROPERTIES = ("emission", "ambient", "diffuse", "specular")
@@ -87,7 +83,7 @@ def light_equation(
     primary = props["emission"] + props["ambient"] * _rgb(model.ambient)
     secondary = np.zeros((N, 3))
     if model.local_viewer:
-        eye_dir = _unit(-V)
+        eye_dir = unit(-V)
     else:
         eye_dir = np.tile([0.0, 0.0, 1.0], (N, 1))
     for i in scene.object_lights(obj):
@@ -97,15 +93,15 @@ def light_equation(
         if p[3] != 0.0:
             to_light = p[:3] / p[3] - V
             d = np.linalg.norm(to_light, axis=1)
-            VP = _unit(to_light)
+            VP = unit(to_light)
             att = 1.0 / (
                 L.constant_attenuation + L.linear_attenuation * d + L.quadratic_attenuation * d * d
             )
         else:
-            VP = np.tile(_unit(p[:3]), (N, 1))
+            VP = np.tile(unit(p[:3]), (N, 1))
             att = np.ones(N)
         if L.spot_cutoff != 180.0:
-            s = _unit(sl.spot_direction)
+            s = unit(sl.spot_direction)
             c = np.sum(-VP * s, axis=1)
             cos_cut = math.cos(math.radians(L.spot_cutoff))
             # The cone excludes its boundary (Mesa's comparison, documented in README)
@@ -114,7 +110,7 @@ def light_equation(
             spot = np.ones(N)
         n_dot_vp = np.sum(n * VP, axis=1)
         diffuse = np.maximum(n_dot_vp, 0.0)
-        h = _unit(VP + eye_dir)
+        h = unit(VP + eye_dir)
         n_dot_h = np.maximum(np.sum(n * h, axis=1), 0.0)
         if m.shininess == 0.0:
             power = np.ones(N)
@@ -143,7 +139,7 @@ def eye_normals(obj: Object, modelview: np.ndarray, normals: np.ndarray) -> np.n
         return np.zeros_like(normals, dtype=np.float64)
     n = np.asarray(normals, np.float64) @ inv  # (inv^T n)^T = n^T inv
     if obj.normalize == "normalize":
-        n = _unit(n)
+        n = unit(n)
     elif obj.normalize == "rescale":
         inv4 = np.linalg.inv(np.asarray(modelview, np.float64))
         f = 1.0 / math.sqrt(inv4[2, 0] ** 2 + inv4[2, 1] ** 2 + inv4[2, 2] ** 2)

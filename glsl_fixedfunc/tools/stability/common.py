@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -67,15 +66,6 @@ SCALINGS: dict[str, tuple[float, float, float]] = {
 sphere of radius 1 / s, so that every case shows a unit sphere (or ellipsoid)."""
 
 NORMALIZE_MODES = ("none", "normalize", "rescale")
-
-
-def _m(a: np.ndarray) -> tuple:
-    return tuple(tuple(float(x) for x in row) for row in np.asarray(a))
-
-
-def _unit(v: Sequence[float]) -> np.ndarray:
-    a = np.asarray(v, np.float64)
-    return a / np.linalg.norm(a)
 
 
 def _rgb(img: Any) -> np.ndarray:

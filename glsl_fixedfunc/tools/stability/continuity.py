@@ -18,8 +18,8 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import rotate
-from .common import CONTINUITY_MATERIAL, MODES, _covered, _finite, _rgb, _unit
+from ...transforms import rotate, unit
+from .common import CONTINUITY_MATERIAL, MODES, _covered, _finite, _rgb
 
 CONTINUITY_POINT = (1.5, 2.0, 3.0)
 """The point light of the continuity scene: at least |p| - 1 = 2.9 from the sphere."""
@@ -36,7 +36,7 @@ def continuity_scene(
     ``light_angle_deg`` about the y axis, or, with ``point_offset``, under the
     point light :data:`CONTINUITY_POINT` moved by ``point_offset`` along x."""
     if point_offset is None:
-        base = np.append(_unit((0.4, 0.5, 1.0)), 0.0)
+        base = np.append(unit((0.4, 0.5, 1.0)), 0.0)
         position = tuple(float(x) for x in rotate(light_angle_deg, 0.0, 1.0, 0.0) @ base)
     else:
         x, y, z = CONTINUITY_POINT
@@ -143,7 +143,7 @@ def continuity(
     for mode in MODES:
         bases: dict[int, Any] = {}
         per: dict[str, Any] = {}
-        for name, (base_scene, make, unit, bound) in perturbations.items():
+        for name, (base_scene, make, step, bound) in perturbations.items():
             if id(base_scene) not in bases:
                 bases[id(base_scene)] = renderer.render(
                     base_scene.with_shading(mode), float_color=True
@@ -152,7 +152,7 @@ def continuity(
             base_rgb = _rgb(base)
             rows = []
             for delta in deltas:
-                amount = unit * delta
+                amount = step * delta
                 img = renderer.render(make(delta).with_shading(mode), float_color=True)
                 change = float(np.abs(_rgb(img) - base_rgb).max())
                 lsb = int(np.abs(img.color.astype(np.int16) - base.color.astype(np.int16)).max())

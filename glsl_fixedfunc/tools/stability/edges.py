@@ -25,7 +25,7 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import scale, translate
+from ...transforms import matrix_tuple, scale, translate
 from .common import (
     FIXED_MODES,
     MODES,
@@ -34,7 +34,6 @@ from .common import (
     _agrees,
     _covered,
     _finite,
-    _m,
     _rgb,
     _within,
 )
@@ -426,7 +425,7 @@ def edge_cases(folder: Path, size: int = 64) -> list[EdgeCase]:
     flattened = Object(
         primitive=Primitive.make("icosphere", subdivisions=2),
         material=_EDGE_MATERIAL,
-        matrix=_m(scale(1.0, 1.0, 0.0)),
+        matrix=matrix_tuple(scale(1.0, 1.0, 0.0)),
     )
     cases.append(
         EdgeCase(
@@ -459,7 +458,7 @@ def edge_cases(folder: Path, size: int = 64) -> list[EdgeCase]:
                 Object(
                     primitive=Primitive.make("plane", size=4.0 * s, subdivisions=4),
                     material=_EDGE_MATERIAL,
-                    matrix=_m(translate(0.0, 0.0, -1.2 * s)),
+                    matrix=matrix_tuple(translate(0.0, 0.0, -1.2 * s)),
                 ),
             ),
             lights=(key, Light(position=(0.8 * s, 0.8 * s, 1.5 * s, 1.0), specular=(1, 1, 1, 1))),

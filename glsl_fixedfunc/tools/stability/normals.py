@@ -15,7 +15,7 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import scale
+from ...transforms import matrix_tuple, scale, unit
 from .common import (
     DIFFUSE_ONLY,
     FIXED_MODES,
@@ -25,8 +25,6 @@ from .common import (
     _agrees,
     _covered,
     _finite,
-    _m,
-    _unit,
     _within,
 )
 
@@ -39,11 +37,11 @@ def normals_scene(scaling: str, normalize: str, subdivisions: int, size: int) ->
             Object(
                 primitive=Primitive.make("icosphere", subdivisions=subdivisions, radius=radius),
                 material=DIFFUSE_ONLY,
-                matrix=_m(scale(*s)),
+                matrix=matrix_tuple(scale(*s)),
                 normalize=normalize,
             ),
         ),
-        lights=(Light(position=(*_unit((0.3, 0.4, 1.0)), 0.0)),),
+        lights=(Light(position=(*unit((0.3, 0.4, 1.0)), 0.0)),),
         output=Output(size=(size, size)),
     )
 

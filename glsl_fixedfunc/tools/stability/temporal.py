@@ -15,8 +15,8 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import rotate
-from .common import MODES, SHINY, _m, _rgb, _unit
+from ...transforms import matrix_tuple, rotate, unit
+from .common import MODES, SHINY, _rgb
 
 TEMPORAL_LIGHT = (0.3, 0.5, 1.0)
 
@@ -26,7 +26,7 @@ def temporal_scene(
 ) -> Scene:
     """The coarse sphere with the light direction (``what="light"``) or the object
     (``what="object"``) turned ``angle_deg`` about the y axis."""
-    base = np.append(_unit(TEMPORAL_LIGHT), 0.0)
+    base = np.append(unit(TEMPORAL_LIGHT), 0.0)
     matrix = np.eye(4)
     if what == "light":
         direction = rotate(angle_deg, 0.0, 1.0, 0.0) @ base
@@ -40,7 +40,7 @@ def temporal_scene(
             Object(
                 primitive=Primitive.make("icosphere", subdivisions=subdivisions),
                 material=material,
-                matrix=_m(matrix),
+                matrix=matrix_tuple(matrix),
             ),
         ),
         lights=(Light(position=tuple(float(x) for x in direction)),),

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import moderngl
 
+from . import egl
 from .current import Binding, EGLBinding, egl_current, egl_library
 from .errors import ContextError, RenderError
 
@@ -258,19 +259,6 @@ def _create_egl_default() -> moderngl.Context | GLContext:
         ) from None
 
 
-_EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
-_EGL_NONE = 0x3038
-_EGL_RENDERABLE_TYPE = 0x3040
-_EGL_SURFACE_TYPE = 0x3033
-_EGL_PBUFFER_BIT = 0x0001
-_EGL_OPENGL_BIT = 0x0008
-_EGL_OPENGL_API = 0x30A2
-_EGL_CONTEXT_MAJOR_VERSION = 0x3098
-_EGL_CONTEXT_MINOR_VERSION = 0x30FB
-_EGL_CONTEXT_OPENGL_PROFILE_MASK = 0x30FD
-_EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT = 0x1
-
-
 class _EGLLoader:
     """moderngl's function loader interface over eglGetProcAddress."""
 
@@ -282,10 +270,6 @@ class _EGLLoader:
 
     def release(self) -> None:
         pass
-
-
-_EGL_OPENGL_ES_API = 0x30A0
-_EGL_OPENGL_ES3_BIT = 0x0040
 
 
 @dataclass
@@ -316,91 +300,28 @@ def surfaceless_egl(api: str = "opengl") -> SurfacelessEGL:
 
 
 def _surfaceless(api: str) -> SurfacelessEGL:
-    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
-    try:
-        lib = ctypes.CDLL(name)
-    except OSError:
-        raise ContextError("libEGL.so.1 cannot be loaded") from None
-    lib.eglGetProcAddress.restype = ctypes.c_void_p
-    lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-    lib.eglGetError.restype = ctypes.c_int
-    lib.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
-    lib.eglBindAPI.argtypes = [ctypes.c_uint]
-    lib.eglChooseConfig.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
-                                    ctypes.c_int, ctypes.c_void_p]  # fmt: skip
-    lib.eglCreateContext.restype = ctypes.c_void_p
-    lib.eglCreateContext.argtypes = [ctypes.c_void_p] * 4
-    lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
-    lib.eglDestroyContext.argtypes = [ctypes.c_void_p] * 2
-    lib.eglTerminate.argtypes = [ctypes.c_void_p]
-
-    def fail(what: str) -> ContextError:
-        return ContextError(f"{what} failed: {egl_error_name(lib.eglGetError())}")
-
-    addr = lib.eglGetProcAddress(b"eglGetPlatformDisplayEXT")
-    if not addr:
-        raise ContextError("eglGetPlatformDisplayEXT is not available")
-    get_display = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_uint, ctypes.c_void_p,
-                                   ctypes.c_void_p)(addr)  # fmt: skip
-    dpy = get_display(_EGL_PLATFORM_SURFACELESS_MESA, None, None)
-    if not dpy:
-        raise fail("eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)")
-    major, minor = ctypes.c_int(), ctypes.c_int()
-    if not lib.eglInitialize(dpy, ctypes.byref(major), ctypes.byref(minor)):
-        raise fail("eglInitialize")
-    gles = api == "gles"
-    if not lib.eglBindAPI(_EGL_OPENGL_ES_API if gles else _EGL_OPENGL_API):
-        raise fail("eglBindAPI(EGL_OPENGL_ES_API)" if gles else "eglBindAPI(EGL_OPENGL_API)")
-    renderable = _EGL_OPENGL_ES3_BIT if gles else _EGL_OPENGL_BIT
-    attrs = (ctypes.c_int * 5)(
-        _EGL_SURFACE_TYPE, _EGL_PBUFFER_BIT, _EGL_RENDERABLE_TYPE, renderable, _EGL_NONE
-    )
-    config, count = ctypes.c_void_p(), ctypes.c_int()
-    if not lib.eglChooseConfig(dpy, attrs, ctypes.byref(config), 1, ctypes.byref(count)):
-        raise fail("eglChooseConfig")
-    if count.value < 1:
-        raise ContextError(f"eglChooseConfig found no {'OpenGL ES 3' if gles else 'OpenGL'} config")
-    if gles:
-        ctx_attrs = (ctypes.c_int * 5)(
-            _EGL_CONTEXT_MAJOR_VERSION, 3, _EGL_CONTEXT_MINOR_VERSION, 0, _EGL_NONE
-        )
-    else:
-        ctx_attrs = (ctypes.c_int * 7)(
-            _EGL_CONTEXT_MAJOR_VERSION, 3,
-            _EGL_CONTEXT_MINOR_VERSION, 3,
-            _EGL_CONTEXT_OPENGL_PROFILE_MASK, _EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-            _EGL_NONE,
-        )  # fmt: skip
-    handle = lib.eglCreateContext(dpy, config, None, ctx_attrs)
-    if not handle:
-        raise fail("eglCreateContext")
-
-    def destroy() -> None:
-        if egl_current()[3] == handle:
-            lib.eglMakeCurrent(dpy, None, None, None)
-        lib.eglDestroyContext(dpy, handle)
-
+    c = egl.create_context("gles" if api == "gles" else "core")
     note_context_made()
-    binding = EGLBinding(dpy, None, None, handle)
+    binding = EGLBinding(c.display, None, None, c.handle)
     try:
         binding.bind()
     except Exception:
-        destroy()
+        c.destroy()
         raise
-    return SurfacelessEGL(api, lib, binding, destroy)
+    return SurfacelessEGL(api, c.lib, binding, c.destroy)
 
 
 def create_surfaceless_context() -> GLContext:
     """An OpenGL 3.3 core context on EGL's surfaceless platform with moderngl
     attached (:func:`surfaceless_egl`)."""
-    egl = surfaceless_egl("opengl")
-    loader = _EGLLoader(egl.lib)
+    egl_ = surfaceless_egl("opengl")
+    loader = _EGLLoader(egl_.lib)
     try:
         ctx = _attach(loader)
     except Exception as e:
-        egl.destroy()
+        egl_.destroy()
         raise ContextError(f"cannot attach moderngl to the surfaceless context: {e}") from None
-    return GLContext(ctx, "egl", egl.binding, _release=egl.destroy, _loader=loader)
+    return GLContext(ctx, "egl", egl_.binding, _release=egl_.destroy, _loader=loader)
 
 
 def egl_diagnose() -> str | None:

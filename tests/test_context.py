@@ -31,6 +31,20 @@ def test_surfaceless_context_renders_the_same_image(renderer):
         gl.release()
 
 
+def test_one_surfaceless_setup_serves_the_fallback_and_the_oracle(oracle):
+    """The renderer's fallback (core profile) and the legacy oracle (compatibility
+    profile) make their contexts on the one surfaceless display of glsl_fixedfunc.egl."""
+    from glsl_fixedfunc import egl
+
+    gl = context.create_surfaceless_context()
+    try:
+        assert "Compatibility" not in gl.version
+        assert oracle._display == egl.surfaceless_display()
+        assert "Compatibility" in oracle.info()["GL_VERSION"]
+    finally:
+        gl.release()
+
+
 def test_falls_back_to_surfaceless_when_the_egl_device_backend_fails(monkeypatch):
     def broken(**kwargs):
         raise Exception("requested device index 0, but found 0 devices")

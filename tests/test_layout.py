@@ -28,6 +28,7 @@ CORE = [
     "glsl_fixedfunc.current",
     "glsl_fixedfunc.dask_batch",
     "glsl_fixedfunc.devices",
+    "glsl_fixedfunc.egl",
     "glsl_fixedfunc.encoding",
     "glsl_fixedfunc.errors",
     "glsl_fixedfunc.fixed_function",
@@ -66,6 +67,7 @@ CORE_PACKAGES = [
 """Core subpackages (the shader export), module by module."""
 
 WITHOUT_MODERNGL = [
+    "glsl_fixedfunc.egl",
     "glsl_fixedfunc.encoding",
     "glsl_fixedfunc.image",
     "glsl_fixedfunc.verify.spec",

@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import egl
 from ..auto import resolve as resolve_auto
 from ..context import check_not_forked, egl_error_name, note_context_made
 from ..errors import ContextError, RenderError, SceneError
@@ -51,14 +52,12 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
 try:
     from OpenGL import EGL, GL, contextdata
-    from OpenGL.EGL.EXT.platform_base import eglGetPlatformDisplayEXT
     from OpenGL.error import GLError
 
     _IMPORT_ERROR: Exception | None = None
 except Exception as e:  # PyOpenGL missing, or libEGL / libOpenGL missing
     _IMPORT_ERROR = e
 
-_EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
 
 _FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
 _COLOR_MATERIAL_MODES = {
@@ -634,8 +633,9 @@ def _restore_egl(previous: _Current | None, own_display: Any) -> None:
     EGL.eglMakeCurrent(own_display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
 
 
-def _egl_failure(what: str, e: Exception | None = None) -> ContextError:
-    code = _egl_code(e) if e is not None else None
+def _egl_failure(what: str, e: Exception | None = None, code: int | None = None) -> ContextError:
+    if code is None and e is not None:
+        code = _egl_code(e)
     if code is None:
         try:
             code = int(EGL.eglGetError())
@@ -649,74 +649,22 @@ def _egl_failure(what: str, e: Exception | None = None) -> ContextError:
     )
 
 
-_display_cache: list[Any] = []
-
-
-def _egl_display() -> Any:
-    """Mesa's surfaceless EGL display (EGL_MESA_platform_surfaceless), initialized once
-    per process and never terminated: eglTerminate would end every context on it."""
-    if _display_cache:
-        return _display_cache[0]
-    dpy = None
-    try:
-        dpy = eglGetPlatformDisplayEXT(
-            _EGL_PLATFORM_SURFACELESS_MESA, EGL.EGL_DEFAULT_DISPLAY, None
-        )
-    except Exception:  # no EGL_EXT_platform_base: try the default display
-        dpy = None
-    if _is_null(dpy):
-        try:
-            dpy = EGL.eglGetDisplay(EGL.EGL_DEFAULT_DISPLAY)
-        except GLError as e:
-            raise _egl_failure("eglGetDisplay", e) from None
-        if _is_null(dpy):
-            raise _egl_failure("eglGetDisplay")
-    major, minor = EGL.EGLint(), EGL.EGLint()
-    try:
-        ok = EGL.eglInitialize(dpy, ctypes.pointer(major), ctypes.pointer(minor))
-    except GLError as e:
-        raise _egl_failure("eglInitialize", e) from None
-    if not ok:
-        raise _egl_failure("eglInitialize")
-    _display_cache.append(dpy)
-    return dpy
-
-
 def _create_compat_context() -> tuple[Any, Any]:
-    """An OpenGL (not ES) context with no profile attributes: EGL 1.5 section 3.7.1
-    makes that a compatibility-profile context where the driver has one."""
+    """A compatibility-profile context on Mesa's surfaceless display (the one
+    setup the renderer's fallback uses too, :mod:`glsl_fixedfunc.egl`)."""
     check_not_forked("cannot create the legacy oracle's context here")
     note_context_made()
-    dpy = _egl_display()
     try:
-        if not EGL.eglBindAPI(EGL.EGL_OPENGL_API):
-            raise _egl_failure("eglBindAPI(EGL_OPENGL_API)")
-    except GLError as e:
-        raise _egl_failure("eglBindAPI(EGL_OPENGL_API)", e) from None
-    config = EGL.EGLConfig()
-    count = EGL.EGLint()
-    for attrs in (
-        (EGL.EGL_SURFACE_TYPE, EGL.EGL_PBUFFER_BIT, EGL.EGL_RENDERABLE_TYPE, EGL.EGL_OPENGL_BIT),
-        (EGL.EGL_RENDERABLE_TYPE, EGL.EGL_OPENGL_BIT),
-    ):
-        attr_list = (EGL.EGLint * (len(attrs) + 1))(*attrs, EGL.EGL_NONE)
-        try:
-            ok = EGL.eglChooseConfig(
-                dpy, attr_list, ctypes.pointer(config), 1, ctypes.pointer(count)
-            )
-        except GLError as e:
-            raise _egl_failure("eglChooseConfig", e) from None
-        if ok and count.value > 0:
-            break
-    else:
+        c = egl.create_context("compat", default_fallback=True)
+    except egl.EGLFailure as e:
+        raise _egl_failure(e.what, code=e.code) from None
+    except egl.NoOpenGLConfig:
         raise ContextError(
             "cannot create the legacy OpenGL (compatibility profile) context: EGL has no "
             "config with EGL_OPENGL_BIT (no desktop OpenGL driver)"
-        )
-    try:
-        ctx = EGL.eglCreateContext(dpy, config, EGL.EGL_NO_CONTEXT, None)
-    except GLError as e:
-        raise _egl_failure("eglCreateContext", e) from None
-    if _is_null(ctx):
-        raise _egl_failure("eglCreateContext")
-    return dpy, ctx
+        ) from None
+    except ContextError as e:
+        raise ContextError(
+            f"cannot create the legacy OpenGL (compatibility profile) context: {e}"
+        ) from None
+    return c.display, c.handle

@@ -49,10 +49,20 @@ def test_falls_back_to_surfaceless_when_the_egl_device_backend_fails(monkeypatch
     def broken(**kwargs):
         raise Exception("requested device index 0, but found 0 devices")
 
+    made = []
+
+    def surfaceless():
+        made.append(real())
+        return made[-1]
+
+    real = context.create_surfaceless_context
     monkeypatch.setattr(context.moderngl, "create_standalone_context", broken)
+    monkeypatch.setattr(context, "create_surfaceless_context", surfaceless)
     gl = context.create_context("egl")
     try:
-        assert "llvmpipe" in gl.renderer or gl.renderer
+        assert made == [gl]  # the fallback was taken, and its context returned
+        assert gl.backend == "egl" and gl.version.startswith(("3.3", "4."))
+        assert "Compatibility" not in gl.version
     finally:
         gl.release()
 

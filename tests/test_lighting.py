@@ -128,14 +128,9 @@ def expected_gouraud(scene: Scene) -> np.ndarray:
 def expected_phong(scene: Scene) -> np.ndarray:
     x, y = pixel_centers()
     pts = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], 1)
-    obj = scene.objects[0]
-    view = view_matrix(scene.camera)
-    mv = view @ np.asarray(obj.matrix)
-    n_eye = spec.eye_normals(obj, mv, np.array([[0.0, 0.0, 1.0]]))
     # Phong renormalizes the interpolated normal and keeps the length the vertex
-    # normals had (all equal here), so the normal is n_eye at every pixel.
+    # normals had (all equal here), so every pixel is lit with the vertex normal.
     p, s, V = lit(scene, pts, np.tile([0.0, 0.0, 1.0], (len(pts), 1)))
-    assert np.allclose(n_eye, n_eye)
     return final(p, s, V, scene).reshape(H, W, 4)
 
 

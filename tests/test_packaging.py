@@ -11,6 +11,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
+# the wheel is built without build isolation (no network): the backend must be here
+pytest.importorskip(
+    "hatchling", reason="the build backend hatchling is not installed (pip install hatchling)"
+)
+
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> Path:

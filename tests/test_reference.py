@@ -8,7 +8,6 @@ centers.
 
 from __future__ import annotations
 
-import time
 from dataclasses import replace
 
 import numpy as np
@@ -356,14 +355,21 @@ def test_samples_ignored(reference):
 
 
 def test_context_manager_and_close():
+    """The reference holds no resources: closing (twice) is harmless and it still
+    renders afterwards."""
+    scene = Scene(output=Output(size=(8, 6), background=(0.2, 0.4, 0.6, 1.0)))
     with ReferenceRenderer() as r:
-        r.render(Scene(output=Output(size=(8, 8))))
+        img = r.render(scene)
+    assert img.color.shape == (6, 8, 4)
+    assert (img.color == (51, 102, 153, 255)).all()  # the background, nothing drawn
     r.close()
     r.close()
+    assert np.array_equal(r.render(scene).color, img.color)
 
 
-def test_20k_triangles_in_seconds(reference):
-    """256x256, an icosphere of 20480 triangles and a floor, Phong shading."""
+def test_20k_triangles(reference):
+    """256x256, an icosphere of 20480 triangles and a floor, Phong shading: every
+    triangle rasterized (how long it takes is the benchmark's business)."""
     scene = Scene(
         objects=(
             Object(primitive=Primitive.make("icosphere", subdivisions=5), material=GOLD),
@@ -377,8 +383,6 @@ def test_20k_triangles_in_seconds(reference):
         shading="phong",
     )
     assert sum(build_mesh(o, "phong").triangle_count for o in scene.objects) > 20000
-    t = time.perf_counter()
     img = reference.render(scene)
-    elapsed = time.perf_counter() - t
     assert (img.depth < 1.0).sum() > 20000
-    assert elapsed < 10.0, f"{elapsed:.2f} s"
+    assert np.isfinite(img.float_color).all()

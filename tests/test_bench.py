@@ -169,7 +169,7 @@ def test_cli_registers_bench(monkeypatch, tmp_path, capsys):
 
     monkeypatch.setenv("MESA_SHADER_CACHE_DISABLE", "false")  # restored after the test
     monkeypatch.setattr(bench, "quick_plan", bench.tiny_plan)
-    monkeypatch.setattr(bench, "_Progress", _Quiet)
+    monkeypatch.setattr(bench.sweep, "_Progress", _Quiet)
     assert main(["bench", "--quick", "--out", str(tmp_path / "cli")]) == 0
     printed = capsys.readouterr().out
     assert "| mode | subdiv |" in printed and "Gouraud / legacy frame time" in printed
@@ -180,6 +180,6 @@ def test_cli_registers_bench(monkeypatch, tmp_path, capsys):
     assert not math.isnan(float(first["err_mean_lsb"]))
 
 
-class _Quiet(bench._Progress):
+class _Quiet(bench.sweep._Progress):
     def __init__(self, total, enabled, stream=None):
         super().__init__(total, False, stream)

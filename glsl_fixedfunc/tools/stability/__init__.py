@@ -212,7 +212,10 @@ def run(
     charts: bool = True,
 ) -> dict[str, Any]:
     """All five measurements; writes ``report.json`` and (with ``charts``) the three
-    charts into ``out_dir`` (made if missing). Returns the report."""
+    charts into ``out_dir`` (made if missing). Returns the report.
+
+    Longer than most functions on purpose: it is the run's script, one short
+    step per measurement in the order the report lists them."""
     from ...output import make_folder, save_text
     from ...renderer import Renderer
     from ...verify.analytic import AnalyticRenderer

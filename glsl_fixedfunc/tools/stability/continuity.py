@@ -96,7 +96,10 @@ def continuity(
     when the light turns by ``delta`` radians or a material parameter moves by
     ``delta`` (diffuse, specular; shininess by 100 delta), per mode, against
     :func:`lipschitz_bounds`. ``ok``: every change within bound * delta +
-    :data:`FLOAT_NOISE` and coverage unchanged."""
+    :data:`FLOAT_NOISE` and coverage unchanged.
+
+    Longer than most functions on purpose: the table of perturbations (what
+    moves, by how much, and its derived bound) is written out where it is used."""
     bounds = lipschitz_bounds()
     m0 = CONTINUITY_MATERIAL
     nearest = float(np.linalg.norm(CONTINUITY_POINT)) - 1.0

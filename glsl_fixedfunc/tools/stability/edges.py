@@ -205,7 +205,11 @@ def _background_only(img: Any) -> tuple[bool, str]:
 
 
 def edge_cases(folder: Path, size: int = 64) -> list[EdgeCase]:
-    """The numerical edge cases (mesh files written into ``folder``)."""
+    """The numerical edge cases (mesh files written into ``folder``).
+
+    A long function on purpose: it is a table, one entry per edge case with the
+    scene it draws, what the specification gives there and what Mesa does; the
+    entries share the few objects and lights defined at the top."""
     out = Output(size=(size, size))
     sphere = Object(primitive=Primitive.make("icosphere", subdivisions=2), material=_EDGE_MATERIAL)
     plane = Object(

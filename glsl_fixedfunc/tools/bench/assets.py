@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from ..materials import GOLD
-from ..scene import Camera, Light, Object, Output, Scene, Texture
+from ...materials import GOLD
+from ...scene import Camera, Light, Object, Output, Scene, Texture
 
 TARGET = 1.2
 
@@ -59,7 +59,7 @@ def _write_meshes(folder: Path, subdivisions: int) -> tuple[str, str]:
 
 def asset_scenes(folder: Path, size: int = 512, subdivisions: int = 5) -> dict[str, Scene]:
     """The ``plain`` and ``assets`` scenes, their meshes written into ``folder``."""
-    from ..verify.feature_matrix import data_file
+    from ...verify.feature_matrix import data_file
 
     obj, ply = _write_meshes(folder, subdivisions)
     left = ((1, 0, 0, -1.1), (0, 1, 0, 0), (0, 0, 1, 0), (0, 0, 0, 1))
@@ -99,8 +99,8 @@ def measure_assets(
     import statistics
     import time
 
-    from ..renderer import Renderer
-    from ..verify.legacy import LegacyRenderer
+    from ...renderer import Renderer
+    from ...verify.legacy import LegacyRenderer
 
     with tempfile.TemporaryDirectory() as tmp:
         scenes = asset_scenes(Path(tmp), size, subdivisions)

@@ -100,6 +100,8 @@ def light_equation(
         else:
             VP = np.tile(unit(p[:3]), (N, 1))
             att = np.ones(N)
+        # 180 means no spotlight (table 2.10): the renderer's encoding.is_spot, written
+        # again here on purpose, as every equation of this module is
         if L.spot_cutoff != 180.0:
             s = unit(sl.spot_direction)
             c = np.sum(-VP * s, axis=1)

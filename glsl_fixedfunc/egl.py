@@ -11,9 +11,9 @@ would end every context on it (EGL 1.4 section 3.2).
 from __future__ import annotations
 
 import ctypes
+import ctypes.util
 from dataclasses import dataclass
 
-from .current import egl_library
 from .errors import ContextError
 
 EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
@@ -93,9 +93,11 @@ def library() -> ctypes.CDLL:
     """libEGL with the entry points used here set up."""
     global _lib
     if _lib is None:
-        lib = egl_library()
-        if lib is None:
-            raise ContextError("libEGL.so.1 cannot be loaded")
+        name = ctypes.util.find_library("EGL") or "libEGL.so.1"
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError:
+            raise ContextError("libEGL.so.1 cannot be loaded") from None
         try:
             lib.eglGetProcAddress.restype = ctypes.c_void_p
             lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
@@ -109,6 +111,8 @@ def library() -> ctypes.CDLL:
             lib.eglCreateContext.restype = ctypes.c_void_p
             lib.eglCreateContext.argtypes = [ctypes.c_void_p] * 4
             lib.eglDestroyContext.argtypes = [ctypes.c_void_p] * 2
+            lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
+            lib.eglGetCurrentContext.restype = ctypes.c_void_p
         except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
             raise ContextError(f"libEGL lacks a function: {e}") from None
         _lib = lib

@@ -55,6 +55,9 @@ def test_an_osmesa_library_without_its_functions(monkeypatch):
 
 
 def test_an_egl_library_without_its_functions(monkeypatch):
+    from glsl_fixedfunc import egl
+
+    monkeypatch.setattr(egl, "_lib", None)  # libEGL is set up once per process
     monkeypatch.setattr(context.ctypes.util, "find_library", lambda name: LIBM)
     with pytest.raises(ContextError) as info:
         context.create_surfaceless_context()

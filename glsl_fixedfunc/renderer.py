@@ -432,7 +432,7 @@ class Renderer:
         assert tex is not None
         self._textures.bind(image, tex.wrap, tex.filter)
         if "u_env_color" in prog:
-            prog["u_env_color"].value = tex.env_color
+            prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
 
     def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
         ctx = self.ctx

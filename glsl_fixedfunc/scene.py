@@ -640,7 +640,8 @@ class Texture:
 
     ``image`` is a PNG/JPEG file (a path) or ``"mesh"``: the mesh file's own
     material image. ``env`` is GL_TEXTURE_ENV_MODE, ``env_color``
-    GL_TEXTURE_ENV_COLOR, ``wrap`` GL_TEXTURE_WRAP_S and _T, ``filter``
+    GL_TEXTURE_ENV_COLOR (kept as given; drawn clamped to [0, 1], as glTexEnv
+    clamps it when it is specified), ``wrap`` GL_TEXTURE_WRAP_S and _T, ``filter``
     "linear" (min and mag GL_LINEAR), "nearest" or "mipmap" (min
     GL_LINEAR_MIPMAP_LINEAR after glGenerateMipmap, mag GL_LINEAR).
     """
@@ -655,9 +656,9 @@ class Texture:
         if not isinstance(self.image, str) or not self.image:
             raise SceneError("image", f'an image file (a path) or "{MESH_IMAGE}"', self.image)
         check_choice("env", self.env, TEXTURE_ENV_MODES)
-        # GL clamps GL_TEXTURE_ENV_COLOR to [0, 1] when it is specified (table 3.22)
-        color = check_color("env_color", self.env_color)
-        _checked(self, "env_color", tuple(min(max(c, 0.0), 1.0) for c in color))
+        # kept as given, like the fog and clear colors: whoever draws it clamps it to
+        # [0, 1] as glTexEnv does when GL_TEXTURE_ENV_COLOR is specified (3.8.13)
+        _checked(self, "env_color", check_color("env_color", self.env_color))
         check_choice("wrap", self.wrap, TEXTURE_WRAP_MODES)
         check_choice("filter", self.filter, TEXTURE_FILTERS)
 

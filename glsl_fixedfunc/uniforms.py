@@ -166,8 +166,9 @@ def fog_params(fog: Fog) -> tuple[float, float, float, float]:
 
 
 def clamped_color(color: tuple[float, ...]) -> tuple[float, ...]:
-    """A color as glFog(GL_FOG_COLOR) and glClearColor store it: each component
-    clamped to [0, 1] when it is specified (OpenGL 2.1 sections 3.10 and 4.2.3).
+    """A color as glFog(GL_FOG_COLOR), glClearColor and glTexEnv(GL_TEXTURE_ENV_COLOR)
+    store it: each component clamped to [0, 1] when it is specified (OpenGL 2.1
+    sections 3.10, 4.2.3 and 3.8.13).
     Light, material and current colors are not clamped when they are specified
     (sections 2.7 and 2.14.1); the lit colors are clamped after lighting instead."""
     return tuple(min(max(float(c), 0.0), 1.0) for c in color)

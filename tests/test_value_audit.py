@@ -3,7 +3,8 @@ rows of the table "Values: clamped, unclamped, refused" in docs/SCENE_FORMAT.md.
 
 - clamped: GL clamps the value to [0, 1] (when it is specified, or before
   rasterization); Mesa's image with the value equals Mesa's image with the value
-  clamped by hand, and ours equals Mesa's;
+  clamped by hand, and ours equals Mesa's (and so does the float64 reference's,
+  which clamps on its own);
 - unclamped: GL keeps the value as given; Mesa's image with the value differs
   from its image with the value clamped by hand (so the value really is used
   unclamped), and ours equals Mesa's;
@@ -21,14 +22,18 @@ import math
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.loader import parse_scene
 from glsl_fixedfunc.verify.compare import figures
+from glsl_fixedfunc.verify.feature_matrix import data_file
+from glsl_fixedfunc.verify.reference import ReferenceRenderer
 
 GL = pytest.importorskip("OpenGL.GL")
 GLError = pytest.importorskip("OpenGL.error").GLError
@@ -103,6 +108,13 @@ SPOT = {
     "lights[0].spot_exponent": 2.0,
 }
 ORTHO = {"camera": {"projection": "ortho", "ortho": [-1.5, 1.5, -1.5, 1.5]}}
+# the lit plane under the checker texture, GL_BLEND: the environment color shows
+# where the texture is bright (C = Cf (1 - Cs) + Cc Cs, table 3.22)
+TEXTURED = {
+    "objects[0].primitive": {"kind": "plane", "size": 2.0},
+    "objects[0].texture": {"image": data_file("checker.png"), "env": "blend"},
+}
+WIDE = "<an image one texel wider than GL_MAX_TEXTURE_SIZE>"  # made by the test
 
 
 _T90 = 0.1 * math.tan(math.radians(90.0))  # gluPerspective's top at fovy 180, near 0.1
@@ -122,6 +134,29 @@ def _light(pname: str, value: float) -> Callable[[], None]:
     return lambda: GL.glLightf(GL.GL_LIGHT0, getattr(GL, pname), value)
 
 
+def _tex_parameter(pname: str) -> Callable[[], None]:
+    """glTexParameteri(pname) with a name that is no wrap mode or filter."""
+    return lambda: GL.glTexParameteri(GL.GL_TEXTURE_2D, getattr(GL, pname), GL.GL_LINE)
+
+
+def _max_texture_size() -> int:
+    return int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE))
+
+
+def _wide_texture() -> None:
+    """glTexImage2D of an image one texel wider than the maximum (section 3.8.1)."""
+    width = _max_texture_size() + 1
+    GL.glTexImage2D(
+        GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, width, 1, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, None
+    )
+
+
+def _wide_image(folder: Path, width: int) -> str:
+    path = folder / "wide.png"
+    Image.new("RGB", (width, 1), (200, 100, 50)).save(path)
+    return str(path)
+
+
 ROWS = [
     # -------------------------------------------------- clamped to [0, 1]
     Row("fog.color", "glFogfv(GL_FOG_COLOR)", "clamped", [1.8, -0.5, 0.5, 1.0], FOG),
@@ -132,6 +167,13 @@ ROWS = [
         "clamped",
         [1.8, -0.5, 0.5, 1.0],
         {"objects[0].lighting": False},
+    ),
+    Row(
+        "objects[0].texture.env_color",
+        "glTexEnvfv(GL_TEXTURE_ENV_COLOR)",
+        "clamped",
+        [1.8, -0.5, 0.5, 1.0],
+        TEXTURED,
     ),
     # ------------------------------------------ kept as given, clamped after lighting
     Row("lights[0].ambient", "glLightfv(GL_AMBIENT)", "unclamped", [0.6, -0.3, 1.5, 1.0]),
@@ -347,6 +389,51 @@ ROWS = [
         gl_probe=lambda: GL.glLoadMatrixf(np.diag([1.0, 1.0, 0.0, 1.0]).astype(np.float32)),
     ),
     Row(
+        "objects[0].texture.env",
+        "glTexEnvi(GL_TEXTURE_ENV_MODE)",
+        "GL error",
+        "multiply",
+        TEXTURED,
+        message='audit.toml: objects[0].texture.env: expected one of "modulate", "replace", '
+        '"decal", "blend", "add", got \'multiply\'',
+        gl_probe=lambda: GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, GL.GL_LINE),
+        gl_error=0x0500,
+    ),
+    Row(
+        "objects[0].texture.wrap",
+        "glTexParameteri(GL_TEXTURE_WRAP_S)",
+        "GL error",
+        "tile",
+        TEXTURED,
+        message='audit.toml: objects[0].texture.wrap: expected one of "repeat", '
+        '"clamp_to_edge", "mirrored_repeat", got \'tile\'',
+        gl_probe=_tex_parameter("GL_TEXTURE_WRAP_S"),
+        gl_error=0x0500,
+    ),
+    Row(
+        "objects[0].texture.filter",
+        "glTexParameteri(GL_TEXTURE_MIN_FILTER)",
+        "GL error",
+        "cubic",
+        TEXTURED,
+        message='audit.toml: objects[0].texture.filter: expected one of "linear", "nearest", '
+        "\"mipmap\", got 'cubic'",
+        gl_probe=_tex_parameter("GL_TEXTURE_MIN_FILTER"),
+        gl_error=0x0500,
+    ),
+    Row(
+        "objects[0].texture.image",
+        "glTexImage2D, wider than GL_MAX_TEXTURE_SIZE",
+        "GL error",
+        WIDE,
+        TEXTURED,
+        message="audit.toml: objects[0].texture.image: expected an image of at most {max} x "
+        "{max} pixels (this context's GL_MAX_TEXTURE_SIZE), got {value} ({width} x 1)",
+        gl_probe=_wide_texture,
+        gl_error=0x0501,
+        at_render=True,
+    ),
+    Row(
         "output.samples",
         "glRenderbufferStorageMultisample, more than the maximum",
         "GL error",
@@ -388,14 +475,19 @@ def test_the_documented_table_lists_every_row():
         assert keys & tested, line
 
 
+@pytest.fixture(scope="module")
+def reference():
+    return ReferenceRenderer()
+
+
 @pytest.mark.parametrize("row", RENDERED, ids=_id)
-def test_rendered_values_match_mesa(renderer, oracle, row):
+def test_rendered_values_match_mesa(renderer, oracle, reference, row):
     scene = parse_scene(scene_data(row, row.value), source=SOURCE)
     ours = renderer.render(scene)
     mesa = oracle.render(scene)
-    f = figures(ours, mesa)
-    assert f.coverage_diff == 0, f
-    assert f.max_lsb <= 1, f
+    for f in (figures(ours, mesa), figures(reference.render(scene), mesa)):
+        assert f.coverage_diff == 0, f
+        assert f.max_lsb <= 1, f
     if row.treatment == "any finite":
         return
     clamped = oracle.render(parse_scene(scene_data(row, _clamp(row.value)), source=SOURCE))
@@ -410,7 +502,7 @@ def test_rendered_values_match_mesa(renderer, oracle, row):
 
 
 @pytest.mark.parametrize("row", REFUSED, ids=_id)
-def test_refused_values(renderer, oracle, row):
+def test_refused_values(renderer, oracle, row, tmp_path):
     with oracle.current():
         try:
             row.gl_probe()  # type: ignore[misc]
@@ -418,14 +510,22 @@ def test_refused_values(renderer, oracle, row):
         except GLError as e:
             code = int(e.err)
         GL.glGetError()
+        over = _max_texture_size() + 1
     assert code == row.gl_error, f"Mesa: {code!r} for {row.gl_call}"
     if row.at_render:  # the maximum is the renderer's context's
-        scene = parse_scene(scene_data(row, row.value), source=SOURCE)
+        value = _wide_image(tmp_path, over) if row.value is WIDE else row.value
+        scene = parse_scene(scene_data(row, value), source=SOURCE)
         with pytest.raises(SceneError) as err:
             renderer.render(scene)
-        pattern = re.escape(row.message).replace(re.escape("{max}"), r"(\d+)")
+        pattern = (
+            re.escape(row.message)
+            .replace(re.escape("{max}"), r"(\d+)")
+            .replace(re.escape("{value}"), re.escape(repr(value)))
+            .replace(re.escape("{width}"), str(over))
+        )
         match = re.fullmatch(pattern, str(err.value))
-        assert match and int(match.group(1)) < row.value, str(err.value)
+        limit = over if row.value is WIDE else row.value
+        assert match and int(match.group(1)) < limit, str(err.value)
         return
     with pytest.raises(SceneError) as err:
         parse_scene(scene_data(row, row.value), source=SOURCE)
@@ -448,3 +548,20 @@ def test_clamped_colors_in_the_float_target(renderer):
     clear = img.float_color[~covered]
     want = np.float32([1.0, 0.0, 0.6, 1.0])
     np.testing.assert_array_equal(clear, np.tile(want, (clear.shape[0], 1)))
+
+
+@pytest.mark.parametrize("filter", ["nearest", "linear"])
+def test_texture_images_of_any_size_match_mesa(renderer, oracle, tmp_path, filter):
+    """glTexImage2D takes any width and height up to GL_MAX_TEXTURE_SIZE, powers of
+    two or not (OpenGL 2.0 dropped the power-of-two rule): a 5 x 3 image draws as
+    Mesa draws it, under every texel."""
+    rng = np.random.default_rng(5)
+    path = tmp_path / "odd.png"
+    Image.fromarray(rng.integers(0, 256, (3, 5, 3), dtype=np.uint8)).save(path)
+    texture = {"image": str(path), "env": "modulate", "filter": filter}
+    data = scene_data(Row("objects[0].texture", "", "", None, TEXTURED), texture)
+    scene = parse_scene(data, source=SOURCE)
+    ours, mesa = renderer.render(scene), oracle.render(scene)
+    f = figures(ours, mesa)
+    assert f.coverage_diff == 0 and f.max_lsb <= 1, f
+    assert len(np.unique(mesa.color.reshape(-1, 4), axis=0)) > 15  # the texels show

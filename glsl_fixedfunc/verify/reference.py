@@ -521,8 +521,10 @@ def sample_texture(texels: np.ndarray, uv: np.ndarray, wrap: str, filter: str) -
 
 def texture_env(env: str, cf: np.ndarray, cs: np.ndarray, env_color: tuple) -> np.ndarray:
     """Table 3.22 (an RGBA texture): the fragment's primary color Cf, Af combined
-    with the texture value Cs, As and the environment color Cc."""
-    cc = np.asarray(env_color[:3], np.float64)
+    with the texture value Cs, As and the environment color Cc, which glTexEnv
+    clamps to [0, 1] when it is specified (section 3.8.13; the scene keeps the
+    value as given, so the clamp is repeated here, independently of the renderer)."""
+    cc = np.clip(np.asarray(env_color[:3], np.float64), 0.0, 1.0)
     out = np.empty_like(cf)
     if env == "replace":
         out[:] = cs

@@ -122,7 +122,33 @@ def test_wrap_and_filter_against_the_reference(renderer, reference, wrap, filter
     )
     f = figures(renderer.render(s), reference.render(s))
     assert f.coverage_diff == 0
-    assert f.share_over_1 <= 0.001, f
+    # measured: 0 LSB (nearest), at most 1 (linear); the reference interpolates
+    # from unsnapped window coordinates, as llvmpipe does
+    assert f.max_lsb <= (0 if filter == "nearest" else 1), f
+
+
+@pytest.mark.parametrize("wrap", ["repeat", "clamp_to_edge", "mirrored_repeat"])
+def test_nearest_exactly_on_texel_boundaries(oracle, reference, tmp_path, wrap):
+    """Every pixel center exactly on a texel boundary (u = 8 s an odd integer, exact
+    in float32), s from -1 to 3: GL_NEAREST takes texel floor(u) after the wrap
+    (sections 3.8.7, 3.8.8), in mirrored sections too, and Mesa picks the same."""
+    obj = tmp_path / "quad.obj"
+    obj.write_text(
+        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt -1 -1\nvt 3 -1\nvt 3 3\nvt -1 3\n"
+        "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"
+    )
+    png = tmp_path / "ramp.png"
+    i = np.arange(8)
+    texels = np.zeros((8, 8, 3), np.uint8)
+    texels[..., 0] = i[None, :] * 30
+    texels[..., 1] = i[::-1, None] * 30
+    Image.fromarray(texels).save(png)
+    s = _square(Texture(image=str(png), env="replace", filter="nearest", wrap=wrap))
+    s = replace(s, objects=(replace(s.objects[0], primitive=None, mesh=str(obj)),))
+    mesa = oracle.render(s).color
+    ref = reference.render(s).color
+    assert np.array_equal(ref, mesa)
+    assert len(np.unique(mesa[8, :, 0])) >= 4
 
 
 def test_reference_sampler_rules():

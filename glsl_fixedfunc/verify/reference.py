@@ -38,7 +38,9 @@ The pipeline, per object in scene order:
 6. Depth test GL_LESS against a depth buffer cleared to 1 (section 4.1.5), window
    depth interpolated linearly in window space (equation 3.7); objects and
    triangles in draw order, so of equal depths the first drawn wins.
-7. Attributes interpolated perspective-correctly (equation 3.6): Gouraud colors
+7. Attributes interpolated perspective-correctly (equation 3.6), with barycentric
+   weights from the unsnapped window coordinates (snapping decides coverage
+   only, as in llvmpipe): Gouraud colors
    (per-vertex primary and secondary colors clamped to [0, 1], section 2.14.6),
    Phong eye positions, normals and normal lengths, and the fog coordinate
    ``|z_eye|``. Flat shading takes every color from the triangle's last vertex
@@ -70,7 +72,7 @@ from ..geometry import VertexArrays, build_mesh
 from ..image import Image
 from ..scene import Object, Scene
 from ..textures import texture_image
-from ..transforms import model_matrix, projection_matrix, unit, view_matrix
+from ..transforms import model_matrix, projection_matrix, view_matrix
 from . import spec
 
 SUBPIXEL_BITS = 8
@@ -231,12 +233,15 @@ class _Fragments:
 @dataclass
 class _Setup:
     """Triangles ready to rasterize (S of them): snapped window x, y (integers in
-    1/SUBPIXEL pixel units, relative to the first pixel center), ordered
+    1/SUBPIXEL pixel units, relative to the first pixel center) and the same
+    unsnapped (floats in pixels), ordered
     counter-clockwise; window depth and clip w per vertex; barycentric weights of
     each vertex on its original triangle; facing; global draw index."""
 
     X: np.ndarray  # (S, 3) int64
     Y: np.ndarray  # (S, 3) int64
+    xf: np.ndarray  # (S, 3) float64: window x, y unsnapped, in pixels from the first center
+    yf: np.ndarray  # (S, 3) float64
     z: np.ndarray  # (S, 3)
     w: np.ndarray  # (S, 3)
     bary: np.ndarray  # (S, 3, 3)
@@ -277,7 +282,17 @@ def _setup(
     def sel(a: np.ndarray) -> np.ndarray:
         return a[rows, perm][keep]
 
-    return _Setup(sel(X), sel(Y), sel(zw), sel(w), sel(bary), front[keep], key[keep])
+    return _Setup(
+        sel(X),
+        sel(Y),
+        sel(xw - 0.5),
+        sel(yw - 0.5),
+        sel(zw),
+        sel(w),
+        sel(bary),
+        front[keep],
+        key[keep],
+    )
 
 
 def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
@@ -348,8 +363,10 @@ def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
         p = p[win]
         ts = t[sel]
         # perspective-correct weights of the triangle's vertices (equation 3.6),
-        # then the barycentric weights on the original triangle
-        m = lam[sel] / st.w[ts]
+        # from the unsnapped window coordinates, then the barycentric weights on
+        # the original triangle
+        m = _unsnapped_barycentrics(st, ts, px[inside][sel], py[inside][sel], lam[sel])
+        m /= st.w[ts]
         m /= m.sum(axis=1, keepdims=True)
         frags.depth[p] = z[sel]
         frags.tri[p] = st.key[ts]
@@ -357,11 +374,43 @@ def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
         frags.front[p] = st.front[ts]
 
 
+def _unsnapped_barycentrics(
+    st: _Setup, t: np.ndarray, px: np.ndarray, py: np.ndarray, snapped: np.ndarray
+) -> np.ndarray:
+    """Screen-space barycentrics of pixel centers (px, py) in triangles ``t``,
+    from the vertices' window coordinates as computed, not snapped.
+
+    Snapping to the subpixel grid decides coverage only: llvmpipe sets up the
+    attributes' plane equations from the vertices' float window coordinates
+    (its fixed-point positions serve the edge functions alone), and equation 3.6
+    takes the barycentric coordinates of the fragment's center with respect to
+    the window coordinates of the vertices. Interpolating from snapped positions
+    shifts every attribute by up to half a subpixel's worth of its gradient: a
+    GL_NEAREST lookup then lands in the next texel wherever a texel boundary
+    passes that close to a pixel center. Where the unsnapped triangle has no
+    area (the snapped one has), ``snapped`` is kept."""
+    x = st.xf[t]
+    y = st.yf[t]
+    ex = np.roll(x, -1, axis=1) - x
+    ey = np.roll(y, -1, axis=1) - y
+    e = ex * (py.astype(np.float64)[:, None] - y) - ey * (px.astype(np.float64)[:, None] - x)
+    area = ex[:, 0] * (y[:, 2] - y[:, 0]) - ey[:, 0] * (x[:, 2] - x[:, 0])
+    flat = area == 0.0
+    lam = np.roll(e, -1, axis=1) / np.where(flat, 1.0, area)[:, None]
+    return np.where(flat[:, None], snapped, lam)
+
+
 # -------------------------------------------------------------------- shading
 
 
 def _clamp(c: np.ndarray) -> np.ndarray:
     return np.clip(c, 0.0, 1.0)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    """Rows of ``v`` scaled to unit length; zero rows stay zero."""
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
 
 def _lit(
@@ -426,7 +475,7 @@ def _shade(
         normals = spec.eye_normals(obj, modelview, mesh.normals.astype(np.float64))
         if shading == "phong":
             V = interp(eye)
-            n = unit(interp(normals))
+            n = _unit(interp(normals))
             if obj.normalize != "normalize":
                 n = n * interp(np.linalg.norm(normals, axis=1))[:, None]
             current = None if colors is None else interp(colors)

@@ -31,7 +31,7 @@ import numpy as np
 
 from . import std140, uniforms
 from .context import FORK_MESSAGE, GLContext, create_context
-from .errors import RenderError, SceneError
+from .errors import RenderError
 from .fixed_function import compile_program
 from .geometry import VertexArrays
 from .image import Image
@@ -418,16 +418,7 @@ class Renderer:
     def _bind_texture(self, scene: Scene, i: int, image: TextureImage, prog: Any) -> None:
         """Object ``i``'s texture on unit 0 with its wrap, filter and environment
         color; an image beyond GL_MAX_TEXTURE_SIZE is refused."""
-        limit = self._gl.max_texture_size
-        if image.width > limit or image.height > limit:
-            raise SceneError(
-                f"objects[{i}].texture.image",
-                f"an image of at most {limit} x {limit} pixels (this context's "
-                "GL_MAX_TEXTURE_SIZE)",
-                image.source,
-                file=scene.source,
-                detail=f"{image.width} x {image.height}",
-            )
+        image.check_size(self._gl.max_texture_size, f"objects[{i}].texture.image", scene.source)
         tex = scene.objects[i].texture
         assert tex is not None
         self._textures.bind(image, tex.wrap, tex.filter)

@@ -42,6 +42,19 @@ class TextureImage:
     def height(self) -> int:
         return int(self.pixels.shape[0])
 
+    def check_size(self, limit: int, key: str, file: str | None = None) -> None:
+        """Refuse an image wider or taller than ``limit`` (the context's
+        GL_MAX_TEXTURE_SIZE; section 3.8.1 makes a larger image an error)."""
+        if self.width > limit or self.height > limit:
+            raise SceneError(
+                key,
+                f"an image of at most {limit} x {limit} pixels (this context's "
+                "GL_MAX_TEXTURE_SIZE)",
+                self.source,
+                file=file,
+                detail=f"{self.width} x {self.height}",
+            )
+
 
 def refuse_textures(scene: Scene, what: str) -> None:
     """Raise SceneError at the first textured object of ``scene``: ``what`` (the

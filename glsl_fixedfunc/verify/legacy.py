@@ -38,7 +38,7 @@ import numpy as np
 from .. import egl
 from ..auto import resolve as resolve_auto
 from ..context import check_not_forked, egl_error_name, note_context_made
-from ..errors import ContextError, RenderError, SceneError
+from ..errors import ContextError, RenderError
 from ..geometry import build_mesh
 from ..image import Image
 from ..lru import LRU
@@ -520,13 +520,7 @@ class LegacyRenderer:
         if tex is None:
             return None
         image = texture_image(obj)
-        limit = int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE))
-        if image.width > limit or image.height > limit:
-            raise SceneError(
-                "texture.image",
-                f"an image of at most {limit} x {limit} pixels (GL_MAX_TEXTURE_SIZE)",
-                image.source,
-            )
+        image.check_size(int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE)), "texture.image")
         name = int(GL.glGenTextures(1))
         self._texture = name
         GL.glActiveTexture(GL.GL_TEXTURE0)

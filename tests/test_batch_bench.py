@@ -6,7 +6,7 @@ from __future__ import annotations
 import tomllib
 
 from glsl_fixedfunc.loader import parse_scene
-from glsl_fixedfunc.tools import batch_bench
+from glsl_fixedfunc.tools.bench import batch as batch_bench
 
 
 def test_scenes_mix_shading_primitives_and_lights():

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from glsl_fixedfunc.tools import frames
+from glsl_fixedfunc.tools.bench import frames
 
 
 def _same(a, b) -> bool:

@@ -168,13 +168,13 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     if args.batch:
-        from ..batch_bench import cmd_batch_bench
+        from .batch import cmd_batch_bench
 
         return cmd_batch_bench(args)
     # a cold shader compile for first_ms: Mesa reads this when a context is made
     os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
     if getattr(args, "frames", False):
-        from .. import frames
+        from . import frames
         from .sweep import _Progress
 
         points = frames.quick_points() if args.quick else frames.full_points()

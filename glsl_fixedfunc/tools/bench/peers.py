@@ -1,4 +1,4 @@
-"""``python -m glsl_fixedfunc.tools.peers``: the frame benchmark's scene drawn by
+"""``python -m glsl_fixedfunc.tools.bench.peers``: the frame benchmark's scene drawn by
 pyrender and PyVista at their defaults, frame by frame in turn with this
 renderer, so that all three see the same load.
 
@@ -6,7 +6,7 @@ Neither is a dependency of this project: run this with an interpreter that has
 them (``pip install pyrender pyvista`` in a separate environment, plus this
 package's own requirements), and ``PYOPENGL_PLATFORM=egl`` for pyrender.
 
-The scene is :func:`glsl_fixedfunc.tools.frames.frame_scene`'s: the same
+The scene is :func:`glsl_fixedfunc.tools.bench.frames.frame_scene`'s: the same
 icosphere (the same trimesh triangles and smooth normals), material, a
 directional and a point light, the camera orbiting 1 degree a frame; each
 frame is rendered and its color and depth read back. pyrender renders with its
@@ -112,7 +112,7 @@ class _PyVista:
 
 class _Ours:
     def __init__(self, subdivisions: int, size: int, shading: str) -> None:
-        from ..renderer import Renderer
+        from ...renderer import Renderer
 
         self.name = f"glsl_fixedfunc, {shading}, 4x MSAA"
         self.renderer = Renderer()

@@ -46,7 +46,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ..scene import Camera, Light, LightModel, Material, Object, Output, Primitive, Scene
+from ...scene import Camera, Light, LightModel, Material, Object, Output, Primitive, Scene
 
 CHANGES = ("camera", "light", "material")
 DISTANCE = 3.0
@@ -181,7 +181,7 @@ def measure_point(
     renderer: Any, legacy: Any, point: Point, frames: int = FRAMES, warmup: int = WARMUP
 ) -> dict[str, Any]:
     """One row: ``renderer`` and ``legacy`` (None: not measured) frame by frame."""
-    from ..geometry import build_mesh
+    from ...geometry import build_mesh
 
     scene = frame_scene(point.subdivisions, point.size, point.shading, point.samples)
     legacy_scene = frame_scene(point.subdivisions, point.size, "gouraud", point.samples)
@@ -286,15 +286,15 @@ def run_frames(
     scaling: bool = True,
 ) -> tuple[list[dict[str, Any]], list[tuple[int, float]], dict[str, str]]:
     """Measure ``points`` (and the object scaling); rows, scaling, machine."""
-    from ..errors import FixedFuncError
-    from ..renderer import Renderer
+    from ...errors import FixedFuncError
+    from ...renderer import Renderer
 
     renderer = Renderer()
     legacy = None
     notes: dict[str, str] = {}
     try:
         try:
-            from ..verify.legacy import LegacyRenderer
+            from ...verify.legacy import LegacyRenderer
 
             legacy = LegacyRenderer()
             notes["legacy"] = "{GL_RENDERER} ({GL_VERSION})".format(**legacy.info())
@@ -431,7 +431,7 @@ def write_results(
     scale: list[tuple[int, float]],
     notes: dict[str, str],
 ) -> Path:
-    from ..output import make_folder, save_text
+    from ...output import make_folder, save_text
 
     out = make_folder(out_dir)
     save_text(out / "frames.csv", csv_text(rows))

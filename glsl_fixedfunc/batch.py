@@ -160,8 +160,10 @@ def output_paths(job: Job, options: BatchOptions) -> dict[str, str]:
 
 
 def scene_inputs(scene: Scene) -> list[str]:
-    """The files a scene is made of: its scene file, its mesh files and the image
-    files of its textures (what ``--skip-existing`` compares against)."""
+    """The files a scene is made of: its scene file, its mesh files, the image
+    files of its textures and, for ``image = "mesh"``, the files trimesh resolved
+    loading the mesh (its MTL and material images) (what ``--skip-existing``
+    compares against)."""
     files = [scene.source] if scene.source else []
     for obj in scene.objects:
         mesh = getattr(obj, "mesh", None)
@@ -171,7 +173,20 @@ def scene_inputs(scene: Scene) -> list[str]:
         image = getattr(texture, "image", None)
         if isinstance(image, (str, os.PathLike)) and os.fspath(image) != "mesh":
             files.append(os.fspath(image))
+        elif image == "mesh" and isinstance(mesh, (str, os.PathLike)):
+            files.extend(_resolved_files(os.fspath(mesh)))
     return files
+
+
+def _resolved_files(mesh: str) -> list[str]:
+    """The existing files trimesh read loading ``mesh`` (loaded here if need be)."""
+    from .geometry import load_mesh_file, mesh_inputs
+
+    try:
+        load_mesh_file(mesh)
+    except FixedFuncError:
+        return []  # rendering reports it
+    return [p for p, mtime, _ in mesh_inputs(mesh)[1:] if mtime >= 0]
 
 
 def up_to_date(outputs: Iterable[str], inputs: Iterable[str]) -> bool:

@@ -180,10 +180,66 @@ def primitive_triangles(primitive: Primitive) -> Triangles:
     return Triangles(np.asarray(m.vertices, np.float64), np.asarray(m.faces, np.int64), None, m)
 
 
+FileStamp = tuple[str, int, int]
+"""(path, mtime_ns, size); (path, -1, -1) for a file that is missing."""
+
+_RESOLVED: dict[FileStamp, tuple[str, ...]] = {}
+"""The files trimesh resolved (an OBJ's MTL and images, a glTF's buffers and
+images) when it loaded each version of a mesh file."""
+_MESHES: dict[tuple[FileStamp, ...], Triangles] = {}
+MESH_FILE_CACHE_SIZE = 16
+
+
+def file_stamp(path: str) -> FileStamp:
+    try:
+        st = os.stat(path)
+    except OSError:
+        return (path, -1, -1)
+    return (path, st.st_mtime_ns, st.st_size)
+
+
+def mesh_inputs(path: str) -> tuple[FileStamp, ...]:
+    """The stamps of a mesh file and of the files trimesh resolved when it last
+    loaded this version of it, as they are now: what says whether it changed."""
+    head = file_stamp(path)
+    return (head, *(file_stamp(p) for p in _RESOLVED.get(head, ())))
+
+
 def load_mesh_file(path: str) -> Triangles:
-    """A mesh file as stored: ``trimesh.load(path, force="mesh", process=False)``."""
+    """A mesh file as stored: ``trimesh.load(path, force="mesh", process=False)``,
+    loaded again when the file or a file it refers to (MTL, image) changes."""
     stat = _stat(path)
-    return _load_mesh_cached(path, stat.st_mtime_ns, stat.st_size)
+    head = (path, stat.st_mtime_ns, stat.st_size)
+    key = mesh_inputs(path) if head in _RESOLVED else None
+    hit = _MESHES.get(key) if key is not None and key[0] == head else None
+    if hit is not None:
+        return hit
+    tri, resolved = _load_mesh(path, stat.st_size)
+    if len(_RESOLVED) >= 16 * MESH_FILE_CACHE_SIZE:
+        _RESOLVED.clear()
+    _RESOLVED[head] = tuple(p for p, _, _ in resolved)
+    if len(_MESHES) >= MESH_FILE_CACHE_SIZE:
+        _MESHES.pop(next(iter(_MESHES)))
+    _MESHES[(head, *resolved)] = tri
+    return tri
+
+
+def _recording_resolver(path: str):  # noqa: ANN202
+    """trimesh's resolver for files beside ``path``, noting the stamp of every
+    file it is asked for (as it is before being read)."""
+    from trimesh.resolvers import FilePathResolver
+
+    class Recording(FilePathResolver):
+        def get(self, name: str):  # noqa: ANN202
+            for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
+                full = os.path.join(self.parent, candidate)
+                if all(s[0] != full for s in self.stamps):
+                    self.stamps.append(file_stamp(full))
+            return super().get(name)
+
+    r = Recording(path)
+    r.stamps = []
+    return r
 
 
 def mesh_file_problem(path: str) -> str | None:
@@ -214,14 +270,14 @@ def _stat(path: str) -> os.stat_result:
     return os.stat(path)
 
 
-@lru_cache(maxsize=16)
-def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
+def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
     import trimesh
 
     if path.lower().endswith(".stl"):
         _check_binary_stl(path, size)
+    resolver = _recording_resolver(path)
     try:
-        m = trimesh.load(path, force="mesh", process=False)
+        m = trimesh.load(path, force="mesh", process=False, resolver=resolver)
     except ImportError:  # trimesh guessing the text encoding of what is no text
         kind = os.path.splitext(path)[1].lstrip(".").upper() or "mesh"
         raise MeshError(
@@ -231,7 +287,7 @@ def _load_mesh_cached(path: str, mtime_ns: int, size: int) -> Triangles:
         raise MeshError(
             "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
         ) from None
-    return triangles_from_trimesh(m, path, path)
+    return triangles_from_trimesh(m, path, path), tuple(resolver.stamps)
 
 
 def _check_binary_stl(path: str, size: int) -> None:

@@ -38,7 +38,7 @@ import numpy as np
 from . import std140, uniforms
 from .auto import resolve as resolve_auto
 from .errors import SceneError
-from .geometry import VertexArrays, build_mesh
+from .geometry import VertexArrays, build_mesh, load_mesh_file, mesh_inputs
 from .lru import LRU
 from .mesh import Mesh
 from .scene import Object, Scene
@@ -153,12 +153,12 @@ def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
     out: list[tuple[Any, ...]] = []
     for obj in objects:
         mesh = obj.mesh
-        if isinstance(mesh, str):
+        if isinstance(mesh, str):  # with the MTL and images it refers to
             try:
-                st = os.stat(mesh)
-                out.append((mesh, st.st_mtime_ns, st.st_size))
-            except OSError:
-                out.append((mesh, -1, -1))
+                load_mesh_file(mesh)  # learns (or checks) the files it refers to
+            except SceneError:
+                pass  # reported, with its place, when the object is built
+            out.extend(mesh_inputs(mesh))
         elif mesh is not None and not isinstance(mesh, Mesh):
             out.append((id(mesh), hash(mesh)))
         if obj.texture is not None and not obj.texture.from_mesh:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 from dataclasses import dataclass
+from typing import Any
 
 import moderngl
 
@@ -35,7 +36,7 @@ FILTERS = {
 @dataclass
 class _Entry:
     texture: moderngl.Texture
-    key: tuple[str, int, int]
+    key: tuple[Any, ...]
     wrap: str | None = None
     filter: str | None = None
     mipmaps: bool = False
@@ -47,7 +48,7 @@ class TextureCache:
     def __init__(self, gl: GLContext, capacity: int | None = None) -> None:
         self._gl = gl
         self._ctx = gl.ctx
-        self._entries: LRU[tuple[str, int, int], _Entry] = LRU(
+        self._entries: LRU[tuple[Any, ...], _Entry] = LRU(
             capacity or TEXTURE_CACHE_SIZE, lambda _, e: e.texture.release()
         )
         self._tex_parameteri = None

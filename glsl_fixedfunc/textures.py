@@ -14,11 +14,12 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
 from .errors import MeshError, SceneError
-from .geometry import load_mesh_file, object_triangles
+from .geometry import load_mesh_file, mesh_inputs, object_triangles
 from .scene import Object, Scene
 
 IMAGE_EXPECTED = "a PNG or JPEG image Pillow can read"
@@ -31,7 +32,7 @@ class TextureImage:
     renderer uploads them again only when that changes."""
 
     pixels: np.ndarray
-    key: tuple[str, int, int]
+    key: tuple[Any, ...]
     source: str  # the file named in messages
 
     @property
@@ -96,7 +97,8 @@ def texture_image(obj: Object) -> TextureImage:
         return _memory_image(obj)
     key = texture_key(obj)
     if obj.texture.from_mesh:
-        return _mesh_image(*key)
+        load_mesh_file(key[0])  # (re)loaded where it or a file it refers to changed
+        return _mesh_image(mesh_inputs(key[0]))
     return _file_image(*key)
 
 
@@ -134,7 +136,9 @@ def _file_image(path: str, mtime_ns: int, size: int) -> TextureImage:
 
 
 @lru_cache(maxsize=16)
-def _mesh_image(path: str, mtime_ns: int, size: int) -> TextureImage:
+def _mesh_image(inputs: tuple[tuple[str, int, int], ...]) -> TextureImage:
+    """Keyed by the stamps of the mesh file and the files it refers to (MTL, images)."""
+    path = inputs[0][0]
     image = load_mesh_file(path).image
     if image is None:
         raise MeshError(
@@ -150,7 +154,7 @@ def _mesh_image(path: str, mtime_ns: int, size: int) -> TextureImage:
         raise SceneError(
             "texture.image", IMAGE_EXPECTED, path, detail=f"{type(e).__name__}: {e}"
         ) from None
-    return TextureImage(pixels, (path, mtime_ns, size), path)
+    return TextureImage(pixels, inputs, path)
 
 
 def _rgba8(im: object) -> np.ndarray:

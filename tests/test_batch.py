@@ -369,3 +369,16 @@ def test_renderer_device_argument(renderer):
         img = r.render(_gold(3))
     assert np.array_equal(img.color, renderer.render(_gold(3)).color)
     assert replace(_gold(3)) == _gold(3)
+
+
+def test_skip_existing_sees_the_material_image_of_image_mesh():
+    """image = "mesh": the MTL and map_Kd image trimesh resolved are inputs too."""
+    from glsl_fixedfunc.batch import scene_inputs
+    from glsl_fixedfunc.scene import Texture
+
+    meshes = Path(__file__).resolve().parent.parent / "scenes" / "meshes"
+    crate = str(meshes / "crate.obj")
+    files = scene_inputs(Scene(objects=(Object(mesh=crate, texture=Texture(image="mesh")),)))
+    assert files[0] == crate
+    assert {os.path.basename(f) for f in files} == {"crate.obj", "crate.mtl", "crate.png"}
+    assert scene_inputs(Scene(objects=(Object(mesh=crate),))) == [crate]

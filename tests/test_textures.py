@@ -400,3 +400,28 @@ def test_gltf_base_color_texture(tmp_path):
     assert (
         build_mesh(Object(mesh=str(path), texture=Texture(image="mesh")), "gouraud").uv is not None
     )
+
+
+def test_editing_the_png_of_an_obj_and_mtl_changes_the_next_render(renderer, tmp_path):
+    """image = "mesh": the cache sees the files trimesh resolved (the MTL and its
+    map_Kd image), not only the mesh file's time."""
+    import shutil
+
+    from glsl_fixedfunc.geometry import mesh_inputs
+
+    for name in ("crate.obj", "crate.mtl", "crate.png"):
+        shutil.copy(ROOT / "scenes" / "meshes" / name, tmp_path / name)
+    obj = str(tmp_path / "crate.obj")
+    s = _square(Texture(image="mesh", env="replace", filter="nearest"), size=8)
+    s = replace(s, objects=(replace(s.objects[0], primitive=None, mesh=obj),))
+    before = renderer.render(s).color
+    assert str(tmp_path / "crate.png") in {p for p, _, _ in mesh_inputs(obj)}
+    mesh_time = os.stat(obj).st_mtime_ns
+    Image.new("RGB", (4, 4), (10, 200, 30)).save(tmp_path / "crate.png")
+    assert os.stat(obj).st_mtime_ns == mesh_time  # the mesh file is untouched
+    img = renderer.render(s)
+    after = img.color
+    drawn = img.depth < 1.0
+    assert drawn.sum() > 10
+    assert (after[drawn][:, :3] == (10, 200, 30)).all()
+    assert not np.array_equal(before, after)

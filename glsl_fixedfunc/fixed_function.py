@@ -21,20 +21,33 @@ bindings of ``glsl_fixedfunc.std140.BINDING`` (0 to 5); :meth:`bind` binds
 its own buffers there, so rebind yours afterwards if you share those
 bindings. An object is given by its index in ``scene.objects`` or as the
 object itself.
+
+A textured object (OpenGL 2.1 sections 3.8.1, 3.8.4, 3.8.7-3.8.10, 3.8.13)
+also reads ``in_uv`` (vec2 at location 3, in :meth:`vertex_data`), and
+:meth:`bind` binds its texture to unit 0 (the program's ``u_texture``) with
+the object's wrap and filter modes set as GL sets them (glTexParameteri, with
+GL_MIRRORED_REPEAT; glGenerateMipmap for ``filter = "mipmap"``) and sets the
+environment color. Textures are uploaded once per image (file, modification
+time, size); :meth:`texture` returns the moderngl texture bound, so that an
+application can bind it itself. Rebind your own unit 0 texture afterwards if
+you use that unit.
 """
 
 from __future__ import annotations
+
+import ctypes
+import ctypes.util
 
 import moderngl
 import numpy as np
 
 from . import std140
-from .errors import RenderError
+from .errors import RenderError, SceneError
 from .plan import ObjectPlan, ScenePlan, mesh_attributes, plan_scene, vertex_data
 from .scene import Object, Scene
 from .shader_key import ShaderKey
 from .shaders import SOURCE_NUMBERS, assemble
-from .textures import refuse_textures
+from .texture_cache import TextureCache
 
 
 def compile_program(ctx: moderngl.Context, key: ShaderKey) -> moderngl.Program:
@@ -64,6 +77,7 @@ class FixedFunction:
         self._buffers = {
             b.name: ctx.buffer(reserve=b.size) for b in std140.BLOCKS
         }  # one buffer per block
+        self._textures = TextureCache(_ForeignGL(ctx))  # type: ignore[arg-type]
 
     def plan(self, scene: Scene) -> ScenePlan:
         """The scene's plan (kept per scene; "auto" shading resolved)."""
@@ -71,7 +85,6 @@ class FixedFunction:
         if plan is None:
             if len(self._plans) >= 64:
                 self._plans.clear()
-            refuse_textures(scene, "FixedFunction")
             plan = self._plans[scene] = plan_scene(scene)
         return plan
 
@@ -103,6 +116,38 @@ class FixedFunction:
             buf = self._buffers[name]
             buf.write(data)
             buf.bind_to_uniform_block(std140.BINDING[name])
+        if op.texture is not None:
+            self.texture(scene, obj)
+            prog = self.program(scene, obj)
+            if "u_env_color" in prog:
+                tex = scene.objects[op.index].texture
+                assert tex is not None
+                prog["u_env_color"].value = tex.env_color
+            if "u_texture" in prog:
+                prog["u_texture"].value = 0
+
+    def texture(self, scene: Scene, obj: int | Object) -> moderngl.Texture | None:
+        """The object's texture, uploaded where it is not yet, bound to unit 0
+        with the object's wrap and filter modes; None for an untextured object.
+        An image beyond GL_MAX_TEXTURE_SIZE is a SceneError naming
+        ``objects[i].texture.image``."""
+        op = self.object_plan(scene, obj)
+        image = op.texture
+        if image is None:
+            return None
+        limit = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
+        if image.width > limit or image.height > limit:
+            raise SceneError(
+                f"objects[{op.index}].texture.image",
+                f"an image of at most {limit} x {limit} pixels (this context's "
+                "GL_MAX_TEXTURE_SIZE)",
+                image.source,
+                file=scene.source,
+                detail=f"{image.width} x {image.height}",
+            )
+        tex = scene.objects[op.index].texture
+        assert tex is not None
+        return self._textures.bind(image, tex.wrap, tex.filter)
 
     def vertex_data(self, scene: Scene, obj: int | Object) -> bytes:
         """The vertices the renderer draws for the object, interleaved float32."""
@@ -128,5 +173,31 @@ class FixedFunction:
             p.release()
         for b in self._buffers.values():
             b.release()
+        self._textures.release()
         self._programs.clear()
         self._plans.clear()
+
+
+class _ForeignGL:
+    """The context and function lookup a TextureCache needs, for a context the
+    application made: GL functions moderngl does not wrap come from
+    eglGetProcAddress, else glXGetProcAddressARB (whichever finds it)."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+
+    def proc_address(self, name: str) -> int:
+        for lib_name, fn in (("EGL", "eglGetProcAddress"), ("GL", "glXGetProcAddressARB")):
+            path = ctypes.util.find_library(lib_name)
+            if path is None:
+                continue
+            try:
+                f = getattr(ctypes.CDLL(path), fn)
+            except (OSError, AttributeError):
+                continue
+            f.restype = ctypes.c_void_p
+            f.argtypes = [ctypes.c_char_p]
+            addr = f(name.encode())
+            if addr:
+                return int(addr)
+        return 0

@@ -57,9 +57,9 @@ class TextureCache:
     def __len__(self) -> int:
         return len(self._entries)
 
-    def bind(self, image: TextureImage, wrap: str, filter: str) -> None:
+    def bind(self, image: TextureImage, wrap: str, filter: str) -> moderngl.Texture:
         """Bind ``image``'s texture to unit 0 with ``wrap`` and ``filter``,
-        uploading it first where it is not on the GPU yet."""
+        uploading it first where it is not on the GPU yet; the texture."""
         e = self._entries.get(image.key)
         if e is None:
             e = self._upload(image)
@@ -75,6 +75,7 @@ class TextureCache:
             f(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_WRAP[wrap])
             f(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_WRAP[wrap])
             e.wrap = wrap
+        return e.texture
 
     def release(self) -> None:
         """Delete every texture (with the renderer's context current)."""

@@ -59,7 +59,7 @@ class TextureImage:
 
 def refuse_textures(scene: Scene, what: str) -> None:
     """Raise SceneError at the first textured object of ``scene``: ``what`` (the
-    shader export, FixedFunction) draws no textures; the Renderer does."""
+    shader export) draws no textures; the Renderer and FixedFunction do."""
     for i, obj in enumerate(scene.objects):
         if obj.texture is not None:
             raise SceneError(

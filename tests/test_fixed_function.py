@@ -15,12 +15,8 @@ from glsl_fixedfunc.loader import load_scene
 from glsl_fixedfunc.uniforms import clamped_color
 
 ROOT = Path(__file__).resolve().parent.parent
-# the scenes without textures (textures are drawn by the Renderer only)
-SCENES = [
-    p
-    for p in sorted((ROOT / "scenes").glob("*.toml"))
-    if all(o.texture is None for o in load_scene(p).objects)
-]
+SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+TEXTURED = [p for p in SCENES if any(o.texture is not None for o in load_scene(p).objects)]
 
 
 @pytest.fixture(scope="module")
@@ -97,13 +93,54 @@ def test_bind_puts_every_block_at_its_binding(own_context):
         ff.release()
 
 
-def test_textured_objects_are_refused(own_context):
-    """FixedFunction draws no textures (the Renderer does): a clear error."""
-    from glsl_fixedfunc.errors import SceneError
+def test_textured_scenes_are_among_those_compared():
+    assert {p.stem for p in TEXTURED} >= {"textured_crate", "separate_specular_texture"}
 
+
+def test_texture_is_bound_to_unit_0_with_the_objects_wrap_and_filter(own_context):
     scene = load_scene(ROOT / "scenes" / "textured_crate.toml")
+    i = next(i for i, o in enumerate(scene.objects) if o.texture is not None)
+    tex_state = scene.objects[i].texture
     with own_context:
         ff = FixedFunction(own_context)
-        with pytest.raises(SceneError, match="FixedFunction does not draw textures"):
-            ff.plan(scene)
+        assert "in_uv" in ff.vertex_format(scene, i)
+        ff.bind(scene, i)
+        tex = ff.texture(scene, i)
+        assert tex is not None
+        image = ff.object_plan(scene, i).texture
+        assert (tex.width, tex.height) == (image.width, image.height)
+        assert tex.read() == image.pixels.tobytes()  # rows bottom first, RGBA8
+        assert ff.program(scene, i)["u_texture"].value == 0
+        want_min = {"nearest": moderngl.NEAREST, "linear": moderngl.LINEAR}.get(
+            tex_state.filter, moderngl.LINEAR_MIPMAP_LINEAR
+        )
+        assert tex.filter[0] == want_min
+        untextured = load_scene(ROOT / "scenes" / "spot.toml")
+        assert ff.texture(untextured, 0) is None
+        ff.release()
+
+
+def test_wrap_modes_match_the_renderer(renderer, own_context):
+    """GL_MIRRORED_REPEAT and GL_CLAMP_TO_EDGE (set with glTexParameteri in the
+    application's context) give the renderer's pixels, which differ from repeat's."""
+    import dataclasses
+
+    scene = load_scene(ROOT / "scenes" / "textured_crate.toml")
+    repeat = renderer.render(scene).color
+    with own_context:
+        ff = FixedFunction(own_context)
+    for wrap in ("mirrored_repeat", "clamp_to_edge", "repeat"):
+        objects = tuple(
+            o
+            if o.texture is None
+            else dataclasses.replace(o, texture=dataclasses.replace(o.texture, wrap=wrap))
+            for o in scene.objects
+        )
+        wrapped = dataclasses.replace(scene, objects=objects)
+        ours = renderer.render(wrapped).color
+        with own_context:
+            theirs = _draw(own_context, ff, wrapped)
+        assert np.array_equal(ours, theirs), wrap
+        assert np.array_equal(ours, repeat) == (wrap == "repeat"), wrap
+    with own_context:
         ff.release()

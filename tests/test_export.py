@@ -27,7 +27,8 @@ from glsl_fixedfunc.verify.exported import (
 )
 
 ROOT = Path(__file__).resolve().parent.parent
-# the scenes without textures (textures are drawn by the Renderer only)
+ALL_SCENES = sorted((ROOT / "scenes").glob("*.toml"))
+# the WebGL 2 page draws no textures yet
 SCENES = [
     p
     for p in sorted((ROOT / "scenes").glob("*.toml"))
@@ -84,7 +85,7 @@ def exported(tmp_path_factory):
     base = tmp_path_factory.mktemp("export")
     out = {}
     for target in ("glsl330", "es300"):
-        for path in SCENES:
+        for path in ALL_SCENES:
             folder = base / target / path.stem
             export_scene(load_scene(path), target, folder)
             out[target, path.stem] = folder
@@ -119,8 +120,9 @@ def test_standalone_shaders_are_resolved_and_keep_the_comments(exported):
 def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, target):
     """Compiled from the files in a context of the target's API and drawn with
     the exported values, without the renderer: at most 1 LSB on 99.9% of pixels
-    (measured: identical, 0 LSB, in every scene)."""
-    for path in SCENES:
+    (measured: identical, 0 LSB, in every scene, the textured ones included)."""
+    assert {"textured_crate", "separate_specular_texture"} <= {p.stem for p in ALL_SCENES}
+    for path in ALL_SCENES:
         ours = renderer.render(load_scene(path)).color
         theirs = draw_export(exported[target, path.stem])
         d = np.abs(ours.astype(int) - theirs.astype(int)).max(axis=2)
@@ -172,6 +174,34 @@ def test_uniforms_json_holds_the_scenes_values(exported):
     assert verts.size == obj["mesh"]["vertex_count"] * 6
     # a floor at z = 0 of size 4
     assert np.allclose(verts.reshape(-1, 6)[:, 2], 0) and verts.reshape(-1, 6)[:, 0].max() == 2
+
+
+def test_uniforms_json_describes_the_texture_and_the_png_holds_it(exported):
+    from PIL import Image
+
+    scene = load_scene(ROOT / "scenes" / "textured_crate.toml")
+    folder = exported["es300", "textured_crate"]
+    doc = json.loads((folder / "uniforms.json").read_text())
+    for i, obj in enumerate(scene.objects):
+        entry = doc["objects"][i]
+        if obj.texture is None:
+            assert "texture" not in entry
+            continue
+        t = entry["texture"]
+        assert (t["sampler"], t["unit"], t["image"]) == ("u_texture", 0, f"object{i}.texture.png")
+        assert (t["wrap_s"], t["wrap_t"]) == (obj.texture.wrap.upper(),) * 2
+        assert t["env"] == obj.texture.env.upper()
+        assert t["env_color"]["value"] == list(obj.texture.env_color)
+        want = {"nearest": ("NEAREST", "NEAREST", False), "linear": ("LINEAR", "LINEAR", False),
+                "mipmap": ("LINEAR_MIPMAP_LINEAR", "LINEAR", True)}[obj.texture.filter]  # fmt: skip
+        assert (t["min_filter"], t["mag_filter"], t["generate_mipmap"]) == want
+        assert "in_uv" in [a["name"] for a in entry["attributes"]]
+        with Image.open(folder / t["image"]) as im:
+            assert im.mode == "RGBA" and im.size == (t["width"], t["height"])
+            png = np.asarray(im)
+        if not obj.texture.from_mesh:  # the PNG holds the image file's pixels, top row first
+            with Image.open(ROOT / "scenes" / obj.texture.image) as im:
+                assert np.array_equal(png, np.asarray(im.convert("RGBA")))
 
 
 def test_one_file_pair_per_distinct_variant(exported):

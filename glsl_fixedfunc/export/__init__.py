@@ -13,7 +13,10 @@ which :mod:`.preprocess` resolves into one readable file per stage.
   variant, ``uniforms.json`` (per object: the variant, every uniform block's
   name, binding, std140 bytes in hex and member values; the attributes; the
   matrices; the draw state), ``object<i>.vertices.f32`` and
-  ``object<i>.indices.u32`` (the vertex data the renderer draws), ``README.md``;
+  ``object<i>.indices.u32`` (the vertex data the renderer draws),
+  ``object<i>.texture.png`` per textured object (RGBA8, top row first as PNG
+  stores it; its sampler, unit, wrap, filters and environment in
+  ``uniforms.json``), ``README.md``;
 - webgl2: ``index.html`` (everything inline) and ``README.md``.
 
 ``glsl-fixedfunc export --legacy-calls SCENE`` prints the equivalent
@@ -34,7 +37,7 @@ from .legacy_calls import legacy_calls
 from .page import page
 from .readme import readme
 from .sources import TARGETS, Variant, variants
-from .values import document, dumps, mesh_arrays
+from .values import document, dumps, mesh_arrays, texture_png
 
 __all__ = ["TARGETS", "export_files", "export_scene", "legacy_calls", "scene_variants"]
 
@@ -48,7 +51,8 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
     """The files of an export, by name, in memory."""
     if target not in TARGETS:
         raise ValueError(f"unknown target {target!r}: expected one of {', '.join(TARGETS)}")
-    refuse_textures(scene, "the shader export")
+    if target == "webgl2":
+        refuse_textures(scene, "the WebGL 2 export")
     plan = plan_scene(scene)
     found = scene_variants(plan, target)
     title = Path(scene.source).stem if scene.source else "scene"
@@ -61,7 +65,11 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
             files[f"{v.name}.vert"] = v.vertex.encode("utf-8")
             files[f"{v.name}.frag"] = v.fragment.encode("utf-8")
         meshes = []
+        images: dict[int, str] = {}
         for op in plan.objects:
+            if op.texture is not None:
+                images[op.index] = f"object{op.index}.texture.png"
+                files[images[op.index]] = texture_png(op)
             vertices, indices = mesh_arrays(op)
             stem = f"object{op.index}"
             files[f"{stem}.vertices.f32"] = vertices
@@ -75,7 +83,7 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
                     "index_type": "uint32",
                 }
             )
-        doc = document(plan, target, found, meshes)
+        doc = document(plan, target, found, meshes, images)
         files["uniforms.json"] = (dumps(doc) + "\n").encode("utf-8")
     files["README.md"] = readme(plan, found, target, title).encode("utf-8")
     return files

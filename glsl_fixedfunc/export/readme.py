@@ -42,6 +42,20 @@ def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
     for b in std140.BLOCKS:
         lines.append(f"| `{b.name}` | {std140.BINDING[b.name]} | {b.size} |")
     lines += ["", _STATE.format(width=width, height=height)]
+    textured = [op.index for op in plan.objects if op.texture is not None]
+    if textured and target != "webgl2":
+        lines += [
+            "## Textures",
+            "",
+            *[f"- object {i}: `object{i}.texture.png` on unit 0 (`u_texture`)" for i in textured],
+            "",
+            "RGBA8 PNG, top row first: upload its rows bottom first with glTexImage2D",
+            "(GL_RGBA, GL_UNSIGNED_BYTE, GL_UNPACK_ALIGNMENT 1; the first row is t = 0).",
+            "Wrap, filters (glGenerateMipmap where `generate_mipmap` is true), the",
+            "environment mode and `u_env_color` are in `uniforms.json`",
+            "(`objects[i].texture`).",
+            "",
+        ]
     return "\n".join(lines) + "\n"
 
 

@@ -27,7 +27,9 @@ from .preprocess import fold_constant_branches, resolve
 
 TARGETS = ("glsl330", "es300", "webgl2")
 
-ES_HEADER = "#version 300 es\nprecision highp float;\nprecision highp int;\n"
+ES_HEADER = (
+    "#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler2D;\n"
+)
 
 
 @dataclass(frozen=True)

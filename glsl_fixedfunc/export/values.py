@@ -65,6 +65,66 @@ def blocks(plan: ScenePlan, i: int, *, encoding: str = "hex") -> list[dict[str, 
     return out
 
 
+GL_ENUMS = {
+    "REPEAT": 0x2901,
+    "CLAMP_TO_EDGE": 0x812F,
+    "MIRRORED_REPEAT": 0x8370,
+    "NEAREST": 0x2600,
+    "LINEAR": 0x2601,
+    "LINEAR_MIPMAP_LINEAR": 0x2703,
+}
+# (GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER) per scene filter (section 3.8.8-3.8.9)
+TEXTURE_FILTERS = {
+    "nearest": ("NEAREST", "NEAREST"),
+    "linear": ("LINEAR", "LINEAR"),
+    "mipmap": ("LINEAR_MIPMAP_LINEAR", "LINEAR"),
+}
+
+
+def texture_png(op: ObjectPlan) -> bytes:
+    """The object's texture image as an RGBA8 PNG, top row first as PNG stores
+    it (so the file looks right in a viewer)."""
+    import io
+
+    from PIL import Image
+
+    assert op.texture is not None
+    out = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(op.texture.pixels[::-1]), "RGBA").save(out, "PNG")
+    return out.getvalue()
+
+
+def texture(plan: ScenePlan, op: ObjectPlan, image: str) -> dict[str, Any] | None:
+    """How the object's texture is set up (OpenGL 2.1 sections 3.8.1, 3.8.4,
+    3.8.7-3.8.10, 3.8.13); None for an untextured object."""
+    if op.texture is None:
+        return None
+    tex = plan.scene.objects[op.index].texture
+    assert tex is not None
+    wrap = tex.wrap.upper()
+    min_filter, mag_filter = TEXTURE_FILTERS[tex.filter]
+    return {
+        "sampler": "u_texture",
+        "unit": 0,
+        "image": image,
+        "width": op.texture.width,
+        "height": op.texture.height,
+        "format": "RGBA8 (GL_RGBA, GL_UNSIGNED_BYTE), PNG",
+        "rows": "the PNG's first row is the image's top: upload its rows bottom first "
+        "(glTexImage2D's first row is t = 0; texture coordinate (0, 0) is the "
+        "bottom-left corner)",
+        "unpack_alignment": 1,
+        "wrap_s": wrap,
+        "wrap_t": wrap,
+        "min_filter": min_filter,
+        "mag_filter": mag_filter,
+        "generate_mipmap": tex.filter == "mipmap",
+        "gl_enums": {n: GL_ENUMS[n] for n in dict.fromkeys((wrap, min_filter, mag_filter))},
+        "env": op.key.texture_env.upper(),
+        "env_color": {"uniform": "u_env_color", "value": list(tex.env_color)},
+    }
+
+
 def matrices(plan: ScenePlan, op: ObjectPlan) -> dict[str, Any]:
     m = op.matrices
     return {
@@ -93,24 +153,31 @@ def state(plan: ScenePlan) -> dict[str, Any]:
     }
 
 
-def document(plan: ScenePlan, target: str, variants: dict, mesh_files: list[dict]) -> dict:
-    """The whole of ``uniforms.json``."""
+def document(
+    plan: ScenePlan,
+    target: str,
+    variants: dict,
+    mesh_files: list[dict],
+    images: dict[int, str] | None = None,
+) -> dict:
+    """The whole of ``uniforms.json``; ``images``: the texture file per textured object."""
     by_key: dict = variants
     objects = []
     for op in plan.objects:
         v: Variant = by_key[op.key]
-        objects.append(
-            {
-                "index": op.index,
-                "variant": v.name,
-                "front_face": op.front_face.upper(),
-                "cull": op.cull.upper(),
-                "mesh": mesh_files[op.index],
-                "attributes": attributes(op),
-                "blocks": blocks(plan, op.index),
-                "matrices": matrices(plan, op),
-            }
-        )
+        entry = {
+            "index": op.index,
+            "variant": v.name,
+            "front_face": op.front_face.upper(),
+            "cull": op.cull.upper(),
+            "mesh": mesh_files[op.index],
+            "attributes": attributes(op),
+            "blocks": blocks(plan, op.index),
+            "matrices": matrices(plan, op),
+        }
+        if op.texture is not None:
+            entry["texture"] = texture(plan, op, (images or {})[op.index])
+        objects.append(entry)
     return {
         "format": FORMAT,
         "generator": f"glsl_fixedfunc {__version__}",

@@ -67,6 +67,13 @@ GL_NEAREST = 0x2600
 GL_RGBA = 0x1908
 GL_PACK_ALIGNMENT = 0x0D05
 GL_INVALID_INDEX = 0xFFFFFFFF
+GL_TEXTURE_2D = 0x0DE1
+GL_TEXTURE0 = 0x84C0
+GL_TEXTURE_WRAP_S = 0x2802
+GL_TEXTURE_WRAP_T = 0x2803
+GL_TEXTURE_MIN_FILTER = 0x2801
+GL_TEXTURE_MAG_FILTER = 0x2800
+GL_UNPACK_ALIGNMENT = 0x0CF5
 
 _u = ctypes.c_uint
 _i = ctypes.c_int
@@ -114,6 +121,15 @@ _SIGNATURES: dict[str, tuple[object, tuple[object, ...]]] = {
     "glBlitFramebuffer": (None, (_i, _i, _i, _i, _i, _i, _i, _i, _u, _u)),
     "glPixelStorei": (None, (_u, _i)),
     "glReadPixels": (None, (_i, _i, _i, _i, _u, _u, _p)),
+    "glGenTextures": (None, (_i, _p)),
+    "glActiveTexture": (None, (_u,)),
+    "glBindTexture": (None, (_u, _u)),
+    "glTexImage2D": (None, (_u, _i, _i, _i, _i, _i, _u, _u, _p)),
+    "glTexParameteri": (None, (_u, _u, _i)),
+    "glGenerateMipmap": (None, (_u,)),
+    "glGetUniformLocation": (_i, (_u, ctypes.c_char_p)),
+    "glUniform1i": (None, (_i, _i)),
+    "glUniform4f": (None, (_i, _f, _f, _f, _f)),
     "glGetError": (_u, ()),
     "glGetString": (ctypes.c_char_p, (_u,)),
 }
@@ -176,6 +192,32 @@ def _buffer(gl: _GL, target: int, data: bytes) -> int:
     return buf
 
 
+def _texture(gl: _GL, folder: Path, prog: int, t: dict) -> None:
+    """Upload and bind an object's texture as ``uniforms.json`` describes it."""
+    from PIL import Image
+
+    with Image.open(folder / t["image"]) as im:
+        pixels = np.asarray(im.convert("RGBA"), dtype=np.uint8)
+    pixels = np.ascontiguousarray(pixels[::-1])  # glTexImage2D's first row is t = 0
+    enums = t["gl_enums"]
+    gl.ActiveTexture(GL_TEXTURE0 + t["unit"])
+    gl.BindTexture(GL_TEXTURE_2D, gl.gen("Textures"))
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, t["unpack_alignment"])
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, t["width"], t["height"], 0, GL_RGBA,
+                  GL_UNSIGNED_BYTE, pixels.ctypes.data)  # fmt: skip
+    if t["generate_mipmap"]:
+        gl.GenerateMipmap(GL_TEXTURE_2D)
+    for pname, key in ((GL_TEXTURE_WRAP_S, "wrap_s"), (GL_TEXTURE_WRAP_T, "wrap_t"),
+                       (GL_TEXTURE_MIN_FILTER, "min_filter"),
+                       (GL_TEXTURE_MAG_FILTER, "mag_filter")):  # fmt: skip
+        gl.TexParameteri(GL_TEXTURE_2D, pname, enums[t[key]])
+    gl.Uniform1i(gl.GetUniformLocation(prog, t["sampler"].encode()), t["unit"])
+    env = t["env_color"]
+    loc = gl.GetUniformLocation(prog, env["uniform"].encode())
+    if loc >= 0:
+        gl.Uniform4f(loc, *env["value"])
+
+
 def draw_export(folder: str | os.PathLike, api: str | None = None) -> np.ndarray:
     """The (H, W, 4) uint8 image, row 0 at the top, that the export in
     ``folder`` draws; ``api`` "opengl" or "gles" (default: from the target)."""
@@ -222,6 +264,8 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
     for obj in doc["objects"]:
         gl.UseProgram(programs[obj["variant"]])
+        if "texture" in obj:
+            _texture(gl, folder, programs[obj["variant"]], obj["texture"])
         for block in obj["blocks"]:
             ubo = _buffer(gl, GL_UNIFORM_BUFFER, bytes.fromhex(block["std140"]))
             gl.BindBufferBase(GL_UNIFORM_BUFFER, block["binding"], ubo)

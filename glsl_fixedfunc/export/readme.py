@@ -45,6 +45,7 @@ def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
     textured = [op.index for op in plan.objects if op.texture is not None]
     if textured and target != "webgl2":
         lines += [
+            "",
             "## Textures",
             "",
             *[f"- object {i}: `object{i}.texture.png` on unit 0 (`u_texture`)" for i in textured],
@@ -54,7 +55,6 @@ def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
             "Wrap, filters (glGenerateMipmap where `generate_mipmap` is true), the",
             "environment mode and `u_env_color` are in `uniforms.json`",
             "(`objects[i].texture`).",
-            "",
         ]
     return "\n".join(lines) + "\n"
 

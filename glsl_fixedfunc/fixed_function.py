@@ -41,7 +41,7 @@ import ctypes.util
 import moderngl
 import numpy as np
 
-from . import std140
+from . import std140, uniforms
 from .errors import RenderError, SceneError
 from .plan import ObjectPlan, ScenePlan, mesh_attributes, plan_scene, vertex_data
 from .scene import Object, Scene
@@ -122,7 +122,7 @@ class FixedFunction:
             if "u_env_color" in prog:
                 tex = scene.objects[op.index].texture
                 assert tex is not None
-                prog["u_env_color"].value = tex.env_color
+                prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
             if "u_texture" in prog:
                 prog["u_texture"].value = 0
 

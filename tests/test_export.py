@@ -191,7 +191,7 @@ def test_uniforms_json_describes_the_texture_and_the_png_holds_it(exported):
         assert (t["sampler"], t["unit"], t["image"]) == ("u_texture", 0, f"object{i}.texture.png")
         assert (t["wrap_s"], t["wrap_t"]) == (obj.texture.wrap.upper(),) * 2
         assert t["env"] == obj.texture.env.upper()
-        assert t["env_color"]["value"] == list(obj.texture.env_color)
+        assert t["env_color"]["value"] == [min(max(c, 0.0), 1.0) for c in obj.texture.env_color]
         want = {"nearest": ("NEAREST", "NEAREST", False), "linear": ("LINEAR", "LINEAR", False),
                 "mipmap": ("LINEAR_MIPMAP_LINEAR", "LINEAR", True)}[obj.texture.filter]  # fmt: skip
         assert (t["min_filter"], t["mag_filter"], t["generate_mipmap"]) == want

@@ -121,7 +121,10 @@ def texture(plan: ScenePlan, op: ObjectPlan, image: str) -> dict[str, Any] | Non
         "generate_mipmap": tex.filter == "mipmap",
         "gl_enums": {n: GL_ENUMS[n] for n in dict.fromkeys((wrap, min_filter, mag_filter))},
         "env": op.key.texture_env.upper(),
-        "env_color": {"uniform": "u_env_color", "value": list(tex.env_color)},
+        "env_color": {
+            "uniform": "u_env_color",
+            "value": list(uniforms.clamped_color(tex.env_color)),
+        },
     }
 
 

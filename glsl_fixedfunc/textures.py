@@ -20,7 +20,7 @@ import numpy as np
 
 from .errors import MeshError, SceneError
 from .geometry import load_mesh_file, mesh_inputs, object_triangles
-from .scene import Object, Scene
+from .scene import Object
 
 IMAGE_EXPECTED = "a PNG or JPEG image Pillow can read"
 
@@ -54,18 +54,6 @@ class TextureImage:
                 self.source,
                 file=file,
                 detail=f"{self.width} x {self.height}",
-            )
-
-
-def refuse_textures(scene: Scene, what: str) -> None:
-    """Raise SceneError at the first textured object of ``scene``: ``what`` (the
-    shader export) draws no textures; the Renderer and FixedFunction do."""
-    for i, obj in enumerate(scene.objects):
-        if obj.texture is not None:
-            raise SceneError(
-                f"objects[{i}].texture",
-                f"no texture: {what} does not draw textures (the Renderer does)",
-                file=scene.source,
             )
 
 

@@ -14,7 +14,7 @@ import pytest
 
 from glsl_fixedfunc import std140
 from glsl_fixedfunc.cli import main
-from glsl_fixedfunc.export import export_files, export_scene
+from glsl_fixedfunc.export import export_files, export_scene, scene_variants
 from glsl_fixedfunc.export.preprocess import PreprocessError, fold_constant_branches, resolve
 from glsl_fixedfunc.loader import load_scene
 from glsl_fixedfunc.shaders import shader_dir
@@ -27,13 +27,7 @@ from glsl_fixedfunc.verify.exported import (
 )
 
 ROOT = Path(__file__).resolve().parent.parent
-ALL_SCENES = sorted((ROOT / "scenes").glob("*.toml"))
-# the WebGL 2 page draws no textures yet
-SCENES = [
-    p
-    for p in sorted((ROOT / "scenes").glob("*.toml"))
-    if all(o.texture is None for o in load_scene(p).objects)
-]
+ALL_SCENES = SCENES = sorted((ROOT / "scenes").glob("*.toml"))
 
 
 # ------------------------------------------------------------ the preprocessor
@@ -237,6 +231,7 @@ def test_the_webgl2_page_draws_every_scene_as_the_renderer_does(browser_rows):
         assert f["coverage_differs"] <= 0.0017 * f["pixels"], (name, f)
         assert f["over_2_elsewhere"] <= 4, (name, f)
     by_name = dict(browser_rows)
+    assert {"textured_crate", "separate_specular_texture"} <= set(by_name)
     assert by_name["local_viewer"]["max_lsb"] <= 1  # no edges in view: rounding only
 
 
@@ -251,6 +246,22 @@ def test_agreement_counts_coverage_and_edges():
     assert f["max_lsb"] == 100 and f["coverage_differs"] == 1
     assert f["over_2_coverage"] == 1 and f["over_2_at_edges"] == 1
     assert f["over_2"] == 2 / 16
+
+
+def test_the_page_carries_the_texels_and_the_texture_state():
+    import base64
+
+    from glsl_fixedfunc.export.page import page_data
+    from glsl_fixedfunc.plan import plan_scene
+
+    plan = plan_scene(load_scene(ROOT / "scenes" / "textured_crate.toml"))
+    data = page_data(plan, scene_variants(plan, "webgl2"))
+    for op, obj in zip(plan.objects, data["objects"]):
+        t = obj["texture"]
+        assert base64.b64decode(t["rgba_base64"]) == op.texture.pixels.tobytes()
+        assert (t["width"], t["height"]) == (op.texture.width, op.texture.height)
+        tex = plan.scene.objects[op.index].texture
+        assert t["wrap_s"] == tex.wrap.upper() and t["generate_mipmap"] == (tex.filter == "mipmap")
 
 
 def test_the_page_is_self_contained():

@@ -363,21 +363,6 @@ def test_the_texture_cache_is_bounded(tmp_path, monkeypatch):
         assert r.cache_sizes["textures"] == 2 and r.texture_uploads == 5
 
 
-def test_webgl2_export_refuses_textures():
-    """The WebGL 2 page draws no textures: a clear error, not an untextured
-    image (the glsl330/es300 export draws them: tests/test_export.py)."""
-    from glsl_fixedfunc.export import export_files
-
-    path = ROOT / "scenes" / "textured_crate.toml"
-    scene = load_scene(path)
-    with pytest.raises(SceneError) as info:
-        export_files(scene, "webgl2")
-    assert str(info.value) == (
-        f"{path.resolve()}: objects[0].texture: expected no texture: the WebGL 2 export "
-        "does not draw textures (the Renderer does)"
-    )
-
-
 def test_gltf_base_color_texture(tmp_path):
     """``image = "mesh"`` on a glTF binary: its base color texture, as trimesh loads it."""
     import trimesh

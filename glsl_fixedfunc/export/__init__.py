@@ -32,7 +32,6 @@ from pathlib import Path
 from ..output import make_folder, write_all
 from ..plan import ScenePlan, plan_scene
 from ..scene import Scene
-from ..textures import refuse_textures
 from .legacy_calls import legacy_calls
 from .page import page
 from .readme import readme
@@ -51,8 +50,6 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
     """The files of an export, by name, in memory."""
     if target not in TARGETS:
         raise ValueError(f"unknown target {target!r}: expected one of {', '.join(TARGETS)}")
-    if target == "webgl2":
-        refuse_textures(scene, "the WebGL 2 export")
     plan = plan_scene(scene)
     found = scene_variants(plan, target)
     title = Path(scene.source).stem if scene.source else "scene"

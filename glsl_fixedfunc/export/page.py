@@ -1,11 +1,13 @@
 """The WebGL 2 page: one self-contained ``index.html`` that draws an exported scene.
 
-Everything is inline (shaders, the std140 bytes of every block and the vertex
-data in base64), so the page needs no network and no server. It draws exactly
-as the renderer does: into an RGBA8 + DEPTH_COMPONENT24 framebuffer of the
-scene's output size (multisampled where the scene asks for samples), depth
-test LESS, the scene's clear color, each object with its variant, its blocks
-bound to their std140 bindings, its front face and culling; then blits the
+Everything is inline (shaders, the std140 bytes of every block, the vertex
+data and each texture's RGBA8 texels, bottom row first, in base64), so the
+page needs no network and no server. It draws exactly as the renderer does:
+into an RGBA8 + DEPTH_COMPONENT24 framebuffer of the scene's output size
+(multisampled where the scene asks for samples), depth test LESS, the scene's
+clear color, each object with its variant, its blocks bound to their std140
+bindings, its texture on unit 0 with its wrap and filters (generateMipmap for
+mipmaps), its front face and culling; then blits the
 result into the canvas. The canvas's context keeps its drawing buffer
 (``preserveDrawingBuffer``) and stores straight alpha (``premultipliedAlpha:
 false``), so ``toDataURL`` gives the framebuffer's bytes unchanged.
@@ -100,6 +102,26 @@ _SCRIPT = r"""
 
     for (const obj of data.objects) {
       gl.useProgram(programs[obj.variant]);
+      if (obj.texture) {
+        // glTexImage2D's first row is t = 0: the texels come bottom row first
+        const t = obj.texture;
+        gl.activeTexture(gl.TEXTURE0 + t.unit);
+        gl.bindTexture(gl.TEXTURE_2D, gl.createTexture());
+        gl.pixelStorei(gl.UNPACK_ALIGNMENT, t.unpack_alignment);
+        gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+        gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+        gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, t.width, t.height, 0, gl.RGBA,
+                      gl.UNSIGNED_BYTE, bytes(t.rgba_base64));
+        if (t.generate_mipmap) gl.generateMipmap(gl.TEXTURE_2D);
+        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl[t.wrap_s]);
+        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl[t.wrap_t]);
+        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl[t.min_filter]);
+        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl[t.mag_filter]);
+        const p = programs[obj.variant];
+        gl.uniform1i(gl.getUniformLocation(p, t.sampler), t.unit);
+        const env = gl.getUniformLocation(p, t.env_color.uniform);
+        if (env !== null) gl.uniform4fv(env, t.env_color.value);
+      }
       for (const block of obj.blocks) {
         const ubo = gl.createBuffer();
         gl.bindBuffer(gl.UNIFORM_BUFFER, ubo);
@@ -147,8 +169,15 @@ def page_data(plan: ScenePlan, variants: dict) -> dict:
     objects = []
     for op in plan.objects:
         vertices, indices = values.mesh_arrays(op)
+        texture = values.texture(plan, op, None)
+        if texture is not None and op.texture is not None:
+            del texture["image"]
+            texture["format"] = "RGBA8 (RGBA, UNSIGNED_BYTE), raw"
+            texture["rows"] = "bottom row first (texImage2D's first row is t = 0)"
+            texture["rgba_base64"] = base64.b64encode(op.texture.pixels.tobytes()).decode("ascii")
         objects.append(
             {
+                "texture": texture,
                 "variant": variants[op.key].name,
                 "front_face": op.front_face.upper(),
                 "cull": op.cull.upper(),

@@ -42,7 +42,7 @@ import moderngl
 import numpy as np
 
 from . import std140, uniforms
-from .errors import RenderError, SceneError
+from .errors import RenderError
 from .plan import ObjectPlan, ScenePlan, mesh_attributes, plan_scene, vertex_data
 from .scene import Object, Scene
 from .shader_key import ShaderKey
@@ -135,16 +135,11 @@ class FixedFunction:
         image = op.texture
         if image is None:
             return None
-        limit = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
-        if image.width > limit or image.height > limit:
-            raise SceneError(
-                f"objects[{op.index}].texture.image",
-                f"an image of at most {limit} x {limit} pixels (this context's "
-                "GL_MAX_TEXTURE_SIZE)",
-                image.source,
-                file=scene.source,
-                detail=f"{image.width} x {image.height}",
-            )
+        image.check_size(
+            int(self.ctx.info["GL_MAX_TEXTURE_SIZE"]),
+            f"objects[{op.index}].texture.image",
+            scene.source,
+        )
         tex = scene.objects[op.index].texture
         assert tex is not None
         return self._textures.bind(image, tex.wrap, tex.filter)

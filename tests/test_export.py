@@ -6,6 +6,7 @@ headless Chromium; the values in uniforms.json are the scene's."""
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
 
@@ -212,6 +213,8 @@ def test_one_file_pair_per_distinct_variant(exported):
 
 @pytest.fixture(scope="module")
 def browser_rows(tmp_path_factory):
+    if find_browser() is None and os.environ.get("GLSL_FIXEDFUNC_REQUIRE_BROWSER"):
+        pytest.fail("no headless Chromium, and GLSL_FIXEDFUNC_REQUIRE_BROWSER is set (CI)")
     if find_browser() is None:
         pytest.skip(
             "no headless Chromium (scripts/system-deps.sh installs chromium-headless-shell)"

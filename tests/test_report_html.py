@@ -15,6 +15,7 @@ import pytest
 from PIL import Image
 
 from glsl_fixedfunc.cli import main
+from glsl_fixedfunc.verify.exported import find_browser
 
 SHOWN = 192  # CSS pixels per image for a 64 x 64 scene (report.page)
 
@@ -34,17 +35,6 @@ shininess = 0.0
 primitive = { kind = "icosphere", subdivisions = 2 }
 material = "matte"
 """
-
-
-def _chromium() -> str | None:
-    for name in ("chromium-headless-shell", "chromium", "chromium-browser"):
-        found = shutil.which(name)
-        if found:
-            return found
-    for path in ("/usr/lib/chromium/chromium-headless-shell", "/usr/lib/chromium/chromium"):
-        if os.access(path, os.X_OK):
-            return path
-    return None
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +87,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def test_chromium_draws_the_three_images(report, tmp_path):
-    browser = _chromium()
+    browser = find_browser()
     if browser is None and os.environ.get("GLSL_FIXEDFUNC_REQUIRE_BROWSER"):
         pytest.fail("no headless Chromium, and GLSL_FIXEDFUNC_REQUIRE_BROWSER is set (CI)")
     if browser is None:

@@ -304,7 +304,9 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
 
 # ------------------------------------------------------------------ the browser
 
-BROWSERS = ("chromium-headless-shell", "chromium", "chrome-headless-shell")
+BROWSERS = ("chromium-headless-shell", "chromium", "chrome-headless-shell", "chromium-browser")
+BROWSER_PATHS = ("/usr/lib/chromium/chromium-headless-shell", "/usr/lib/chromium/chromium")
+"""Where Debian puts the binaries when no name above is on PATH."""
 BROWSER_FLAGS = (
     "--headless",
     "--use-angle=swiftshader",
@@ -316,9 +318,13 @@ BROWSER_FLAGS = (
 
 
 def find_browser() -> str | None:
+    """A headless Chromium: a name of :data:`BROWSERS` on PATH, else Debian's paths."""
     for name in BROWSERS:
         path = shutil.which(name)
         if path:
+            return path
+    for path in BROWSER_PATHS:
+        if os.access(path, os.X_OK):
             return path
     return None
 

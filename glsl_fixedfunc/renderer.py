@@ -37,6 +37,7 @@ from .geometry import VertexArrays
 from .image import Image
 from .lru import LRU
 from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
+from .postfilter import PostFilter, prepare_attachments
 from .scene import Scene
 from .shader_key import ShaderKey
 from .targets import MAX_TARGETS, check_output, target_cache
@@ -58,11 +59,14 @@ class _Target:
     fbo: moderngl.Framebuffer
     resolve: moderngl.Framebuffer | None
     attachments: tuple[moderngl.Renderbuffer | moderngl.Texture, ...] = ()
+    # output.antialias = "post": the filter's output (fbo's attachments are textures)
+    post: moderngl.Framebuffer | None = None
 
     def release(self) -> None:
         self.fbo.release()
-        if self.resolve is not None:
-            self.resolve.release()
+        for extra in (self.resolve, self.post):
+            if extra is not None:
+                extra.release()
         for a in self.attachments:
             a.release()
 
@@ -138,7 +142,7 @@ class Renderer:
             weigh=lambda gm: gm.nbytes,
             max_weight=MAX_MESH_BYTES,
         )
-        self._targets: LRU[tuple[int, int, int, str], _Target] = target_cache(
+        self._targets: LRU[tuple[int, int, int, str, bool], _Target] = target_cache(
             _Target.release, MAX_TARGETS
         )
         self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
@@ -147,6 +151,7 @@ class Renderer:
         self._contents: dict[int, bytes] = {}
         self._dead_meshes: list[int] = []
         self._textures = TextureCache(self._gl)
+        self._post = PostFilter(self.ctx)
         token = self._gl.activate()
         try:
             self._frame_ubos = {
@@ -261,6 +266,7 @@ class Renderer:
             self._meshes.clear()
             self._targets.clear()
             self._programs.clear()
+            self._post.release()
             self._textures.release()
             for b in self._frame_ubos.values():
                 b.release()
@@ -321,8 +327,10 @@ class Renderer:
                 "is current there): create one Renderer per thread"
             )
 
-    def _target(self, width: int, height: int, samples: int, dtype: str) -> _Target:
-        key = (width, height, samples, dtype)
+    def _target(
+        self, width: int, height: int, samples: int, dtype: str, post: bool = False
+    ) -> _Target:
+        key = (width, height, samples, dtype, post)
         t = self._targets.get(key)
         if t is not None:
             return t
@@ -335,11 +343,19 @@ class Renderer:
         ctx = self.ctx
         size = (width, height)
         try:
-            color = keep(ctx.renderbuffer(size, 4, samples=samples, dtype=dtype))
-            if samples > 0:
-                depth = keep(ctx.depth_renderbuffer(size, samples=samples))
-            else:
+            post_fbo = None
+            if post:  # single-sampled, both attachments textures the filter reads
+                color = keep(ctx.texture(size, 4, dtype=dtype))
                 depth = keep(ctx.depth_texture(size))
+                prepare_attachments(color, depth)
+                out = keep(ctx.renderbuffer(size, 4, dtype=dtype))
+                post_fbo = keep(ctx.framebuffer(color_attachments=[out]))
+            else:
+                color = keep(ctx.renderbuffer(size, 4, samples=samples, dtype=dtype))
+                if samples > 0:
+                    depth = keep(ctx.depth_renderbuffer(size, samples=samples))
+                else:
+                    depth = keep(ctx.depth_texture(size))
             fbo = keep(ctx.framebuffer(color_attachments=[color], depth_attachment=depth))
             resolve = None
             if samples > 0:
@@ -354,7 +370,12 @@ class Renderer:
                 f"cannot make a {width}x{height} framebuffer ({samples} samples, "
                 f"{mib:,.0f} MiB of color): {e or type(e).__name__}; out of memory?"
             ) from None
-        t = _Target(fbo, resolve, tuple(o for o in made if o is not fbo and o is not resolve))
+        t = _Target(
+            fbo,
+            resolve,
+            tuple(o for o in made if o is not fbo and o is not resolve and o is not post_fbo),
+            post_fbo,
+        )
         self._targets.put(key, t)
         return t
 
@@ -428,7 +449,8 @@ class Renderer:
     def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
         ctx = self.ctx
         width, height = scene.output.size
-        target = self._target(width, height, scene.output.samples, dtype)
+        post = scene.output.antialias == "post"
+        target = self._target(width, height, scene.output.samples, dtype, post)
         plan = self._planner.plan(scene)
 
         for name, data in plan.frame.items():
@@ -463,10 +485,14 @@ class Renderer:
                 ctx.cull_face = op.cull
             vao.render(moderngl.TRIANGLES)
 
-        read_from = fbo
+        read_from = depth_from = fbo
         if target.resolve is not None:
             ctx.copy_framebuffer(target.resolve, fbo)
-            read_from = target.resolve
+            read_from = depth_from = target.resolve
+        if target.post is not None:
+            color_tex, depth_tex = fbo.color_attachments[0], fbo.depth_attachment
+            self._post.apply(color_tex, depth_tex, target.post)  # type: ignore[arg-type]
+            read_from = target.post
         # fresh arrays each frame: the Image owns them, nothing is copied again
         try:
             color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
@@ -474,5 +500,5 @@ class Renderer:
         except MemoryError:
             raise RenderError(f"out of memory for a {width}x{height} image") from None
         read_from.read_into(color, components=4, dtype=dtype)
-        read_from.read_into(depth, components=1, attachment=-1, dtype="f4")
+        depth_from.read_into(depth, components=1, attachment=-1, dtype="f4")
         return color[::-1], depth[::-1]

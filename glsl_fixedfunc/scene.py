@@ -56,6 +56,9 @@ VERTEX_COLOR_SOURCES = ("mesh", "none")
 TEXTURE_ENV_MODES = ("modulate", "replace", "decal", "blend", "add")
 TEXTURE_WRAP_MODES = ("repeat", "clamp_to_edge", "mirrored_repeat")
 TEXTURE_FILTERS = ("linear", "nearest", "mipmap")
+ANTIALIAS_MODES = ("none", "post")
+"""output.antialias: none, or "post", the renderer's screen-space filter over the
+geometric edges of the single-sampled image (see glsl_fixedfunc.postfilter)."""
 MESH_IMAGE = "mesh"
 """``Texture.image`` for the mesh file's own material image."""
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
@@ -521,11 +524,14 @@ def _check_invertible(key: str, v: Any) -> Matrix4:
 @keyword_errors
 @dataclass(frozen=True)
 class Output:
-    """Image size (width, height), clear color and MSAA samples (0 = off)."""
+    """Image size (width, height), clear color, MSAA samples (0 = off) and the
+    anti-aliasing filter applied after drawing (``"none"``, or ``"post"``: edges
+    smoothed in screen space, single-sampled; no fixed-function equivalent)."""
 
     size: tuple[int, int] = (512, 512)
     background: Color = (0.0, 0.0, 0.0, 1.0)
     samples: int = 0
+    antialias: str = "none"
 
     def __post_init__(self) -> None:
         size = _as_list(self.size)
@@ -541,6 +547,14 @@ class Output:
         if samples & (samples - 1):
             raise SceneError("samples", "0 or a power of two up to 64", self.samples)
         _checked(self, "samples", samples)
+        antialias = check_choice("antialias", self.antialias, ANTIALIAS_MODES)
+        if antialias != "none" and samples:
+            raise SceneError(
+                "antialias",
+                f'"none" where samples > 0 (the "{antialias}" filter works on a '
+                "single-sampled image: choose samples or the filter)",
+                antialias,
+            )
 
 
 PRIMITIVE_DEFAULTS: dict[str, dict[str, Any]] = {

@@ -89,5 +89,7 @@ SOURCE_NUMBERS = {
     3: "vertex.glsl",
     4: "fragment.glsl",
     5: "varyings.glsl",
+    6: "post_vertex.glsl",
+    7: "post_fragment.glsl",
 }
 """The #line source numbers in assembled shaders, for compiler messages."""

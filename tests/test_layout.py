@@ -41,6 +41,7 @@ CORE = [
     "glsl_fixedfunc.mesh",
     "glsl_fixedfunc.output",
     "glsl_fixedfunc.plan",
+    "glsl_fixedfunc.postfilter",
     "glsl_fixedfunc.progress",
     "glsl_fixedfunc.renderer",
     "glsl_fixedfunc.scene",

@@ -553,7 +553,7 @@ ERRORS = [
     case(
         "unknown-output",
         "[output]\nwidth = 30",
-        "output.width: expected a key of output: size, background, samples, got 'width'",
+        "output.width: expected a key of output: size, background, samples, antialias, got 'width'",
         error=UnknownKeyError,
     ),
     case(
@@ -861,6 +861,17 @@ ERRORS = [
         "samples-3",
         "[output]\nsamples = 3",
         "output.samples: expected 0 or a power of two up to 64, got 3",
+    ),
+    case(
+        "bad-antialias",
+        '[output]\nantialias = "fxaa"',
+        'output.antialias: expected one of "none", "post", got \'fxaa\'',
+    ),
+    case(
+        "antialias-with-samples",
+        '[output]\nsamples = 4\nantialias = "post"',
+        'output.antialias: expected "none" where samples > 0 (the "post" filter works on a '
+        "single-sampled image: choose samples or the filter), got 'post'",
     ),
     case("bad-shading", 'shading = "toon"', f"shading: expected one of {SHADINGS}, got 'toon'"),
     case(

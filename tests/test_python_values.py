@@ -122,7 +122,7 @@ TYPOS: list[tuple[Callable[[], object], str]] = [
     ),
     (
         lambda: Output(width=3),
-        "width: expected a key of Output: size, background, samples, got 'width'",
+        "width: expected a key of Output: size, background, samples, antialias, got 'width'",
     ),
 ]
 

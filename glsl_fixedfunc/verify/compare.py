@@ -25,7 +25,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -202,11 +202,15 @@ def compare(
     r = renderer if renderer is not None else Renderer()
     ref = reference if reference is not None else reference_renderer(against)
     departures: list[DepartureNote] = []
+    filtered = scene.output.antialias != "none"
+    # the oracles draw as fixed-function GL does, without a post filter: the
+    # lighting is compared on the image before it
+    drawn = replace(scene, output=replace(scene.output, antialias="none")) if filtered else scene
     try:
-        ours = r.render(scene, float_color=want_float)
-        theirs = ref.render(scene)  # type: ignore[attr-defined]
+        ours = r.render(drawn, float_color=want_float)
+        theirs = ref.render(drawn)  # type: ignore[attr-defined]
         if against == "legacy":
-            departures = _departure_notes(scene, ours, ref)
+            departures = _departure_notes(drawn, ours, ref)
     finally:
         if own_r:
             r.close()
@@ -215,6 +219,8 @@ def compare(
     notes = tuple(getattr(theirs, "notes", ()) or getattr(ref, "last_notes", ()) or ())
     if scene.output.samples and against != "legacy":
         notes += (f"the {against} renderer samples once per pixel; ours used MSAA",)
+    if filtered:
+        notes += ('compared before the post filter (output.antialias = "post"), which GL has not',)
     return Comparison(
         scene,
         against,

@@ -161,6 +161,13 @@ def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
         "against Mesa's pipeline on the same frames; writes frames.md and frames.csv",
     )
     p.add_argument(
+        "--llvmpipe",
+        action="store_true",
+        help="micro-benchmarks of the rasterizer behind the unmet frame targets (a pass "
+        "with color writes off, a depth pre-pass, full-screen texture fetches, the MSAA "
+        "resolve, the image cost of culling back faces); writes llvmpipe.md",
+    )
+    p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_bench)
@@ -173,6 +180,17 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         return cmd_batch_bench(args)
     # a cold shader compile for first_ms: Mesa reads this when a context is made
     os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
+    if getattr(args, "llvmpipe", False):
+        from . import llvmpipe
+
+        if args.quick:
+            path = llvmpipe.run(
+                args.out, size=128, frames=5, cull_size=64, cull_step=60, antialias_step=180
+            )
+        else:
+            path = llvmpipe.run(args.out)
+        print(path.read_text(encoding="utf-8"))
+        return 0
     if getattr(args, "frames", False):
         from . import frames
         from .sweep import _Progress

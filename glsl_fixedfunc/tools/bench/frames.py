@@ -61,6 +61,7 @@ COLUMNS = (
     "triangles",
     "size",
     "samples",
+    "antialias",
     "scene_ms",
     "python_ms",
     "draw_ms",
@@ -73,7 +74,13 @@ COLUMNS = (
 # --------------------------------------------------------------------- scenes
 
 
-def frame_scene(subdivisions: int, size: int, shading: str = "gouraud", samples: int = 0) -> Scene:
+def frame_scene(
+    subdivisions: int,
+    size: int,
+    shading: str = "gouraud",
+    samples: int = 0,
+    antialias: str = "none",
+) -> Scene:
     """Frame 0: the sphere, a directional and a point light, the orbiting camera."""
     red = Material(
         ambient=(0.8, 0.3, 0.2, 1.0),
@@ -98,7 +105,12 @@ def frame_scene(subdivisions: int, size: int, shading: str = "gouraud", samples:
         ),
         light_model=LightModel(ambient=(0.05, 0.05, 0.05, 1.0)),
         camera=Camera(eye=_orbit_eye(0), target=(0.0, 0.0, 0.0), fovy=45.0, near=0.5, far=10.0),
-        output=Output(size=(size, size), background=(0.1, 0.1, 0.15, 1.0), samples=samples),
+        output=Output(
+            size=(size, size),
+            background=(0.1, 0.1, 0.15, 1.0),
+            samples=samples,
+            antialias=antialias,
+        ),
         shading=shading,
     )
 
@@ -140,13 +152,14 @@ class Point:
     subdivisions: int
     size: int
     samples: int = 0
+    antialias: str = "none"
 
 
 def full_points() -> list[Point]:
     points = [
-        Point("camera", shading, sub, size, samples)
+        Point("camera", shading, sub, size, samples, antialias)
         for size in (512, 1024)
-        for samples in (0, 4)
+        for samples, antialias in ((0, "none"), (4, "none"), (0, "post"))
         for sub in (3, 5, 7)
         for shading in ("gouraud", "phong")
     ]
@@ -183,7 +196,10 @@ def measure_point(
     """One row: ``renderer`` and ``legacy`` (None: not measured) frame by frame."""
     from ...geometry import build_mesh
 
-    scene = frame_scene(point.subdivisions, point.size, point.shading, point.samples)
+    scene = frame_scene(
+        point.subdivisions, point.size, point.shading, point.samples, point.antialias
+    )
+    # Mesa's pipeline has no post filter: it draws the same frames without one
     legacy_scene = frame_scene(point.subdivisions, point.size, "gouraud", point.samples)
     times: dict[str, list[float]] = {"scene": [], "python": [], "draw": [], "legacy": []}
     for i in range(warmup + frames):
@@ -257,7 +273,8 @@ def where_time_goes(renderer: Any, size: int = 512, frames: int = 20) -> list[tu
     Phong with 0, 1 and 2 lights against Gouraud (the per-fragment cost of a
     light), an empty frame with and without 4x MSAA (clear, resolve, readback),
     and Phong with 4x MSAA with back faces culled or not (llvmpipe shades every
-    rasterized fragment when multisampling: see docs/bench/limits.md)."""
+    rasterized fragment when multisampling: see docs/bench/limits.md), and Phong
+    with the post filter (output.antialias = "post") instead."""
     base = frame_scene(3, size, "phong")
     out = [("gouraud, 2 lights", _block_ms(renderer, frame_scene(3, size, "gouraud"), frames))]
     for n in (0, 1, 2):
@@ -275,6 +292,8 @@ def where_time_goes(renderer: Any, size: int = 512, frames: int = 20) -> list[tu
     culled = replace(msaa, objects=tuple(replace(o, cull="back") for o in msaa.objects))
     out.append(("phong, 4 samples, cull back", _block_ms(renderer, culled, frames)))
     out.append(("phong, 0 samples, cull none", _block_ms(renderer, base, frames)))
+    post = frame_scene(3, size, "phong", antialias="post")
+    out.append(("phong, 0 samples, post filter", _block_ms(renderer, post, frames)))
     return out
 
 
@@ -358,17 +377,42 @@ def ratio_lines(rows: list[dict[str, Any]]) -> list[str]:
 
     out = []
     for r in rows:
-        if r["shading"] == "gouraud" and r["samples"] == 0 and r["ratio"]:
+        if (
+            r["shading"] == "gouraud"
+            and r["samples"] == 0
+            and r.get("antialias", "none") == "none"
+            and r["ratio"]
+        ):
             out.append(
                 f"Gouraud / Mesa's pipeline, {r['change']}, {r['triangles']:,} triangles, "
                 f"{r['size']}px: {r['ratio']:.2f}x ({r['ours_ms']:.2f} / {r['legacy_ms']:.2f} ms)"
             )
     for r in rows:
+        if r.get("antialias", "none") != "none":
+            single = find(
+                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")},
+                samples=0,
+                antialias="none",
+            )
+            msaa = find(
+                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")},
+                samples=4,
+                antialias="none",
+            )
+            if single and msaa:
+                out.append(
+                    f"{r['shading'].capitalize()} with the post filter / without it, "
+                    f"{r['triangles']:,} triangles, {r['size']}px: "
+                    f"{r['ours_ms'] / single['ours_ms']:.2f}x (4x MSAA: "
+                    f"{msaa['ours_ms'] / single['ours_ms']:.2f}x)"
+                )
+            continue
         if r["shading"] != "phong":
             continue
         g = find(
             **{**{k: r[k] for k in ("change", "subdivisions", "size", "samples")}},
             shading="gouraud",
+            antialias="none",
         )
         if g:
             out.append(
@@ -377,7 +421,9 @@ def ratio_lines(rows: list[dict[str, Any]]) -> list[str]:
             )
         if r["samples"]:
             single = find(
-                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")}, samples=0
+                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")},
+                samples=0,
+                antialias="none",
             )
             if single:
                 out.append(
@@ -391,8 +437,8 @@ def markdown(
     rows: list[dict[str, Any]], scale: list[tuple[int, float]], notes: dict[str, str]
 ) -> str:
     head = (
-        "| change | shading | triangles | size | samples | scene ms | python ms | draw ms "
-        "| ours ms | legacy ms | ours / legacy |"
+        "| change | shading | triangles | size | samples | antialias | scene ms | python ms "
+        "| draw ms | ours ms | legacy ms | ours / legacy |"
     )
     lines = [
         "# glsl-fixedfunc bench --frames",
@@ -403,12 +449,13 @@ def markdown(
         *(f"- {k}: {v}" for k, v in notes.items()),
         "",
         head,
-        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| --- | --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for r in rows:
         lines.append(
             f"| {r['change']} | {r['shading']} | {r['triangles']:,} | {r['size']} | {r['samples']} "
-            f"| {_fmt(r['scene_ms'])} | {_fmt(r['python_ms'])} | {_fmt(r['draw_ms'])} "
+            f"| {r.get('antialias', 'none')} | {_fmt(r['scene_ms'])} | {_fmt(r['python_ms'])} "
+            f"| {_fmt(r['draw_ms'])} "
             f"| {_fmt(r['ours_ms'])} | {_fmt(r['legacy_ms']) or 'n/a'} "
             f"| {_fmt(r['ratio']) or 'n/a'} |"
         )

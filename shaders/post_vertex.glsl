@@ -1,0 +1,7 @@
+// The post filter's one triangle over the whole viewport (output.antialias =
+// "post"): vertices 0, 1, 2 at (-1, -1), (3, -1), (-1, 3), no attributes.
+
+void main() {
+    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}

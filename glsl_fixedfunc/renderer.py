@@ -59,12 +59,14 @@ class _Target:
     fbo: moderngl.Framebuffer
     resolve: moderngl.Framebuffer | None
     attachments: tuple[moderngl.Renderbuffer | moderngl.Texture, ...] = ()
-    # output.antialias = "post": the filter's output (fbo's attachments are textures)
+    # output.antialias = "post" (fbo's attachments are textures): the filter's
+    # output, its depth buffer the edge mask, and the same without the mask
     post: moderngl.Framebuffer | None = None
+    post_color: moderngl.Framebuffer | None = None
 
     def release(self) -> None:
         self.fbo.release()
-        for extra in (self.resolve, self.post):
+        for extra in (self.resolve, self.post, self.post_color):
             if extra is not None:
                 extra.release()
         for a in self.attachments:
@@ -343,13 +345,15 @@ class Renderer:
         ctx = self.ctx
         size = (width, height)
         try:
-            post_fbo = None
+            post_fbo = post_color = None
             if post:  # single-sampled, both attachments textures the filter reads
                 color = keep(ctx.texture(size, 4, dtype=dtype))
                 depth = keep(ctx.depth_texture(size))
                 prepare_attachments(color, depth)
                 out = keep(ctx.renderbuffer(size, 4, dtype=dtype))
-                post_fbo = keep(ctx.framebuffer(color_attachments=[out]))
+                mask = keep(ctx.depth_renderbuffer(size))
+                post_fbo = keep(ctx.framebuffer(color_attachments=[out], depth_attachment=mask))
+                post_color = keep(ctx.framebuffer(color_attachments=[out]))
             else:
                 color = keep(ctx.renderbuffer(size, 4, samples=samples, dtype=dtype))
                 if samples > 0:
@@ -370,11 +374,13 @@ class Renderer:
                 f"cannot make a {width}x{height} framebuffer ({samples} samples, "
                 f"{mib:,.0f} MiB of color): {e or type(e).__name__}; out of memory?"
             ) from None
+        fbos = (fbo, resolve, post_fbo, post_color)
         t = _Target(
             fbo,
             resolve,
-            tuple(o for o in made if o is not fbo and o is not resolve and o is not post_fbo),
+            tuple(o for o in made if not any(o is f for f in fbos)),
             post_fbo,
+            post_color,
         )
         self._targets.put(key, t)
         return t
@@ -489,9 +495,15 @@ class Renderer:
         if target.resolve is not None:
             ctx.copy_framebuffer(target.resolve, fbo)
             read_from = depth_from = target.resolve
-        if target.post is not None:
+        if target.post is not None and target.post_color is not None:
             color_tex, depth_tex = fbo.color_attachments[0], fbo.depth_attachment
-            self._post.apply(color_tex, depth_tex, target.post)  # type: ignore[arg-type]
+            self._post.apply(
+                color_tex,  # type: ignore[arg-type]
+                depth_tex,  # type: ignore[arg-type]
+                fbo,
+                target.post,
+                target.post_color,
+            )
             read_from = target.post
         # fresh arrays each frame: the Image owns them, nothing is copied again
         try:

@@ -9,7 +9,7 @@ from glsl_fixedfunc.tools.bench import llvmpipe
 
 GROUPS = {
     "masked": 3,
-    "prepass": 2,
+    "prepass": 3,
     "fetch": 3,
     "msaa": 4,
 }

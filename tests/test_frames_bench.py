@@ -42,6 +42,8 @@ def test_rows_time_both_pipelines_on_the_same_frames(renderer, oracle, tmp_path)
         assert 0 < r["python_ms"] < r["ours_ms"] and r["draw_ms"] > 0
         assert r["ours_ms"] == pytest.approx(r["python_ms"] + r["draw_ms"], rel=0.5)
         assert r["legacy_ms"] > 0 and r["ratio"] == pytest.approx(r["ours_ms"] / r["legacy_ms"])
+    alone = frames.loop_python(renderer, frames=3, warmup=1, size=32)
+    assert 0 < alone < max(r["ours_ms"] for r in rows)  # Python is a part of a frame
     scale = frames.object_scaling(renderer, counts=(1, 3), frames=5)
     assert [n for n, _ in scale] == [1, 3] and all(ms > 0 for _, ms in scale)
     md = frames.write_results(tmp_path / "out", rows, scale, {"load": "test"})

@@ -103,3 +103,24 @@ def test_compare_draws_the_oracle_and_ours_before_the_filter(renderer, oracle):
 def test_the_filter_needs_a_single_sampled_image():
     with pytest.raises(Exception, match=r'antialias: expected "none" where samples > 0'):
         replace(_square_scene(), output=Output(samples=4, antialias="post"))
+
+
+def test_the_gather_and_the_fetch_paths_agree(renderer, monkeypatch):
+    """Where the compiler lacks textureGather the filter reads the depth with
+    texelFetch: the same values, so the same image."""
+    from glsl_fixedfunc import postfilter
+    from glsl_fixedfunc.renderer import Renderer
+
+    assemble = postfilter.assemble
+
+    def without_gather(name):
+        vs, fs = assemble(name)
+        assert "#define POST_GATHER 1" in fs
+        return vs, fs.replace("#define POST_GATHER 1", "")
+
+    scene = _square_scene("post")
+    gathered = renderer.render(scene)
+    monkeypatch.setattr(postfilter, "assemble", without_gather)
+    with Renderer() as fresh:
+        fetched = fresh.render(scene)
+    assert np.array_equal(gathered.color, fetched.color)

@@ -257,6 +257,22 @@ def object_scaling(
     return out
 
 
+def loop_python(
+    renderer: Any, frames: int = FRAMES, warmup: int = WARMUP, size: int = 512
+) -> float:
+    """Median ms of ``Renderer.prepare`` per frame in an animation loop of this
+    renderer alone (the camera orbiting the 1,280-triangle sphere, each frame
+    drawn and read back): the rows' "python ms" has Mesa's frame in between."""
+    scene = frame_scene(3, size)
+    times = []
+    for i in range(warmup + frames):
+        scene = next_scene(scene, "camera", i)
+        py, _ = _time_ours(renderer, scene)
+        if i >= warmup:
+            times.append(py)
+    return _median_ms(times)
+
+
 def _block_ms(renderer: Any, scene: Scene, frames: int) -> float:
     for _ in range(WARMUP):
         renderer.render(scene)
@@ -327,6 +343,9 @@ def run_frames(
             rows.append(measure_point(renderer, legacy, point, frames, warmup))
         scale = object_scaling(renderer) if scaling else []
         if scaling:
+            notes["python per frame in a loop of this renderer alone (1,280 triangles, 512px)"] = (
+                f"{loop_python(renderer, frames, warmup):.3f} ms"
+            )
             notes.update(
                 (f"static 512x512 frame, {k}", f"{v:.2f} ms") for k, v in where_time_goes(renderer)
             )

@@ -7,11 +7,11 @@ show the rasterizer's behaviour and not this renderer's:
 
 - ``masked``: one fragment program with a directional and a point light lit per
   pixel, drawn with color writes on and with color writes off, and a program
-  that writes a constant, with color writes off. If color writes off made the
-  lighting dead code, a depth pre-pass with the same program would be cheap.
-- ``prepass``: the plain draw (depth test GL_LESS) against a depth pre-pass with
-  the constant program followed by the lit program with GL_EQUAL and no depth
-  writes, which shades each visible pixel once.
+  that writes a constant, with color writes off: what a depth-only pass costs.
+- ``prepass``: the plain draw (depth test GL_LESS) against a depth pre-pass
+  (with the constant program, or with the lit program and color writes off)
+  followed by the lit program with GL_EQUAL and no depth writes, which shades
+  each visible pixel once but draws the geometry twice.
 - ``fetch``: a full-screen pass with 1, 5 and 9 ``texelFetch`` per pixel: the
   price of a post-process (screen-space) anti-aliasing filter.
 - ``msaa``: an empty frame, single-sample (clear and readback) and with 4x MSAA:
@@ -153,12 +153,17 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
         color = np.empty((size, size, 4), np.uint8)
         depth = np.empty((size, size), np.float32)
 
-        def begin() -> None:
+        # moderngl applies a framebuffer's color and depth masks when it is bound:
+        # each change below is followed by use()
+        def masks(color: bool, depth: bool) -> None:
+            fbo.color_mask = (color,) * 4
+            fbo.depth_mask = depth
             fbo.use()
+
+        def begin() -> None:
+            masks(True, True)
             ctx.enable_only(moderngl.DEPTH_TEST)
             ctx.depth_func = "<"
-            fbo.color_mask = (True,) * 4
-            fbo.depth_mask = True
             fbo.clear(0.1, 0.1, 0.15, 1.0, depth=1.0)
 
         def read(target: Any = fbo) -> None:
@@ -168,22 +173,25 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
         def draw(vao: Any, writes: bool = True) -> Callable[[], None]:
             def run() -> None:
                 begin()
-                fbo.color_mask = (writes,) * 4
+                masks(writes, True)
                 vao.render()
-                fbo.color_mask = (True,) * 4
+                masks(True, True)
                 read()
 
             return run
 
-        def prepass() -> None:
-            begin()
-            fbo.color_mask = (False,) * 4
-            constant_vao.render()
-            fbo.color_mask = (True,) * 4
-            fbo.depth_mask = False
-            ctx.depth_func = "=="
-            lit_vao.render()
-            read()
+        def prepass(vao: Any) -> Callable[[], None]:
+            def run() -> None:
+                begin()
+                masks(False, True)
+                vao.render()
+                masks(True, False)
+                ctx.depth_func = "=="
+                lit_vao.render()
+                masks(True, True)
+                read()
+
+            return run
 
         rows = []
         masked = _interleaved(
@@ -198,7 +206,8 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
         pre = _interleaved(
             {
                 "lit program, GL_LESS": draw(lit_vao),
-                "constant pre-pass, then lit with GL_EQUAL": prepass,
+                "constant pre-pass, then lit with GL_EQUAL": prepass(constant_vao),
+                "lit pre-pass (color writes off), then lit with GL_EQUAL": prepass(lit_vao),
             },
             frames,
         )

@@ -3,10 +3,18 @@
 ``glsl-fixedfunc export --legacy-calls SCENE`` prints the OpenGL 2.1
 fixed-function state of the scene (glLight, glLightModel, glMaterial,
 glColorMaterial, glShadeModel, glFog, GL_NORMALIZE / GL_RESCALE_NORMAL, the
-matrices, facing and culling) in the order an application would issue it, each
-call commented with the exported uniform that replaces it. Values are printed
-as the scene holds them (shortest round-trip form); the renderer converts them
-to float32 as glLightfv and glMaterialfv do.
+matrices, facing and culling, texture unit 0, the client arrays and the draw)
+in the order an application would issue it, each call commented with the
+exported uniform that replaces it. Values are printed as the scene holds them
+(shortest round-trip form); the renderer converts them to float32 as glLightfv
+and glMaterialfv do.
+
+The vertex data are named, not printed: ``positions``, ``normals``,
+``colors``, ``texcoords`` (one float32 array per attribute, the columns of
+``object<i>.vertices.f32``), ``indices`` (``object<i>.indices.u32``),
+``texels`` (``object<i>.texture.png``'s RGBA8 rows, bottom row first) and
+``texture`` (a name from glGenTextures). :mod:`glsl_fixedfunc.verify.replay`
+replays this text on Mesa's fixed-function pipeline.
 """
 
 from __future__ import annotations
@@ -20,6 +28,23 @@ from ..scene import Light, Material, Scene
 from .sources import variant_name
 
 _FOG = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
+_ENV = {
+    "modulate": "GL_MODULATE",
+    "replace": "GL_REPLACE",
+    "decal": "GL_DECAL",
+    "blend": "GL_BLEND",
+    "add": "GL_ADD",
+}
+_WRAP = {
+    "repeat": "GL_REPEAT",
+    "clamp_to_edge": "GL_CLAMP_TO_EDGE",
+    "mirrored_repeat": "GL_MIRRORED_REPEAT",
+}
+_FILTER = {
+    "nearest": ("GL_NEAREST", "GL_NEAREST"),
+    "linear": ("GL_LINEAR", "GL_LINEAR"),
+    "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
+}
 _COLOR_MATERIAL = {
     "emission": "GL_EMISSION",
     "ambient": "GL_AMBIENT",
@@ -86,6 +111,8 @@ def _camera(out: _Out, plan: ScenePlan) -> None:
     width, height = plan.scene.output.size
     out.blank("section 2.11: the projection and the viewing transformation")
     out.call("glMatrixMode(GL_PROJECTION);")
+    if cam.projection_matrix is None:
+        out.call("glLoadIdentity();", "gluPerspective and glOrtho multiply the matrix in force")
     where = "matrices.projection (in Transform.u_mvp)"
     if cam.projection_matrix is not None:
         out.call(f"glLoadMatrixf((GLfloat[]){_matrix(plan.projection)});", where)
@@ -104,6 +131,7 @@ def _camera(out: _Out, plan: ScenePlan) -> None:
     if cam.view is not None:
         out.call(f"glLoadMatrixf((GLfloat[]){_matrix(plan.view)});", "matrices.view")
     else:
+        out.call("glLoadIdentity();", "gluLookAt multiplies the matrix in force")
         out.call(
             f"gluLookAt({', '.join(repr(float(c)) for c in (*cam.eye, *cam.target, *cam.up))});",
             "matrices.view",
@@ -257,6 +285,16 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
     else:
         face = "GL_BACK" if obj.cull == "back" else "GL_FRONT"
         out.call(f"glEnable(GL_CULL_FACE); glCullFace({face});", "cull")
+    if op.texture is not None:
+        _texture(out, scene, op)
+    out.call(
+        "glEnableClientState(GL_VERTEX_ARRAY); glVertexPointer(3, GL_FLOAT, 0, positions);",
+        f"in_position (object{i}.vertices.f32)",
+    )
+    out.call(
+        "glEnableClientState(GL_NORMAL_ARRAY); glNormalPointer(GL_FLOAT, 0, normals);",
+        f"in_normal (object{i}.vertices.f32)",
+    )
     out.call("glPushMatrix();")
     out.call(
         f"glMultMatrixf((GLfloat[]){_matrix(op.model)});",
@@ -267,6 +305,59 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
         f"mesh: object{i}.vertices.f32 / object{i}.indices.u32",
     )
     out.call("glPopMatrix();")
+    out.call("glDisableClientState(GL_VERTEX_ARRAY); glDisableClientState(GL_NORMAL_ARRAY);")
+    if op.mesh.colors is not None:
+        out.call("glDisableClientState(GL_COLOR_ARRAY);")
+    if op.texture is not None:
+        out.call("glDisableClientState(GL_TEXTURE_COORD_ARRAY); glDisable(GL_TEXTURE_2D);")
+
+
+def _texture(out: _Out, scene: Scene, op: ObjectPlan) -> None:
+    """Texture unit 0 (sections 3.8.1, 3.8.4, 3.8.8, 3.8.13) and the texture
+    coordinates as a client array."""
+    tex, image, i = op.object.texture, op.texture, op.index
+    assert tex is not None and image is not None
+    out.call(
+        "glActiveTexture(GL_TEXTURE0); glBindTexture(GL_TEXTURE_2D, texture);",
+        "u_texture (unit 0); texture: a name from glGenTextures",
+    )
+    out.call("glPixelStorei(GL_UNPACK_ALIGNMENT, 1);", "texture.unpack_alignment")
+    out.call(
+        f"glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, {image.width}, {image.height}, 0, GL_RGBA, "
+        "GL_UNSIGNED_BYTE, texels);",
+        f"object{i}.texture.png, rows bottom first",
+    )
+    for axis in ("S", "T"):
+        out.call(
+            f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_{axis}, {_WRAP[tex.wrap]});",
+            f"texture.wrap_{axis.lower()}",
+        )
+    minify, magnify = _FILTER[tex.filter]
+    if tex.filter == "mipmap":
+        out.call(
+            "glGenerateMipmap(GL_TEXTURE_2D);",
+            "OpenGL 3.0; in 2.1: glTexParameteri(GL_GENERATE_MIPMAP, GL_TRUE) before the image",
+        )
+    out.call(
+        f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, {minify});", "texture.min_filter"
+    )
+    out.call(
+        f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, {magnify});", "texture.mag_filter"
+    )
+    out.call(
+        f"glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, {_ENV[tex.env]});",
+        f"the variant (texture env {tex.env})",
+    )
+    out.call(
+        f"glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, (GLfloat[]){_vec(tex.env_color)});",
+        "u_env_color",
+    )
+    out.call("glEnable(GL_TEXTURE_2D);", "the variant (texture)")
+    out.call(
+        "glClientActiveTexture(GL_TEXTURE0); glEnableClientState(GL_TEXTURE_COORD_ARRAY); "
+        "glTexCoordPointer(2, GL_FLOAT, 0, texcoords);",
+        f"in_uv (object{i}.vertices.f32)",
+    )
 
 
 def _bool(v: bool) -> str:

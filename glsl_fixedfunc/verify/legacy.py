@@ -219,6 +219,50 @@ class LegacyRenderer:
         self.last_notes = notes
         return LegacyImage(color, depth, None, notes)
 
+    def replay(self, text: str, scene: Scene) -> LegacyImage:
+        """Issue the calls of ``export --legacy-calls`` (``text``, the listing of
+        ``scene``) in this context, into the framebuffer :meth:`render` draws
+        into, and read it back the same way (multisample resolve included); the
+        vertex data and texels are ``scene``'s (:mod:`.replay`). The listing
+        assumes GL's initial state; what :meth:`render` changes and the listing
+        does not set (lights beyond the scene's, dithering, blending, the write
+        masks) is returned to that state first."""
+        from .replay import execute, parse
+
+        scene = resolve_auto(scene)
+        if self._closed:
+            raise RenderError("this LegacyRenderer is closed")
+        check_output(scene, self._max_size, self._max_samples)
+        statements = parse(text)
+        previous = _current_egl()
+        try:
+            self._make_current()
+            target = self._begin(scene)
+            for i in range(MAX_LIGHTS):
+                GL.glDisable(GL.GL_LIGHT0 + i)
+            try:
+                execute(statements, scene)
+            finally:
+                for array in (
+                    GL.GL_VERTEX_ARRAY,
+                    GL.GL_NORMAL_ARRAY,
+                    GL.GL_COLOR_ARRAY,
+                    GL.GL_TEXTURE_COORD_ARRAY,
+                ):
+                    GL.glDisableClientState(array)
+                GL.glDisable(GL.GL_TEXTURE_2D)
+            color, depth = self._read_back(scene, target)
+        except GLError as e:
+            raise RenderError(
+                f"the legacy oracle's {getattr(e, 'baseOperation', None)!r} failed in the "
+                f"replay: {getattr(e, 'description', None) or e}"
+            ) from None
+        finally:
+            _restore_egl(previous, self._display)
+        notes = _phong_notes(scene)
+        self.last_notes = notes
+        return LegacyImage(color, depth, None, notes)
+
     def close(self) -> None:
         """Delete the framebuffers and destroy the context (the EGL display stays
         initialized: other contexts of the process may share it)."""
@@ -299,12 +343,11 @@ class LegacyRenderer:
         self._targets.put(key, t)
         return t
 
-    def _draw(self, scene: Scene) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    def _begin(self, scene: Scene) -> _Target:
+        """Bind the scene's framebuffer and set what :meth:`render` and
+        :meth:`replay` share: the viewport and the per-fragment operations."""
         width, height = scene.output.size
         target = self._target(width, height, scene.output.samples)
-        view = view_matrix(scene.camera)
-        projection = projection_matrix(scene.camera, width, height)
-
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target.fbo)
         GL.glViewport(0, 0, width, height)
         # Per-fragment operations (chapter 4): only the depth test, GL_LESS. Dithering
@@ -315,8 +358,16 @@ class LegacyRenderer:
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDepthMask(GL.GL_TRUE)
         GL.glColorMask(GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE)
-        GL.glClearColor(*scene.output.background)
         GL.glClearDepth(1.0)
+        return target
+
+    def _draw(self, scene: Scene) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+        width, height = scene.output.size
+        view = view_matrix(scene.camera)
+        projection = projection_matrix(scene.camera, width, height)
+
+        target = self._begin(scene)
+        GL.glClearColor(*scene.output.background)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
 
         # Section 2.11.2: the projection matrix.
@@ -328,13 +379,15 @@ class LegacyRenderer:
         self._set_light_model(scene)
         self._set_fog(scene)
 
-        notes: list[str] = []
-        for i, obj in enumerate(scene.objects):
-            shading = obj.shading_mode(scene.shading)
-            if shading == "phong":
-                notes.append(f"objects[{i}]: {PHONG_NOTE}")
-            self._draw_object(scene, obj, shading, view)
+        for obj in scene.objects:
+            self._draw_object(scene, obj, obj.shading_mode(scene.shading), view)
+        color, depth = self._read_back(scene, target)
+        return color, depth, _phong_notes(scene)
 
+    @staticmethod
+    def _read_back(scene: Scene, target: _Target) -> tuple[np.ndarray, np.ndarray]:
+        """Resolve a multisampled target and read color and depth, top row first."""
+        width, height = scene.output.size
         read_from = target.fbo
         if target.resolve is not None:
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, target.fbo)
@@ -360,7 +413,7 @@ class LegacyRenderer:
         GL.glReadPixels(0, 0, width, height, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT, depth)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
         # GL's row 0 is the bottom; the image's is the top.
-        return np.ascontiguousarray(color[::-1]), np.ascontiguousarray(depth[::-1]), tuple(notes)
+        return np.ascontiguousarray(color[::-1]), np.ascontiguousarray(depth[::-1])
 
     def _set_lights(self, scene: Scene, view: np.ndarray) -> None:
         """glLight for GL_LIGHT0 .. GL_LIGHTn-1 (section 2.14.1, table 2.10).
@@ -452,8 +505,8 @@ class LegacyRenderer:
         # vbo module; applied only at the draw's flush, they overwrite what color
         # tracking has set when the current color did not change (an object drawn
         # after another with the same color). A glGet flushes them now, before
-        # tracking starts (see _flush_material).
-        _flush_material()
+        # tracking starts (see flush_material).
+        flush_material()
         if obj.lighting and obj.color_material != "none":
             GL.glColorMaterial(
                 GL.GL_FRONT_AND_BACK, _enum(_COLOR_MATERIAL_MODES[obj.color_material])
@@ -555,17 +608,32 @@ class LegacyRenderer:
         return uv
 
 
-def _flush_material() -> None:
+def _phong_notes(scene: Scene) -> tuple[str, ...]:
+    """One note per Phong object: drawn with Gouraud shading."""
+    return tuple(
+        f"objects[{i}]: {PHONG_NOTE}"
+        for i, obj in enumerate(scene.objects)
+        if obj.shading_mode(scene.shading) == "phong"
+    )
+
+
+def flush_material() -> None:
     """Make pending glMaterial values take effect now.
 
     OpenGL 2.1 section 2.14.3 says parameters under glColorMaterial always track
     the current color. Mesa 22.3 applies glMaterial values set outside Begin/End
-    lazily, at the next flush of its current-attribute state; when that flush is the
-    draw's, after glEnable(GL_COLOR_MATERIAL) and a glColor equal to the current
-    color, the stale glMaterial value replaces the tracked one and the object is drawn
-    with its material instead of its color. Any glGet flushes first (Mesa's
-    FLUSH_VERTICES + FLUSH_CURRENT), so one here orders the updates as the
-    specification does."""
+    lazily: they become attributes of its immediate-mode vertex, copied into the
+    material at each flush of current state where they differ from it. Its
+    color tracking, though, is applied again at such a flush only when the
+    current color changed. So after glEnable(GL_COLOR_MATERIAL) and a glColor
+    equal to the current color (an object drawn after another of the same color),
+    the draw's flush puts the stale glMaterial value over the tracked one and the
+    object is drawn with its material instead of its color. A glGet before the
+    tracking is enabled flushes fully (the pending values are applied and leave the
+    immediate-mode vertex); measured with the replay of two such objects
+    (tests/test_legacy_replay.py), a flush after glEnable(GL_COLOR_MATERIAL), after
+    glColor or before the draw does not help. One here, between the glMaterial
+    calls and glColorMaterial, orders the updates as the specification does."""
     GL.glGetMaterialfv(GL.GL_FRONT, GL.GL_SHININESS)
 
 

@@ -60,7 +60,7 @@ def defines(name: str) -> str:
 
 def assemble(name: str) -> tuple[str, str]:
     """The (vertex, fragment) source of pass ``name``'s program."""
-    vertex = GLSL_VERSION + "#line 1 6\n" + source("post_vertex.glsl")
+    vertex = GLSL_VERSION + "#line 1 6\n" + source("screen_vertex.glsl")
     fragment = (
         GLSL_VERSION
         + "#extension GL_ARB_texture_gather : enable\n"
@@ -96,7 +96,7 @@ class PostFilter:
             prog["u_post_depth"].value = DEPTH_UNIT
             if "u_post_color" in prog:
                 prog["u_post_color"].value = COLOR_UNIT
-            prog["u_post_z"].value = z
+            prog["u_screen_z"].value = z
             hit = self._passes[name] = (prog, self.ctx.vertex_array(prog, []))
         return hit[1]
 

@@ -38,6 +38,7 @@ from .image import Image
 from .lru import LRU
 from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
 from .postfilter import PostFilter, prepare_attachments
+from .resolve import Resolver
 from .scene import Scene
 from .shader_key import ShaderKey
 from .targets import MAX_TARGETS, check_output, target_cache
@@ -154,6 +155,7 @@ class Renderer:
         self._dead_meshes: list[int] = []
         self._textures = TextureCache(self._gl)
         self._post = PostFilter(self.ctx)
+        self._resolver = Resolver(self.ctx)
         token = self._gl.activate()
         try:
             self._frame_ubos = {
@@ -269,6 +271,7 @@ class Renderer:
             self._targets.clear()
             self._programs.clear()
             self._post.release()
+            self._resolver.release()
             self._textures.release()
             for b in self._frame_ubos.values():
                 b.release()
@@ -354,12 +357,12 @@ class Renderer:
                 mask = keep(ctx.depth_renderbuffer(size))
                 post_fbo = keep(ctx.framebuffer(color_attachments=[out], depth_attachment=mask))
                 post_color = keep(ctx.framebuffer(color_attachments=[out]))
+            elif samples > 0:  # textures the resolve pass reads (resolve.py)
+                color = keep(ctx.texture(size, 4, samples=samples, dtype=dtype))
+                depth = keep(ctx.depth_texture(size, samples=samples))
             else:
-                color = keep(ctx.renderbuffer(size, 4, samples=samples, dtype=dtype))
-                if samples > 0:
-                    depth = keep(ctx.depth_renderbuffer(size, samples=samples))
-                else:
-                    depth = keep(ctx.depth_texture(size))
+                color = keep(ctx.renderbuffer(size, 4, dtype=dtype))
+                depth = keep(ctx.depth_texture(size))
             fbo = keep(ctx.framebuffer(color_attachments=[color], depth_attachment=depth))
             resolve = None
             if samples > 0:
@@ -493,7 +496,12 @@ class Renderer:
 
         read_from = depth_from = fbo
         if target.resolve is not None:
-            ctx.copy_framebuffer(target.resolve, fbo)
+            self._resolver.apply(
+                fbo.color_attachments[0],  # type: ignore[arg-type]
+                fbo.depth_attachment,  # type: ignore[arg-type]
+                fbo,
+                target.resolve,
+            )
             read_from = depth_from = target.resolve
         if target.post is not None and target.post_color is not None:
             color_tex, depth_tex = fbo.color_attachments[0], fbo.depth_attachment

@@ -89,7 +89,8 @@ SOURCE_NUMBERS = {
     3: "vertex.glsl",
     4: "fragment.glsl",
     5: "varyings.glsl",
-    6: "post_vertex.glsl",
+    6: "screen_vertex.glsl",
     7: "post_fragment.glsl",
+    8: "resolve_fragment.glsl",
 }
 """The #line source numbers in assembled shaders, for compiler messages."""

@@ -74,12 +74,13 @@ def test_the_glsl_spells_out_no_limit(name):
 def test_features_are_switched_one_way(name):
     """Features are folded constants tested with `if`; the preprocessor only
     picks what changes a stage's interface (the shading mode, a color per
-    vertex, texture coordinates and a sampler; the post filter's pass, whose
-    output differs) and declares the uber-shader's switch uniforms, or asks
-    whether the compiler has an extension (textureGather)."""
+    vertex, texture coordinates and a sampler; the post filter's pass and the
+    resolve's probe, whose outputs differ) and declares the uber-shader's switch
+    uniforms, or asks whether the compiler has an extension (textureGather)."""
     allowed = (
         r"\s*#\s*(if SHADING [!=]= SHADING_\w+|ifdef (UBER|VERTEX_COLOR|TEXTURE)"
-        r"|if POST_PASS == POST_PASS_\w+|ifdef (GL_ARB_texture_gather|POST_GATHER))\s*"
+        r"|if POST_PASS == POST_PASS_\w+"
+        r"|ifdef (GL_ARB_texture_gather|POST_GATHER|RESOLVE_PROBE))\s*"
     )
     for line in source(name).splitlines():
         if re.match(r"\s*#\s*(if|ifdef|ifndef|elif)\b", line):

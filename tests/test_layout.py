@@ -44,6 +44,7 @@ CORE = [
     "glsl_fixedfunc.postfilter",
     "glsl_fixedfunc.progress",
     "glsl_fixedfunc.renderer",
+    "glsl_fixedfunc.resolve",
     "glsl_fixedfunc.scene",
     "glsl_fixedfunc.shader_key",
     "glsl_fixedfunc.shaders",

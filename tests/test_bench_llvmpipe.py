@@ -11,7 +11,7 @@ GROUPS = {
     "masked": 3,
     "prepass": 3,
     "fetch": 3,
-    "msaa": 4,
+    "msaa": 5,
 }
 
 

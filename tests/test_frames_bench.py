@@ -46,8 +46,13 @@ def test_rows_time_both_pipelines_on_the_same_frames(renderer, oracle, tmp_path)
     assert 0 < alone < max(r["ours_ms"] for r in rows)  # Python is a part of a frame
     scale = frames.object_scaling(renderer, counts=(1, 3), frames=5)
     assert [n for n, _ in scale] == [1, 3] and all(ms > 0 for _, ms in scale)
-    md = frames.write_results(tmp_path / "out", rows, scale, {"load": "test"})
+    side = frames.side_by_side(renderer, 1, 32, frames=2, warmup=1)
+    assert side["triangles"] == 80 and set(side["ms"]) == set(frames.SIDE_BY_SIDE)
+    assert all(ms > 0 for ms in side["ms"].values())
+    md = frames.write_results(tmp_path / "out", rows, scale, {"load": "test"}, [side])
     text = md.read_text(encoding="utf-8")
+    assert "## Side by side: shading and anti-aliasing (moving camera)" in text
+    assert "| 80 | 32 | " in text and "| Phong / Gouraud |" in text
     assert "| camera | gouraud | 80 | 32 | 0 |" in text
     assert "Gouraud / Mesa's pipeline, material, 80 triangles, 32px" in text
     csv = (tmp_path / "out" / "frames.csv").read_text(encoding="utf-8").splitlines()

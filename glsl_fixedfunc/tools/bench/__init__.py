@@ -196,17 +196,19 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         from .sweep import _Progress
 
         points = frames.quick_points() if args.quick else frames.full_points()
-        bar = _Progress(len(points), True)
+        sides = [(3, 128)] if args.quick else [(s, n) for n in (512, 1024) for s in (3, 5, 7)]
+        bar = _Progress(len(points) + len(sides), True)
 
         def step(label: str) -> None:
             bar.show(label)
             bar.step()
 
         try:
-            rows, scale, notes = frames.run_frames(points, progress=step)
+            rows, scale, notes, side_rows = frames.run_frames(points, progress=step, sides=sides)
         finally:
             bar.close()
-        print(frames.write_results(args.out, rows, scale, notes).read_text(encoding="utf-8"))
+        md = frames.write_results(args.out, rows, scale, notes, side_rows)
+        print(md.read_text(encoding="utf-8"))
         return 0
     run_bench(args.quick, args.out)
     print((Path(args.out) / "bench.md").read_text(encoding="utf-8"))

@@ -159,7 +159,7 @@ def full_points() -> list[Point]:
     points = [
         Point("camera", shading, sub, size, samples, antialias)
         for size in (512, 1024)
-        for samples, antialias in ((0, "none"), (4, "none"), (0, "post"))
+        for samples, antialias in ((0, "none"), (4, "none"))
         for sub in (3, 5, 7)
         for shading in ("gouraud", "phong")
     ]
@@ -313,14 +313,84 @@ def where_time_goes(renderer: Any, size: int = 512, frames: int = 20) -> list[tu
     return out
 
 
+SIDE_BY_SIDE = (
+    ("gouraud", 0, "none"),
+    ("phong", 0, "none"),
+    ("gouraud", 4, "none"),
+    ("phong", 4, "none"),
+    ("gouraud", 0, "post"),
+    ("phong", 0, "post"),
+)
+"""The renderer's configurations whose ratios the targets name (shading, samples,
+antialias), timed in turn frame by frame on the same orbit."""
+
+
+def side_by_side(
+    renderer: Any, subdivisions: int, size: int, frames: int = FRAMES, warmup: int = WARMUP
+) -> dict[str, Any]:
+    """Median ms per frame (moving camera, drawn and read back) of each of the
+    :data:`SIDE_BY_SIDE` configurations, the six drawn in turn every frame, so
+    that their ratios are measured side by side."""
+    from ...geometry import build_mesh
+
+    scenes = {c: frame_scene(subdivisions, size, *c) for c in SIDE_BY_SIDE}
+    times: dict[tuple[str, int, str], list[float]] = {c: [] for c in SIDE_BY_SIDE}
+    for i in range(warmup + frames):
+        for c in SIDE_BY_SIDE:
+            scenes[c] = next_scene(scenes[c], "camera", i)
+            t = time.perf_counter()
+            renderer.render(scenes[c])
+            if i >= warmup:
+                times[c].append(time.perf_counter() - t)
+    first = scenes[SIDE_BY_SIDE[0]].objects[0]
+    return {
+        "subdivisions": subdivisions,
+        "size": size,
+        "triangles": build_mesh(first, "gouraud").triangle_count,
+        "ms": {c: _median_ms(v) for c, v in times.items()},
+    }
+
+
+def side_by_side_lines(sides: list[dict[str, Any]]) -> list[str]:
+    """The markdown table of :func:`side_by_side` results and their ratios."""
+    names = [
+        f"{sh} {'4x' if n else ''}{'post' if aa != 'none' else ''}".strip()
+        for sh, n, aa in SIDE_BY_SIDE
+    ]
+    head = "| triangles | size | " + " | ".join(f"{n} ms" for n in names)
+    head += " | Phong / Gouraud | Phong 4x / Phong | Phong post / Phong | Gouraud 4x / Gouraud"
+    head += " | Gouraud post / Gouraud |"
+    lines = [head, "| ---: | ---: |" + " ---: |" * (len(names) + 5)]
+    for r in sides:
+        ms = r["ms"]
+        g, p = ms["gouraud", 0, "none"], ms["phong", 0, "none"]
+        ratios = (
+            p / g,
+            ms["phong", 4, "none"] / p,
+            ms["phong", 0, "post"] / p,
+            ms["gouraud", 4, "none"] / g,
+            ms["gouraud", 0, "post"] / g,
+        )
+        lines.append(
+            f"| {r['triangles']:,} | {r['size']} | "
+            + " | ".join(f"{ms[c]:.2f}" for c in SIDE_BY_SIDE)
+            + " | "
+            + " | ".join(f"{x:.2f}x" for x in ratios)
+            + " |"
+        )
+    return lines
+
+
 def run_frames(
     points: list[Point],
     frames: int = FRAMES,
     warmup: int = WARMUP,
     progress: Callable[[str], None] | None = None,
     scaling: bool = True,
-) -> tuple[list[dict[str, Any]], list[tuple[int, float]], dict[str, str]]:
-    """Measure ``points`` (and the object scaling); rows, scaling, machine."""
+    sides: Iterable[tuple[int, int]] = (),
+) -> tuple[list[dict[str, Any]], list[tuple[int, float]], dict[str, str], list[dict[str, Any]]]:
+    """Measure ``points``, the object scaling and the :func:`side_by_side` runs of
+    ``sides`` ((subdivisions, size) pairs); rows, scaling, notes, side-by-side."""
     from ...errors import FixedFuncError
     from ...renderer import Renderer
 
@@ -341,6 +411,11 @@ def run_frames(
             if progress is not None:
                 progress(f"{point.change} {point.shading} s{point.subdivisions} {point.size}px")
             rows.append(measure_point(renderer, legacy, point, frames, warmup))
+        side_rows = []
+        for sub, size in sides:
+            if progress is not None:
+                progress(f"side by side s{sub} {size}px")
+            side_rows.append(side_by_side(renderer, sub, size, frames, warmup))
         scale = object_scaling(renderer) if scaling else []
         if scaling:
             notes["python per frame in a loop of this renderer alone (1,280 triangles, 512px)"] = (
@@ -354,7 +429,7 @@ def run_frames(
         if legacy is not None:
             legacy.close()
     notes["load"] = _load()
-    return rows, scale, notes
+    return rows, scale, notes, side_rows
 
 
 def _load() -> str:
@@ -386,14 +461,8 @@ def csv_text(rows: list[dict[str, Any]]) -> str:
 
 
 def ratio_lines(rows: list[dict[str, Any]]) -> list[str]:
-    """The targets' ratios from one run's rows."""
-
-    def find(**want: Any) -> dict[str, Any] | None:
-        for r in rows:
-            if all(r[k] == v for k, v in want.items()):
-                return r
-        return None
-
+    """Gouraud against Mesa's pipeline, from the rows (each drew both pipelines in
+    turn on the same frames); the renderer's own ratios are :func:`side_by_side`'s."""
     out = []
     for r in rows:
         if (
@@ -406,54 +475,14 @@ def ratio_lines(rows: list[dict[str, Any]]) -> list[str]:
                 f"Gouraud / Mesa's pipeline, {r['change']}, {r['triangles']:,} triangles, "
                 f"{r['size']}px: {r['ratio']:.2f}x ({r['ours_ms']:.2f} / {r['legacy_ms']:.2f} ms)"
             )
-    for r in rows:
-        if r.get("antialias", "none") != "none":
-            single = find(
-                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")},
-                samples=0,
-                antialias="none",
-            )
-            msaa = find(
-                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")},
-                samples=4,
-                antialias="none",
-            )
-            if single and msaa:
-                out.append(
-                    f"{r['shading'].capitalize()} with the post filter / without it, "
-                    f"{r['triangles']:,} triangles, {r['size']}px: "
-                    f"{r['ours_ms'] / single['ours_ms']:.2f}x (4x MSAA: "
-                    f"{msaa['ours_ms'] / single['ours_ms']:.2f}x)"
-                )
-            continue
-        if r["shading"] != "phong":
-            continue
-        g = find(
-            **{**{k: r[k] for k in ("change", "subdivisions", "size", "samples")}},
-            shading="gouraud",
-            antialias="none",
-        )
-        if g:
-            out.append(
-                f"Phong / Gouraud, {r['triangles']:,} triangles, {r['size']}px, "
-                f"{r['samples']} samples: {r['ours_ms'] / g['ours_ms']:.2f}x"
-            )
-        if r["samples"]:
-            single = find(
-                **{k: r[k] for k in ("change", "shading", "subdivisions", "size")},
-                samples=0,
-                antialias="none",
-            )
-            if single:
-                out.append(
-                    f"Phong {r['samples']}x MSAA / Phong, {r['triangles']:,} triangles, "
-                    f"{r['size']}px: {r['ours_ms'] / single['ours_ms']:.2f}x"
-                )
     return out
 
 
 def markdown(
-    rows: list[dict[str, Any]], scale: list[tuple[int, float]], notes: dict[str, str]
+    rows: list[dict[str, Any]],
+    scale: list[tuple[int, float]],
+    notes: dict[str, str],
+    sides: list[dict[str, Any]] | None = None,
 ) -> str:
     head = (
         "| change | shading | triangles | size | samples | antialias | scene ms | python ms "
@@ -479,6 +508,16 @@ def markdown(
             f"| {_fmt(r['ratio']) or 'n/a'} |"
         )
     lines += ["", "## Ratios", "", *(f"- {line}" for line in ratio_lines(rows))]
+    if sides:
+        lines += [
+            "",
+            "## Side by side: shading and anti-aliasing (moving camera)",
+            "",
+            "The six configurations drawn in turn every frame on the same orbit "
+            f"(medians of {FRAMES} frames); the ratios the targets name.",
+            "",
+            *side_by_side_lines(sides),
+        ]
     if scale:
         lines += [
             "",
@@ -496,10 +535,11 @@ def write_results(
     rows: list[dict[str, Any]],
     scale: list[tuple[int, float]],
     notes: dict[str, str],
+    sides: list[dict[str, Any]] | None = None,
 ) -> Path:
     from ...output import make_folder, save_text
 
     out = make_folder(out_dir)
     save_text(out / "frames.csv", csv_text(rows))
-    save_text(out / "frames.md", markdown(rows, scale, notes))
+    save_text(out / "frames.md", markdown(rows, scale, notes, sides))
     return out / "frames.md"

@@ -128,6 +128,7 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
 
     from ...geometry import build_mesh
     from ...plan import Planner
+    from ...resolve import Resolver
 
     scene = frame_scene(3, size, "phong")
     mesh = build_mesh(scene.objects[0], "phong")
@@ -232,8 +233,8 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
         rows += [("fetch", k, v) for k, v in _interleaved(fetch_cases, frames).items()]
 
         ms = ctx.framebuffer(
-            [ctx.renderbuffer((size, size), 4, samples=4)],
-            ctx.depth_renderbuffer((size, size), samples=4),
+            [ctx.texture((size, size), 4, samples=4)],
+            ctx.depth_texture((size, size), samples=4),
         )
         resolve = ctx.framebuffer(
             [ctx.renderbuffer((size, size), 4)], ctx.depth_texture((size, size))
@@ -262,12 +263,21 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
             ctx.copy_framebuffer(resolve, ms)
             read(resolve)
 
+        resolver = Resolver(ctx)
+
+        def ms_pass() -> None:
+            ms.use()
+            ms.clear(0.1, 0.1, 0.15, 1.0, depth=1.0)
+            resolver.apply(ms.color_attachments[0], ms.depth_attachment, ms, resolve)
+            read(resolve)
+
         msaa = _interleaved(
             {
                 "empty frame, no samples: clear, color and depth read back": single,
                 "empty frame, 4x: clear": ms_clear,
                 "empty frame, 4x: clear, color resolved and read back": ms_color_only,
                 "empty frame, 4x: clear, color and depth resolved and read back": ms_both,
+                "empty frame, 4x: the same, resolved in one pass (resolve.py)": ms_pass,
             },
             frames,
         )

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import moderngl
 
+from .screen import ScreenPasses, vertex_source
 from .shaders import GLSL_VERSION, source
 
 EDGE_SLOPE = 0.25
@@ -60,7 +61,7 @@ def defines(name: str) -> str:
 
 def assemble(name: str) -> tuple[str, str]:
     """The (vertex, fragment) source of pass ``name``'s program."""
-    vertex = GLSL_VERSION + "#line 1 6\n" + source("screen_vertex.glsl")
+    vertex = vertex_source()
     fragment = (
         GLSL_VERSION
         + "#extension GL_ARB_texture_gather : enable\n"
@@ -86,19 +87,11 @@ class PostFilter:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._passes: dict[str, tuple[moderngl.Program, moderngl.VertexArray]] = {}
+        self._passes = ScreenPasses(ctx, {"u_post_color": COLOR_UNIT, "u_post_depth": DEPTH_UNIT})
 
     def _pass(self, name: str, z: float) -> moderngl.VertexArray:
-        hit = self._passes.get(name)
-        if hit is None:
-            vs, fs = assemble(name)
-            prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
-            prog["u_post_depth"].value = DEPTH_UNIT
-            if "u_post_color" in prog:
-                prog["u_post_color"].value = COLOR_UNIT
-            prog["u_screen_z"].value = z
-            hit = self._passes[name] = (prog, self.ctx.vertex_array(prog, []))
-        return hit[1]
+        # assemble is looked up when called, so that a test can replace it
+        return self._passes.get(name, lambda: assemble(name)[1], z)
 
     def apply(
         self,
@@ -134,7 +127,4 @@ class PostFilter:
         ctx.disable(moderngl.DEPTH_TEST)
 
     def release(self) -> None:
-        for prog, vao in self._passes.values():
-            vao.release()
-            prog.release()
-        self._passes.clear()
+        self._passes.release()

@@ -20,6 +20,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from .screen import ScreenPasses, vertex_source
 from .shaders import GLSL_VERSION, source
 
 EXTENSION = "GL_ARB_shader_texture_image_samples"
@@ -32,7 +33,7 @@ filter 14 and 15)."""
 def assemble(samples: int | None) -> tuple[str, str]:
     """The (vertex, fragment) source of the resolve of ``samples`` samples, or of
     the probe (``None``)."""
-    vertex = GLSL_VERSION + "#line 1 6\n" + source("screen_vertex.glsl")
+    vertex = vertex_source()
     which = (
         "#define RESOLVE_PROBE 1\n" if samples is None else f"#define RESOLVE_SAMPLES {samples}\n"
     )
@@ -53,20 +54,13 @@ class Resolver:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.available = EXTENSION in ctx.extensions
-        self._passes: dict[int | None, tuple[moderngl.Program, moderngl.VertexArray]] = {}
+        self._passes = ScreenPasses(
+            ctx, {"u_resolve_color": COLOR_UNIT, "u_resolve_depth": DEPTH_UNIT}
+        )
         self._counts: dict[tuple[int, str], int] = {}
 
     def _pass(self, samples: int | None) -> moderngl.VertexArray:
-        hit = self._passes.get(samples)
-        if hit is None:
-            vs, fs = assemble(samples)
-            prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
-            prog["u_resolve_color"].value = COLOR_UNIT
-            if "u_resolve_depth" in prog:
-                prog["u_resolve_depth"].value = DEPTH_UNIT
-            prog["u_screen_z"].value = 0.0
-            hit = self._passes[samples] = (prog, self.ctx.vertex_array(prog, []))
-        return hit[1]
+        return self._passes.get(samples, lambda: assemble(samples)[1])
 
     def samples(self, color: moderngl.Texture) -> int:
         """How many samples ``color`` really has."""
@@ -113,7 +107,4 @@ class Resolver:
         ctx.disable(moderngl.DEPTH_TEST)
 
     def release(self) -> None:
-        for prog, vao in self._passes.values():
-            vao.release()
-            prog.release()
-        self._passes.clear()
+        self._passes.release()

@@ -23,35 +23,16 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..gl_names import (
+    COLOR_MATERIAL_MODES,
+    FOG_MODES,
+    TEXTURE_ENV_MODES,
+    TEXTURE_FILTERS,
+    TEXTURE_WRAP_MODES,
+)
 from ..plan import ObjectPlan, ScenePlan
 from ..scene import Light, Material, Scene
 from .sources import variant_name
-
-_FOG = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
-_ENV = {
-    "modulate": "GL_MODULATE",
-    "replace": "GL_REPLACE",
-    "decal": "GL_DECAL",
-    "blend": "GL_BLEND",
-    "add": "GL_ADD",
-}
-_WRAP = {
-    "repeat": "GL_REPEAT",
-    "clamp_to_edge": "GL_CLAMP_TO_EDGE",
-    "mirrored_repeat": "GL_MIRRORED_REPEAT",
-}
-_FILTER = {
-    "nearest": ("GL_NEAREST", "GL_NEAREST"),
-    "linear": ("GL_LINEAR", "GL_LINEAR"),
-    "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
-}
-_COLOR_MATERIAL = {
-    "emission": "GL_EMISSION",
-    "ambient": "GL_AMBIENT",
-    "diffuse": "GL_DIFFUSE",
-    "specular": "GL_SPECULAR",
-    "ambient_and_diffuse": "GL_AMBIENT_AND_DIFFUSE",
-}
 
 
 def _num(x: float) -> str:
@@ -211,7 +192,7 @@ def _fog(out: _Out, scene: Scene) -> None:
         out.call("glDisable(GL_FOG);", "the variant (no fog code)")
         return
     out.call("glEnable(GL_FOG);", f"the variant (fog-{fog.mode})")
-    out.call(f"glFogi(GL_FOG_MODE, {_FOG[fog.mode]});", f"the variant (fog-{fog.mode})")
+    out.call(f"glFogi(GL_FOG_MODE, {FOG_MODES[fog.mode]});", f"the variant (fog-{fog.mode})")
     out.call(f"glFogfv(GL_FOG_COLOR, (GLfloat[]){_vec(fog.color)});", "FogParams.u_fog_color")
     out.call(f"glFogf(GL_FOG_DENSITY, {_num(fog.density)});", "FogParams.u_fog.zw")
     out.call(f"glFogf(GL_FOG_START, {_num(fog.start)});", "FogParams.u_fog.xy")
@@ -260,7 +241,7 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
         _material(out, "GL_BACK", "u_back", obj.back_material)
     if obj.lighting and obj.color_material != "none":
         out.call(
-            f"glColorMaterial(GL_FRONT_AND_BACK, {_COLOR_MATERIAL[obj.color_material]});",
+            f"glColorMaterial(GL_FRONT_AND_BACK, {COLOR_MATERIAL_MODES[obj.color_material]});",
             "folded into Materials and Products on the CPU",
         )
         out.call("glEnable(GL_COLOR_MATERIAL);", "folded into Materials and Products")
@@ -327,12 +308,13 @@ def _texture(out: _Out, scene: Scene, op: ObjectPlan) -> None:
         "GL_UNSIGNED_BYTE, texels);",
         f"object{i}.texture.png, rows bottom first",
     )
+    wrap = TEXTURE_WRAP_MODES[tex.wrap]
     for axis in ("S", "T"):
         out.call(
-            f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_{axis}, {_WRAP[tex.wrap]});",
+            f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_{axis}, {wrap});",
             f"texture.wrap_{axis.lower()}",
         )
-    minify, magnify = _FILTER[tex.filter]
+    minify, magnify = TEXTURE_FILTERS[tex.filter]
     if tex.filter == "mipmap":
         out.call(
             "glGenerateMipmap(GL_TEXTURE_2D);",
@@ -345,7 +327,7 @@ def _texture(out: _Out, scene: Scene, op: ObjectPlan) -> None:
         f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, {magnify});", "texture.mag_filter"
     )
     out.call(
-        f"glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, {_ENV[tex.env]});",
+        f"glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, {TEXTURE_ENV_MODES[tex.env]});",
         f"the variant (texture env {tex.env})",
     )
     out.call(

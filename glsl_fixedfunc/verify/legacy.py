@@ -40,6 +40,13 @@ from ..auto import resolve as resolve_auto
 from ..context import check_not_forked, egl_error_name, note_context_made
 from ..errors import ContextError, RenderError
 from ..geometry import build_mesh
+from ..gl_names import (
+    COLOR_MATERIAL_MODES,
+    FOG_MODES,
+    TEXTURE_ENV_MODES,
+    TEXTURE_FILTERS,
+    TEXTURE_WRAP_MODES,
+)
 from ..image import Image
 from ..lru import LRU
 from ..scene import MAX_LIGHTS, Light, Material, Object, Scene
@@ -58,33 +65,6 @@ try:
 except Exception as e:  # PyOpenGL missing, or libEGL / libOpenGL missing
     _IMPORT_ERROR = e
 
-
-_FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
-_COLOR_MATERIAL_MODES = {
-    "ambient_and_diffuse": "GL_AMBIENT_AND_DIFFUSE",
-    "ambient": "GL_AMBIENT",
-    "diffuse": "GL_DIFFUSE",
-    "specular": "GL_SPECULAR",
-    "emission": "GL_EMISSION",
-}
-
-_ENV_MODES = {
-    "modulate": "GL_MODULATE",
-    "replace": "GL_REPLACE",
-    "decal": "GL_DECAL",
-    "blend": "GL_BLEND",
-    "add": "GL_ADD",
-}
-_WRAP_MODES = {
-    "repeat": "GL_REPEAT",
-    "clamp_to_edge": "GL_CLAMP_TO_EDGE",
-    "mirrored_repeat": "GL_MIRRORED_REPEAT",
-}
-_FILTERS = {
-    "nearest": ("GL_NEAREST", "GL_NEAREST"),
-    "linear": ("GL_LINEAR", "GL_LINEAR"),
-    "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
-}
 
 PHONG_NOTE = "phong has no fixed-function equivalent: drawn with Gouraud shading (GL_SMOOTH)"
 
@@ -465,7 +445,7 @@ class LegacyRenderer:
             GL.glDisable(GL.GL_FOG)
             return
         GL.glEnable(GL.GL_FOG)
-        GL.glFogi(GL.GL_FOG_MODE, _enum(_FOG_MODES[fog.mode]))
+        GL.glFogi(GL.GL_FOG_MODE, _enum(FOG_MODES[fog.mode]))
         GL.glFogfv(GL.GL_FOG_COLOR, _f32(fog.color))
         GL.glFogf(GL.GL_FOG_DENSITY, fog.density)
         GL.glFogf(GL.GL_FOG_START, fog.start)
@@ -509,7 +489,7 @@ class LegacyRenderer:
         flush_material()
         if obj.lighting and obj.color_material != "none":
             GL.glColorMaterial(
-                GL.GL_FRONT_AND_BACK, _enum(_COLOR_MATERIAL_MODES[obj.color_material])
+                GL.GL_FRONT_AND_BACK, _enum(COLOR_MATERIAL_MODES[obj.color_material])
             )
             GL.glEnable(GL.GL_COLOR_MATERIAL)
         (GL.glEnable if obj.lighting else GL.glDisable)(GL.GL_LIGHTING)
@@ -590,15 +570,15 @@ class LegacyRenderer:
             GL.GL_UNSIGNED_BYTE,
             np.ascontiguousarray(image.pixels),
         )
-        wrap = _enum(_WRAP_MODES[tex.wrap])
+        wrap = _enum(TEXTURE_WRAP_MODES[tex.wrap])
         GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, wrap)
         GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, wrap)
-        minify, magnify = _FILTERS[tex.filter]
+        minify, magnify = TEXTURE_FILTERS[tex.filter]
         if tex.filter == "mipmap":
             GL.glGenerateMipmap(GL.GL_TEXTURE_2D)
         GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, _enum(minify))
         GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, _enum(magnify))
-        GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, _enum(_ENV_MODES[tex.env]))
+        GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, _enum(TEXTURE_ENV_MODES[tex.env]))
         GL.glTexEnvfv(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_COLOR, _f32(tex.env_color))
         GL.glEnable(GL.GL_TEXTURE_2D)
         uv = np.ascontiguousarray(mesh.uv, dtype=np.float32)

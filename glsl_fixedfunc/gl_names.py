@@ -1,0 +1,42 @@
+"""The OpenGL enum names of the scene format's choices, defined once for the two
+places that speak GL's own vocabulary: the legacy calls the export prints
+(``export/legacy_calls.py``) and Mesa's pipeline the references drive
+(``verify/legacy.py``). The renderer itself never needs them: it compiles the
+choices into its programs (``encoding.py``)."""
+
+from __future__ import annotations
+
+FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
+"""glFogi(GL_FOG_MODE)."""
+
+COLOR_MATERIAL_MODES = {
+    "emission": "GL_EMISSION",
+    "ambient": "GL_AMBIENT",
+    "diffuse": "GL_DIFFUSE",
+    "specular": "GL_SPECULAR",
+    "ambient_and_diffuse": "GL_AMBIENT_AND_DIFFUSE",
+}
+"""glColorMaterial's mode."""
+
+TEXTURE_ENV_MODES = {
+    "modulate": "GL_MODULATE",
+    "replace": "GL_REPLACE",
+    "decal": "GL_DECAL",
+    "blend": "GL_BLEND",
+    "add": "GL_ADD",
+}
+"""glTexEnvi(GL_TEXTURE_ENV_MODE)."""
+
+TEXTURE_WRAP_MODES = {
+    "repeat": "GL_REPEAT",
+    "clamp_to_edge": "GL_CLAMP_TO_EDGE",
+    "mirrored_repeat": "GL_MIRRORED_REPEAT",
+}
+"""glTexParameteri(GL_TEXTURE_WRAP_S / _T)."""
+
+TEXTURE_FILTERS = {
+    "nearest": ("GL_NEAREST", "GL_NEAREST"),
+    "linear": ("GL_LINEAR", "GL_LINEAR"),
+    "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
+}
+"""(GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER) of each filter."""

@@ -1,0 +1,47 @@
+"""Full-viewport passes over a drawn image (the multisample resolve, the post
+filter): one triangle from ``shaders/screen_vertex.glsl`` and a fragment stage
+of their own, compiled on first use and kept by key for one context."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable
+
+import moderngl
+
+from .shaders import GLSL_VERSION, source
+
+
+def vertex_source() -> str:
+    """The vertex stage every such pass shares (its #line source number 6)."""
+    return GLSL_VERSION + "#line 1 6\n" + source("screen_vertex.glsl")
+
+
+class ScreenPasses:
+    """The passes of one context, by key; ``units`` maps sampler uniform names to
+    the texture units the passes bind them to."""
+
+    def __init__(self, ctx: moderngl.Context, units: dict[str, int]) -> None:
+        self.ctx = ctx
+        self.units = units
+        self._passes: dict[Hashable, tuple[moderngl.Program, moderngl.VertexArray]] = {}
+
+    def get(
+        self, key: Hashable, fragment: Callable[[], str], z: float = 0.0
+    ) -> moderngl.VertexArray:
+        """The pass ``key``, compiled from ``fragment()`` on first use, its
+        triangle at normalized device z ``z``; render it with ``vertices=3``."""
+        hit = self._passes.get(key)
+        if hit is None:
+            prog = self.ctx.program(vertex_shader=vertex_source(), fragment_shader=fragment())
+            for name, unit in self.units.items():
+                if name in prog:
+                    prog[name].value = unit
+            prog["u_screen_z"].value = z
+            hit = self._passes[key] = (prog, self.ctx.vertex_array(prog, []))
+        return hit[1]
+
+    def release(self) -> None:
+        for prog, vao in self._passes.values():
+            vao.release()
+            prog.release()
+        self._passes.clear()

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import moderngl
 
-from .screen import ScreenPasses, vertex_source
+from .screen import SAMPLER_UNITS, ScreenPasses, vertex_source
 from .shaders import GLSL_VERSION, source
 
 EDGE_SLOPE = 0.25
@@ -42,9 +42,8 @@ BLEND_Z = 0.0
 """Where each pass draws its triangle (normalized device z): the mark pass writes
 window depth 0 into the mask, the blend pass tests window depth 0.5 against it."""
 
-COLOR_UNIT = 14
-DEPTH_UNIT = 15
-"""The texture units the passes bind (objects' textures use unit 0)."""
+COLOR_UNIT = SAMPLER_UNITS["u_post_color"]
+DEPTH_UNIT = SAMPLER_UNITS["u_post_depth"]
 
 
 def defines(name: str) -> str:
@@ -87,7 +86,7 @@ class PostFilter:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._passes = ScreenPasses(ctx, {"u_post_color": COLOR_UNIT, "u_post_depth": DEPTH_UNIT})
+        self._passes = ScreenPasses(ctx)
 
     def _pass(self, name: str, z: float) -> moderngl.VertexArray:
         # assemble is looked up when called, so that a test can replace it

@@ -20,14 +20,12 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from .screen import ScreenPasses, vertex_source
+from .screen import SAMPLER_UNITS, ScreenPasses, vertex_source
 from .shaders import GLSL_VERSION, source
 
 EXTENSION = "GL_ARB_shader_texture_image_samples"
-COLOR_UNIT = 12
-DEPTH_UNIT = 13
-"""The texture units the pass binds (objects' textures use unit 0, the post
-filter 14 and 15)."""
+COLOR_UNIT = SAMPLER_UNITS["u_resolve_color"]
+DEPTH_UNIT = SAMPLER_UNITS["u_resolve_depth"]
 
 
 def assemble(samples: int | None) -> tuple[str, str]:
@@ -54,9 +52,7 @@ class Resolver:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.available = EXTENSION in ctx.extensions
-        self._passes = ScreenPasses(
-            ctx, {"u_resolve_color": COLOR_UNIT, "u_resolve_depth": DEPTH_UNIT}
-        )
+        self._passes = ScreenPasses(ctx)
         self._counts: dict[tuple[int, str], int] = {}
 
     def _pass(self, samples: int | None) -> moderngl.VertexArray:

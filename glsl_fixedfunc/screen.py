@@ -10,6 +10,15 @@ import moderngl
 
 from .shaders import GLSL_VERSION, source
 
+SAMPLER_UNITS = {
+    "u_resolve_color": 12,
+    "u_resolve_depth": 13,
+    "u_post_color": 14,
+    "u_post_depth": 15,
+}
+"""The texture unit of every sampler the passes read, one table so that no two
+share a unit (objects' textures use unit 0)."""
+
 
 def vertex_source() -> str:
     """The vertex stage every such pass shares (its #line source number 6)."""
@@ -17,12 +26,11 @@ def vertex_source() -> str:
 
 
 class ScreenPasses:
-    """The passes of one context, by key; ``units`` maps sampler uniform names to
-    the texture units the passes bind them to."""
+    """The passes of one context, by key, their samplers set to
+    :data:`SAMPLER_UNITS`."""
 
-    def __init__(self, ctx: moderngl.Context, units: dict[str, int]) -> None:
+    def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self.units = units
         self._passes: dict[Hashable, tuple[moderngl.Program, moderngl.VertexArray]] = {}
 
     def get(
@@ -33,7 +41,7 @@ class ScreenPasses:
         hit = self._passes.get(key)
         if hit is None:
             prog = self.ctx.program(vertex_shader=vertex_source(), fragment_shader=fragment())
-            for name, unit in self.units.items():
+            for name, unit in SAMPLER_UNITS.items():
                 if name in prog:
                     prog[name].value = unit
             prog["u_screen_z"].value = z

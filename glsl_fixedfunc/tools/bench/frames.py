@@ -28,8 +28,11 @@ both see the same load. Times are medians over the frames:
   Phong rows Gouraud, so Phong rows carry the legacy time of Gouraud shading).
 
 :func:`object_scaling` measures ``python_ms`` of a moving camera against the
-number of objects. The results are written as ``frames.csv`` and
-``frames.md``.
+number of objects, :func:`loop_python` the same in a loop of this renderer
+alone, and :func:`side_by_side` the renderer's own ratios (Phong against
+Gouraud, 4x MSAA and the post filter against single-sampled), its six
+configurations drawn in turn every frame. The results are written as
+``frames.csv`` and ``frames.md``.
 """
 
 from __future__ import annotations

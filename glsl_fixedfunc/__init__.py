@@ -9,8 +9,8 @@ from .errors import (
     SceneError,
     SceneFileError,
 )
-from .mesh import Mesh
-from .scene import (
+from .model.mesh import Mesh
+from .model.scene import (
     Camera,
     Fog,
     Light,
@@ -54,23 +54,23 @@ __all__ = [
 def __getattr__(name: str):
     # The renderer and the loader pull in moderngl and trimesh; load them on first use.
     if name == "Renderer":
-        from .renderer import Renderer
+        from .render.renderer import Renderer
 
         return Renderer
     if name in ("Image", "RenderResult"):
-        from .image import Image
+        from .output.image import Image
 
         return Image
     if name == "orbit":
-        from .camera import orbit
+        from .geometry.framing import orbit
 
         return orbit
     if name == "load_scene":
-        from .loader import load_scene
+        from .model.loader import load_scene
 
         return load_scene
     if name == "render_many":
-        from .batch import render_many
+        from .batch.jobs import render_many
 
         return render_many
     raise AttributeError(name)

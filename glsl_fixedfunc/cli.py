@@ -19,7 +19,7 @@ from dataclasses import replace
 
 from . import __version__
 from .errors import ContextError, FixedFuncError, OutputError, RenderError, UsageError
-from .image import DEPTH_KINDS
+from .output.image import DEPTH_KINDS
 
 EXIT_OK = 0
 EXIT_TOLERANCE = 1
@@ -242,7 +242,7 @@ def _device_list(text: str) -> tuple[int, ...]:
 
 def cmd_render(args: argparse.Namespace) -> int:
     if args.out_dir is not None or len(args.scene) > 1:
-        from .batch_cli import render_batch
+        from .batch.command import render_batch
 
         return render_batch(args)
     for name in ("jobs", "devices", "scheduler", "manifest", "skip_existing"):
@@ -259,9 +259,9 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def _render_one(args: argparse.Namespace) -> int:
-    from .loader import load_scene
-    from .output import check_outputs, image_format, image_writer, npy_writer, write_all
-    from .renderer import Renderer
+    from .model.loader import load_scene
+    from .output.files import check_outputs, image_format, image_writer, npy_writer, write_all
+    from .render.renderer import Renderer
 
     (path,) = args.scene
     scene = load_scene(path)
@@ -292,9 +292,16 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     frames are rendered before anything is written."""
     from pathlib import Path
 
-    from .camera import orbit
-    from .output import check_outputs, image_format, image_writer, make_folder, save_gif, write_all
-    from .renderer import Renderer
+    from .geometry.framing import orbit
+    from .output.files import (
+        check_outputs,
+        image_format,
+        image_writer,
+        make_folder,
+        save_gif,
+        write_all,
+    )
+    from .render.renderer import Renderer
 
     out = args.output
     if args.depth or args.float_out:
@@ -332,14 +339,14 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
 
 def cmd_info(args: argparse.Namespace) -> int:
     if args.devices:
-        from .devices import list_devices
+        from .gl.devices import list_devices
 
         if args.backend != "egl":
             raise UsageError("--devices lists EGL devices: use it with --backend egl")
         for device in list_devices():
             print(device.describe())
         return EXIT_OK
-    from .renderer import Renderer
+    from .render.renderer import Renderer
 
     with Renderer(args.backend, device=args.device) as r:
         for k, v in r.info.items():

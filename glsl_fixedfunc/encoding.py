@@ -1,8 +1,8 @@
 """Every limit and encoding the Python side and the GLSL share, defined once.
 
-The numbers here size the std140 blocks (:mod:`glsl_fixedfunc.std140`), index
-the uniforms the CPU packs (:mod:`glsl_fixedfunc.uniforms`) and select the
-shader variants (:mod:`glsl_fixedfunc.shader_key`); :func:`glsl_defines` emits
+The numbers here size the std140 blocks (:mod:`glsl_fixedfunc.shading.std140`), index
+the uniforms the CPU packs (:mod:`glsl_fixedfunc.shading.uniforms`) and select the
+shader variants (:mod:`glsl_fixedfunc.shading.shader_key`); :func:`glsl_defines` emits
 the same numbers into every assembled shader as ``#define`` lines, so
 ``shaders/*.glsl`` never spells one of them out.
 

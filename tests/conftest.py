@@ -19,7 +19,7 @@ if str(ROOT) not in sys.path:
 
 @pytest.fixture(scope="session")
 def renderer():
-    from glsl_fixedfunc.renderer import Renderer
+    from glsl_fixedfunc.render.renderer import Renderer
 
     r = Renderer()
     yield r

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.model.loader import load_scene
 from glsl_fixedfunc.verify.compare import compare, figures
 from glsl_fixedfunc.verify.feature_matrix import ATTENUATED, SPOT, base_scene, configurations
 

@@ -7,7 +7,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.auto import (
+from glsl_fixedfunc.cli import main
+from glsl_fixedfunc.errors import SceneError
+from glsl_fixedfunc.model.loader import parse_scene
+from glsl_fixedfunc.model.materials import GOLD
+from glsl_fixedfunc.model.scene import Light, Object, Output, Primitive, Scene
+from glsl_fixedfunc.render.auto import (
     CurvePoint,
     choose_mode,
     choose_tessellated,
@@ -15,11 +20,6 @@ from glsl_fixedfunc.auto import (
     resolve,
     shipped_curves,
 )
-from glsl_fixedfunc.cli import main
-from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.loader import parse_scene
-from glsl_fixedfunc.materials import GOLD
-from glsl_fixedfunc.scene import Light, Object, Output, Primitive, Scene
 from glsl_fixedfunc.verify.analytic import AnalyticRenderer
 
 # curves made up for the rule tests: error falls with subdivision, Phong lowest

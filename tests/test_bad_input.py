@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from glsl_fixedfunc import FixedFuncError, MeshError, SceneError
-from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.model.loader import load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -117,7 +117,7 @@ def test_unwritable_output_from_the_api(tmp_path, renderer):
 
 def test_report_folder_errors(tmp_path):
     from glsl_fixedfunc.errors import OutputError
-    from glsl_fixedfunc.output import make_folder
+    from glsl_fixedfunc.output.files import make_folder
 
     assert make_folder(tmp_path / "a" / "b").is_dir()  # parents made
     blocker = tmp_path / "file"

@@ -17,11 +17,11 @@ import pytest
 from PIL import Image as PILImage
 
 from glsl_fixedfunc import Light, Material, Object, Primitive, Scene, load_scene
-from glsl_fixedfunc.batch import Written, render_many, up_to_date
+from glsl_fixedfunc.batch.jobs import Written, render_many, up_to_date
+from glsl_fixedfunc.batch.pool import llvmpipe_threads
+from glsl_fixedfunc.batch.progress import Progress
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.errors import SceneError, SceneFileError
-from glsl_fixedfunc.progress import Progress
-from glsl_fixedfunc.workers import llvmpipe_threads
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
@@ -159,7 +159,7 @@ def test_jobs_2_gives_the_same_images_as_jobs_1(scene_dir, tmp_path):
 
 def test_llvmpipe_threads_share_the_cores(monkeypatch):
     monkeypatch.delenv("LP_NUM_THREADS", raising=False)
-    monkeypatch.setattr("glsl_fixedfunc.workers.cpu_count", lambda: 8)
+    monkeypatch.setattr("glsl_fixedfunc.batch.pool.cpu_count", lambda: 8)
     assert llvmpipe_threads(1) is None
     assert llvmpipe_threads(2) == 4
     assert llvmpipe_threads(8) == 0  # a core each: drawn in the worker's own thread
@@ -169,9 +169,9 @@ def test_llvmpipe_threads_share_the_cores(monkeypatch):
 
 
 def test_workers_are_spawned_never_forked():
-    from glsl_fixedfunc import workers
+    from glsl_fixedfunc.batch import pool
 
-    assert workers.START_METHOD in ("spawn", "forkserver")
+    assert pool.START_METHOD in ("spawn", "forkserver")
 
 
 def _gold(i: int) -> Scene:
@@ -328,7 +328,7 @@ def test_progress_bar_on_a_pseudo_terminal(tmp_path):
 
 
 def test_device_selection(tmp_path, capsys):
-    from glsl_fixedfunc.devices import list_devices
+    from glsl_fixedfunc.gl.devices import list_devices
 
     devices = list_devices()
     assert devices and devices[0].index == 0 and devices[0].renderer
@@ -363,7 +363,7 @@ def test_scene_errors_pickle_with_their_fields():
 
 
 def test_renderer_device_argument(renderer):
-    from glsl_fixedfunc.renderer import Renderer
+    from glsl_fixedfunc.render.renderer import Renderer
 
     with Renderer(device=0) as r:
         img = r.render(_gold(3))
@@ -373,8 +373,8 @@ def test_renderer_device_argument(renderer):
 
 def test_skip_existing_sees_the_material_image_of_image_mesh():
     """image = "mesh": the MTL and map_Kd image trimesh resolved are inputs too."""
-    from glsl_fixedfunc.batch import scene_inputs
-    from glsl_fixedfunc.scene import Texture
+    from glsl_fixedfunc.batch.jobs import scene_inputs
+    from glsl_fixedfunc.model.scene import Texture
 
     meshes = Path(__file__).resolve().parent.parent / "scenes" / "meshes"
     crate = str(meshes / "crate.obj")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import tomllib
 
-from glsl_fixedfunc.loader import parse_scene
+from glsl_fixedfunc.model.loader import parse_scene
 from glsl_fixedfunc.tools.bench import batch as batch_bench
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from glsl_fixedfunc.geometry import build_mesh
+from glsl_fixedfunc.geometry.triangles import build_mesh
 from glsl_fixedfunc.tools.bench.assets import asset_scenes, assets_markdown, measure_assets
 from glsl_fixedfunc.verify.compare import figures
 

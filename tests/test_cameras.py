@@ -7,8 +7,8 @@ import pytest
 
 from glsl_fixedfunc import Camera, Light, Mesh, Object, Output, Primitive, Scene, orbit
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.transforms import look_at, perspective, rotate, translate, view_matrix
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.model.transforms import look_at, perspective, rotate, translate, view_matrix
 
 EYE, TARGET, UP = (1.0, 2.0, 3.5), (0.1, -0.2, 0.0), (0.0, 1.0, 0.2)
 

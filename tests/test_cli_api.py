@@ -13,7 +13,7 @@ from PIL import Image as PILImage
 import glsl_fixedfunc
 from glsl_fixedfunc import orbit
 from glsl_fixedfunc.cli import build_parser, main
-from glsl_fixedfunc.loader import load_scene
+from glsl_fixedfunc.model.loader import load_scene
 
 SCENE = """
 [output]

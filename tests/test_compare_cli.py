@@ -9,7 +9,7 @@ import numpy as np
 from PIL import Image
 
 from glsl_fixedfunc.cli import main
-from glsl_fixedfunc.image import Image as RImage
+from glsl_fixedfunc.output.image import Image as RImage
 from glsl_fixedfunc.verify.compare import figures
 
 ROOT = Path(__file__).resolve().parent.parent

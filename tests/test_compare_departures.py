@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from glsl_fixedfunc.cli import main
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.scene import Light, LightModel, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.model.scene import Light, LightModel, Material, Object, Output, Primitive, Scene
 from glsl_fixedfunc.tools.stability.edges import TILTED_PLANE, edge_cases
 from glsl_fixedfunc.verify.compare import compare, figures, format_text
 from glsl_fixedfunc.verify.departures import find_departures

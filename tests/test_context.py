@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import context
 from glsl_fixedfunc.errors import ContextError
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.renderer import Renderer
+from glsl_fixedfunc.gl import context
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.render.renderer import Renderer
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -33,8 +33,8 @@ def test_surfaceless_context_renders_the_same_image(renderer):
 
 def test_one_surfaceless_setup_serves_the_fallback_and_the_oracle(oracle):
     """The renderer's fallback (core profile) and the legacy oracle (compatibility
-    profile) make their contexts on the one surfaceless display of glsl_fixedfunc.egl."""
-    from glsl_fixedfunc import egl
+    profile) make their contexts on the one surfaceless display of glsl_fixedfunc.gl.egl."""
+    from glsl_fixedfunc.gl import egl
 
     gl = context.create_surfaceless_context()
     try:

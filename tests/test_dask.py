@@ -17,8 +17,8 @@ from PIL import Image as PILImage
 distributed = pytest.importorskip("distributed")
 
 from glsl_fixedfunc import Light, Material, Object, Primitive, Scene, load_scene  # noqa: E402
-from glsl_fixedfunc.batch import Written, render_many  # noqa: E402
-from glsl_fixedfunc.dask_batch import PLUGIN_NAME  # noqa: E402
+from glsl_fixedfunc.batch.cluster import PLUGIN_NAME  # noqa: E402
+from glsl_fixedfunc.batch.jobs import Written, render_many  # noqa: E402
 from glsl_fixedfunc.errors import SceneError  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -79,7 +79,7 @@ def test_one_renderer_per_worker_for_its_lifetime(client):
         r = dask_worker.plugins[name]._thread.renderer
         return id(r), r.compile_count, set(r.programs)
 
-    from glsl_fixedfunc.shader_key import ShaderKey
+    from glsl_fixedfunc.shading.shader_key import ShaderKey
 
     scenes = [_scene(i) for i in range(6)]
     keys = {ShaderKey.for_object(s, o) for s in scenes for o in s.objects}
@@ -94,8 +94,8 @@ def test_one_renderer_per_worker_for_its_lifetime(client):
 
 
 def test_plugin_closes_its_renderer_at_teardown(renderer):
-    from glsl_fixedfunc.batch import BatchOptions, Job
-    from glsl_fixedfunc.dask_batch import RendererPlugin
+    from glsl_fixedfunc.batch.cluster import RendererPlugin
+    from glsl_fixedfunc.batch.jobs import BatchOptions, Job
 
     plugin = RendererPlugin()
     plugin.setup(worker=None)

@@ -10,11 +10,12 @@ import re
 
 import pytest
 
-from glsl_fixedfunc import encoding, std140
-from glsl_fixedfunc.renderer import Renderer
-from glsl_fixedfunc.scene import MAX_LIGHTS, Light
-from glsl_fixedfunc.shader_key import LightShape, ShaderKey
-from glsl_fixedfunc.shaders import assemble, shader_dir, source
+from glsl_fixedfunc import encoding
+from glsl_fixedfunc.model.scene import MAX_LIGHTS, Light
+from glsl_fixedfunc.render.renderer import Renderer
+from glsl_fixedfunc.shading import std140
+from glsl_fixedfunc.shading.shader_key import LightShape, ShaderKey
+from glsl_fixedfunc.shading.shaders import assemble, shader_dir, source
 
 SHADER_FILES = sorted(p.name for p in shader_dir().glob("*.glsl"))
 
@@ -50,7 +51,7 @@ def test_assembled_shaders_define_the_python_constants():
 
 
 def test_the_ids_cover_every_mode_of_the_scene_model():
-    from glsl_fixedfunc.scene import FOG_MODES, NORMALIZE_MODES, SHADING_MODES
+    from glsl_fixedfunc.model.scene import FOG_MODES, NORMALIZE_MODES, SHADING_MODES
 
     assert tuple(encoding.SHADING_IDS) == SHADING_MODES
     assert tuple(encoding.NORMALIZE_IDS) == NORMALIZE_MODES

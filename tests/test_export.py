@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import std140
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.export import export_files, export_scene, scene_variants
 from glsl_fixedfunc.export.preprocess import PreprocessError, fold_constant_branches, resolve
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.shaders import shader_dir
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.shading import std140
+from glsl_fixedfunc.shading.shaders import shader_dir
 from glsl_fixedfunc.verify.exported import (
     agreement,
     draw_export,
@@ -126,7 +126,7 @@ def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, t
 
 
 def test_the_es300_files_run_in_an_opengl_es_context():
-    from glsl_fixedfunc.context import surfaceless_egl
+    from glsl_fixedfunc.gl.context import surfaceless_egl
     from glsl_fixedfunc.verify.exported import _GL
 
     egl = surfaceless_egl("gles")
@@ -255,7 +255,7 @@ def test_the_page_carries_the_texels_and_the_texture_state():
     import base64
 
     from glsl_fixedfunc.export.page import page_data
-    from glsl_fixedfunc.plan import plan_scene
+    from glsl_fixedfunc.render.plan import plan_scene
 
     plan = plan_scene(load_scene(ROOT / "scenes" / "textured_crate.toml"))
     data = page_data(plan, scene_variants(plan, "webgl2"))
@@ -314,8 +314,8 @@ def test_legacy_calls_load_a_cameras_own_matrices():
     from dataclasses import replace
 
     from glsl_fixedfunc.export import legacy_calls
-    from glsl_fixedfunc.plan import plan_scene
-    from glsl_fixedfunc.scene import Camera
+    from glsl_fixedfunc.model.scene import Camera
+    from glsl_fixedfunc.render.plan import plan_scene
 
     view = np.eye(4)
     view[2, 3] = -4.0  # the camera 4 units back: a translation, column 3

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from glsl_fixedfunc import context
 from glsl_fixedfunc.errors import ContextError
+from glsl_fixedfunc.gl import context
 
 ROOT = Path(__file__).resolve().parent.parent
 LIBM = ctypes.util.find_library("m") or "libm.so.6"
@@ -55,7 +55,7 @@ def test_an_osmesa_library_without_its_functions(monkeypatch):
 
 
 def test_an_egl_library_without_its_functions(monkeypatch):
-    from glsl_fixedfunc import egl
+    from glsl_fixedfunc.gl import egl
 
     monkeypatch.setattr(egl, "_lib", None)  # libEGL is set up once per process
     monkeypatch.setattr(context.ctypes.util, "find_library", lambda name: LIBM)

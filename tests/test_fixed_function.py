@@ -9,10 +9,10 @@ import moderngl
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import std140
-from glsl_fixedfunc.fixed_function import FixedFunction
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.uniforms import clamped_color
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.render.fixed_function import FixedFunction
+from glsl_fixedfunc.shading import std140
+from glsl_fixedfunc.shading.uniforms import clamped_color
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = sorted((ROOT / "scenes").glob("*.toml"))

@@ -18,7 +18,7 @@ SCRIPT = textwrap.dedent(
     """
     import multiprocessing, os, sys
     from glsl_fixedfunc.errors import RenderError
-    from glsl_fixedfunc.renderer import Renderer
+    from glsl_fixedfunc.render.renderer import Renderer
     from glsl_fixedfunc.tools.soak import mixed_scenes
 
     backend, case = sys.argv[1], sys.argv[2]

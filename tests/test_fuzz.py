@@ -14,8 +14,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.loader import load_scene, parse_scene
-from glsl_fixedfunc.scene import Scene
+from glsl_fixedfunc.model.loader import load_scene, parse_scene
+from glsl_fixedfunc.model.scene import Scene
 
 # derandomize: CI sees the same examples every run (a clean clone has no
 # example database); run with --hypothesis-seed=random to explore further

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from glsl_fixedfunc.geometry import build_mesh, plane, smooth_normals
-from glsl_fixedfunc.scene import Object, Primitive
+from glsl_fixedfunc.geometry.triangles import build_mesh, plane, smooth_normals
+from glsl_fixedfunc.model.scene import Object, Primitive
 
 
 def test_plane_layout_follows_the_format():
@@ -71,7 +71,7 @@ def test_zero_area_triangles_add_no_normal():
 
 
 def test_one_check_names_what_is_wrong_with_a_mesh_file(tmp_path):
-    from glsl_fixedfunc.geometry import mesh_file_problem
+    from glsl_fixedfunc.geometry.triangles import mesh_file_problem
 
     good = tmp_path / "tri.obj"
     good.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")

@@ -15,8 +15,16 @@ import pytest
 
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.loader import MAX_SCENE_BYTES, load_scene
-from glsl_fixedfunc.scene import MAX_OBJECTS, Camera, LightModel, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.loader import MAX_SCENE_BYTES, load_scene
+from glsl_fixedfunc.model.scene import (
+    MAX_OBJECTS,
+    Camera,
+    LightModel,
+    Object,
+    Output,
+    Primitive,
+    Scene,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 ERR = "glsl-fixedfunc: error: "

@@ -11,7 +11,7 @@ from PIL import Image as PILImage
 import glsl_fixedfunc
 from glsl_fixedfunc import Camera, Light, Object, Output, Primitive, Scene
 from glsl_fixedfunc.errors import OutputError
-from glsl_fixedfunc.image import Image
+from glsl_fixedfunc.output.image import Image
 
 DIST, NEAR, FAR = 3.0, 0.5, 20.0
 SIZE = (48, 32)

@@ -18,62 +18,19 @@ import pytest
 import glsl_fixedfunc
 import glsl_fixedfunc.verify
 
-CORE = [
-    "glsl_fixedfunc",
-    "glsl_fixedfunc.auto",
-    "glsl_fixedfunc.batch",
-    "glsl_fixedfunc.batch_cli",
-    "glsl_fixedfunc.camera",
-    "glsl_fixedfunc.context",
-    "glsl_fixedfunc.current",
-    "glsl_fixedfunc.dask_batch",
-    "glsl_fixedfunc.devices",
-    "glsl_fixedfunc.egl",
-    "glsl_fixedfunc.encoding",
-    "glsl_fixedfunc.errors",
-    "glsl_fixedfunc.fixed_function",
-    "glsl_fixedfunc.geometry",
-    "glsl_fixedfunc.gl_names",
-    "glsl_fixedfunc.image",
-    "glsl_fixedfunc.loader",
-    "glsl_fixedfunc.lru",
-    "glsl_fixedfunc.manifest",
-    "glsl_fixedfunc.materials",
-    "glsl_fixedfunc.mesh",
-    "glsl_fixedfunc.output",
-    "glsl_fixedfunc.plan",
-    "glsl_fixedfunc.postfilter",
-    "glsl_fixedfunc.progress",
-    "glsl_fixedfunc.renderer",
-    "glsl_fixedfunc.resolve",
-    "glsl_fixedfunc.scene",
-    "glsl_fixedfunc.screen",
-    "glsl_fixedfunc.shader_key",
-    "glsl_fixedfunc.shaders",
-    "glsl_fixedfunc.std140",
-    "glsl_fixedfunc.texture_cache",
-    "glsl_fixedfunc.textures",
-    "glsl_fixedfunc.targets",
-    "glsl_fixedfunc.transforms",
-    "glsl_fixedfunc.uniforms",
-    "glsl_fixedfunc.workers",
-]
+CORE = ["glsl_fixedfunc"] + sorted(
+    m.name
+    for m in pkgutil.walk_packages(glsl_fixedfunc.__path__, "glsl_fixedfunc.")
+    if not m.name.startswith(("glsl_fixedfunc.verify", "glsl_fixedfunc.tools"))
+    and m.name not in ("glsl_fixedfunc.cli", "glsl_fixedfunc.__main__")
+)
+"""Every module of the core rooms (the command line is the top layer and may load all)."""
 
-CORE_PACKAGES = [
-    "glsl_fixedfunc.export",
-    "glsl_fixedfunc.export.legacy_calls",
-    "glsl_fixedfunc.export.page",
-    "glsl_fixedfunc.export.preprocess",
-    "glsl_fixedfunc.export.readme",
-    "glsl_fixedfunc.export.sources",
-    "glsl_fixedfunc.export.values",
-]
-"""Core subpackages (the shader export), module by module."""
 
 WITHOUT_MODERNGL = [
-    "glsl_fixedfunc.egl",
+    "glsl_fixedfunc.gl.egl",
     "glsl_fixedfunc.encoding",
-    "glsl_fixedfunc.image",
+    "glsl_fixedfunc.output.image",
     "glsl_fixedfunc.verify.spec",
     "glsl_fixedfunc.verify.reference",
     "glsl_fixedfunc.verify.analytic",
@@ -92,20 +49,7 @@ def _loaded_after_import(module: str) -> list[str]:
     return json.loads(out.stdout)
 
 
-def _top_level_modules() -> list[str]:
-    return sorted(
-        f"glsl_fixedfunc.{m.name}"
-        for m in pkgutil.iter_modules(glsl_fixedfunc.__path__)
-        if not m.ispkg and m.name not in ("cli", "__main__")
-    )
-
-
-def test_core_list_is_every_top_level_module():
-    """A new top-level module is core and must be added here (or moved)."""
-    assert _top_level_modules() == sorted(CORE[1:])
-
-
-@pytest.mark.parametrize("module", CORE + CORE_PACKAGES)
+@pytest.mark.parametrize("module", CORE)
 def test_core_imports_neither_verify_nor_tools(module):
     loaded = _loaded_after_import(module)
     offending = [
@@ -118,7 +62,7 @@ def test_core_imports_neither_verify_nor_tools(module):
 def test_references_import_without_moderngl(module):
     loaded = _loaded_after_import(module)
     assert "moderngl" not in loaded, f"{module} imports moderngl"
-    assert "glsl_fixedfunc.renderer" not in loaded
+    assert "glsl_fixedfunc.render.renderer" not in loaded
 
 
 def test_verify_imports_no_tools():

@@ -11,10 +11,8 @@ import pytest
 pytest.importorskip("OpenGL")
 
 from glsl_fixedfunc.errors import ContextError, RenderError  # noqa: E402
-from glsl_fixedfunc.image import Image  # noqa: E402
-from glsl_fixedfunc.materials import GOLD
-from glsl_fixedfunc.renderer import Renderer  # noqa: E402
-from glsl_fixedfunc.scene import (  # noqa: E402
+from glsl_fixedfunc.model.materials import GOLD
+from glsl_fixedfunc.model.scene import (  # noqa: E402
     Camera,
     Light,
     LightModel,
@@ -24,6 +22,8 @@ from glsl_fixedfunc.scene import (  # noqa: E402
     Primitive,
     Scene,
 )
+from glsl_fixedfunc.output.image import Image  # noqa: E402
+from glsl_fixedfunc.render.renderer import Renderer  # noqa: E402
 from glsl_fixedfunc.verify import legacy  # noqa: E402
 from glsl_fixedfunc.verify.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
 

@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 
 from glsl_fixedfunc.export import legacy_calls
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.plan import plan_scene
-from glsl_fixedfunc.scene import Camera, Light, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.model.scene import Camera, Light, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.render.plan import plan_scene
 from glsl_fixedfunc.verify import replay
 from glsl_fixedfunc.verify.compare import figures, passes, per_pixel_lsb
 from glsl_fixedfunc.verify.replay import ReplayError, parse
@@ -56,7 +56,7 @@ def test_every_scenes_listing_replayed_on_mesa(renderer, oracle, path):
 def _cameras():
     import numpy as np
 
-    from glsl_fixedfunc.transforms import look_at, perspective
+    from glsl_fixedfunc.model.transforms import look_at, perspective
 
     view = look_at((1.0, 2.0, 4.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
     return {

@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import pytest
 
-from glsl_fixedfunc.scene import Light, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.scene import Light, Material, Object, Output, Primitive, Scene
 from glsl_fixedfunc.verify.compare import figures
 
 WHITE_KEY = Light(position=(0.3, 0.4, 1.0, 0.0))
@@ -65,7 +65,7 @@ def test_an_unlisted_enabled_light_does_not_light_the_object(renderer, oracle):
 
 
 def test_the_loader_keeps_the_list_and_the_flag(tmp_path):
-    from glsl_fixedfunc.loader import load_scene
+    from glsl_fixedfunc.model.loader import load_scene
 
     path = tmp_path / "lists.toml"
     path.write_text(

@@ -17,8 +17,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.materials import GOLD
-from glsl_fixedfunc.scene import (
+from glsl_fixedfunc.model.materials import GOLD
+from glsl_fixedfunc.model.scene import (
     Camera,
     Fog,
     Light,
@@ -29,7 +29,7 @@ from glsl_fixedfunc.scene import (
     Primitive,
     Scene,
 )
-from glsl_fixedfunc.transforms import rotate, scale, translate, view_matrix
+from glsl_fixedfunc.model.transforms import rotate, scale, translate, view_matrix
 from glsl_fixedfunc.verify import spec
 
 W = H = 48

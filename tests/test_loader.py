@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc.errors import MeshError, SceneError, SceneFileError, UnknownKeyError
-from glsl_fixedfunc.loader import load_scene, parse_scene
-from glsl_fixedfunc.scene import (
+from glsl_fixedfunc.model.loader import load_scene, parse_scene
+from glsl_fixedfunc.model.scene import (
     BLACK,
     IDENTITY,
     WHITE,
@@ -27,7 +27,7 @@ from glsl_fixedfunc.scene import (
     Primitive,
     Scene,
 )
-from glsl_fixedfunc.transforms import rotate, scale, translate
+from glsl_fixedfunc.model.transforms import rotate, scale, translate
 
 OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
 BOX = '[[objects]]\nprimitive = { kind = "box" }\n'

@@ -12,10 +12,10 @@ import weakref
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import geometry
-from glsl_fixedfunc import renderer as renderer_module
 from glsl_fixedfunc.errors import RenderError
-from glsl_fixedfunc.renderer import Renderer
+from glsl_fixedfunc.geometry import triangles
+from glsl_fixedfunc.render import renderer as renderer_module
+from glsl_fixedfunc.render.renderer import Renderer
 from glsl_fixedfunc.tools.soak import (
     create_close_cycles,
     mixed_scenes,
@@ -41,8 +41,8 @@ def small_caches(monkeypatch):
         ("MAX_PROGRAMS", 2),
     ]:
         monkeypatch.setattr(renderer_module, name, size)
-    small = functools.lru_cache(maxsize=16)(geometry.primitive_triangles.__wrapped__)
-    monkeypatch.setattr(geometry, "primitive_triangles", small)
+    small = functools.lru_cache(maxsize=16)(triangles.primitive_triangles.__wrapped__)
+    monkeypatch.setattr(triangles, "primitive_triangles", small)
 
 
 def test_renders_at_random_sizes_with_new_meshes_do_not_grow_memory(small_caches):
@@ -161,8 +161,8 @@ def test_closed_renderer_raises():
 def test_closing_a_renderer_leaves_another_intact(renderer):
     """GL deletes names in the current context: a Renderer closed while another
     one's context is current must not delete that one's buffers."""
-    from glsl_fixedfunc.renderer import Renderer
-    from glsl_fixedfunc.scene import Light, Object, Output, Primitive, Scene
+    from glsl_fixedfunc.model.scene import Light, Object, Output, Primitive, Scene
+    from glsl_fixedfunc.render.renderer import Renderer
 
     s = Scene(
         objects=(Object(primitive=Primitive.make("icosphere", subdivisions=2)),),

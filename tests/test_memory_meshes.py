@@ -12,7 +12,7 @@ import trimesh
 
 from glsl_fixedfunc import Light, Material, Mesh, MeshError, Object, Output, Scene, SceneError
 from glsl_fixedfunc.errors import UnknownKeyError
-from glsl_fixedfunc.scene import Camera
+from glsl_fixedfunc.model.scene import Camera
 
 ROOT = Path(__file__).resolve().parents[1]
 TUBE = ROOT / "scenes" / "meshes" / "open_tube.obj"  # stores its vertex normals (vn)
@@ -252,7 +252,7 @@ def test_a_mesh_pickles_as_its_arrays(renderer) -> None:
 
 
 def test_textured_meshes_from_memory_are_the_files(renderer) -> None:
-    from glsl_fixedfunc.scene import Texture
+    from glsl_fixedfunc.model.scene import Texture
 
     obj_file = ROOT / "scenes" / "meshes" / "crate.obj"  # uv and its own image (crate.mtl)
     loaded = trimesh.load(str(obj_file), force="mesh", process=False)

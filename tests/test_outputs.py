@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import output
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.errors import OutputError
+from glsl_fixedfunc.output import files as output_files
 
 ROOT = Path(__file__).resolve().parent.parent
 DEMO = str(ROOT / "scenes" / "gold_sphere.toml")
@@ -68,7 +68,7 @@ def test_a_failed_rename_puts_back_the_outputs_already_renamed(tmp_path, monkeyp
             raise OSError(errno.EIO, os.strerror(errno.EIO))
         return real(src, dst)
 
-    monkeypatch.setattr(output.os, "replace", second_fails)
+    monkeypatch.setattr(output_files.os, "replace", second_fails)
     assert main(_render(tmp_path, "--depth", str(tmp_path / "keep.npy"))) == 2
     assert capsys.readouterr().err.strip().endswith("keep.npy: cannot write: Input/output error")
     _unchanged(tmp_path, files)
@@ -156,9 +156,9 @@ def test_write_all_from_the_api(tmp_path):
         raise OutputError("b.txt: stop")
 
     with pytest.raises(OutputError):
-        output.write_all([(a, lambda f: f.write(b"new a")), (b, boom)])
+        output_files.write_all([(a, lambda f: f.write(b"new a")), (b, boom)])
     assert a.read_text() == "old a" and not b.exists()
-    output.write_all([(a, lambda f: f.write(b"new a")), (b, lambda f: f.write(b"new b"))])
+    output_files.write_all([(a, lambda f: f.write(b"new a")), (b, lambda f: f.write(b"new b"))])
     assert (a.read_text(), b.read_text()) == ("new a", "new b")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
 

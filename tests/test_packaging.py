@@ -34,7 +34,7 @@ def test_wheel_contains_the_shaders(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     for shader in sorted(p.name for p in (ROOT / "shaders").glob("*.glsl")):
         assert f"glsl_fixedfunc/shaders/{shader}" in names
-    assert "glsl_fixedfunc/renderer.py" in names
+    assert "glsl_fixedfunc/render/renderer.py" in names
     assert "glsl_fixedfunc/data/error_curves.json" in names
     entry = [n for n in names if n.endswith("entry_points.txt")]
     text = zipfile.ZipFile(wheel).read(entry[0]).decode()
@@ -45,7 +45,7 @@ def test_installed_wheel_reads_shaders_from_inside_the_package(wheel, tmp_path):
     target = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(target)
     code = (
-        "import glsl_fixedfunc.shaders as s, pathlib; d = s.shader_dir(); "
+        "import glsl_fixedfunc.shading.shaders as s, pathlib; d = s.shader_dir(); "
         "print(d); assert (d / 'lighting.glsl').is_file()"
     )
     res = subprocess.run(

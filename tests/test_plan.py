@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc import Renderer
-from glsl_fixedfunc.plan import Planner
-from glsl_fixedfunc.scene import Camera, Light, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.scene import Camera, Light, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.render.plan import Planner
 
 
 def _scene() -> Scene:

@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.scene import Camera, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.scene import Camera, Object, Output, Primitive, Scene
 from glsl_fixedfunc.verify.compare import compare
 
 SIZE = 64
@@ -108,8 +108,8 @@ def test_the_filter_needs_a_single_sampled_image():
 def test_the_gather_and_the_fetch_paths_agree(renderer, monkeypatch):
     """Where the compiler lacks textureGather the filter reads the depth with
     texelFetch: the same values, so the same image."""
-    from glsl_fixedfunc import postfilter
-    from glsl_fixedfunc.renderer import Renderer
+    from glsl_fixedfunc.passes import postfilter
+    from glsl_fixedfunc.render.renderer import Renderer
 
     assemble = postfilter.assemble
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc.errors import SceneError, UnknownKeyError
-from glsl_fixedfunc.scene import (
+from glsl_fixedfunc.model.scene import (
     Camera,
     Fog,
     Light,

@@ -13,9 +13,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.geometry import build_mesh
-from glsl_fixedfunc.materials import BLUE_BACK, GOLD
-from glsl_fixedfunc.scene import (
+from glsl_fixedfunc.geometry.triangles import build_mesh
+from glsl_fixedfunc.model.materials import BLUE_BACK, GOLD
+from glsl_fixedfunc.model.scene import (
     Camera,
     Fog,
     Light,
@@ -25,7 +25,7 @@ from glsl_fixedfunc.scene import (
     Primitive,
     Scene,
 )
-from glsl_fixedfunc.transforms import rotate, scale, translate
+from glsl_fixedfunc.model.transforms import rotate, scale, translate
 from glsl_fixedfunc.verify.reference import ReferenceRenderer, clip_triangles, edge_includes_ties
 
 SIZE = 128

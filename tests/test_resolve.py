@@ -9,9 +9,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import resolve
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.renderer import Renderer
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.passes import resolve
+from glsl_fixedfunc.render.renderer import Renderer
 from glsl_fixedfunc.tools.bench.frames import frame_scene
 
 SCENES = ["shading_modes.toml", "textured_crate.toml", "two_sided.toml", "fog_exp2.toml"]

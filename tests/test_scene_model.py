@@ -8,7 +8,7 @@ from collections.abc import Callable
 import pytest
 
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.scene import (
+from glsl_fixedfunc.model.scene import (
     BLACK,
     IDENTITY,
     MAX_LIGHTS,

@@ -11,10 +11,10 @@ import moderngl
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import geometry
-from glsl_fixedfunc.current import egl_current
-from glsl_fixedfunc.renderer import Renderer
-from glsl_fixedfunc.scene import Object, Output, Primitive, Scene
+from glsl_fixedfunc.geometry import triangles
+from glsl_fixedfunc.gl.current import egl_current
+from glsl_fixedfunc.model.scene import Object, Output, Primitive, Scene
+from glsl_fixedfunc.render.renderer import Renderer
 from glsl_fixedfunc.tools.soak import mixed_scenes
 
 SCENES = mixed_scenes()
@@ -95,8 +95,8 @@ def test_meshes_collected_while_another_renderer_is_current(renderer):
         assert np.array_equal(first.render(scene).color, want)
         assert _same(_images(second), others)  # the second's context is current
         first._planner.clear()
-        geometry.primitive_triangles.cache_clear()
-        geometry._mesh_cache.clear()
+        triangles.primitive_triangles.cache_clear()
+        triangles._mesh_cache.clear()
         gc.collect()
         assert _same(_images(second), others)
         assert np.array_equal(first.render(replace(scene)).color, want)

@@ -8,8 +8,8 @@ import re
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import std140
-from glsl_fixedfunc.shader_key import LightShape, ShaderKey
+from glsl_fixedfunc.shading import std140
+from glsl_fixedfunc.shading.shader_key import LightShape, ShaderKey
 
 GL = pytest.importorskip("OpenGL.GL")
 raw = pytest.importorskip("OpenGL.raw.GL.VERSION.GL_3_1")

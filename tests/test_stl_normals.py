@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from glsl_fixedfunc.geometry import build_mesh
-from glsl_fixedfunc.scene import Light, Material, Object, Output, Scene
+from glsl_fixedfunc.geometry.triangles import build_mesh
+from glsl_fixedfunc.model.scene import Light, Material, Object, Output, Scene
 from glsl_fixedfunc.verify.compare import figures
 
 N = 6  # a grid of N x N cells in z = 0, two triangles each, facing +z by winding

@@ -15,10 +15,9 @@ import pytest
 from PIL import Image
 
 from glsl_fixedfunc.errors import MeshError, SceneError
-from glsl_fixedfunc.geometry import build_mesh, plane
-from glsl_fixedfunc.loader import load_scene
-from glsl_fixedfunc.renderer import Renderer
-from glsl_fixedfunc.scene import (
+from glsl_fixedfunc.geometry.triangles import build_mesh, plane
+from glsl_fixedfunc.model.loader import load_scene
+from glsl_fixedfunc.model.scene import (
     Camera,
     Light,
     LightModel,
@@ -29,7 +28,8 @@ from glsl_fixedfunc.scene import (
     Scene,
     Texture,
 )
-from glsl_fixedfunc.shader_key import ShaderKey
+from glsl_fixedfunc.render.renderer import Renderer
+from glsl_fixedfunc.shading.shader_key import ShaderKey
 from glsl_fixedfunc.verify.compare import figures
 from glsl_fixedfunc.verify.feature_matrix import base_scene, configurations, data_file
 from glsl_fixedfunc.verify.reference import ReferenceRenderer, sample_texture
@@ -188,7 +188,7 @@ def test_separate_specular_survives_a_dark_texture(renderer, reference):
 
 
 def test_mesh_image_from_obj_and_mtl():
-    from glsl_fixedfunc.textures import texture_image
+    from glsl_fixedfunc.geometry.textures import texture_image
 
     obj = Object(mesh=CRATE, texture=Texture(image="mesh"))
     img = texture_image(obj)
@@ -349,7 +349,7 @@ def test_image_of_a_mesh_in_memory(renderer, oracle):
 def test_the_texture_cache_is_bounded(tmp_path, monkeypatch):
     """At most TEXTURE_CACHE_SIZE images stay uploaded; an evicted one comes back
     right."""
-    from glsl_fixedfunc import texture_cache
+    from glsl_fixedfunc.render import texture_cache
 
     monkeypatch.setattr(texture_cache, "TEXTURE_CACHE_SIZE", 2)
     scenes = []
@@ -367,7 +367,7 @@ def test_gltf_base_color_texture(tmp_path):
     """``image = "mesh"`` on a glTF binary: its base color texture, as trimesh loads it."""
     import trimesh
 
-    from glsl_fixedfunc.textures import texture_image
+    from glsl_fixedfunc.geometry.textures import texture_image
 
     texels = np.zeros((4, 4, 3), np.uint8)
     texels[0, :] = (250, 20, 20)  # the top row
@@ -392,7 +392,7 @@ def test_editing_the_png_of_an_obj_and_mtl_changes_the_next_render(renderer, tmp
     map_Kd image), not only the mesh file's time."""
     import shutil
 
-    from glsl_fixedfunc.geometry import mesh_inputs
+    from glsl_fixedfunc.geometry.triangles import mesh_inputs
 
     for name in ("crate.obj", "crate.mtl", "crate.png"):
         shutil.copy(ROOT / "scenes" / "meshes" / name, tmp_path / name)

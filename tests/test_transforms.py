@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import transforms as t
+from glsl_fixedfunc.model import transforms as t
 
 
 def test_look_at_maps_eye_to_origin_and_target_to_minus_z():
@@ -70,7 +70,7 @@ def test_rescale_factor_of_a_uniform_scale():
 
 
 def test_unit_scales_vectors_and_rows_and_leaves_zero_alone():
-    from glsl_fixedfunc.transforms import unit
+    from glsl_fixedfunc.model.transforms import unit
 
     assert np.allclose(unit([3.0, 0.0, 4.0]), [0.6, 0.0, 0.8])
     assert np.array_equal(unit([0.0, 0.0, 0.0]), [0.0, 0.0, 0.0])
@@ -79,7 +79,7 @@ def test_unit_scales_vectors_and_rows_and_leaves_zero_alone():
 
 
 def test_matrix_tuple_gives_rows_of_plain_floats():
-    from glsl_fixedfunc.transforms import matrix_tuple
+    from glsl_fixedfunc.model.transforms import matrix_tuple
 
     m = matrix_tuple(np.arange(16, dtype=np.float32).reshape(4, 4))
     assert m[1] == (4.0, 5.0, 6.0, 7.0)

@@ -30,7 +30,7 @@ import pytest
 from PIL import Image
 
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.loader import parse_scene
+from glsl_fixedfunc.model.loader import parse_scene
 from glsl_fixedfunc.verify.compare import figures
 from glsl_fixedfunc.verify.feature_matrix import data_file
 from glsl_fixedfunc.verify.reference import ReferenceRenderer

@@ -7,10 +7,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from glsl_fixedfunc.renderer import Renderer
-from glsl_fixedfunc.scene import Fog, Light, LightModel, Material, Object, Primitive, Scene
-from glsl_fixedfunc.shader_key import LightShape, ShaderKey
-from glsl_fixedfunc.shaders import assemble
+from glsl_fixedfunc.model.scene import Fog, Light, LightModel, Material, Object, Primitive, Scene
+from glsl_fixedfunc.render.renderer import Renderer
+from glsl_fixedfunc.shading.shader_key import LightShape, ShaderKey
+from glsl_fixedfunc.shading.shaders import assemble
 
 SPHERE = Primitive.make("icosphere", subdivisions=1)
 

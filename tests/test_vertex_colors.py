@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc.errors import SceneError
-from glsl_fixedfunc.geometry import build_mesh
-from glsl_fixedfunc.loader import parse_scene
-from glsl_fixedfunc.materials import JADE
-from glsl_fixedfunc.scene import Camera, Light, LightModel, Material, Object, Output, Scene
-from glsl_fixedfunc.shader_key import ShaderKey
-from glsl_fixedfunc.shaders import assemble
+from glsl_fixedfunc.geometry.triangles import build_mesh
+from glsl_fixedfunc.model.loader import parse_scene
+from glsl_fixedfunc.model.materials import JADE
+from glsl_fixedfunc.model.scene import Camera, Light, LightModel, Material, Object, Output, Scene
+from glsl_fixedfunc.shading.shader_key import ShaderKey
+from glsl_fixedfunc.shading.shaders import assemble
 from glsl_fixedfunc.verify.compare import figures
 from glsl_fixedfunc.verify.feature_matrix import base_scene, data_file
 from glsl_fixedfunc.verify.reference import ReferenceRenderer
@@ -177,7 +177,7 @@ def test_colors_change_the_image(renderer):
 
 
 def test_uber_shader_draws_vertex_colors(renderer):
-    from glsl_fixedfunc.renderer import Renderer
+    from glsl_fixedfunc.render.renderer import Renderer
 
     base = base_scene(64)
     sphere = replace(base.objects[0], primitive=None, mesh=SPHERE_PLY, color_material="diffuse")

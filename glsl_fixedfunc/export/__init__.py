@@ -3,8 +3,8 @@ standalone GLSL (``glsl330``, ``es300``) or a self-contained WebGL 2 page
 (``webgl2``), with the uniform values that reproduce the fixed-function result.
 
 Everything comes from the renderer's own plan and assembly, so the export is
-what the renderer draws: :func:`~glsl_fixedfunc.plan.plan_scene` gives the keys,
-meshes and std140 bytes, :func:`~glsl_fixedfunc.shaders.assemble` the source,
+what the renderer draws: :func:`~glsl_fixedfunc.render.plan.plan_scene` gives the keys,
+meshes and std140 bytes, :func:`~glsl_fixedfunc.shading.shaders.assemble` the source,
 which :mod:`.preprocess` resolves into one readable file per stage.
 
 ``glsl-fixedfunc export SCENE --target glsl330|es300|webgl2 --out DIR`` writes:
@@ -29,9 +29,9 @@ import argparse
 import os
 from pathlib import Path
 
-from ..output import make_folder, write_all
-from ..plan import ScenePlan, plan_scene
-from ..scene import Scene
+from ..model.scene import Scene
+from ..output.files import make_folder, write_all
+from ..render.plan import ScenePlan, plan_scene
 from .legacy_calls import legacy_calls
 from .page import page
 from .readme import readme
@@ -89,7 +89,7 @@ def export_files(scene: Scene, target: str) -> dict[str, bytes]:
 def export_scene(scene: Scene, target: str, out: str | os.PathLike) -> list[Path]:
     """Write the export of ``scene`` for ``target`` into the folder ``out``
     (made where missing); returns the paths written. Every file is prepared in
-    memory first, then all are written as one (:func:`~glsl_fixedfunc.output.write_all`):
+    memory first, then all are written as one (:func:`~glsl_fixedfunc.output.files.write_all`):
     on a failure none is replaced."""
     files = export_files(scene, target)
     folder = make_folder(out)
@@ -120,7 +120,7 @@ def add_cli(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from ..loader import load_scene
+    from ..model.loader import load_scene
 
     if not args.legacy_calls and (args.target is None or args.out is None):
         args.parser.error("export needs --target and --out (or --legacy-calls)")

@@ -23,15 +23,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..gl_names import (
+from ..model.gl_names import (
     COLOR_MATERIAL_MODES,
     FOG_MODES,
     TEXTURE_ENV_MODES,
     TEXTURE_FILTERS,
     TEXTURE_WRAP_MODES,
 )
-from ..plan import ObjectPlan, ScenePlan
-from ..scene import Light, Material, Scene
+from ..model.scene import Light, Material, Scene
+from ..render.plan import ObjectPlan, ScenePlan
 from .sources import variant_name
 
 

@@ -23,8 +23,8 @@ import base64
 import html
 import json
 
-from .. import std140, uniforms
-from ..plan import ScenePlan
+from ..render.plan import ScenePlan
+from ..shading import std140, uniforms
 from . import values
 
 _SCRIPT = r"""

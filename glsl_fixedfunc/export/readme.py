@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .. import std140
-from ..plan import ATTRIBUTES, ScenePlan
+from ..render.plan import ATTRIBUTES, ScenePlan
+from ..shading import std140
 from .sources import describe
 
 

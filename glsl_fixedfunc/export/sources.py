@@ -21,8 +21,8 @@ import hashlib
 import textwrap
 from dataclasses import dataclass
 
-from ..shader_key import ShaderKey
-from ..shaders import GLSL_VERSION, assemble
+from ..shading.shader_key import ShaderKey
+from ..shading.shaders import GLSL_VERSION, assemble
 from .preprocess import fold_constant_branches, resolve
 
 TARGETS = ("glsl330", "es300", "webgl2")

@@ -1,5 +1,5 @@
 """``uniforms.json``: what an exported scene is drawn with, from the renderer's
-own plan (:func:`~glsl_fixedfunc.plan.plan_scene`).
+own plan (:func:`~glsl_fixedfunc.render.plan.plan_scene`).
 
 Every uniform block appears with its name, binding, size, its std140 bytes (the
 bytes the renderer uploads, in hex) and the member values decoded from those
@@ -15,8 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__, std140, uniforms
-from ..plan import ObjectPlan, ScenePlan, mesh_attributes, vertex_data
+from .. import __version__
+from ..render.plan import ObjectPlan, ScenePlan, mesh_attributes, vertex_data
+from ..shading import std140, uniforms
 from .sources import Variant, describe
 
 FORMAT = 1

@@ -19,7 +19,7 @@ import random
 import time
 from dataclasses import dataclass, replace
 
-from ..scene import Fog, Light, LightModel, Material, Object, Output, Primitive, Scene
+from ..model.scene import Fog, Light, LightModel, Material, Object, Output, Primitive, Scene
 
 
 def rss_bytes() -> int:
@@ -97,7 +97,7 @@ def render_loop(
     """``renders`` renders of mixed scenes and sizes in one Renderer; RSS after the
     warm-up and at the end. With ``seed``, every render is a :func:`random_scene`
     (random sizes, new meshes), the pattern that fills unbounded caches."""
-    from ..renderer import Renderer
+    from ..render.renderer import Renderer
 
     scenes = mixed_scenes()
     rng = random.Random(seed)
@@ -123,7 +123,7 @@ def render_loop(
 def create_close_cycles(cycles: int, backend: str = "egl") -> tuple[int, int]:
     """Create, render with and close a Renderer ``cycles`` times; (RSS after the
     first few, RSS at the end)."""
-    from ..renderer import Renderer
+    from ..render.renderer import Renderer
 
     scene = mixed_scenes()[0]
     first = 0
@@ -141,7 +141,7 @@ def _worker(job: tuple[int, int]) -> tuple[int, int, int]:
     """In a spawned process: its own Renderer, a few renders; returns a checksum."""
     import os
 
-    from ..renderer import Renderer
+    from ..render.renderer import Renderer
 
     index, renders = job
     scenes = mixed_scenes()

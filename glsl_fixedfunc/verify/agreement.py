@@ -11,7 +11,7 @@ from .feature_matrix import configurations
 
 
 def agreement_table(size: int = 96) -> str:
-    from ..renderer import Renderer
+    from ..render.renderer import Renderer
     from .legacy import LegacyRenderer
 
     rows = [
@@ -48,7 +48,7 @@ def add_cli(sub) -> None:  # noqa: ANN001
 
 
 def _cmd(args) -> int:  # noqa: ANN001
-    from ..output import check_writable, save_text
+    from ..output.files import check_writable, save_text
 
     if args.out:
         check_writable(args.out)

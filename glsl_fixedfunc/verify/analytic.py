@@ -51,11 +51,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..auto import resolve as resolve_auto
 from ..errors import SceneError
-from ..image import Image
-from ..scene import Object, Scene
-from ..transforms import model_matrix, projection_matrix, unit, view_matrix
+from ..model.scene import Object, Scene
+from ..model.transforms import model_matrix, projection_matrix, unit, view_matrix
+from ..output.image import Image
+from ..render.auto import resolve as resolve_auto
 from . import spec
 
 EXACT_KINDS = ("icosphere", "uv_sphere", "plane", "torus", "cylinder")
@@ -335,7 +335,7 @@ def _nearest_hits(
 class AnalyticRenderer:
     """Ray-casts the exact surfaces of a scene's primitives (see the module docstring).
 
-    ``render(scene)`` returns a :class:`~glsl_fixedfunc.image.Image` with
+    ``render(scene)`` returns a :class:`~glsl_fixedfunc.output.image.Image` with
     ``float_color`` filled in; it raises SceneError for an object without an exact
     surface. Usable as a context manager; :meth:`close` releases nothing.
     """

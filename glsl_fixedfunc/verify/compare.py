@@ -30,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..image import Image
-from ..renderer import Renderer
-from ..scene import Scene
+from ..model.scene import Scene
+from ..output.image import Image
+from ..render.renderer import Renderer
 from .departures import Departure, find_departures
 from .report import heatmap, write_report
 
@@ -337,7 +337,7 @@ def _size_arg(text: str) -> tuple[int, int]:
 
 
 def _cmd_compare(args) -> int:  # noqa: ANN001
-    from ..loader import load_scene
+    from ..model.loader import load_scene
 
     scene = load_scene(args.scene)
     if args.size:

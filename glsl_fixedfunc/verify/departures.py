@@ -37,10 +37,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..auto import resolve as resolve_auto
-from ..geometry import build_mesh
-from ..scene import Light, Material, Object, Scene
-from ..transforms import model_matrix, unit, view_matrix
+from ..geometry.triangles import build_mesh
+from ..model.scene import Light, Material, Object, Scene
+from ..model.transforms import model_matrix, unit, view_matrix
+from ..render.auto import resolve as resolve_auto
 from . import spec
 
 LIMIT_SHININESS = 1e-6

@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..context import surfaceless_egl
 from ..errors import RenderError
+from ..gl.context import surfaceless_egl
 
 GL_FLOAT = 0x1406
 GL_UNSIGNED_BYTE = 0x1401
@@ -436,8 +436,8 @@ def measure_browser(scene_files: Sequence[str | os.PathLike], folder: str | os.P
     browser launch and compare each with ``Renderer.render``: a list of
     (scene name, figures)."""
     from ..export import export_scene
-    from ..loader import load_scene
-    from ..renderer import Renderer
+    from ..model.loader import load_scene
+    from ..render.renderer import Renderer
 
     folder = Path(folder)
     scenes = [marked_background(load_scene(p)) for p in scene_files]

@@ -10,8 +10,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import replace
 from importlib import resources
 
-from ..materials import GOLD, JADE
-from ..scene import (
+from ..model.materials import GOLD, JADE
+from ..model.scene import (
     Camera,
     Fog,
     Light,
@@ -23,7 +23,7 @@ from ..scene import (
     Scene,
     Texture,
 )
-from ..transforms import matrix_tuple, rotate, scale, translate
+from ..model.transforms import matrix_tuple, rotate, scale, translate
 
 JADE_BACK = JADE
 

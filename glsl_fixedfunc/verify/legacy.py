@@ -1,19 +1,19 @@
 """The legacy-GL oracle: a scene drawn by Mesa's own fixed-function pipeline.
 
-:class:`LegacyRenderer` renders a :class:`~glsl_fixedfunc.scene.Scene` the way
+:class:`LegacyRenderer` renders a :class:`~glsl_fixedfunc.model.scene.Scene` the way
 an OpenGL 2.1 program would: ``glMatrixMode``/``glLoadMatrixf``, ``glLight``,
 ``glLightModel``, ``glMaterial``, ``glColorMaterial``, ``glShadeModel``,
 ``glFog`` and client-side vertex arrays, in a compatibility-profile context of
 its own (EGL, Mesa's llvmpipe on a machine without a GPU). The result is an
-:class:`~glsl_fixedfunc.image.Image` of the same kind the GLSL
-:class:`~glsl_fixedfunc.renderer.Renderer` returns, so that the two can be
+:class:`~glsl_fixedfunc.output.image.Image` of the same kind the GLSL
+:class:`~glsl_fixedfunc.render.renderer.Renderer` returns, so that the two can be
 compared pixel by pixel.
 
 Both pipelines are fed the same numbers: the arrays of
-:func:`~glsl_fixedfunc.geometry.build_mesh`, the projection of
-:func:`~glsl_fixedfunc.transforms.projection_matrix` and the modelview
+:func:`~glsl_fixedfunc.geometry.triangles.build_mesh`, the projection of
+:func:`~glsl_fixedfunc.model.transforms.projection_matrix` and the modelview
 ``view @ model`` formed in float64 and rounded to float32, as
-:func:`~glsl_fixedfunc.uniforms.object_matrices` forms it.
+:func:`~glsl_fixedfunc.shading.uniforms.object_matrices` forms it.
 
 The oracle's context is made current for each render and the context that was
 current before (the GLSL renderer's, say) is made current again afterwards, so
@@ -35,24 +35,24 @@ from typing import Any
 
 import numpy as np
 
-from .. import egl
-from ..auto import resolve as resolve_auto
-from ..context import check_not_forked, egl_error_name, note_context_made
 from ..errors import ContextError, RenderError
-from ..geometry import build_mesh
-from ..gl_names import (
+from ..geometry.textures import texture_image
+from ..geometry.triangles import build_mesh
+from ..gl import egl
+from ..gl.context import check_not_forked, egl_error_name, note_context_made
+from ..lru import LRU
+from ..model.gl_names import (
     COLOR_MATERIAL_MODES,
     FOG_MODES,
     TEXTURE_ENV_MODES,
     TEXTURE_FILTERS,
     TEXTURE_WRAP_MODES,
 )
-from ..image import Image
-from ..lru import LRU
-from ..scene import MAX_LIGHTS, Light, Material, Object, Scene
-from ..targets import MAX_TARGETS, check_output, target_cache
-from ..textures import texture_image
-from ..transforms import gl_float32, model_matrix, projection_matrix, view_matrix
+from ..model.scene import MAX_LIGHTS, Light, Material, Object, Scene
+from ..model.transforms import gl_float32, model_matrix, projection_matrix, view_matrix
+from ..output.image import Image
+from ..render.auto import resolve as resolve_auto
+from ..render.targets import MAX_TARGETS, check_output, target_cache
 
 # PyOpenGL picks its platform once, when OpenGL is first imported.
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
@@ -71,7 +71,7 @@ PHONG_NOTE = "phong has no fixed-function equivalent: drawn with Gouraud shading
 
 @dataclass(frozen=True, eq=False)
 class LegacyImage(Image):
-    """An :class:`~glsl_fixedfunc.image.Image` from the oracle, with ``notes``:
+    """An :class:`~glsl_fixedfunc.output.image.Image` from the oracle, with ``notes``:
     where the fixed-function pipeline could not draw the scene as asked (one line
     per object drawn otherwise, e.g. Phong shading drawn as Gouraud)."""
 
@@ -693,7 +693,7 @@ def _egl_failure(what: str, e: Exception | None = None, code: int | None = None)
 
 def _create_compat_context() -> tuple[Any, Any]:
     """A compatibility-profile context on Mesa's surfaceless display (the one
-    setup the renderer's fallback uses too, :mod:`glsl_fixedfunc.egl`)."""
+    setup the renderer's fallback uses too, :mod:`glsl_fixedfunc.gl.egl`)."""
     check_not_forked("cannot create the legacy oracle's context here")
     note_context_made()
     try:

@@ -1,7 +1,7 @@
 """A float64 software rasterizer: what the GLSL renderer should draw, computed without GL.
 
-:class:`ReferenceRenderer` draws a :class:`~glsl_fixedfunc.scene.Scene` from the
-same vertex arrays as the GPU path (:func:`~glsl_fixedfunc.geometry.build_mesh`)
+:class:`ReferenceRenderer` draws a :class:`~glsl_fixedfunc.model.scene.Scene` from the
+same vertex arrays as the GPU path (:func:`~glsl_fixedfunc.geometry.triangles.build_mesh`)
 but shares none of its code below the scene model: the vertex transform,
 clipping, rasterization, interpolation, depth test and fragment arithmetic are
 numpy float64 here, and the lighting is :mod:`glsl_fixedfunc.verify.spec`. Section
@@ -67,12 +67,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..auto import resolve as resolve_auto
-from ..geometry import VertexArrays, build_mesh
-from ..image import Image
-from ..scene import Object, Scene
-from ..textures import texture_image
-from ..transforms import model_matrix, projection_matrix, view_matrix
+from ..geometry.textures import texture_image
+from ..geometry.triangles import VertexArrays, build_mesh
+from ..model.scene import Object, Scene
+from ..model.transforms import model_matrix, projection_matrix, view_matrix
+from ..output.image import Image
+from ..render.auto import resolve as resolve_auto
 from . import spec
 
 SUBPIXEL_BITS = 8
@@ -598,7 +598,7 @@ def texture_env(env: str, cf: np.ndarray, cs: np.ndarray, env_color: tuple) -> n
 class ReferenceRenderer:
     """Renders scenes in float64 numpy, independently of GL (see the module docstring).
 
-    ``render(scene)`` returns a :class:`~glsl_fixedfunc.image.Image` with
+    ``render(scene)`` returns a :class:`~glsl_fixedfunc.output.image.Image` with
     ``float_color`` filled in. Single-sampled: ``output.samples`` is ignored.
     Usable as a context manager; :meth:`close` releases nothing.
     """

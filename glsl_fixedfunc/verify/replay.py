@@ -14,15 +14,15 @@ legacy oracle's: :meth:`~glsl_fixedfunc.verify.legacy.LegacyRenderer.replay`).
 Each function the listing uses has its argument kinds here, so a wrong count
 or kind is an error naming the line and the statement, as is an unknown
 function. The vertex data of the k-th ``glDrawElements`` are object k's arrays
-of :func:`~glsl_fixedfunc.geometry.build_mesh` (the arrays the export writes to
+of :func:`~glsl_fixedfunc.geometry.triangles.build_mesh` (the arrays the export writes to
 ``object<k>.vertices.f32`` and ``object<k>.indices.u32``), its texels those of
-:func:`~glsl_fixedfunc.textures.texture_image`.
+:func:`~glsl_fixedfunc.geometry.textures.texture_image`.
 
 The GLU calls (``gluPerspective``, ``gluLookAt``) are computed here from the
 GLU 1.3 specification's formulas (section 4.1, Matrix Setup) in float64 and
 applied with ``glMultMatrixd``, since libGLU need not be installed. This
 repeats those formulas on purpose: it does not use the renderer's
-:mod:`glsl_fixedfunc.transforms`, so that the replay checks the listing
+:mod:`glsl_fixedfunc.model.transforms`, so that the replay checks the listing
 against the renderer instead of sharing its arithmetic.
 """
 
@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 
 from ..errors import FixedFuncError
-from ..geometry import VertexArrays, build_mesh
-from ..scene import Scene
-from ..textures import texture_image
+from ..geometry.textures import texture_image
+from ..geometry.triangles import VertexArrays, build_mesh
+from ..model.scene import Scene
 from .legacy import flush_material
 
 try:

@@ -66,7 +66,7 @@ def png_bytes(rgb: np.ndarray) -> bytes:
 def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
     """ours.png, reference.png, diff.png and the self-contained report.html in
     ``out_dir``; returns the path of report.html."""
-    from ..output import make_folder, save_text, write_atomic
+    from ..output.files import make_folder, save_text, write_atomic
 
     out = make_folder(out_dir)
     images = {

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scene import Fog, Light, Material, Object, Scene
-from ..transforms import unit
+from ..model.scene import Fog, Light, Material, Object, Scene
+from ..model.transforms import unit
 
 
 @dataclass(frozen=True)
@@ -187,11 +187,11 @@ def to_unorm8(rgba: np.ndarray) -> np.ndarray:
 
 
 def window_image(color: np.ndarray, depth: np.ndarray, width: int, height: int):  # noqa: ANN201
-    """A software renderer's result as a :class:`~glsl_fixedfunc.image.Image`:
+    """A software renderer's result as a :class:`~glsl_fixedfunc.output.image.Image`:
     ``color`` (width * height, 4) float RGBA and ``depth`` (width * height,) in
     window order (row 0 at the bottom), quantized as GL writes an 8-bit buffer and
     flipped so that row 0 is the top."""
-    from ..image import Image
+    from ..output.image import Image
 
     color_img = np.asarray(color).reshape(height, width, 4)[::-1]
     depth_img = np.asarray(depth).reshape(height, width)[::-1]

@@ -111,7 +111,7 @@ def run_bench(
     into ``out_dir`` (made if missing), and, except for the tests' tiny plan, the
     textures-and-vertex-colors point in ``assets.md``
     (:mod:`glsl_fixedfunc.tools.bench.assets`). Returns the rows of ``bench.csv``."""
-    from ...output import make_folder, save_text
+    from ...output.files import make_folder, save_text
 
     if plan is None:
         plan = quick_plan() if quick else full_plan()

@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from ...materials import GOLD
-from ...scene import Camera, Light, Object, Output, Scene, Texture
+from ...model.materials import GOLD
+from ...model.scene import Camera, Light, Object, Output, Scene, Texture
 
 TARGET = 1.2
 
@@ -99,7 +99,7 @@ def measure_assets(
     import statistics
     import time
 
-    from ...renderer import Renderer
+    from ...render.renderer import Renderer
     from ...verify.legacy import LegacyRenderer
 
     with tempfile.TemporaryDirectory() as tmp:

@@ -256,7 +256,7 @@ def _machine() -> str:
         usable = os.cpu_count() or 0
     renderer = "?"
     try:
-        from ...renderer import Renderer
+        from ...render.renderer import Renderer
 
         with Renderer() as r:
             renderer = r.info["GL_RENDERER"] + ", " + r.info["GL_VERSION"]

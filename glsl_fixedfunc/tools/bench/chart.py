@@ -28,7 +28,7 @@ def write_chart(rows: list[dict[str, Any]], path: str | os.PathLike) -> None:
     """``speed_vs_accuracy.png``: warm frame time against error (p99 and mean, log
     axes), a curve per shading mode over tessellation at :func:`chart_setup`'s
     resolution and lights, the Pareto front marked."""
-    from ...output import write_atomic
+    from ...output.files import write_atomic
 
     Figure = _figure_module()
     from matplotlib.ticker import FuncFormatter

@@ -1,6 +1,6 @@
 """``glsl-fixedfunc bench --frames``: what a user's animation loop costs.
 
-Every frame is a new :class:`~glsl_fixedfunc.scene.Scene` made with
+Every frame is a new :class:`~glsl_fixedfunc.model.scene.Scene` made with
 ``dataclasses.replace`` from the one before, drawn and read back (RGBA8 color
 and float32 depth), as an application that moves a camera does. The scene is
 an icosphere of radius 1 (subdivisions 3, 5, 7: 1,280, 20,480 and 327,680
@@ -49,7 +49,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ...scene import Camera, Light, LightModel, Material, Object, Output, Primitive, Scene
+from ...model.scene import Camera, Light, LightModel, Material, Object, Output, Primitive, Scene
 
 CHANGES = ("camera", "light", "material")
 DISTANCE = 3.0
@@ -197,7 +197,7 @@ def measure_point(
     renderer: Any, legacy: Any, point: Point, frames: int = FRAMES, warmup: int = WARMUP
 ) -> dict[str, Any]:
     """One row: ``renderer`` and ``legacy`` (None: not measured) frame by frame."""
-    from ...geometry import build_mesh
+    from ...geometry.triangles import build_mesh
 
     scene = frame_scene(
         point.subdivisions, point.size, point.shading, point.samples, point.antialias
@@ -334,7 +334,7 @@ def side_by_side(
     """Median ms per frame (moving camera, drawn and read back) of each of the
     :data:`SIDE_BY_SIDE` configurations, the six drawn in turn every frame, so
     that their ratios are measured side by side."""
-    from ...geometry import build_mesh
+    from ...geometry.triangles import build_mesh
 
     scenes = {c: frame_scene(subdivisions, size, *c) for c in SIDE_BY_SIDE}
     times: dict[tuple[str, int, str], list[float]] = {c: [] for c in SIDE_BY_SIDE}
@@ -395,7 +395,7 @@ def run_frames(
     """Measure ``points``, the object scaling and the :func:`side_by_side` runs of
     ``sides`` ((subdivisions, size) pairs); rows, scaling, notes, side-by-side."""
     from ...errors import FixedFuncError
-    from ...renderer import Renderer
+    from ...render.renderer import Renderer
 
     renderer = Renderer()
     legacy = None
@@ -540,7 +540,7 @@ def write_results(
     notes: dict[str, str],
     sides: list[dict[str, Any]] | None = None,
 ) -> Path:
-    from ...output import make_folder, save_text
+    from ...output.files import make_folder, save_text
 
     out = make_folder(out_dir)
     save_text(out / "frames.csv", csv_text(rows))

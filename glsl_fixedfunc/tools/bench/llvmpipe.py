@@ -126,9 +126,9 @@ def measure_raw(size: int = 512, frames: int = FRAMES) -> list[tuple[str, str, f
     """(group, case, median ms) of the masked, prepass, fetch and msaa groups."""
     import moderngl
 
-    from ...geometry import build_mesh
-    from ...plan import Planner
-    from ...resolve import Resolver
+    from ...geometry.triangles import build_mesh
+    from ...passes.resolve import Resolver
+    from ...render.plan import Planner
 
     scene = frame_scene(3, size, "phong")
     mesh = build_mesh(scene.objects[0], "phong")
@@ -293,7 +293,7 @@ def measure_cull(
     """(shading, samples, frames, pixels whose color differs, largest difference in
     LSB) between cull = "none" and cull = "back" over the orbit, one frame every
     ``step`` degrees."""
-    from ...renderer import Renderer
+    from ...render.renderer import Renderer
 
     out = []
     with Renderer() as renderer:
@@ -323,7 +323,7 @@ def measure_antialias(
     ``step`` degrees: (shading, antialias, frames, edge pixels, their mean and the
     image's mean difference from the 4x MSAA image in LSB, the largest). Edge
     pixels: those where the single-sampled image differs from the 4x MSAA one."""
-    from ...renderer import Renderer
+    from ...render.renderer import Renderer
 
     out = []
     with Renderer() as renderer:
@@ -419,7 +419,7 @@ def run(
     antialias = measure_antialias(size, antialias_step)
     notes["load after"] = _load()
     notes["sizes"] = f"{size} x {size} (the cull rows: {cull_size} x {cull_size})"
-    from ...output import make_folder, save_text
+    from ...output.files import make_folder, save_text
 
     path = make_folder(out) / "llvmpipe.md"
     save_text(path, markdown(raw, cull, notes, antialias))

@@ -112,7 +112,7 @@ class _PyVista:
 
 class _Ours:
     def __init__(self, subdivisions: int, size: int, shading: str) -> None:
-        from ...renderer import Renderer
+        from ...render.renderer import Renderer
 
         self.name = f"glsl_fixedfunc, {shading}, 4x MSAA"
         self.renderer = Renderer()

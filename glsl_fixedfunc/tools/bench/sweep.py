@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from ...errors import FixedFuncError
-from ...materials import GOLD
-from ...scene import Camera, Light, Object, Output, Primitive, Scene
+from ...model.materials import GOLD
+from ...model.scene import Camera, Light, Object, Output, Primitive, Scene
 
 MODES = ("flat", "gouraud", "phong")
 LIGHT_SETUPS = ("1 directional", "8 mixed")
@@ -286,7 +286,7 @@ class _Renderers:
     and the analytic truth."""
 
     def __init__(self, notes: list[str]) -> None:
-        from ...renderer import Renderer
+        from ...render.renderer import Renderer
 
         try:
             from ...verify.analytic import AnalyticRenderer
@@ -339,7 +339,7 @@ class _Point:
         return truth
 
     def first_ms(self, scene: Scene) -> float:
-        from ...renderer import Renderer
+        from ...render.renderer import Renderer
 
         fresh = Renderer()
         try:
@@ -374,7 +374,7 @@ class _Point:
         return self.legacy_times[key]
 
     def row(self, point: Point) -> dict[str, Any]:
-        from ...geometry import build_mesh
+        from ...geometry.triangles import build_mesh
 
         scene = bench_scene(point.mode, point.subdivisions, point.size, point.lights)
         # the mesh is built (and cached) before any timing

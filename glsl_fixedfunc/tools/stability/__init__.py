@@ -216,8 +216,8 @@ def run(
 
     Longer than most functions on purpose: it is the run's script, one short
     step per measurement in the order the report lists them."""
-    from ...output import make_folder, save_text
-    from ...renderer import Renderer
+    from ...output.files import make_folder, save_text
+    from ...render.renderer import Renderer
     from ...verify.analytic import AnalyticRenderer
     from ...verify.reference import ReferenceRenderer
 

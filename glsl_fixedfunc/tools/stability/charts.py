@@ -32,7 +32,7 @@ COLORS = {"flat": "tab:blue", "gouraud": "tab:orange", "phong": "tab:green", "tr
 def _save(fig: Any, path: Path) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from ...output import write_atomic
+    from ...output.files import write_atomic
 
     FigureCanvasAgg(fig)
     fig.tight_layout()

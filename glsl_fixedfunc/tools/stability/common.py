@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from ...scene import (
+from ...model.scene import (
     Material,
 )
 

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ...scene import (
+from ...model.scene import (
     Light,
     Material,
     Object,
@@ -18,7 +18,7 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import rotate, unit
+from ...model.transforms import rotate, unit
 from .common import CONTINUITY_MATERIAL, MODES, _covered, _finite, _rgb
 
 CONTINUITY_POINT = (1.5, 2.0, 3.0)

@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 
 from ...errors import FixedFuncError
-from ...geometry import build_mesh
-from ...scene import (
+from ...geometry.triangles import build_mesh
+from ...model.scene import (
     Camera,
     Fog,
     Light,
@@ -25,7 +25,7 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import matrix_tuple, scale, translate
+from ...model.transforms import matrix_tuple, scale, translate
 from .common import (
     FIXED_MODES,
     MODES,

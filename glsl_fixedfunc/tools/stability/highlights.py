@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from ...geometry import build_mesh, primitive_triangles
-from ...scene import (
+from ...geometry.triangles import build_mesh, primitive_triangles
+from ...model.scene import (
     Light,
     Material,
     Object,

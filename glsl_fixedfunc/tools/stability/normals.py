@@ -8,14 +8,14 @@ from typing import Any
 
 import numpy as np
 
-from ...scene import (
+from ...model.scene import (
     Light,
     Object,
     Output,
     Primitive,
     Scene,
 )
-from ...transforms import matrix_tuple, scale, unit
+from ...model.transforms import matrix_tuple, scale, unit
 from .common import (
     DIFFUSE_ONLY,
     FIXED_MODES,

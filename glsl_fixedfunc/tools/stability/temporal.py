@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ...scene import (
+from ...model.scene import (
     Light,
     Material,
     Object,
@@ -15,7 +15,7 @@ from ...scene import (
     Primitive,
     Scene,
 )
-from ...transforms import matrix_tuple, rotate, unit
+from ...model.transforms import matrix_tuple, rotate, unit
 from .common import MODES, SHINY, _rgb
 
 TEMPORAL_LIGHT = (0.3, 0.5, 1.0)

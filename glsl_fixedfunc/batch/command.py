@@ -1,0 +1,96 @@
+"""``glsl-fixedfunc render SCENE [SCENE ...] --out-dir DIR``: the batch command.
+
+Every scene is rendered (a folder argument stands for its ``*.toml`` and
+``*.json`` files); a scene that fails prints its one-line error and the others
+go on; at the end a summary line (``38 rendered, 2 failed``) and exit status 2
+where any failed, 0 otherwise. No OpenGL context at all: exit 3 at once.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from contextlib import ExitStack
+
+from ..errors import UsageError
+from .jobs import BatchOptions, expand_scene_args, run_batch
+
+EXIT_OK = 0
+EXIT_FAILED = 2
+
+
+def options_from(args: argparse.Namespace) -> BatchOptions:
+    for flag, value in (("--depth", args.depth), ("--float", args.float_out)):
+        if value not in (None, True):
+            raise UsageError(
+                f"{flag} takes no file name with --out-dir: the outputs are named "
+                f"DIR/<stem>{'.depth.npy' if flag == '--depth' else '.float.npy'}"
+            )
+    return BatchOptions(
+        out_dir=args.out_dir,
+        size=args.size,
+        shading=args.shading,
+        error_budget=args.error_budget,
+        depth=bool(args.depth),
+        depth_kind=args.depth_kind,
+        float_color=bool(args.float_out),
+        skip_existing=args.skip_existing,
+        backend=args.backend,
+    )
+
+
+def render_batch(args: argparse.Namespace) -> int:
+    if args.out_dir is None:
+        raise UsageError(f"{len(args.scene)} scenes need --out-dir DIR (-o takes one scene)")
+    if args.output is not None:
+        raise UsageError("-o and --out-dir do not go together: -o is for one scene")
+    if args.device is not None and args.devices is not None:
+        raise UsageError("--device and --devices do not go together")
+    if args.orbit is not None:
+        raise UsageError("--orbit renders one scene: give it -o, not --out-dir")
+    if args.scheduler is not None and args.jobs != 1:
+        raise UsageError("--jobs and --scheduler do not go together: Dask's workers render")
+    options = options_from(args)
+    scenes = expand_scene_args(args.scene)
+    devices = args.devices or ((args.device,) if args.device is not None else None)
+    with ExitStack() as stack:
+        manifest = None
+        if args.manifest is not None:
+            from .manifest import ManifestWriter
+
+            manifest = stack.enter_context(ManifestWriter(args.manifest))
+        from .progress import Progress
+
+        bar = Progress(len(scenes), enabled=False if args.quiet else None)
+        stack.callback(bar.close)
+        client = None
+        if args.scheduler is not None:
+            client = stack.enter_context(_client(args.scheduler))
+        counts = {"rendered": 0, "skipped": 0, "failed": 0}
+        for job, outcome in run_batch(
+            scenes, options, jobs=args.jobs, client=client, devices=devices, progress=bar
+        ):
+            counts[outcome.status] += 1
+            if manifest is not None:
+                manifest.write(job, outcome)
+            if outcome.failed:
+                bar.line(f"glsl-fixedfunc: error: {outcome.error}")
+    summary = f"{counts['rendered']} rendered, {counts['failed']} failed"
+    if counts["skipped"]:
+        summary += f", {counts['skipped']} skipped"
+    if counts["failed"] or not args.quiet:
+        print(summary, file=sys.stderr)
+    return EXIT_FAILED if counts["failed"] else EXIT_OK
+
+
+def _client(address: str):  # noqa: ANN202 - a distributed.Client
+    try:
+        from distributed import Client
+    except ModuleNotFoundError:
+        raise UsageError(
+            "--scheduler needs Dask: pip install 'glsl-fixedfunc[dask]' (dask and distributed)"
+        ) from None
+    try:
+        return Client(address, timeout="20s")
+    except (OSError, TimeoutError) as e:
+        raise UsageError(f"--scheduler {address}: cannot connect: {e}") from None

@@ -1,0 +1,419 @@
+"""Many scenes in one run: :func:`render_many` and the job every worker runs.
+
+A batch is a sequence of scenes (file paths or :class:`~glsl_fixedfunc.model.scene.Scene`
+objects, a generator too). Each runs through :func:`run_job` on a long-lived
+:class:`~glsl_fixedfunc.render.renderer.Renderer`, so programs, meshes and targets
+are reused from scene to scene: in this process (``jobs=1``), in worker
+processes (``jobs=N``, :mod:`glsl_fixedfunc.batch.pool`) or on a Dask cluster
+(``client=``, :mod:`glsl_fixedfunc.batch.cluster`, imported only then). Results
+come back in the order the scenes were given, whichever worker finished first.
+A scene that fails is one result among the others; it stops nothing.
+
+With an output folder each scene writes ``DIR/<stem>.png`` (``<stem>.depth.npy``
+and ``<stem>.float.npy`` beside it where asked), the stem being the scene
+file's name without its suffix, or ``scene_<index>`` for a Scene without a file.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..errors import FixedFuncError, OutputError, SceneFileError
+from ..model.scene import Scene
+
+if TYPE_CHECKING:
+    from ..output.image import Image
+    from ..render.renderer import Renderer
+
+SCENE_SUFFIXES = (".toml", ".json")
+"""What a folder given as a scene argument contributes: its files with these suffixes."""
+
+OUTPUT_SUFFIXES = {"color": ".png", "depth": ".depth.npy", "float": ".float.npy"}
+"""Each output's name is the scene's stem followed by its suffix."""
+
+
+@dataclass(frozen=True)
+class BatchOptions:
+    """What applies to every scene of a batch (the CLI's options).
+
+    ``size``, ``shading`` and ``error_budget`` override the scene's own values;
+    ``depth`` (of ``depth_kind``: "window" or "eye") and ``float_color`` add
+    those outputs; ``out_dir`` writes files
+    instead of returning images; ``skip_existing`` leaves a scene alone whose
+    outputs are all newer than its scene file and the mesh and texture files
+    it names (scenes without a file are always rendered).
+    """
+
+    out_dir: str | None = None
+    size: tuple[int, int] | None = None
+    shading: str | None = None
+    error_budget: float | None = None
+    depth: bool = False
+    depth_kind: str = "window"
+    float_color: bool = False
+    skip_existing: bool = False
+    backend: str = "egl"
+
+
+@dataclass(frozen=True)
+class Job:
+    """One scene of a batch: its position, the scene (a path or a Scene) and the
+    stem its outputs are named by."""
+
+    index: int
+    scene: str | Scene
+    stem: str
+    refusal: str | None = None  # why it must not run (set before it is sent)
+
+
+@dataclass(frozen=True, eq=False)
+class Outcome:
+    """What became of one job. ``status`` is "rendered", "skipped" or "failed";
+    ``image`` is set where no output folder was given; ``error`` is the one-line
+    message of a failure and ``exception`` the exception itself where it could
+    be carried; ``ms`` the wall time spent on it and ``worker`` who did it."""
+
+    index: int
+    status: str
+    outputs: tuple[str, ...] = ()
+    image: Image | None = None
+    error: str | None = None
+    exception: BaseException | None = None
+    ms: float = 0.0
+    worker: str = ""
+
+    @property
+    def failed(self) -> bool:
+        return self.status == "failed"
+
+
+@dataclass(frozen=True)
+class Written:
+    """The result of a scene rendered into an output folder: the files it has
+    there; ``skipped`` where they were up to date and nothing was drawn."""
+
+    outputs: tuple[Path, ...]
+    skipped: bool = False
+
+
+class BatchItemError(FixedFuncError):
+    """A scene of a batch failed in a way that has no error class of its own
+    (a worker process that died, an unexpected exception)."""
+
+
+# --------------------------------------------------------------------------
+# Inputs
+# --------------------------------------------------------------------------
+
+
+def expand_scene_args(args: Iterable[str | os.PathLike[str]]) -> list[str]:
+    """Scene paths from command-line arguments: a folder stands for its ``*.toml``
+    and ``*.json`` files (sorted, not recursive); anything else is kept as it is,
+    so a missing file is reported as that scene's failure."""
+    out: list[str] = []
+    for arg in args:
+        text = os.fspath(arg)
+        if os.path.isdir(text):
+            found = sorted(
+                str(p)
+                for p in Path(text).iterdir()
+                if p.suffix.lower() in SCENE_SUFFIXES and p.is_file()
+            )
+            if not found:
+                what = "no *.toml or *.json scene files in this folder"
+                raise SceneFileError("", what, file=text)
+            out.extend(found)
+        else:
+            out.append(text)
+    return out
+
+
+def make_jobs(scenes: Iterable[str | os.PathLike[str] | Scene]) -> Iterator[Job]:
+    """Number the scenes and name their outputs (lazily: a generator stays one)."""
+    for i, item in enumerate(scenes):
+        if isinstance(item, Scene):
+            stem = Path(item.source).stem if item.source else f"scene_{i:04d}"
+            yield Job(i, item, stem)
+        elif isinstance(item, (str, os.PathLike)):
+            text = os.fspath(item)
+            yield Job(i, text, Path(text).stem)
+        else:
+            raise TypeError(
+                f"scene {i}: expected a scene file path or a Scene, got {type(item).__name__}"
+            )
+
+
+def output_paths(job: Job, options: BatchOptions) -> dict[str, str]:
+    """The files ``job`` writes in ``options.out_dir``, by output kind."""
+    assert options.out_dir is not None
+    kinds = ["color"]
+    if options.depth:
+        kinds.append("depth")
+    if options.float_color:
+        kinds.append("float")
+    return {k: os.path.join(options.out_dir, job.stem + OUTPUT_SUFFIXES[k]) for k in kinds}
+
+
+def scene_inputs(scene: Scene) -> list[str]:
+    """The files a scene is made of: its scene file, its mesh files, the image
+    files of its textures and, for ``image = "mesh"``, the files trimesh resolved
+    loading the mesh (its MTL and material images) (what ``--skip-existing``
+    compares against)."""
+    files = [scene.source] if scene.source else []
+    for obj in scene.objects:
+        mesh = getattr(obj, "mesh", None)
+        if isinstance(mesh, (str, os.PathLike)):
+            files.append(os.fspath(mesh))
+        texture = getattr(obj, "texture", None)
+        image = getattr(texture, "image", None)
+        if isinstance(image, (str, os.PathLike)) and os.fspath(image) != "mesh":
+            files.append(os.fspath(image))
+        elif image == "mesh" and isinstance(mesh, (str, os.PathLike)):
+            files.extend(_resolved_files(os.fspath(mesh)))
+    return files
+
+
+def _resolved_files(mesh: str) -> list[str]:
+    """The existing files trimesh read loading ``mesh`` (loaded here if need be)."""
+    from ..geometry.triangles import load_mesh_file, mesh_inputs
+
+    try:
+        load_mesh_file(mesh)
+    except FixedFuncError:
+        return []  # rendering reports it
+    return [p for p, mtime, _ in mesh_inputs(mesh)[1:] if mtime >= 0]
+
+
+def up_to_date(outputs: Iterable[str], inputs: Iterable[str]) -> bool:
+    """Whether every output exists and is newer than every input (as make decides)."""
+    try:
+        oldest = min(os.stat(p).st_mtime_ns for p in outputs)
+    except (OSError, ValueError):
+        return False
+    try:
+        newest = max(os.stat(p).st_mtime_ns for p in inputs)
+    except ValueError:
+        return False  # nothing to compare with: no scene file
+    except OSError:
+        return False  # an input is gone: rendering reports it
+    return oldest > newest
+
+
+# --------------------------------------------------------------------------
+# One job, on whichever worker
+# --------------------------------------------------------------------------
+
+
+def prepare(scene: str | Scene) -> Scene:
+    """The scene itself: loaded where it is a path."""
+    if not isinstance(scene, Scene):
+        from ..model.loader import load_scene
+
+        scene = load_scene(scene)
+    return scene
+
+
+def _overridden(scene: Scene, options: BatchOptions) -> Scene:
+    if options.size:
+        scene = scene.with_size(*options.size)
+    if options.shading:
+        scene = scene.with_shading(options.shading)
+    if options.error_budget is not None:
+        scene = replace(scene, error_budget=options.error_budget)
+    return scene
+
+
+def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "main") -> Outcome:
+    """Load, render and (with an output folder) write one scene; never raises for
+    the scene's own faults: they become a failed :class:`Outcome`."""
+    start = time.perf_counter()
+
+    def done(status: str, **kw: Any) -> Outcome:
+        ms = (time.perf_counter() - start) * 1000.0
+        return Outcome(job.index, status, ms=ms, worker=worker, **kw)
+
+    try:
+        if job.refusal:
+            raise OutputError(job.refusal)
+        outputs = output_paths(job, options) if options.out_dir is not None else {}
+        scene = prepare(job.scene)
+        if options.skip_existing and outputs and up_to_date(outputs.values(), scene_inputs(scene)):
+            return done("skipped", outputs=tuple(outputs.values()))
+        image = renderer.render(_overridden(scene, options), float_color=options.float_color)
+        if not outputs:
+            return done("rendered", image=image)
+        write_outputs(image, outputs, options.depth_kind)
+        return done("rendered", outputs=tuple(outputs.values()))
+    except FixedFuncError as e:
+        return done("failed", error=str(e), exception=e)
+    except Exception as e:  # a scene must not stop the batch, whatever it raises
+        text = f"{_name(job)}: {type(e).__name__}: {e}"
+        return done("failed", error=text, exception=BatchItemError(text))
+
+
+def write_outputs(image: Image, outputs: dict[str, str], depth_kind: str = "window") -> None:
+    """Write a scene's outputs as one (output.write_all): all to temporary files
+    first, then all renamed, so a failure leaves every existing file as it was."""
+    from ..output.files import npy_writer, png_writer, write_all
+
+    arrays = {"color": image.color, "float": image.float_color}
+    if "depth" in outputs:
+        arrays["depth"] = image.depth_of(depth_kind)
+    writers = [
+        (path, png_writer(arrays[kind]) if kind == "color" else npy_writer(arrays[kind]))
+        for kind, path in outputs.items()
+    ]
+    write_all(writers)
+
+
+def _name(job: Job) -> str:
+    if isinstance(job.scene, Scene):
+        return job.scene.source or job.stem
+    return job.scene
+
+
+def failed_outcome(job: Job, error: BaseException, worker: str = "", ms: float = 0.0) -> Outcome:
+    """A failure that happened outside :func:`run_job` (a worker died, a scene
+    file could not be read before sending)."""
+    text = str(error) if isinstance(error, FixedFuncError) else f"{_name(job)}: {error}"
+    return Outcome(job.index, "failed", error=text, exception=error, ms=ms, worker=worker)
+
+
+class _Names:
+    """Refuses a second scene that would write over a first one's outputs."""
+
+    def __init__(self) -> None:
+        self._seen: dict[str, str] = {}
+
+    def check(self, job: Job) -> Job:
+        first = self._seen.setdefault(job.stem, _name(job))
+        if first == _name(job):
+            return job
+        text = f"{_name(job)}: its outputs ({job.stem}.*) would replace those of {first}"
+        return replace(job, refusal=text)
+
+
+# --------------------------------------------------------------------------
+# The batch
+# --------------------------------------------------------------------------
+
+
+def run_batch(
+    scenes: Iterable[str | os.PathLike[str] | Scene],
+    options: BatchOptions,
+    *,
+    jobs: int = 1,
+    client: Any = None,
+    device: int | None = None,
+    devices: tuple[int, ...] | None = None,
+    progress: Any = None,
+) -> Iterator[tuple[Job, Outcome]]:
+    """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
+
+    ``jobs`` worker processes (1: this process), or the Dask ``client``'s
+    workers; ``device``/``devices``: the EGL devices, spread over the workers.
+    ``progress``: an object with ``update(outcome)``, or None.
+    """
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
+    if options.out_dir is not None:
+        from ..output.files import make_folder
+
+        make_folder(options.out_dir)
+    if devices is None and device is not None:
+        devices = (device,)
+    sent: dict[int, Job] = {}
+
+    def numbered() -> Iterator[Job]:
+        names = _Names()
+        for job in make_jobs(scenes):
+            if options.out_dir is not None:
+                job = names.check(job)
+            sent[job.index] = job
+            yield job
+
+    if client is not None:
+        from .cluster import run_on_dask
+
+        stream = run_on_dask(client, numbered(), options, devices=devices)
+    elif jobs == 1:
+        stream = _run_here(numbered(), options, devices)
+    else:
+        from .pool import run_pool
+
+        stream = run_pool(numbered(), options, jobs, devices=devices)
+    for outcome in stream:
+        job = sent.pop(outcome.index)
+        if progress is not None:
+            progress.update(outcome)
+        yield job, outcome
+
+
+def _run_here(
+    jobs: Iterator[Job], options: BatchOptions, devices: tuple[int, ...] | None
+) -> Iterator[Outcome]:
+    from ..render.renderer import Renderer
+
+    device = devices[0] if devices else None
+    with Renderer(options.backend, device=device) as renderer:
+        for job in jobs:
+            yield run_job(renderer, job, options)
+
+
+def render_many(
+    scenes: Iterable[str | os.PathLike[str] | Scene],
+    out_dir: str | os.PathLike[str] | None = None,
+    jobs: int = 1,
+    client: Any = None,
+    progress: bool = False,
+    **options: Any,
+) -> Iterator[tuple[str | os.PathLike[str] | Scene, Image | Written | FixedFuncError]]:
+    """Render many scenes, yielding ``(scene, result)`` in the order given.
+
+    ``scenes``: scene file paths or :class:`Scene` objects, any iterable (a
+    generator is consumed as the batch goes). ``result`` is the
+    :class:`~glsl_fixedfunc.output.image.Image`, or with ``out_dir`` a :class:`Written`
+    naming the files written there, or the error (a
+    :class:`~glsl_fixedfunc.errors.FixedFuncError`) for a scene that failed.
+    ``jobs``: worker processes (spawned, each with its own Renderer); ``client``:
+    a ``distributed.Client`` whose workers render instead (``pip install
+    'glsl-fixedfunc[dask]'``). ``progress``: a progress bar on stderr where it is
+    a terminal. Further keywords: those of :class:`BatchOptions` (``size``,
+    ``shading``, ``error_budget``, ``depth``, ``float_color``, ``skip_existing``,
+    ``backend``) and ``device``/``devices`` (EGL device numbers).
+    """
+    device = options.pop("device", None)
+    devices = options.pop("devices", None)
+    opts = BatchOptions(out_dir=os.fspath(out_dir) if out_dir is not None else None, **options)
+    bar = None
+    if progress:
+        from .progress import Progress
+
+        total = len(scenes) if hasattr(scenes, "__len__") else None  # type: ignore[arg-type]
+        bar = Progress(total)
+    try:
+        for job, outcome in run_batch(
+            scenes, opts, jobs=jobs, client=client, device=device, devices=devices, progress=bar
+        ):
+            yield _original(job), _result(outcome)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _original(job: Job) -> str | Scene:
+    return job.scene
+
+
+def _result(outcome: Outcome) -> Image | Written | FixedFuncError:
+    if outcome.failed:
+        exc = outcome.exception
+        return exc if isinstance(exc, FixedFuncError) else BatchItemError(outcome.error or "")
+    if outcome.image is not None:
+        return outcome.image
+    return Written(tuple(Path(p) for p in outcome.outputs), outcome.status == "skipped")

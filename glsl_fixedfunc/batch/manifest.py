@@ -1,0 +1,87 @@
+"""The batch manifest (``--manifest FILE.jsonl``): one JSON object per scene.
+
+Each line has ``scene`` (the file, or the output stem of a Scene without one),
+``outputs`` (the files written or found up to date), ``status`` ("rendered",
+"skipped" or "failed"), ``error`` (the one-line message, or null),
+``ms`` (wall time spent on it, loading and writing included) and ``worker``
+(``main``, ``local-N``, or the Dask worker's address).
+
+Lines go to a temporary file beside the manifest as the scenes finish, and the
+file is renamed into place when the batch ends, interrupted or not: an existing
+manifest is replaced only by a whole new one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import IO
+
+from ..errors import OutputError
+from ..model.scene import Scene
+from ..output.files import check_writable
+from .jobs import Job, Outcome
+
+
+def record(job: Job, outcome: Outcome) -> dict[str, object]:
+    """The manifest line of one scene, as a dict."""
+    scene = job.scene
+    name = (scene.source or job.stem) if isinstance(scene, Scene) else scene
+    return {
+        "scene": name,
+        "outputs": list(outcome.outputs),
+        "status": outcome.status,
+        "error": outcome.error,
+        "ms": round(outcome.ms, 3),
+        "worker": outcome.worker,
+    }
+
+
+class ManifestWriter:
+    """Writes :func:`record` lines; use as a context manager."""
+
+    def __init__(self, path: str | os.PathLike[str]) -> None:
+        self.path = check_writable(path)
+        folder = self.path.parent if str(self.path.parent) else Path(".")
+        try:
+            fd, self._tmp = tempfile.mkstemp(
+                prefix=f".{self.path.name}.", suffix=".tmp", dir=folder
+            )
+        except OSError as e:
+            raise OutputError(f"{self.path}: cannot write: {e.strerror or e}") from None
+        self._file: IO[str] | None = os.fdopen(fd, "w", encoding="utf-8")
+
+    def write(self, job: Job, outcome: Outcome) -> None:
+        assert self._file is not None
+        self._file.write(json.dumps(record(job, outcome)) + "\n")
+        self._file.flush()
+
+    def close(self) -> None:
+        if self._file is None:
+            return
+        f, self._file = self._file, None
+        try:
+            os.fsync(f.fileno())
+            f.close()
+            os.chmod(self._tmp, 0o666 & ~_umask())
+            os.replace(self._tmp, self.path)
+        except OSError as e:
+            try:
+                os.unlink(self._tmp)
+            except OSError:
+                pass
+            raise OutputError(f"{self.path}: cannot write: {e.strerror or e}") from None
+
+    def __enter__(self) -> ManifestWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -1,0 +1,220 @@
+"""Worker processes for a batch (``--jobs N``): one Renderer in each, for its life.
+
+Workers are started with multiprocessing's ``spawn`` method, never ``fork``:
+a forked child inherits a process whose llvmpipe threads and OpenGL state did
+not come along. Each worker makes its own context (on its EGL device where
+``devices`` are given, worker ``i`` on ``devices[i % len(devices)]``) and, where
+there are several workers and ``LP_NUM_THREADS`` is not set, limits llvmpipe
+to its share of the cores (:func:`llvmpipe_threads`) so that N workers do not
+oversubscribe them.
+
+The parent hands each worker one job at a time over its own pipe, so it knows
+which scene a worker holds: a worker that dies (a crash in the driver, a kill)
+fails that scene alone and is replaced. Outcomes are yielded in the order of
+the jobs; at most ``WINDOW_PER_WORKER`` jobs per worker run ahead of the
+oldest unfinished one.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import pickle
+from collections import deque
+from collections.abc import Iterator
+from dataclasses import dataclass, replace
+from multiprocessing.connection import Connection, wait
+
+from ..errors import ContextError, FixedFuncError, RenderError
+from .jobs import BatchItemError, BatchOptions, Job, Outcome, failed_outcome, run_job
+
+START_METHOD = "spawn"
+WINDOW_PER_WORKER = 4
+READY_TIMEOUT_S = 120.0
+"""How long a new worker may take to import and make its context."""
+
+
+def cpu_count() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def llvmpipe_threads(workers: int) -> int | None:
+    """``LP_NUM_THREADS`` for each of ``workers`` workers: the cores shared out,
+    or None where one worker has the machine or the user chose. Where a worker's
+    share is one core, 0: llvmpipe then rasterizes in the worker's own thread
+    rather than hand each draw to one thread of its own (measured faster here:
+    200 scenes at 256x256 with 2 workers, 2.1-2.7 s against 2.4-2.9 s)."""
+    if workers <= 1 or "LP_NUM_THREADS" in os.environ:
+        return None
+    share = cpu_count() // workers
+    return share if share > 1 else 0
+
+
+def _worker_main(
+    conn: Connection, name: str, options: BatchOptions, device: int | None, threads: int | None
+) -> None:
+    """A worker's life: make a Renderer, then run jobs until told to stop."""
+    if threads is not None:
+        os.environ["LP_NUM_THREADS"] = str(threads)  # read by llvmpipe at context creation
+    from ..render.renderer import Renderer
+
+    try:
+        renderer = Renderer(options.backend, device=device)
+    except FixedFuncError as e:
+        conn.send(("failed", e))
+        return
+    conn.send(("ready", renderer.info["GL_RENDERER"]))
+    with renderer:
+        while True:
+            try:
+                job = conn.recv()
+            except (EOFError, KeyboardInterrupt):
+                break
+            if job is None:
+                break
+            outcome = run_job(renderer, job, options, name)
+            try:
+                conn.send(outcome)
+            except (pickle.PicklingError, TypeError, AttributeError):  # an exception pickle refuses
+                conn.send(replace(outcome, exception=None))
+
+
+@dataclass
+class _Worker:
+    slot: int
+    name: str
+    process: multiprocessing.process.BaseProcess
+    conn: Connection
+    job: Job | None = None
+
+
+class _Pool:
+    def __init__(self, options: BatchOptions, size: int, devices: tuple[int, ...] | None) -> None:
+        self.options = options
+        self.devices = devices
+        self.threads = llvmpipe_threads(size)
+        self.context = multiprocessing.get_context(START_METHOD)
+        self.generations: dict[int, int] = {}
+        self.workers: list[_Worker] = []
+        try:
+            for slot in range(size):
+                self.workers.append(self._start(slot))
+            for w in self.workers:
+                self._await_ready(w)
+        except BaseException:
+            self.close()
+            raise
+
+    def _start(self, slot: int) -> _Worker:
+        device = self.devices[slot % len(self.devices)] if self.devices else None
+        generation = self.generations.get(slot, 0)
+        self.generations[slot] = generation + 1
+        name = f"local-{slot}" + (f".{generation}" if generation else "")
+        if device is not None:
+            name += f"@device{device}"
+        parent, child = self.context.Pipe()
+        process = self.context.Process(
+            target=_worker_main,
+            args=(child, name, self.options, device, self.threads),
+            name=f"glsl-fixedfunc {name}",
+            daemon=True,
+        )
+        process.start()
+        child.close()
+        return _Worker(slot, name, process, parent)
+
+    def _await_ready(self, w: _Worker) -> None:
+        if not w.conn.poll(READY_TIMEOUT_S):
+            raise ContextError(f"worker {w.name} did not start in {READY_TIMEOUT_S:.0f} s")
+        try:
+            kind, detail = w.conn.recv()
+        except (EOFError, OSError):
+            raise RenderError(
+                f"worker {w.name} died while starting (exit code {w.process.exitcode})"
+            ) from None
+        if kind != "ready":
+            raise detail
+
+    def replace(self, w: _Worker) -> _Worker:
+        """A new worker in ``w``'s slot (``w`` having died)."""
+        w.conn.close()
+        w.process.join(timeout=1.0)
+        new = self._start(w.slot)
+        self.workers[w.slot] = new
+        self._await_ready(new)
+        return new
+
+    def close(self) -> None:
+        for w in self.workers:
+            try:
+                w.conn.send(None)
+            except (OSError, ValueError):
+                pass
+        for w in self.workers:
+            w.process.join(timeout=5.0)
+            if w.process.is_alive():
+                w.process.terminate()
+                w.process.join(timeout=5.0)
+            w.conn.close()
+
+
+def run_pool(
+    jobs: Iterator[Job], options: BatchOptions, size: int, *, devices: tuple[int, ...] | None
+) -> Iterator[Outcome]:
+    """The jobs' outcomes in order, run on ``size`` spawned worker processes."""
+    pool = _Pool(options, size, devices)
+    try:
+        yield from _schedule(pool, jobs, size)
+    finally:
+        pool.close()
+
+
+def _schedule(pool: _Pool, jobs: Iterator[Job], size: int) -> Iterator[Outcome]:
+    idle: deque[_Worker] = deque(pool.workers)
+    done: dict[int, Outcome] = {}
+    next_out = pulled = 0
+    exhausted = False
+    window = WINDOW_PER_WORKER * size
+    while True:
+        while idle and not exhausted and pulled - next_out < window:
+            job = next(jobs, None)
+            if job is None:
+                exhausted = True
+                break
+            pulled += 1
+            w = idle.popleft()
+            try:
+                w.conn.send(job)
+            except OSError:  # it died while idle: a new one takes the job
+                w = pool.replace(w)
+                w.conn.send(job)
+            w.job = job
+        busy = [w for w in pool.workers if w.job is not None]
+        if not busy:
+            break  # every job pulled is done and yielded, and there are no more
+        ready = set(wait([w.conn for w in busy] + [w.process.sentinel for w in busy]))
+        for w in busy:
+            outcome, broken = None, False
+            if w.conn in ready or w.conn.poll():
+                try:
+                    outcome = w.conn.recv()
+                except (EOFError, OSError):  # it died, perhaps in the middle of a message
+                    broken = True
+            if outcome is not None:
+                done[outcome.index] = outcome
+                w.job = None
+                idle.append(w)
+            elif broken or w.process.sentinel in ready or not w.process.is_alive():
+                w.process.join(timeout=5.0)
+                error = BatchItemError(
+                    f"the worker process died while rendering it (exit code {w.process.exitcode})"
+                )
+                assert w.job is not None
+                done[w.job.index] = failed_outcome(w.job, error, worker=w.name)
+                idle.append(pool.replace(w))
+        while next_out in done:
+            yield done.pop(next_out)
+            next_out += 1

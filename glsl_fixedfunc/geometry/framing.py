@@ -1,0 +1,228 @@
+"""Cameras from other descriptions: calibration intrinsics, bounds to frame, orbits.
+
+Everything here builds a :class:`~glsl_fixedfunc.model.scene.Camera` (a view matrix
+and a projection matrix where the description is not gluLookAt's), so the
+renderer and the references need nothing new.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from ..errors import SceneError
+from ..model.scene import Camera, Object, Scene, check_choice, check_float, check_int, check_matrix
+from ..model.transforms import rotate, translate
+
+CONVENTIONS = ("opencv", "opengl")
+
+_CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
+"""OpenCV's camera axes (x right, y down, z forward) to OpenGL's (x right, y up, z back)."""
+
+
+def intrinsics_projection(
+    fx: float, fy: float, cx: float, cy: float, width: int, height: int, near: float, far: float
+) -> np.ndarray:
+    """The projection matrix (eye -> clip, row-major) of a pinhole camera.
+
+    Pixel coordinates are OpenCV's: u to the right, v down, the center of the
+    top-left pixel at (0, 0), so that a point at eye coordinates (x, y, z) (GL's,
+    z < 0 in front) lands at u = fx * x / -z + cx, v = fy * -y / -z + cy. In
+    window coordinates (origin at the bottom-left corner, pixel centers at
+    half-integers) that is x_w = u + 1/2 and y_w = height - v - 1/2; the depth
+    row is gluPerspective's, so near and far map to window depth 0 and 1.
+    """
+    w, h = float(width), float(height)
+    p = np.zeros((4, 4))
+    p[0, 0] = 2.0 * fx / w
+    p[0, 2] = 1.0 - (2.0 * cx + 1.0) / w
+    p[1, 1] = 2.0 * fy / h
+    p[1, 2] = (2.0 * cy + 1.0) / h - 1.0
+    p[2, 2] = -(far + near) / (far - near)
+    p[2, 3] = -2.0 * far * near / (far - near)
+    p[3, 2] = -1.0
+    return p
+
+
+def from_intrinsics(
+    fx: float,
+    fy: float,
+    cx: float,
+    cy: float,
+    width: int,
+    height: int,
+    near: float = 0.1,
+    far: float = 100.0,
+    pose: Any = None,
+    convention: str = "opencv",
+) -> Camera:
+    """A camera for pinhole intrinsics (focal lengths and principal point in pixels,
+    as a calibration gives them) rendering ``width`` x ``height`` images.
+
+    ``pose`` is the camera-to-world 4x4 matrix (the camera's placement in the
+    world; the inverse of the extrinsics [R|t]), identity if None. ``convention``
+    names the camera axes the pose uses: "opencv" (x right, y down, z forward:
+    OpenCV, COLMAP) or "opengl" (x right, y up, looking down -z: OpenGL,
+    Blender, pyrender). Pixel coordinates are OpenCV's in both (see
+    :func:`intrinsics_projection`). Render at ``output.size = (width, height)``.
+    """
+    values = {}
+    for key, v in (("fx", fx), ("fy", fy), ("width", width), ("height", height)):
+        x = check_int(key, v, 1) if key in ("width", "height") else check_float(key, v)
+        if x <= 0:
+            raise SceneError(key, "a number > 0", v)
+        values[key] = x
+    cx_, cy_ = check_float("cx", cx), check_float("cy", cy)
+    near_, far_ = check_float("near", near), check_float("far", far)
+    if near_ <= 0.0 or far_ <= near_:
+        raise SceneError("far", "0 < near < far", [near_, far_])
+    check_choice("convention", convention, CONVENTIONS)
+    pose_m = np.eye(4) if pose is None else np.array(check_matrix("pose", pose), np.float64)
+    try:
+        world_to_camera = np.linalg.inv(pose_m)
+    except np.linalg.LinAlgError:
+        raise SceneError("pose", "an invertible 4x4 matrix", detail="it is singular") from None
+    view = _CV_TO_GL @ world_to_camera if convention == "opencv" else world_to_camera
+    projection = intrinsics_projection(
+        values["fx"], values["fy"], cx_, cy_, values["width"], values["height"], near_, far_
+    )
+    return Camera(view=view, projection_matrix=projection)
+
+
+def bounds_of(what: Any) -> np.ndarray:
+    """World-space points whose extent is ``what``'s: an Object, a Scene, a sequence
+    of Objects, a Mesh or trimesh.Trimesh, or (2, 3) bounds [[min], [max]]."""
+    if isinstance(what, Scene):
+        what = what.objects
+    if isinstance(what, Object):
+        what = (what,)
+    if isinstance(what, (list, tuple)) and what and all(isinstance(o, Object) for o in what):
+        return np.vstack([_world_vertices(o) for o in what])
+    vertices = getattr(what, "vertices", None)
+    if vertices is not None:
+        return np.asarray(vertices, np.float64)
+    a = np.asarray(what, dtype=np.float64) if not isinstance(what, (str, bytes)) else None
+    if a is None or a.ndim != 2 or a.shape[1] != 3 or len(a) < 1 or not np.isfinite(a).all():
+        raise SceneError(
+            "fit",
+            "objects, a scene, a mesh or bounds [[xmin, ymin, zmin], [xmax, ymax, zmax]]",
+            what if isinstance(what, (str, int, float)) else None,
+        )
+    return a
+
+
+def _world_vertices(obj: Object) -> np.ndarray:
+    from .triangles import object_triangles
+
+    v = object_triangles(obj).vertices
+    m = np.asarray(obj.matrix, np.float64)
+    h = np.hstack([v, np.ones((len(v), 1))]) @ m.T
+    return h[:, :3] / h[:, 3:4]
+
+
+def fit(
+    what: Any,
+    *,
+    direction: Iterable[float] = (0.0, 0.0, 1.0),
+    up: Iterable[float] = (0.0, 1.0, 0.0),
+    margin: float = 1.1,
+    fovy: float = 45.0,
+    aspect: float = 1.0,
+    projection: str = "perspective",
+) -> Camera:
+    """A look-at camera on ``direction`` (from the center towards the eye) that
+    shows all of ``what`` (see :func:`bounds_of`) with room to spare.
+
+    The points' bounding sphere (center of their box, radius to the farthest
+    point) times ``margin`` fits the narrower of the vertical field ``fovy`` and
+    the horizontal one for ``aspect`` = width / height; near and far enclose the
+    sphere. ``projection = "ortho"`` fits the glOrtho box to the sphere instead.
+    """
+    points = bounds_of(what)
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    center = (lo + hi) / 2.0
+    radius = float(np.sqrt(((points - center) ** 2).sum(axis=1)).max())
+    radius = max(radius, 1e-9)
+    margin_ = check_float("margin", margin)
+    if margin_ <= 0:
+        raise SceneError("margin", "a number > 0", margin)
+    aspect_ = check_float("aspect", aspect)
+    if aspect_ <= 0:
+        raise SceneError("aspect", "a number > 0", aspect)
+    d = np.asarray(list(direction), np.float64)
+    if d.shape != (3,) or not np.isfinite(d).all() or np.linalg.norm(d) == 0:
+        raise SceneError("direction", "a non-zero vector of 3 numbers", list(d.ravel()))
+    d = d / np.linalg.norm(d)
+    u = np.asarray(list(up), np.float64)
+    if np.linalg.norm(np.cross(d, u)) < 1e-9 * max(np.linalg.norm(u), 1e-300):
+        u = np.array([0.0, 0.0, 1.0]) if abs(d[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    r = radius * margin_
+    if check_choice("projection", projection, ("perspective", "ortho")) == "ortho":
+        dist = 3.0 * r
+        half_h = r if aspect_ >= 1.0 else r / aspect_
+        half_w = half_h * aspect_
+        return Camera(
+            eye=tuple(center + d * dist),
+            target=tuple(center),
+            up=tuple(u),
+            projection="ortho",
+            ortho=(-half_w, half_w, -half_h, half_h),
+            near=dist - 1.5 * r,
+            far=dist + 1.5 * r,
+        )
+    half_v = math.radians(check_float("fovy", fovy)) / 2.0
+    half = min(half_v, math.atan(aspect_ * math.tan(half_v)))
+    dist = r / math.sin(half)
+    near = max(dist - 1.5 * radius, dist * 1e-3)
+    return Camera(
+        eye=tuple(center + d * dist),
+        target=tuple(center),
+        up=tuple(u),
+        fovy=fovy,
+        near=near,
+        far=dist + 1.5 * radius,
+    )
+
+
+def orbit(
+    scene: Scene,
+    frames: int = 36,
+    axis: Iterable[float] = (0.0, 1.0, 0.0),
+    *,
+    center: Iterable[float] | None = None,
+    degrees: float = 360.0,
+) -> Iterator[Scene]:
+    """``frames`` copies of ``scene`` with the camera turned about ``axis`` through
+    ``center`` (default: the camera's target, or the world origin for a camera
+    given by a view matrix) by ``degrees * k / frames`` for k = 0 .. frames - 1,
+    counter-clockwise seen from the tip of the axis, as glRotate turns.
+
+    Everything else stays: lights with ``space = "world"`` stay put in the
+    world, lights with ``space = "eye"`` go round with the camera.
+    """
+    n = check_int("frames", frames, 1)
+    a = np.asarray(list(axis), np.float64)
+    if a.shape != (3,) or not np.isfinite(a).all() or not a.any():
+        raise SceneError("axis", "a non-zero vector of 3 numbers", list(a.ravel()))
+    total = check_float("degrees", degrees)
+    cam = scene.camera
+    if center is None:
+        c = np.zeros(3) if cam.view is not None else np.asarray(cam.target, np.float64)
+    else:
+        c = np.asarray(list(center), np.float64)
+    for k in range(n):
+        angle = total * k / n
+        r = rotate(angle, *a)
+        if cam.view is not None:
+            move = translate(*c) @ r @ translate(*(-c))
+            camera = replace(cam, view=np.asarray(cam.view) @ np.linalg.inv(move))
+        else:
+            r3 = r[:3, :3]
+            eye = c + r3 @ (np.asarray(cam.eye) - c)
+            target = c + r3 @ (np.asarray(cam.target) - c)
+            camera = replace(cam, eye=tuple(eye), target=tuple(target), up=tuple(r3 @ cam.up))
+        yield replace(scene, camera=camera)

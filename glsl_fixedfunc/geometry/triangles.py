@@ -1,0 +1,523 @@
+"""Triangles and normals for an object: primitives, mesh files, vertex normals.
+
+Vertex normals follow the seed's algorithm (slide "Vertex normals"): a unit
+normal per triangle, summed over the triangles around each vertex, then
+normalized. Faceted normals give each triangle its own three vertices carrying
+the triangle's normal. The result is what every renderer here draws: the GLSL
+renderer, the legacy-GL oracle and the reference rasterizer.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import weakref
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+
+from ..errors import MeshError
+from ..model.mesh import Mesh
+from ..model.scene import Object, Primitive
+
+# trimesh logs a traceback when scipy is missing and it falls back to a slower
+# normal computation; the fallback is fine, the noise is not.
+logging.getLogger("trimesh").setLevel(logging.ERROR)
+
+
+@dataclass(frozen=True, eq=False)
+class VertexArrays:
+    """Vertex arrays ready to draw: float32 positions and normals (N, 3) and
+    uint32 triangle indices (F, 3), counter-clockwise as stored; where the object
+    uses them, float32 RGBA colors (N, 4), the current color of each vertex as
+    glColorPointer gives it, and float32 texture coordinates (N, 2)."""
+
+    positions: np.ndarray
+    normals: np.ndarray
+    indices: np.ndarray
+    colors: np.ndarray | None = None
+    uv: np.ndarray | None = None
+
+    @property
+    def triangle_count(self) -> int:
+        return int(self.indices.shape[0])
+
+
+@dataclass(frozen=True, eq=False)
+class Triangles:
+    """Vertices (float64, (V, 3)) and faces (int, (F, 3)) as built or loaded, with
+    the stored vertex normals where the source had them, and the source's visual:
+    per-vertex RGBA colors (float64 (V, 4), the 8-bit values / 255), texture
+    coordinates (float64 (V, 2), origin at the image's bottom-left) and the
+    material's own image (a PIL image), each ``None`` where the source has none."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    vertex_normals: np.ndarray | None = None
+    source: object = None  # the trimesh.Trimesh, for normals computed on demand
+    path: str | None = None  # the mesh file, for the normals it stores
+    colors: np.ndarray | None = None
+    uv: np.ndarray | None = None
+    image: object = None
+
+    def stored_normals(self) -> np.ndarray:
+        """The normals as stored in the mesh (trimesh's vertex normals where the
+        source has none)."""
+        if self.vertex_normals is not None:
+            return self.vertex_normals
+        stored = _file_normals(self.path, self.vertices, self.faces) if self.path else None
+        if stored is not None:
+            return stored
+        if self.source is not None:
+            vn = np.asarray(self.source.vertex_normals, np.float64)  # type: ignore[attr-defined]
+            if vn.shape == self.vertices.shape:
+                return np.where(np.isfinite(vn), vn, 0.0)
+        return smooth_normals(self.vertices, self.faces)
+
+
+def _file_normals(path: str, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray | None:
+    """The vertex normals a mesh file stores (OBJ ``vn``, PLY ``nx ny nz``, STL facet
+    normals), as stored.
+
+    ``trimesh.load(..., force="mesh")`` drops them; loading without ``force`` keeps
+    them, and they are used where that load has the very same vertices."""
+    import trimesh
+
+    if path.lower().endswith(".stl"):
+        return _stl_facet_normals(path, vertices, faces)
+
+    try:
+        m = trimesh.load(path, process=False)
+    except Exception:
+        return None
+    if not isinstance(m, trimesh.Trimesh) or "vertex_normals" not in m._cache.cache:
+        return None
+    v = np.asarray(m.vertices, np.float64)
+    if v.shape != vertices.shape or not np.array_equal(v, vertices):
+        return None
+    vn = np.asarray(m.vertex_normals, np.float64)
+    return np.where(np.isfinite(vn), vn, 0.0)
+
+
+def _stl_facet_normals(path: str, vertices: np.ndarray, faces: np.ndarray) -> np.ndarray | None:
+    """An STL file's facet normals (ASCII or binary) as stored, one per vertex.
+
+    trimesh discards facet normals that disagree with the triangles' winding; its
+    STL reader (``trimesh.exchange.stl.load_stl``) returns them as the file has
+    them. Loaded with ``process=False`` an STL has three vertices of its own per
+    facet, so each vertex takes its facet's normal; where the loaded vertices are
+    not exactly the reader's, the file's normals cannot be matched and None is
+    returned."""
+    from trimesh.exchange.stl import load_stl
+
+    try:
+        with open(path, "rb") as f:
+            raw = load_stl(f)
+    except Exception:
+        return None
+    normals = np.asarray(raw.get("face_normals", ()), np.float64)
+    raw_faces = np.asarray(raw.get("faces", ()), np.int64)
+    raw_vertices = np.asarray(raw.get("vertices", ()), np.float64)
+    if (
+        normals.shape != faces.shape
+        or not np.array_equal(raw_faces, faces)
+        or not np.array_equal(raw_vertices, vertices)
+        or np.bincount(faces.ravel(), minlength=len(vertices)).max(initial=0) != 1
+    ):
+        return None
+    per_vertex = np.zeros_like(vertices)
+    per_vertex[faces] = normals[:, None, :]
+    return np.where(np.isfinite(per_vertex), per_vertex, 0.0)
+
+
+def plane(size: float, subdivisions: int) -> Triangles:
+    """The scene format's plane: a square of side ``size`` in z = 0 facing +z, cut
+    into subdivisions x subdivisions cells of two CCW triangles each."""
+    n = subdivisions
+    coords = -size / 2.0 + np.arange(n + 1) * (size / n)
+    # vertex (i, j) has index i * (n + 1) + j, at x = coords[i], y = coords[j]
+    xs, ys = np.meshgrid(coords, coords, indexing="ij")
+    vertices = np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1)
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+
+    def v(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return a * (n + 1) + b
+
+    t1 = np.stack([v(i, j), v(i + 1, j), v(i + 1, j + 1)], axis=1)
+    t2 = np.stack([v(i, j), v(i + 1, j + 1), v(i, j + 1)], axis=1)
+    faces = np.stack([t1, t2], axis=1).reshape(-1, 3)
+    normals = np.tile([0.0, 0.0, 1.0], (vertices.shape[0], 1))
+    # texture coordinates: (0, 0) at (-size/2, -size/2) to (1, 1) at (+size/2, +size/2)
+    uv = np.stack([xs.ravel(), ys.ravel()], axis=1) / size + 0.5
+    return Triangles(vertices, faces, normals, uv=uv)
+
+
+@lru_cache(maxsize=64)
+def primitive_triangles(primitive: Primitive) -> Triangles:
+    """The triangles of a primitive, exactly as trimesh.creation builds them."""
+    import trimesh.creation as creation
+
+    p = dict(primitive.params)
+    kind = primitive.kind
+    if kind == "plane":
+        return plane(p["size"], p["subdivisions"])
+    if kind == "icosphere":
+        m = creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
+    elif kind == "uv_sphere":
+        m = creation.uv_sphere(radius=p["radius"], count=[p["rings"], p["segments"]])
+    elif kind == "box":
+        m = creation.box(extents=list(p["extents"]))
+    elif kind == "torus":
+        m = creation.torus(
+            p["major_radius"], p["minor_radius"], p["major_segments"], p["minor_segments"]
+        )
+    elif kind == "cylinder":
+        m = creation.cylinder(radius=p["radius"], height=p["height"], sections=p["segments"])
+    else:  # pragma: no cover - Primitive validates the kind
+        raise MeshError("primitive.kind", "a known primitive kind", kind)
+    return Triangles(np.asarray(m.vertices, np.float64), np.asarray(m.faces, np.int64), None, m)
+
+
+FileStamp = tuple[str, int, int]
+"""(path, mtime_ns, size); (path, -1, -1) for a file that is missing."""
+
+_RESOLVED: dict[FileStamp, tuple[str, ...]] = {}
+"""The files trimesh resolved (an OBJ's MTL and images, a glTF's buffers and
+images) when it loaded each version of a mesh file."""
+_MESHES: dict[tuple[FileStamp, ...], Triangles] = {}
+MESH_FILE_CACHE_SIZE = 16
+
+
+def file_stamp(path: str) -> FileStamp:
+    try:
+        st = os.stat(path)
+    except OSError:
+        return (path, -1, -1)
+    return (path, st.st_mtime_ns, st.st_size)
+
+
+def mesh_inputs(path: str) -> tuple[FileStamp, ...]:
+    """The stamps of a mesh file and of the files trimesh resolved when it last
+    loaded this version of it, as they are now: what says whether it changed."""
+    head = file_stamp(path)
+    return (head, *(file_stamp(p) for p in _RESOLVED.get(head, ())))
+
+
+def load_mesh_file(path: str) -> Triangles:
+    """A mesh file as stored: ``trimesh.load(path, force="mesh", process=False)``,
+    loaded again when the file or a file it refers to (MTL, image) changes."""
+    stat = _stat(path)
+    head = (path, stat.st_mtime_ns, stat.st_size)
+    key = mesh_inputs(path) if head in _RESOLVED else None
+    hit = _MESHES.get(key) if key is not None and key[0] == head else None
+    if hit is not None:
+        return hit
+    tri, resolved = _load_mesh(path, stat.st_size)
+    if len(_RESOLVED) >= 16 * MESH_FILE_CACHE_SIZE:
+        _RESOLVED.clear()
+    _RESOLVED[head] = tuple(p for p, _, _ in resolved)
+    if len(_MESHES) >= MESH_FILE_CACHE_SIZE:
+        _MESHES.pop(next(iter(_MESHES)))
+    _MESHES[(head, *resolved)] = tri
+    return tri
+
+
+def _recording_resolver(path: str):  # noqa: ANN202
+    """trimesh's resolver for files beside ``path``, noting the stamp of every
+    file it is asked for (as it is before being read)."""
+    from trimesh.resolvers import FilePathResolver
+
+    class Recording(FilePathResolver):
+        def get(self, name: str):  # noqa: ANN202
+            for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
+                full = os.path.join(self.parent, candidate)
+                if all(s[0] != full for s in self.stamps):
+                    self.stamps.append(file_stamp(full))
+            return super().get(name)
+
+    r = Recording(path)
+    r.stamps = []
+    return r
+
+
+def mesh_file_problem(path: str) -> str | None:
+    """Why ``path`` cannot be read as a mesh file ("no such file", "not a regular
+    file", "permission denied", the OS's reason), or None where it can. The one
+    check of a mesh file, for the scene file loader and for drawing."""
+    try:
+        os.stat(path)
+    except FileNotFoundError:
+        return "no such file"
+    except OSError as e:
+        return e.strerror or type(e).__name__
+    if not os.path.isfile(path):
+        return "not a regular file"
+    if not os.access(path, os.R_OK):
+        return "permission denied"
+    return None
+
+
+_PROBLEM_EXPECTED = {"no such file": "an existing mesh file", "not a regular file": "a mesh file"}
+
+
+def _stat(path: str) -> os.stat_result:
+    problem = mesh_file_problem(path)
+    if problem is not None:
+        expected = _PROBLEM_EXPECTED.get(problem, "a readable mesh file")
+        raise MeshError("mesh", expected, path, detail=problem)
+    return os.stat(path)
+
+
+def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
+    import trimesh
+
+    if path.lower().endswith(".stl"):
+        _check_binary_stl(path, size)
+    resolver = _recording_resolver(path)
+    try:
+        m = trimesh.load(path, force="mesh", process=False, resolver=resolver)
+    except ImportError:  # trimesh guessing the text encoding of what is no text
+        kind = os.path.splitext(path)[1].lstrip(".").upper() or "mesh"
+        raise MeshError(
+            "mesh", "a mesh file trimesh can read", path, detail=f"not a valid {kind} file"
+        ) from None
+    except Exception as e:  # trimesh raises many kinds of errors for bad files
+        raise MeshError(
+            "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
+        ) from None
+    return triangles_from_trimesh(m, path, path), tuple(resolver.stamps)
+
+
+def _check_binary_stl(path: str, size: int) -> None:
+    """A binary STL is an 80-byte header, a triangle count n and n records of 50
+    bytes; one shorter than its count says is truncated. (A file that starts with
+    ``solid`` is taken for ASCII STL unless its size fits the binary layout.)"""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(84)
+    except OSError:
+        return  # reported by the load
+    if len(head) < 84 or head[:5].lower() == b"solid":
+        return
+    count = int.from_bytes(head[80:84], "little")
+    needed = 84 + 50 * count
+    if size < needed:
+        raise MeshError(
+            "mesh",
+            "a valid STL file",
+            path,
+            detail=f"a truncated binary STL: its header counts {count:,} triangles "
+            f"({needed:,} bytes), the file has {size:,} bytes",
+        )
+
+
+def triangles_from_trimesh(m: object, what: str | None, path: str | None = None) -> Triangles:
+    """The triangles of a loaded or in-memory ``trimesh.Trimesh``, as stored.
+
+    The one conversion for mesh files and meshes given in memory, so that both
+    draw the same. ``what`` names the mesh in errors (its file, or a description
+    of the object given); ``path`` is the file, for the normals it stores.
+    """
+    vertices = np.asarray(getattr(m, "vertices", np.zeros((0, 3))), np.float64)
+    faces = np.asarray(getattr(m, "faces", np.zeros((0, 3))), np.int64)
+    check_triangles(vertices, faces, what)
+    colors, uv, image = visual_arrays(getattr(m, "visual", None), len(vertices))
+    return Triangles(vertices, faces, None, m, path, colors, uv, image)
+
+
+def visual_arrays(visual: object, count: int) -> tuple[np.ndarray | None, ...]:
+    """(colors, uv, image) of a trimesh visual for ``count`` vertices.
+
+    Colors: a ColorVisuals of kind "vertex" (PLY ``red green blue [alpha]``, OBJ
+    ``v x y z r g b``), its 8-bit values / 255 as glColorPointer with
+    GL_UNSIGNED_BYTE normalizes them (OpenGL 2.1 table 2.9). Texture coordinates and
+    image: a TextureVisuals' ``uv`` and its material's image (SimpleMaterial's
+    ``image``, PBRMaterial's ``baseColorTexture``); the single-color image trimesh
+    makes up for a mesh without a material of its own is not an image of the mesh.
+    """
+    colors = uv = image = None
+    kind = getattr(visual, "kind", None)
+    if kind == "vertex" and hasattr(visual, "vertex_colors"):
+        vc = np.asarray(visual.vertex_colors)
+        if vc.ndim == 2 and vc.shape[0] == count and vc.shape[1] in (3, 4):
+            vc = vc.astype(np.float64)
+            if vc.shape[1] == 3:
+                vc = np.hstack([vc, np.full((count, 1), 255.0)])
+            colors = vc / 255.0
+    elif kind == "texture":
+        raw = getattr(visual, "uv", None)
+        if raw is not None:
+            a = np.asarray(raw, np.float64)
+            if a.ndim == 2 and a.shape[0] == count and a.shape[1] >= 2:
+                uv = np.where(np.isfinite(a[:, :2]), a[:, :2], 0.0)
+        image = _material_image(getattr(visual, "material", None))
+    return colors, uv, image
+
+
+def _material_image(material: object) -> object:
+    """The image a trimesh material really has, or None."""
+    if material is None:
+        return None
+    image = getattr(material, "image", None)
+    if image is None:
+        image = getattr(material, "baseColorTexture", None)
+    if image is None:
+        return None
+    from PIL import ImageFile
+
+    if not isinstance(image, ImageFile.ImageFile):
+        from trimesh.visual.material import color_image
+
+        placeholder = color_image()
+        if image.size == placeholder.size and np.array_equal(
+            np.asarray(image.convert("RGBA")), np.asarray(placeholder.convert("RGBA"))
+        ):
+            return None
+    return image
+
+
+def check_triangles(vertices: np.ndarray, faces: np.ndarray, what: str | None) -> None:
+    """Raise MeshError unless ``vertices`` (V, 3) and ``faces`` (F >= 1, 3) make
+    finite triangles whose indices name existing vertices."""
+    if (
+        vertices.ndim != 2
+        or faces.ndim != 2
+        or len(faces) == 0
+        or vertices.shape[1] != 3
+        or faces.shape[1] != 3
+    ):
+        raise MeshError("mesh", "a mesh with at least one triangle", what)
+    if not np.isfinite(vertices).all():
+        bad = int(np.argwhere(~np.isfinite(vertices).all(axis=1))[0][0])
+        raise MeshError(
+            "mesh", "finite vertex coordinates", what, detail=f"vertex {bad} is NaN or infinite"
+        )
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        raise MeshError("mesh", "faces that index existing vertices", what)
+
+
+def face_unit_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The unit normal of each triangle (right-handed, CCW front); zero for a
+    triangle of zero area, which has no normal."""
+    v = vertices[faces]
+    n = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        unit = np.where(length > 0.0, n / np.where(length > 0.0, length, 1.0), 0.0)
+    return unit
+
+
+def smooth_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Per vertex: the sum of the unit normals of the faces around it, normalized
+    (zero where that sum is zero)."""
+    fn = face_unit_normals(vertices, faces)
+    acc = np.zeros_like(vertices, dtype=np.float64)
+    for k in range(3):
+        np.add.at(acc, faces[:, k], fn)
+    length = np.linalg.norm(acc, axis=1, keepdims=True)
+    return np.where(length > 0.0, acc / np.where(length > 0.0, length, 1.0), 0.0)
+
+
+def object_triangles(obj: Object) -> Triangles:
+    if obj.primitive is not None:
+        return primitive_triangles(obj.primitive)
+    assert obj.mesh is not None
+    if isinstance(obj.mesh, str):
+        return load_mesh_file(obj.mesh)
+    return memory_triangles(obj.mesh)
+
+
+_memory: dict[int, tuple[weakref.ref, int, Triangles]] = {}
+"""Triangles of in-memory trimeshes by id: a weak reference to the trimesh, its
+content hash when converted, the triangles."""
+
+
+def memory_triangles(mesh: object) -> Triangles:
+    """The triangles of a :class:`~glsl_fixedfunc.model.mesh.Mesh` or a ``trimesh.Trimesh``,
+    through :func:`triangles_from_trimesh` as for a mesh file.
+
+    Kept as long as the mesh lives and no longer: on the Mesh itself (it cannot
+    change), or for a Trimesh by id with a weak reference, redone when trimesh's
+    content hash says the mesh was changed in place. The triangles refer to a
+    Trimesh given directly only weakly, so that caching never keeps it alive.
+    """
+    if isinstance(mesh, Mesh):
+        tri = mesh.__dict__.get("_triangles")
+        if tri is None:
+            tri = triangles_from_trimesh(mesh.to_trimesh(), None)  # type: ignore[arg-type]
+            object.__setattr__(mesh, "_triangles", tri)
+        return tri
+    key = id(mesh)
+    content = hash(mesh)
+    hit = _memory.get(key)
+    if hit is not None and hit[0]() is mesh and hit[1] == content:
+        return hit[2]
+    tri = triangles_from_trimesh(mesh, None)  # type: ignore[arg-type]
+    tri = replace(tri, source=weakref.proxy(mesh))
+    _memory[key] = (weakref.ref(mesh, lambda _, key=key: _memory.pop(key, None)), content, tri)
+    return tri
+
+
+def build_mesh(obj: Object, shading: str) -> VertexArrays:
+    """The vertex arrays an object is drawn with, for its effective shading mode:
+    with the mesh's vertex colors unless ``vertex_colors = "none"``, and with its
+    texture coordinates where the object has a texture."""
+    tri = object_triangles(obj)
+    colors = obj.vertex_colors == "mesh" and tri.colors is not None
+    textured = obj.texture is not None
+    if textured and tri.uv is None:
+        kind = obj.primitive.kind if obj.primitive is not None else ""
+        what = obj.mesh if obj.mesh is not None else f'primitive "{kind}"'
+        raise MeshError(
+            "texture",
+            "texture coordinates for a textured object (OBJ vt, PLY s/t or u/v, glTF "
+            'TEXCOORD_0; of the primitives only "plane" has them)',
+            what,
+            detail="the mesh has none",
+        )
+    return _build(tri, obj.normal_source(shading), colors, textured)
+
+
+_mesh_cache: weakref.WeakKeyDictionary[Triangles, dict[tuple[str, bool, bool], VertexArrays]] = (
+    weakref.WeakKeyDictionary()
+)
+"""The vertex arrays built from each Triangles, kept as long as the Triangles live."""
+
+
+def _build(
+    tri: Triangles, source: str, with_colors: bool = False, with_uv: bool = False
+) -> VertexArrays:
+    built = _mesh_cache.setdefault(tri, {})
+    key = (source, with_colors, with_uv)
+    hit = built.get(key)
+    if hit is not None:
+        return hit
+    vertices, faces = tri.vertices, tri.faces
+    colors = tri.colors if with_colors else None
+    uv = tri.uv if with_uv else None
+    if source == "faceted":
+        fn = face_unit_normals(vertices, faces)
+        positions = vertices[faces].reshape(-1, 3)
+        normals = np.repeat(fn, 3, axis=0)
+        indices = np.arange(positions.shape[0], dtype=np.uint32).reshape(-1, 3)
+        # each corner keeps its vertex's color and texture coordinates
+        colors = colors[faces].reshape(-1, 4) if colors is not None else None
+        uv = uv[faces].reshape(-1, 2) if uv is not None else None
+    else:
+        if source == "mesh":
+            normals = tri.stored_normals()
+        else:
+            normals = smooth_normals(vertices, faces)
+        positions = vertices
+        indices = faces.astype(np.uint32)
+    mesh = VertexArrays(
+        np.ascontiguousarray(positions, dtype=np.float32),
+        np.ascontiguousarray(normals, dtype=np.float32),
+        np.ascontiguousarray(indices, dtype=np.uint32),
+        None if colors is None else np.ascontiguousarray(colors, dtype=np.float32),
+        None if uv is None else np.ascontiguousarray(uv, dtype=np.float32),
+    )
+    built[key] = mesh
+    return mesh

@@ -1,0 +1,192 @@
+"""A mesh given in memory: :class:`Mesh`, numpy arrays an :class:`~glsl_fixedfunc.Object`
+draws as it draws a mesh file.
+
+A Mesh is a snapshot: its arrays are copied when it is made and the copies are
+read-only, so the mesh cannot change under a renderer that has its vertex
+buffers (writing to them raises numpy's "assignment destination is
+read-only"). To draw changed geometry, make a new Mesh. It is drawn through a
+``trimesh.Trimesh`` built from the arrays (:meth:`Mesh.to_trimesh`), the same
+path a mesh file or a Trimesh given directly takes, so the three give the same
+pixels for the same arrays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import MeshError, keyword_errors
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, copy=True, order="C")
+    a.flags.writeable = False
+    return a
+
+
+def _shape_text(a: np.ndarray) -> str:
+    return f"an array of shape {tuple(a.shape)} ({a.dtype})"
+
+
+def _array(key: str, value: Any, columns: tuple[int, ...], rows: int | None, what: str) -> Any:
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError):
+        raise MeshError(key, what, value) from None
+    if (
+        a.ndim != 2
+        or a.shape[1] not in columns
+        or (rows is not None and a.shape[0] != rows)
+        or not (
+            np.issubdtype(a.dtype, np.number) and not np.issubdtype(a.dtype, np.complexfloating)
+        )
+    ):
+        raise MeshError(key, what, detail=f"got {_shape_text(a)}")
+    return a
+
+
+def _finite(key: str, a: np.ndarray) -> np.ndarray:
+    f = np.asarray(a, np.float64)
+    bad = ~np.isfinite(f).all(axis=1)
+    if bad.any():
+        raise MeshError(
+            key, "finite numbers", detail=f"row {int(np.argmax(bad))} is NaN or infinite"
+        )
+    return f
+
+
+@keyword_errors
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """Triangles as numpy arrays, for :class:`~glsl_fixedfunc.Object` ``(mesh=...)``.
+
+    - ``vertices``: (V, 3) positions, any real dtype (kept as float64);
+    - ``faces``: (F, 3) vertex indices, counter-clockwise front faces, F >= 1;
+    - ``normals``: (V, 3) vertex normals, used where the object asks for
+      ``normals = "mesh"`` (without them "mesh" takes trimesh's vertex normals,
+      as for a mesh file that stores none);
+    - ``colors``: (V, 3) or (V, 4) per-vertex colors, 8 bits per channel as in mesh
+      files: uint8, or floats in [0, 1] rounded to 8 bits;
+    - ``uv``: (V, 2) texture coordinates, origin at the image's bottom-left;
+    - ``texture``: the material's image, a PIL image or an (H, W, 3|4) uint8 array
+      (row 0 at the top); it needs ``uv``.
+
+    A mesh has one visual, as a trimesh does: colors or texture coordinates, not
+    both. Equality is identity: GPU buffers are kept per Mesh object, for as long
+    as it lives.
+    """
+
+    vertices: Any
+    faces: Any
+    normals: Any = None
+    colors: Any = None
+    uv: Any = None
+    texture: Any = None
+
+    def __post_init__(self) -> None:
+        v = _array("vertices", self.vertices, (3,), None, "an array of shape (V, 3)")
+        v = _finite("vertices", v)
+        f = _array("faces", self.faces, (3,), None, "an array of shape (F, 3), F >= 1")
+        if len(f) == 0:
+            raise MeshError("faces", "an array of shape (F, 3), F >= 1", detail="got no faces")
+        if not np.issubdtype(f.dtype, np.integer):
+            if not (np.isfinite(f).all() and (f == np.round(f)).all()):
+                raise MeshError("faces", "integer vertex indices", detail=f"got {_shape_text(f)}")
+        f = f.astype(np.int64)
+        if f.min() < 0 or f.max() >= len(v):
+            raise MeshError(
+                "faces",
+                f"vertex indices in [0, {len(v) - 1}]",
+                detail=f"got indices from {int(f.min())} to {int(f.max())}",
+            )
+        object.__setattr__(self, "vertices", _frozen(v))
+        object.__setattr__(self, "faces", _frozen(f))
+        n = len(v)
+        if self.normals is not None:
+            nv = _array("normals", self.normals, (3,), n, f"an array of shape ({n}, 3)")
+            object.__setattr__(self, "normals", _frozen(_finite("normals", nv)))
+        if self.colors is not None and self.uv is not None:
+            raise MeshError(
+                "colors",
+                "colors or uv, not both (a mesh has one visual: per-vertex colors or "
+                "texture coordinates)",
+            )
+        if self.colors is not None:
+            c = _array("colors", self.colors, (3, 4), n, f"an array of shape ({n}, 3) or ({n}, 4)")
+            object.__setattr__(self, "colors", _frozen(_colors8(c)))
+        if self.uv is not None:
+            uv = _array("uv", self.uv, (2,), n, f"an array of shape ({n}, 2)")
+            object.__setattr__(self, "uv", _frozen(_finite("uv", uv)))
+        if self.texture is not None:
+            if self.uv is None:
+                raise MeshError("texture", "texture coordinates (uv) with it", detail="no uv given")
+            object.__setattr__(self, "texture", _image(self.texture))
+
+    @property
+    def triangle_count(self) -> int:
+        return int(self.faces.shape[0])
+
+    def to_trimesh(self) -> Any:
+        """The ``trimesh.Trimesh`` this mesh is drawn through (made once, sharing the
+        read-only arrays): vertex normals, ColorVisuals or TextureVisuals as given."""
+        cached = self.__dict__.get("_trimesh")
+        if cached is not None:
+            return cached
+        import trimesh
+
+        visual = None
+        if self.colors is not None:
+            visual = trimesh.visual.ColorVisuals(vertex_colors=self.colors)
+        elif self.uv is not None:
+            visual = trimesh.visual.TextureVisuals(uv=self.uv, image=self.texture)
+        m = trimesh.Trimesh(
+            vertices=self.vertices,
+            faces=self.faces,
+            vertex_normals=self.normals,
+            visual=visual,
+            process=False,
+            validate=False,
+        )
+        object.__setattr__(self, "_trimesh", m)
+        return m
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickled (for worker processes) as its arrays: made, checked and frozen again
+        # on the other side, without the caches
+        return (Mesh, (self.vertices, self.faces, self.normals, self.colors, self.uv, self.texture))
+
+    def __repr__(self) -> str:
+        parts = [f"{len(self.vertices)} vertices", f"{len(self.faces)} faces"]
+        parts += [k for k in ("normals", "colors", "uv", "texture") if getattr(self, k) is not None]
+        return f"Mesh({', '.join(parts)})"
+
+
+def _colors8(c: np.ndarray) -> np.ndarray:
+    """Per-vertex colors as RGBA uint8, the way mesh files store them."""
+    if np.issubdtype(c.dtype, np.integer):
+        if c.min() < 0 or c.max() > 255:
+            raise MeshError("colors", "integers in [0, 255] (or floats in [0, 1])")
+        c8 = c.astype(np.uint8)
+    else:
+        f = _finite("colors", c)
+        if f.min() < 0.0 or f.max() > 1.0:
+            raise MeshError("colors", "floats in [0, 1] (or uint8)")
+        c8 = np.round(f * 255.0).astype(np.uint8)
+    if c8.shape[1] == 3:
+        c8 = np.hstack([c8, np.full((len(c8), 1), 255, np.uint8)])
+    return c8
+
+
+def _image(value: Any) -> Any:
+    from PIL import Image as PILImage
+
+    if isinstance(value, PILImage.Image):
+        return value.copy()
+    a = np.asarray(value)
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] not in (3, 4):
+        raise MeshError(
+            "texture", "a PIL image or an (H, W, 3|4) uint8 array", detail=f"got {_shape_text(a)}"
+        )
+    return PILImage.fromarray(np.ascontiguousarray(a), "RGBA" if a.shape[2] == 4 else "RGB")

@@ -1,0 +1,524 @@
+"""The renderer: scene model -> uniform blocks and vertex buffers -> GPU -> image.
+
+A :class:`Renderer` owns one headless context and keeps what is expensive to
+make across frames: compiled programs (by :class:`ShaderKey`), vertex buffers
+and vertex arrays (by mesh), uniform buffers and framebuffers (by size).
+Rendering a scene then only uploads the uniform blocks and draws.
+
+Every cache is a bounded :class:`~glsl_fixedfunc.lru.LRU` (sizes below), so a
+long-running process that renders ever new sizes, meshes or scenes keeps a
+bounded amount of memory; what leaves a cache is released on the GPU.
+
+Every operation (render, compile, info, close) makes the Renderer's own
+context current first and puts back what was current before (see
+:mod:`glsl_fixedfunc.gl.current`), so several Renderers, on one backend or
+both, can be used side by side in one thread.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import weakref
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+import moderngl
+import numpy as np
+
+from ..errors import RenderError
+from ..geometry.textures import TextureImage
+from ..geometry.triangles import VertexArrays
+from ..gl.context import FORK_MESSAGE, GLContext, create_context
+from ..lru import LRU
+from ..model.scene import Scene
+from ..output.image import Image
+from ..passes.postfilter import PostFilter, prepare_attachments
+from ..passes.resolve import Resolver
+from ..shading import std140, uniforms
+from ..shading.shader_key import ShaderKey
+from .fixed_function import compile_program
+from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
+from .targets import MAX_TARGETS, check_output, target_cache
+from .texture_cache import TextureCache
+
+MAX_PLANS = 64
+"""Scenes whose prepared uniform bytes and meshes are kept."""
+MAX_MESHES = 256
+MAX_MESH_BYTES = 512 * 2**20
+"""Meshes kept on the GPU: at most this many, and this many bytes of vertex and
+index data beyond the most recent one."""
+MAX_PROGRAMS = 128
+"""Compiled shader variants kept."""
+
+
+@dataclass
+class _Target:
+    fbo: moderngl.Framebuffer
+    resolve: moderngl.Framebuffer | None
+    attachments: tuple[moderngl.Renderbuffer | moderngl.Texture, ...] = ()
+    # output.antialias = "post" (fbo's attachments are textures): the filter's
+    # output, its depth buffer the edge mask, and the same without the mask
+    post: moderngl.Framebuffer | None = None
+    post_color: moderngl.Framebuffer | None = None
+
+    def release(self) -> None:
+        self.fbo.release()
+        for extra in (self.resolve, self.post, self.post_color):
+            if extra is not None:
+                extra.release()
+        for a in self.attachments:
+            a.release()
+
+
+@dataclass
+class _GPUMesh:
+    mesh: weakref.ref  # the VertexArrays, weakly: its buffers go when it does
+    vbo: moderngl.Buffer
+    ibo: moderngl.Buffer
+    vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
+
+    @property
+    def nbytes(self) -> int:
+        return int(self.vbo.size + self.ibo.size)
+
+    def release(self) -> None:
+        for vao in self.vaos.values():
+            vao.release()
+        self.vaos.clear()
+        self.vbo.release()
+        self.ibo.release()
+
+
+def _release_context(gl: GLContext, pid: int, thread: int) -> None:
+    """A Renderer that was never closed is collected: destroy its context, in the
+    process and thread it belongs to (elsewhere its GL objects must not be touched)."""
+    if os.getpid() == pid and threading.get_ident() == thread and gl.binding is not None:
+        gl.release()
+
+
+def _as_scene(value: object) -> Scene:
+    if isinstance(value, (str, os.PathLike)):
+        from ..model.loader import load_scene
+
+        return load_scene(value)
+    raise TypeError(
+        "Renderer.render takes a Scene or the path of a scene file (a Scene is made "
+        f"from a file by glsl_fixedfunc.load_scene(path)), got {type(value).__name__}"
+    )
+
+
+class Renderer:
+    """Renders :class:`~glsl_fixedfunc.model.scene.Scene` objects offscreen.
+
+    ``backend`` is "egl" (default) or "osmesa"; ``device`` picks an EGL device by
+    number (``glsl-fixedfunc info --devices``). Use as a context manager or call
+    :meth:`close`. One Renderer belongs to the thread that created it.
+    ``uber=True`` draws every object with one program per shading mode that has
+    every feature as a runtime branch instead of the specialized variants: the
+    benchmark's measure of what the state key is worth.
+    """
+
+    def __init__(
+        self,
+        backend: str = "egl",
+        *,
+        device: int | None = None,
+        context: GLContext | None = None,
+        uber: bool = False,
+    ) -> None:
+        self.uber = uber
+        self._closed = True
+        self._pid = os.getpid()
+        self._thread = threading.get_ident()
+        self._gl = context if context is not None else create_context(backend, device)
+        self._owns_context = context is None
+        self.ctx = self._gl.ctx
+        self._programs: LRU[ShaderKey, moderngl.Program] = LRU(MAX_PROGRAMS, self._evict_program)
+        self.compile_count = 0
+        self._meshes: LRU[int, _GPUMesh] = LRU(
+            MAX_MESHES,
+            lambda _, gm: gm.release(),
+            weigh=lambda gm: gm.nbytes,
+            max_weight=MAX_MESH_BYTES,
+        )
+        self._targets: LRU[tuple[int, int, int, str, bool], _Target] = target_cache(
+            _Target.release, MAX_TARGETS
+        )
+        self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
+        # plans by scene identity, holding scenes weakly (glsl_fixedfunc/plan.py)
+        self._planner = Planner(self.uber, max_plans=MAX_PLANS)
+        self._contents: dict[int, bytes] = {}
+        self._dead_meshes: list[int] = []
+        self._textures = TextureCache(self._gl)
+        self._post = PostFilter(self.ctx)
+        self._resolver = Resolver(self.ctx)
+        token = self._gl.activate()
+        try:
+            self._frame_ubos = {
+                name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
+                for name in FRAME_BLOCKS
+            }
+        finally:
+            self._gl.restore(token)
+        self._closed = False
+        self._finalizer = (
+            weakref.finalize(self, _release_context, self._gl, self._pid, self._thread)
+            if self._owns_context
+            else None
+        )
+
+    # ----------------------------------------------------------------- public
+
+    @property
+    def programs(self) -> Mapping[ShaderKey, moderngl.Program]:
+        """The compiled programs kept, by key (read-only)."""
+        return MappingProxyType(self._programs.data)
+
+    @property
+    def cache_sizes(self) -> dict[str, int]:
+        """How many entries each cache holds now."""
+        return {
+            "targets": len(self._targets),
+            "plans": len(self._planner),
+            "meshes": len(self._meshes),
+            "programs": len(self._programs),
+            "textures": len(self._textures),
+        }
+
+    @property
+    def texture_uploads(self) -> int:
+        """How many texture images this renderer has uploaded (glTexImage2D)."""
+        return self._textures.uploads
+
+    @property
+    def backend(self) -> str:
+        return self._gl.backend
+
+    @property
+    def info(self) -> dict[str, str]:
+        with self._current():
+            return {
+                "backend": self._gl.backend,
+                "GL_RENDERER": self._gl.renderer,
+                "GL_VERSION": self._gl.version,
+            }
+
+    def render(self, scene: Scene | str | os.PathLike, *, float_color: bool = False) -> Image:
+        """Draw ``scene`` and read it back; with ``float_color`` also into an RGBA
+        float32 target (the same image before 8-bit quantization). A path is read
+        with :func:`~glsl_fixedfunc.load_scene` first."""
+        if not isinstance(scene, Scene):
+            scene = _as_scene(scene)
+        token = self._enter()  # not the context manager: this is the per-frame path
+        try:
+            check_output(scene, self._gl.max_size, self._gl.max_samples)
+            color, depth = self._draw(scene, "f1")
+            float_img = None
+            if float_color:
+                float_img, _ = self._draw(scene, "f4")
+        finally:
+            self._gl.restore(token)
+        return Image(color, depth, float_img, camera=scene.camera)
+
+    def prepare(self, scene: Scene) -> None:
+        """Do the CPU side of drawing ``scene`` now (its plan: variant keys, meshes,
+        uniform bytes; see :mod:`glsl_fixedfunc.render.plan`); a :meth:`render` of the same
+        scene object then only uploads, draws and reads back. What the benchmark
+        times as a frame's Python work."""
+        self._planner.plan(scene)
+
+    def program(self, key: ShaderKey) -> moderngl.Program:
+        """The compiled program for ``key``, compiled on first use. It stays valid
+        while it is among the MAX_PROGRAMS most recently used (an evicted program is
+        released; asking again compiles it anew)."""
+        with self._current():
+            return self._program(key)
+
+    def _program(self, key: ShaderKey) -> moderngl.Program:
+        prog = self._programs.get(key)
+        if prog is None:
+            prog = compile_program(self.ctx, key)
+            self._programs.put(key, prog)
+            self.compile_count += 1
+        return prog
+
+    def _evict_program(self, key: ShaderKey, prog: moderngl.Program) -> None:
+        for gm in self._meshes.values():
+            vao = gm.vaos.pop(key, None)
+            if vao is not None:
+                vao.release()
+        prog.release()
+
+    def close(self) -> None:
+        """Release every GL object and the context (with it current, then put back
+        what was current before). In a process forked from the one that made the
+        Renderer nothing is touched: the GL objects are the parent's."""
+        if self._closed:
+            return
+        self._closed = True
+        if self._finalizer is not None:
+            self._finalizer.detach()
+        self._planner.clear()
+        if os.getpid() != self._pid:
+            return
+        token = self._gl.activate() if self._gl.binding is not None else None
+        try:
+            self._meshes.clear()
+            self._targets.clear()
+            self._programs.clear()
+            self._post.release()
+            self._resolver.release()
+            self._textures.release()
+            for b in self._frame_ubos.values():
+                b.release()
+            for bufs in self._object_ubos:
+                for b in bufs:
+                    b.release()
+        finally:
+            self._object_ubos.clear()
+            self._contents.clear()
+            if self._owns_context:
+                self._gl.release()
+            else:
+                self._gl.restore(token)
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # --------------------------------------------------------------- internals
+
+    @contextmanager
+    def _current(self) -> Iterator[None]:
+        """This Renderer's context current for the duration (and what was current
+        before put back afterwards)."""
+        token = self._enter()
+        try:
+            yield
+        finally:
+            self._gl.restore(token)
+
+    def _enter(self) -> object:
+        """Check that this Renderer may be used here, make its context current and
+        release what the collector noted; the token for ``self._gl.restore``."""
+        self._check_open()
+        token = self._gl.activate()
+        if self._dead_meshes:
+            try:
+                self._release_dead_meshes()
+            except BaseException:
+                self._gl.restore(token)
+                raise
+        return token
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RenderError("this Renderer is closed")
+        if os.getpid() != self._pid:
+            raise RenderError(
+                FORK_MESSAGE.format(
+                    what="a Renderer made before fork() cannot be used in the child process"
+                )
+            )
+        if threading.get_ident() != self._thread:
+            raise RenderError(
+                "this Renderer belongs to the thread that created it (its OpenGL context "
+                "is current there): create one Renderer per thread"
+            )
+
+    def _target(
+        self, width: int, height: int, samples: int, dtype: str, post: bool = False
+    ) -> _Target:
+        key = (width, height, samples, dtype, post)
+        t = self._targets.get(key)
+        if t is not None:
+            return t
+        made: list = []  # everything created so far, released if a step fails
+
+        def keep(obj: Any) -> Any:
+            made.append(obj)
+            return obj
+
+        ctx = self.ctx
+        size = (width, height)
+        try:
+            post_fbo = post_color = None
+            if post:  # single-sampled, both attachments textures the filter reads
+                color = keep(ctx.texture(size, 4, dtype=dtype))
+                depth = keep(ctx.depth_texture(size))
+                prepare_attachments(color, depth)
+                out = keep(ctx.renderbuffer(size, 4, dtype=dtype))
+                mask = keep(ctx.depth_renderbuffer(size))
+                post_fbo = keep(ctx.framebuffer(color_attachments=[out], depth_attachment=mask))
+                post_color = keep(ctx.framebuffer(color_attachments=[out]))
+            elif samples > 0:  # textures the resolve pass reads (resolve.py)
+                color = keep(ctx.texture(size, 4, samples=samples, dtype=dtype))
+                depth = keep(ctx.depth_texture(size, samples=samples))
+            else:
+                color = keep(ctx.renderbuffer(size, 4, dtype=dtype))
+                depth = keep(ctx.depth_texture(size))
+            fbo = keep(ctx.framebuffer(color_attachments=[color], depth_attachment=depth))
+            resolve = None
+            if samples > 0:
+                rcolor = keep(ctx.renderbuffer(size, 4, dtype=dtype))
+                rdepth = keep(ctx.depth_texture(size))
+                resolve = keep(ctx.framebuffer(color_attachments=[rcolor], depth_attachment=rdepth))
+        except (moderngl.Error, MemoryError) as e:
+            for obj in reversed(made):
+                obj.release()
+            mib = width * height * (4 if dtype == "f1" else 16) * max(samples, 1) / 2**20
+            raise RenderError(
+                f"cannot make a {width}x{height} framebuffer ({samples} samples, "
+                f"{mib:,.0f} MiB of color): {e or type(e).__name__}; out of memory?"
+            ) from None
+        fbos = (fbo, resolve, post_fbo, post_color)
+        t = _Target(
+            fbo,
+            resolve,
+            tuple(o for o in made if not any(o is f for f in fbos)),
+            post_fbo,
+            post_color,
+        )
+        self._targets.put(key, t)
+        return t
+
+    def _gpu_mesh(self, mesh: VertexArrays) -> _GPUMesh:
+        key = id(mesh)
+        gm = self._meshes.get(key)
+        if gm is not None and gm.mesh() is mesh:
+            return gm
+        if gm is not None:  # the id was reused by a new mesh: the old one is gone
+            self._meshes.pop(key)
+            gm.release()
+        data = vertex_data(mesh)
+        dead = self._dead_meshes
+        gm = _GPUMesh(
+            weakref.ref(mesh, lambda _: dead.append(key)),
+            self.ctx.buffer(data.tobytes()),
+            self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32).tobytes()),
+        )
+        self._meshes.put(key, gm)
+        return gm
+
+    def _release_dead_meshes(self) -> None:
+        """Release the buffers of meshes collected since the last operation (the
+        collector may run in any context, so it only notes them)."""
+        while self._dead_meshes:
+            key = self._dead_meshes.pop()
+            gm = self._meshes.data.get(key)
+            if gm is not None and gm.mesh() is None:
+                self._meshes.pop(key)
+                gm.release()
+
+    def _vao(self, gm: _GPUMesh, key: ShaderKey, prog: moderngl.Program) -> moderngl.VertexArray:
+        vao = gm.vaos.get(key)
+        if vao is None:
+            # the interleaved attributes the program reads; the others are skipped
+            present = [a for a, _ in mesh_attributes(gm.mesh())]
+            fmt = " ".join(a.format if a.name in prog else f"{4 * a.components}x" for a in present)
+            names = [a.name for a in present if a.name in prog]
+            content = [(gm.vbo, fmt, *names)]
+            vao = self.ctx.vertex_array(prog, content, index_buffer=gm.ibo, index_element_size=4)
+            gm.vaos[key] = vao
+        return vao
+
+    def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, ...]:
+        """Object ``i``'s buffers for the OBJECT_BLOCKS, in that order."""
+        while len(self._object_ubos) <= i:
+            self._object_ubos.append(
+                tuple(
+                    self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
+                    for name in OBJECT_BLOCKS
+                )
+            )
+        return self._object_ubos[i]
+
+    def _write(self, buf: moderngl.Buffer, data: bytes) -> None:
+        """Upload ``data`` unless the buffer already holds exactly it."""
+        if self._contents.get(buf.glo) != data:
+            buf.write(data)
+            self._contents[buf.glo] = data
+
+    def _bind_texture(self, scene: Scene, i: int, image: TextureImage, prog: Any) -> None:
+        """Object ``i``'s texture on unit 0 with its wrap, filter and environment
+        color; an image beyond GL_MAX_TEXTURE_SIZE is refused."""
+        image.check_size(self._gl.max_texture_size, f"objects[{i}].texture.image", scene.source)
+        tex = scene.objects[i].texture
+        assert tex is not None
+        self._textures.bind(image, tex.wrap, tex.filter)
+        if "u_env_color" in prog:
+            prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
+
+    def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
+        ctx = self.ctx
+        width, height = scene.output.size
+        post = scene.output.antialias == "post"
+        target = self._target(width, height, scene.output.samples, dtype, post)
+        plan = self._planner.plan(scene)
+
+        for name, data in plan.frame.items():
+            buf = self._frame_ubos[name]
+            self._write(buf, data)
+            buf.bind_to_uniform_block(std140.BINDING[name])
+
+        fbo = target.fbo
+        fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
+
+        for i, op in enumerate(plan.objects):
+            prog = self._program(op.key)
+            for name, value in op.switches.items():
+                if name in prog:
+                    prog[name].value = value
+            vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
+            buffers = self._object_buffers(i)
+            for buf, block in zip(buffers, OBJECT_BLOCKS):
+                self._write(buf, op.blocks[block])
+                buf.bind_to_uniform_block(std140.BINDING[block])
+            if op.texture is not None:
+                self._bind_texture(scene, op.index, op.texture, prog)
+            ctx.front_face = op.front_face
+            if op.cull == "none":
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = op.cull
+            vao.render(moderngl.TRIANGLES)
+
+        read_from = depth_from = fbo
+        if target.resolve is not None:
+            self._resolver.apply(
+                fbo.color_attachments[0],  # type: ignore[arg-type]
+                fbo.depth_attachment,  # type: ignore[arg-type]
+                fbo,
+                target.resolve,
+            )
+            read_from = depth_from = target.resolve
+        if target.post is not None and target.post_color is not None:
+            color_tex, depth_tex = fbo.color_attachments[0], fbo.depth_attachment
+            self._post.apply(
+                color_tex,  # type: ignore[arg-type]
+                depth_tex,  # type: ignore[arg-type]
+                fbo,
+                target.post,
+                target.post_color,
+            )
+            read_from = target.post
+        # fresh arrays each frame: the Image owns them, nothing is copied again
+        try:
+            color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
+            depth = np.empty((height, width), dtype=np.float32)
+        except MemoryError:
+            raise RenderError(f"out of memory for a {width}x{height} image") from None
+        read_from.read_into(color, components=4, dtype=dtype)
+        depth_from.read_into(depth, components=1, attachment=-1, dtype="f4")
+        return color[::-1], depth[::-1]

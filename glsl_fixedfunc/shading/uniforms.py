@@ -1,0 +1,229 @@
+"""From the scene model to the bytes of the uniform blocks.
+
+Light positions and spot directions are transformed here, once per frame, by
+the modelview in force when they are given (OpenGL 2.1 section 2.14.1,
+"GL_POSITION ... transformed by the model-view matrix"): the camera's viewing
+matrix for lights in "world" space, the identity for lights in "eye" space.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..encoding import FACES, product_index, spot_cos
+from ..model.scene import Fog, Light, LightModel, Material, Object, Scene
+from ..model.transforms import model_matrix, mul_f32, normal_matrix, rescale_factor
+from . import std140
+
+LN2 = math.log(2.0)
+
+
+def _field_offsets(layout: std140.BlockLayout, prefix: str, names: tuple[str, ...]) -> tuple:
+    """The float offsets of ``names`` in element 0 of an array of structs and the
+    array's stride in floats (std140 keeps the stride constant)."""
+    base = [layout.offset(f"{prefix}[0].{n}") // 4 for n in names]
+    stride = layout.offset(f"{prefix}[1].{names[0]}") // 4 - base[0]
+    return base, stride
+
+
+_LIGHT_FIELDS = (
+    "ambient",
+    "diffuse",
+    "specular",
+    "position",
+    "half_vector",
+    "spot_direction",
+    "attenuation",
+)
+_LIGHT_OFFSETS, _LIGHT_STRIDE = _field_offsets(std140.LIGHTS, "u_light", _LIGHT_FIELDS)
+_CONSECUTIVE = _LIGHT_OFFSETS == [_LIGHT_OFFSETS[0] + 4 * k for k in range(len(_LIGHT_FIELDS))]
+assert _CONSECUTIVE and _LIGHT_OFFSETS[0] == 0, "LightSource is seven vec4s from offset 0"
+
+
+def _unit3(x: float, y: float, z: float) -> tuple[float, float, float]:
+    n = math.sqrt(x * x + y * y + z * z)
+    return (x / n, y / n, z / n) if n > 0.0 else (x, y, z)
+
+
+def _light_rows(light: Light, mv: list[list[float]] | None) -> list[tuple[float, ...]]:
+    """The seven vec4s of one LightSource: ``light`` under the modelview ``mv``
+    (row-major, None for the identity). Plain floats: a handful of numbers, and
+    a moving camera recomputes them every frame."""
+    px, py, pz, pw = light.position
+    sx, sy, sz = light.spot_direction
+    if mv is not None:
+        r0, r1, r2, r3 = mv
+        px, py, pz, pw = (r[0] * px + r[1] * py + r[2] * pz + r[3] * pw for r in (r0, r1, r2, r3))
+        # the spot direction is transformed by the upper-left 3x3 of the modelview
+        sx, sy, sz = (r[0] * sx + r[1] * sy + r[2] * sz for r in (r0, r1, r2))
+    if pw == 0.0:
+        position = (*_unit3(px, py, pz), 0.0)
+    else:
+        position = (px / pw, py / pw, pz / pw, 1.0)
+    half = (*_unit3(position[0], position[1], position[2] + 1.0), 0.0)
+    return [
+        light.ambient,
+        light.diffuse,
+        light.specular,
+        position,
+        half,
+        (*_unit3(sx, sy, sz), spot_cos(light.spot_cutoff)),
+        (
+            light.constant_attenuation,
+            light.linear_attenuation,
+            light.quadratic_attenuation,
+            light.spot_exponent,
+        ),
+    ]
+
+
+def lights_block(scene: Scene, view: np.ndarray) -> bytes:
+    """The Lights block: every light's colors, its eye-space position (divided by
+    w, or the unit direction for w = 0), the half vector of a directional light
+    for an infinite viewer, the unit eye-space spot direction with cos(cutoff)
+    (-1 for no spotlight) and the attenuation factors with the spot exponent.
+    Lights in "world" space are given under the camera's viewing matrix, lights
+    in "eye" space under the identity."""
+    buf = np.zeros((std140.LIGHTS.size // 4 // _LIGHT_STRIDE, _LIGHT_STRIDE), np.float32)
+    if scene.lights:
+        mv = np.asarray(view, dtype=np.float64).tolist()
+        rows = [
+            _light_rows(light, mv if light.space == "world" else None) for light in scene.lights
+        ]
+        n = len(rows)
+        buf[:n].reshape(n, len(_LIGHT_FIELDS), 4)[:] = rows
+    return buf.tobytes()
+
+
+_MATERIAL_FIELDS = ("emission", "ambient", "diffuse", "specular", "shininess")
+_FRONT = [std140.MATERIALS.offset(f"u_front.{n}") // 4 for n in _MATERIAL_FIELDS]
+_BACK = [std140.MATERIALS.offset(f"u_back.{n}") // 4 for n in _MATERIAL_FIELDS]
+
+
+def _put_material(buf: np.ndarray, offsets: list[int], m: Material) -> None:
+    for off, name in zip(offsets[:4], _MATERIAL_FIELDS[:4]):
+        buf[off : off + 4] = getattr(m, name)
+    buf[offsets[4]] = m.shininess
+
+
+def materials_block(obj: Object) -> bytes:
+    """The front and back materials in force (after glColorMaterial)."""
+    buf = np.zeros(std140.MATERIALS.size // 4, np.float32)
+    _put_material(buf, _FRONT, obj.in_force(obj.material))
+    _put_material(buf, _BACK, obj.in_force(obj.back))
+    return buf.tobytes()
+
+
+_PRODUCT_NAMES = ("ambient", "diffuse", "specular")
+_PRODUCT_BASE = [std140.PRODUCTS.offset(f"u_{n}_product[0]") // 4 for n in _PRODUCT_NAMES]
+_PRODUCT_COUNT = std140.PRODUCTS.size // 4 // len(_PRODUCT_NAMES) // 4
+assert _PRODUCT_BASE == [k * _PRODUCT_COUNT * 4 for k in range(3)], "three vec4 arrays"
+
+
+def products_block(scene: Scene, obj: Object) -> bytes:
+    """Acli*Acm, Dcli*Dcm and Scli*Scm for every light and face, multiplied in float32
+    as GL's implementations form them on the CPU (OpenGL 2.1 equation 2.2's
+    light-material products), at :func:`~glsl_fixedfunc.encoding.product_index`."""
+    buf = np.zeros((len(_PRODUCT_NAMES), _PRODUCT_COUNT, 4), np.float32)
+    lights = scene.lights
+    if lights:
+        n = len(lights)
+        # (light, product, rgba) times (face, product, rgba), one float32 multiply each
+        lc = np.array(
+            [(light.ambient, light.diffuse, light.specular) for light in lights], np.float32
+        )
+        faces = [obj.in_force(m) for m in (obj.material, obj.back)]
+        mc = np.array([(m.ambient, m.diffuse, m.specular) for m in faces], np.float32)
+        products = lc[None, :, :, :] * mc[:, None, :, :]  # (face, light, product, rgba)
+        for face in range(len(FACES)):
+            k = product_index(face, 0)  # the face's lights are consecutive
+            buf[:, k : k + n] = products[face].transpose(1, 0, 2)
+    return buf.tobytes()
+
+
+def light_model_block(model: LightModel) -> bytes:
+    return std140.LIGHT_MODEL.pack({"u_scene_ambient": model.ambient})
+
+
+def fog_params(fog: Fog) -> tuple[float, float, float, float]:
+    """(x, y, z, w) with linear fog f = z_fog * x + y, exp fog f = 2^-(z_fog * z),
+    exp2 fog f = 2^-((z_fog * w)^2): equations 3.16-3.18 rewritten for exp2.
+
+    start = end makes linear fog's division undefined; the factor is then
+    clamp(z - end, 0, 1), as Mesa computes it."""
+    if fog.end != fog.start:
+        x = -1.0 / (fog.end - fog.start)
+    else:
+        x = 1.0
+    y = -fog.end * x
+    # start and end a hair apart: keep the step finite in float32
+    big = float(np.finfo(np.float32).max) / 4.0
+    x, y = (min(max(v, -big), big) for v in (x, y))
+    return (x, y, fog.density / LN2, fog.density / math.sqrt(LN2))
+
+
+def clamped_color(color: tuple[float, ...]) -> tuple[float, ...]:
+    """A color as glFog(GL_FOG_COLOR), glClearColor and glTexEnv(GL_TEXTURE_ENV_COLOR)
+    store it: each component clamped to [0, 1] when it is specified (OpenGL 2.1
+    sections 3.10, 4.2.3 and 3.8.13).
+    Light, material and current colors are not clamped when they are specified
+    (sections 2.7 and 2.14.1); the lit colors are clamped after lighting instead."""
+    return tuple(min(max(float(c), 0.0), 1.0) for c in color)
+
+
+def fog_block(fog: Fog | None) -> bytes:
+    if fog is None:
+        return std140.FOG.pack({})
+    return std140.FOG.pack({"u_fog_color": clamped_color(fog.color), "u_fog": fog_params(fog)})
+
+
+@dataclass(frozen=True)
+class ObjectMatrices:
+    modelview: np.ndarray  # float64
+    mvp: np.ndarray  # float32, formed as GL forms it
+    normal: np.ndarray  # float64 3x3
+    normal_scale: float
+
+
+def object_matrices(obj: Object, view: np.ndarray, projection: np.ndarray) -> ObjectMatrices:
+    modelview = view @ model_matrix(obj)
+    try:
+        if (modelview[3] == (0.0, 0.0, 0.0, 1.0)).all():
+            # affine: the 4x4 inverse's upper-left 3x3 is the 3x3's inverse, so one
+            # inverse gives both the normal matrix and GL_RESCALE_NORMAL's factor
+            inv = np.linalg.inv(modelview[:3, :3])
+            nm = inv.T
+            s = float(inv[2, 0] ** 2 + inv[2, 1] ** 2 + inv[2, 2] ** 2)
+            scale = 1.0 / math.sqrt(s) if s > 0.0 else 1.0
+        else:
+            nm = normal_matrix(modelview)
+            scale = rescale_factor(modelview)
+    except np.linalg.LinAlgError:
+        # a singular modelview (a zero scale) has no inverse: its normals are zero
+        nm = np.zeros((3, 3))
+        scale = 1.0
+    return ObjectMatrices(modelview, mul_f32(projection, modelview.astype(np.float32)), nm, scale)
+
+
+_TRANSFORM = {
+    name: std140.TRANSFORM.offset(name) // 4
+    for name in ("u_mvp", "u_modelview", "u_normal_matrix", "u_color", "u_normal_scale")
+}
+
+
+def transform_block(obj: Object, m: ObjectMatrices) -> bytes:
+    """The matrices column-major (std140 mat4s), the current color and the
+    GL_RESCALE_NORMAL factor; the normal matrix's 3x3 in a mat4 with 0 0 0 1."""
+    buf = np.zeros(std140.TRANSFORM.size // 4, np.float32)
+    t = _TRANSFORM
+    buf[t["u_mvp"] : t["u_mvp"] + 16] = m.mvp.T.ravel()
+    buf[t["u_modelview"] : t["u_modelview"] + 16] = m.modelview.T.ravel()
+    n4 = np.eye(4)
+    n4[:3, :3] = m.normal
+    buf[t["u_normal_matrix"] : t["u_normal_matrix"] + 16] = n4.T.ravel()
+    buf[t["u_color"] : t["u_color"] + 4] = obj.color
+    buf[t["u_normal_scale"]] = m.normal_scale
+    return buf.tobytes()

@@ -20,9 +20,9 @@ from .model.scene import (
     Output,
     Primitive,
     Scene,
+    Texture,
 )
-
-__version__ = "0.1.0"
+from .version import __version__ as __version__
 
 __all__ = [
     "Camera",
@@ -42,9 +42,12 @@ __all__ = [
     "RenderError",
     "RenderResult",
     "Renderer",
+    "FixedFunction",
     "Scene",
     "SceneError",
     "SceneFileError",
+    "Texture",
+    "fit",
     "load_scene",
     "orbit",
     "render_many",
@@ -65,6 +68,14 @@ def __getattr__(name: str):
         from .geometry.framing import orbit
 
         return orbit
+    if name == "fit":
+        from .geometry.framing import fit
+
+        return fit
+    if name == "FixedFunction":
+        from .render.fixed_function import FixedFunction
+
+        return FixedFunction
     if name == "load_scene":
         from .model.loader import load_scene
 

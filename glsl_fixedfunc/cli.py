@@ -17,9 +17,9 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import replace
 
-from . import __version__
 from .errors import ContextError, FixedFuncError, OutputError, RenderError, UsageError
 from .output.image import DEPTH_KINDS
+from .version import __version__
 
 EXIT_OK = 0
 EXIT_TOLERANCE = 1

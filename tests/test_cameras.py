@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from glsl_fixedfunc import Camera, Light, Mesh, Object, Output, Primitive, Scene, orbit
+from glsl_fixedfunc import Camera, Light, Mesh, Object, Output, Primitive, Scene, fit, orbit
 from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.model.loader import load_scene
 from glsl_fixedfunc.model.transforms import look_at, perspective, rotate, translate, view_matrix
@@ -159,7 +159,7 @@ def test_fit_frames_the_object(renderer, direction, size, projection) -> None:
         matrix=translate(5, -2, 1) @ np.diag([3.0, 1.0, 2.0, 1.0]),
         lighting=False,
     )
-    cam = Camera.fit(obj, direction=direction, aspect=size[0] / size[1], projection=projection)
+    cam = fit(obj, direction=direction, aspect=size[0] / size[1], projection=projection)
     image = renderer.render(Scene(objects=(obj,), camera=cam, output=Output(size=size)))
     covered = np.argwhere(image.color[..., 0] > 0)
     rows, cols = covered[:, 0], covered[:, 1]
@@ -173,7 +173,7 @@ def test_fit_frames_the_object(renderer, direction, size, projection) -> None:
 
 def test_fit_bounds_keeps_the_box_inside_the_frustum() -> None:
     lo, hi = np.array([-1.0, 0.0, 2.0]), np.array([3.0, 1.0, 2.5])
-    cam = Camera.fit([lo, hi], margin=1.0, fovy=30, aspect=2.0)
+    cam = fit([lo, hi], margin=1.0, fovy=30, aspect=2.0)
     view = view_matrix(cam)
     proj = perspective(30, 2.0, cam.near, cam.far)
     corners = np.array(

@@ -71,10 +71,10 @@ def test_zero_area_triangles_add_no_normal():
 
 
 def test_one_check_names_what_is_wrong_with_a_mesh_file(tmp_path):
-    from glsl_fixedfunc.geometry.triangles import mesh_file_problem
+    from glsl_fixedfunc.model.inputs import input_file_problem
 
     good = tmp_path / "tri.obj"
     good.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
-    assert mesh_file_problem(str(good)) is None
-    assert mesh_file_problem(str(tmp_path / "missing.obj")) == "no such file"
-    assert mesh_file_problem(str(tmp_path)) == "not a regular file"
+    assert input_file_problem(str(good)) is None
+    assert input_file_problem(str(tmp_path / "missing.obj")) == "no such file"
+    assert input_file_problem(str(tmp_path)) == "not a regular file"

@@ -9,12 +9,13 @@ from pathlib import Path
 
 import pytest
 
+from glsl_fixedfunc import fit
 from glsl_fixedfunc.export import legacy_calls
 from glsl_fixedfunc.model.loader import load_scene
 from glsl_fixedfunc.model.scene import Camera, Light, Material, Object, Output, Primitive, Scene
 from glsl_fixedfunc.render.plan import plan_scene
 from glsl_fixedfunc.verify import replay
-from glsl_fixedfunc.verify.compare import figures, passes, per_pixel_lsb
+from glsl_fixedfunc.verify.compare import covered_pixels, figures, passes, per_pixel_lsb
 from glsl_fixedfunc.verify.replay import ReplayError, parse
 
 SCENES = sorted((Path(__file__).resolve().parent.parent / "scenes").glob("*.toml"))
@@ -41,7 +42,7 @@ def test_every_scenes_listing_replayed_on_mesa(renderer, oracle, path):
         assert any("Gouraud" in n for n in replayed.notes)
     ours = renderer.render(_as_gouraud(scene) if phong else scene)
     f = figures(ours, replayed)
-    assert passes(per_pixel_lsb(ours, replayed), 1), f
+    assert passes(per_pixel_lsb(ours, replayed), 1, covered=covered_pixels(ours, replayed)), f
     assert f.coverage_diff == 0 and f.max_lsb <= 1, f
     # against the oracle's own drawing: within 1 LSB. Measured: 15 scenes bit for bit;
     # fog_linear, two_sided and textured_crate 1 LSB on 1-9 pixels (model matrices
@@ -109,7 +110,7 @@ def _same_color_scene(mode: str) -> Scene:
     return Scene(
         objects=objects,
         lights=(Light(position=(1, 1, 1, 0)),),
-        camera=Camera.fit(objects),
+        camera=fit(objects),
         output=Output(size=(96, 96)),
     )
 

@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
 from ..render.plan import ObjectPlan, ScenePlan, mesh_attributes, vertex_data
 from ..shading import std140, uniforms
+from ..version import __version__
 from .sources import Variant, describe
 
 FORMAT = 1

@@ -1,8 +1,9 @@
-"""Cameras from other descriptions: calibration intrinsics, bounds to frame, orbits.
+"""Cameras from the scene's geometry: bounds to frame (:func:`fit`) and orbits.
 
-Everything here builds a :class:`~glsl_fixedfunc.model.scene.Camera` (a view matrix
-and a projection matrix where the description is not gluLookAt's), so the
-renderer and the references need nothing new.
+Everything here builds a :class:`~glsl_fixedfunc.model.camera.Camera` (a view
+matrix where the description is not gluLookAt's), so the renderer and the
+references need nothing new. A pinhole camera from calibration intrinsics needs
+no geometry: :meth:`Camera.from_intrinsics <glsl_fixedfunc.model.camera.Camera.from_intrinsics>`.
 """
 
 from __future__ import annotations
@@ -15,82 +16,11 @@ from typing import Any
 import numpy as np
 
 from ..errors import SceneError
-from ..model.scene import Camera, Object, Scene, check_choice, check_float, check_int, check_matrix
+from ..model.camera import Camera
+from ..model.checks import check_choice, check_float, check_int
+from ..model.scene import Object, Scene
 from ..model.transforms import rotate, translate
-
-CONVENTIONS = ("opencv", "opengl")
-
-_CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
-"""OpenCV's camera axes (x right, y down, z forward) to OpenGL's (x right, y up, z back)."""
-
-
-def intrinsics_projection(
-    fx: float, fy: float, cx: float, cy: float, width: int, height: int, near: float, far: float
-) -> np.ndarray:
-    """The projection matrix (eye -> clip, row-major) of a pinhole camera.
-
-    Pixel coordinates are OpenCV's: u to the right, v down, the center of the
-    top-left pixel at (0, 0), so that a point at eye coordinates (x, y, z) (GL's,
-    z < 0 in front) lands at u = fx * x / -z + cx, v = fy * -y / -z + cy. In
-    window coordinates (origin at the bottom-left corner, pixel centers at
-    half-integers) that is x_w = u + 1/2 and y_w = height - v - 1/2; the depth
-    row is gluPerspective's, so near and far map to window depth 0 and 1.
-    """
-    w, h = float(width), float(height)
-    p = np.zeros((4, 4))
-    p[0, 0] = 2.0 * fx / w
-    p[0, 2] = 1.0 - (2.0 * cx + 1.0) / w
-    p[1, 1] = 2.0 * fy / h
-    p[1, 2] = (2.0 * cy + 1.0) / h - 1.0
-    p[2, 2] = -(far + near) / (far - near)
-    p[2, 3] = -2.0 * far * near / (far - near)
-    p[3, 2] = -1.0
-    return p
-
-
-def from_intrinsics(
-    fx: float,
-    fy: float,
-    cx: float,
-    cy: float,
-    width: int,
-    height: int,
-    near: float = 0.1,
-    far: float = 100.0,
-    pose: Any = None,
-    convention: str = "opencv",
-) -> Camera:
-    """A camera for pinhole intrinsics (focal lengths and principal point in pixels,
-    as a calibration gives them) rendering ``width`` x ``height`` images.
-
-    ``pose`` is the camera-to-world 4x4 matrix (the camera's placement in the
-    world; the inverse of the extrinsics [R|t]), identity if None. ``convention``
-    names the camera axes the pose uses: "opencv" (x right, y down, z forward:
-    OpenCV, COLMAP) or "opengl" (x right, y up, looking down -z: OpenGL,
-    Blender, pyrender). Pixel coordinates are OpenCV's in both (see
-    :func:`intrinsics_projection`). Render at ``output.size = (width, height)``.
-    """
-    values = {}
-    for key, v in (("fx", fx), ("fy", fy), ("width", width), ("height", height)):
-        x = check_int(key, v, 1) if key in ("width", "height") else check_float(key, v)
-        if x <= 0:
-            raise SceneError(key, "a number > 0", v)
-        values[key] = x
-    cx_, cy_ = check_float("cx", cx), check_float("cy", cy)
-    near_, far_ = check_float("near", near), check_float("far", far)
-    if near_ <= 0.0 or far_ <= near_:
-        raise SceneError("far", "0 < near < far", [near_, far_])
-    check_choice("convention", convention, CONVENTIONS)
-    pose_m = np.eye(4) if pose is None else np.array(check_matrix("pose", pose), np.float64)
-    try:
-        world_to_camera = np.linalg.inv(pose_m)
-    except np.linalg.LinAlgError:
-        raise SceneError("pose", "an invertible 4x4 matrix", detail="it is singular") from None
-    view = _CV_TO_GL @ world_to_camera if convention == "opencv" else world_to_camera
-    projection = intrinsics_projection(
-        values["fx"], values["fy"], cx_, cy_, values["width"], values["height"], near_, far_
-    )
-    return Camera(view=view, projection_matrix=projection)
+from .triangles import object_triangles
 
 
 def bounds_of(what: Any) -> np.ndarray:
@@ -116,8 +46,6 @@ def bounds_of(what: Any) -> np.ndarray:
 
 
 def _world_vertices(obj: Object) -> np.ndarray:
-    from .triangles import object_triangles
-
     v = object_triangles(obj).vertices
     m = np.asarray(obj.matrix, np.float64)
     h = np.hstack([v, np.ones((len(v), 1))]) @ m.T

@@ -18,6 +18,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import MeshError
+from ..model.inputs import input_file_problem
 from ..model.mesh import Mesh
 from ..model.scene import Object, Primitive
 
@@ -242,28 +243,11 @@ def _recording_resolver(path: str):  # noqa: ANN202
     return r
 
 
-def mesh_file_problem(path: str) -> str | None:
-    """Why ``path`` cannot be read as a mesh file ("no such file", "not a regular
-    file", "permission denied", the OS's reason), or None where it can. The one
-    check of a mesh file, for the scene file loader and for drawing."""
-    try:
-        os.stat(path)
-    except FileNotFoundError:
-        return "no such file"
-    except OSError as e:
-        return e.strerror or type(e).__name__
-    if not os.path.isfile(path):
-        return "not a regular file"
-    if not os.access(path, os.R_OK):
-        return "permission denied"
-    return None
-
-
 _PROBLEM_EXPECTED = {"no such file": "an existing mesh file", "not a regular file": "a mesh file"}
 
 
 def _stat(path: str) -> os.stat_result:
-    problem = mesh_file_problem(path)
+    problem = input_file_problem(path)
     if problem is not None:
         expected = _PROBLEM_EXPECTED.get(problem, "a readable mesh file")
         raise MeshError("mesh", expected, path, detail=problem)

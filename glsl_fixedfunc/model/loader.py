@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import MeshError, SceneError, SceneFileError, shorten
-from ..geometry.triangles import mesh_file_problem
+from .inputs import input_file_problem
 from .scene import (
     MAX_LIGHTS,
     MAX_OBJECTS,
@@ -314,7 +314,7 @@ def _mesh_path(value: Any, path: str, base_dir: str) -> str:
 
 def _existing_file(value: str, path: str, base_dir: str, what: str) -> str:
     full = os.path.abspath(os.path.join(base_dir, value))
-    problem = mesh_file_problem(full)
+    problem = input_file_problem(full)
     if problem is None:
         return full
     raise MeshError(path, f"a readable {what} file", value, detail=f"{full}: {problem}")

@@ -11,27 +11,38 @@ it, the renderer and the references read it.
 
 from __future__ import annotations
 
-import math
-import numbers
 import os
 import sys
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
-import numpy as np
-
 from ..encoding import MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
 from ..errors import SceneError, keyword_errors, unknown_key
+from .camera import Camera
+from .checks import (
+    Color,
+    Matrix4,
+    Text,
+    Vec3,
+    Vec4,
+    as_list,
+    check_bool,
+    check_choice,
+    check_color,
+    check_float,
+    check_instance,
+    check_int,
+    check_matrix,
+    check_range,
+    check_vector,
+    set_checked,
+)
 from .mesh import Mesh
 
 MAX_OBJECTS = 10_000
 """The most objects a scene may have (each is one draw call with uniform buffers
 of its own)."""
 
-Color = tuple[float, float, float, float]
-Vec3 = tuple[float, float, float]
-Vec4 = tuple[float, float, float, float]
-Matrix4 = tuple[Vec4, Vec4, Vec4, Vec4]
 
 SHADING_MODES = ("flat", "gouraud", "phong")
 SHADING_CHOICES = (*SHADING_MODES, "auto")
@@ -49,7 +60,6 @@ COLOR_MATERIAL_MODES = (
 FOG_MODES = ("linear", "exp", "exp2")
 COLOR_CONTROLS = ("single_color", "separate_specular_color")
 LIGHT_SPACES = ("world", "eye")
-PROJECTIONS = ("perspective", "ortho")
 FRONT_FACES = ("ccw", "cw")
 CULL_MODES = ("none", "back", "front")
 VERTEX_COLOR_SOURCES = ("mesh", "none")
@@ -72,162 +82,6 @@ IDENTITY: Matrix4 = (
 
 WHITE: Color = (1.0, 1.0, 1.0, 1.0)
 BLACK: Color = (0.0, 0.0, 0.0, 1.0)
-
-
-# --------------------------------------------------------------------------
-# Value checks shared by the dataclasses (and so by the file loader).
-# Each returns the normalized value or raises SceneError(key, expected, got).
-# --------------------------------------------------------------------------
-
-
-def _is_number(v: Any) -> bool:
-    """A real number: Python's int and float, numpy's integer and floating scalars
-    (not a bool, which the format keeps apart)."""
-    t = type(v)
-    if t is float or t is int:
-        return True
-    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
-
-
-def _as_list(v: Any) -> Any:
-    """A 1-D or 2-D numpy array as nested Python lists (its values then checked one
-    by one like a list's); anything else as it is."""
-    if isinstance(v, np.ndarray) and v.ndim in (1, 2):
-        return v.tolist()
-    return v
-
-
-FLOAT32_MAX = float(np.finfo(np.float32).max)
-"""The largest float32: every number is drawn in float32, a larger one would be
-infinite there (a blank image), so it is refused."""
-
-
-def check_float(key: str, v: Any, *, finite: bool = True) -> float:
-    if not _is_number(v):
-        raise SceneError(key, "a number", v)
-    try:
-        f = float(v)
-    except OverflowError:  # an integer beyond float64
-        f = math.inf if v > 0 else -math.inf
-    if finite and not math.isfinite(f):
-        raise SceneError(key, "a finite number", v)
-    if math.isfinite(f) and abs(f) > FLOAT32_MAX:
-        raise SceneError(key, f"a number of magnitude at most {FLOAT32_MAX:.8g} (float32)", v)
-    return f
-
-
-def check_range(
-    key: str, v: Any, lo: float | None, hi: float | None, what: str | None = None
-) -> float:
-    f = check_float(key, v)
-    if (lo is not None and f < lo) or (hi is not None and f > hi):
-        if what is None:
-            if lo is not None and hi is not None:
-                what = f"a number in [{_num(lo)}, {_num(hi)}]"
-            elif lo is not None:
-                what = f"a number >= {_num(lo)}"
-            else:
-                what = f"a number <= {_num(hi)}"
-        raise SceneError(key, what, v)
-    return f
-
-
-def check_int(key: str, v: Any, lo: int | None = None, hi: int | None = None) -> int:
-    if isinstance(v, (bool, np.bool_)) or not isinstance(v, numbers.Integral):
-        if _is_number(v) and math.isfinite(float(v)) and float(v).is_integer():
-            v = int(float(v))
-        else:
-            raise SceneError(key, _int_what(lo, hi), v)
-    v = int(v)
-    if (lo is not None and v < lo) or (hi is not None and v > hi):
-        raise SceneError(key, _int_what(lo, hi), v)
-    return v
-
-
-def _int_what(lo: int | None, hi: int | None) -> str:
-    if lo is not None and hi is not None:
-        return f"an integer in [{lo}, {hi}]"
-    if lo is not None:
-        return f"an integer >= {lo}"
-    return "an integer"
-
-
-def check_bool(key: str, v: Any) -> bool:
-    if isinstance(v, np.bool_):
-        return bool(v)
-    if not isinstance(v, bool):
-        raise SceneError(key, "true or false", v)
-    return v
-
-
-def check_choice(key: str, v: Any, choices: tuple[str, ...]) -> str:
-    if not isinstance(v, str) or v not in choices:
-        raise SceneError(key, "one of " + ", ".join(f'"{c}"' for c in choices), v)
-    return v
-
-
-def check_vector(key: str, v: Any, n: int) -> tuple[float, ...]:
-    given, v = v, _as_list(v)
-    if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise SceneError(key, f"a list of {n} numbers", given)
-    return tuple(check_float(f"{key}[{i}]", x) for i, x in enumerate(v))
-
-
-def check_color(key: str, v: Any) -> Color:
-    """An RGBA color; a list of 3 means alpha 1. Components may be any finite value
-    (OpenGL accepts colors outside [0, 1] for lights and materials)."""
-    given, v = v, _as_list(v)
-    if not isinstance(v, (list, tuple)) or len(v) not in (3, 4):
-        raise SceneError(key, "a color: a list of 3 or 4 numbers", given)
-    c = tuple(check_float(f"{key}[{i}]", x) for i, x in enumerate(v))
-    if len(c) == 3:
-        c = c + (1.0,)
-    return c  # type: ignore[return-value]
-
-
-def check_matrix(key: str, v: Any) -> Matrix4:
-    if isinstance(v, np.ndarray) and v.shape == (4, 4) and v.dtype.kind in "fiu":
-        a = v.astype(np.float64)  # the common case from numpy, checked at once
-        if np.isfinite(a).all():
-            return tuple(map(tuple, a.tolist()))  # type: ignore[return-value]
-    given, v = v, _as_list(v)
-    if (
-        not isinstance(v, (list, tuple))
-        or len(v) != 4
-        or not all(isinstance(r, (list, tuple, np.ndarray)) and len(r) == 4 for r in v)
-    ):
-        raise SceneError(key, "a row-major 4x4 matrix: a list of 4 lists of 4 numbers", given)
-    return tuple(
-        tuple(check_float(f"{key}[{i}][{j}]", x) for j, x in enumerate(_as_list(r)))
-        for i, r in enumerate(v)
-    )  # type: ignore[return-value]
-
-
-class _Text:
-    """A value that error messages show as its text."""
-
-    __slots__ = ("text",)
-
-    def __init__(self, text: str) -> None:
-        self.text = text
-
-    def __repr__(self) -> str:
-        return self.text
-
-
-def check_instance(key: str, v: Any, cls: type, what: str) -> Any:
-    """``v`` itself where it is a ``cls`` (a part of the scene model), else SceneError."""
-    if not isinstance(v, cls):
-        raise SceneError(key, what, _Text("None") if v is None else v)
-    return v
-
-
-def _num(x: float) -> str:
-    return str(int(x)) if float(x).is_integer() else str(x)
-
-
-def _checked(obj: Any, name: str, value: Any) -> None:
-    object.__setattr__(obj, name, value)
 
 
 # --------------------------------------------------------------------------
@@ -262,22 +116,22 @@ class Light:
     quadratic_attenuation: float = 0.0
 
     def __post_init__(self) -> None:
-        _checked(self, "enabled", check_bool("enabled", self.enabled))
-        _checked(self, "space", check_choice("space", self.space, LIGHT_SPACES))
-        _checked(self, "position", check_vector("position", self.position, 4))
-        _checked(self, "ambient", check_color("ambient", self.ambient))
+        set_checked(self, "enabled", check_bool("enabled", self.enabled))
+        set_checked(self, "space", check_choice("space", self.space, LIGHT_SPACES))
+        set_checked(self, "position", check_vector("position", self.position, 4))
+        set_checked(self, "ambient", check_color("ambient", self.ambient))
         if self.diffuse is not None:
-            _checked(self, "diffuse", check_color("diffuse", self.diffuse))
+            set_checked(self, "diffuse", check_color("diffuse", self.diffuse))
         if self.specular is not None:
-            _checked(self, "specular", check_color("specular", self.specular))
-        _checked(self, "spot_direction", check_vector("spot_direction", self.spot_direction, 3))
-        _checked(self, "spot_exponent", check_range("spot_exponent", self.spot_exponent, 0, 128))
+            set_checked(self, "specular", check_color("specular", self.specular))
+        set_checked(self, "spot_direction", check_vector("spot_direction", self.spot_direction, 3))
+        set_checked(self, "spot_exponent", check_range("spot_exponent", self.spot_exponent, 0, 128))
         cutoff = check_float("spot_cutoff", self.spot_cutoff)
         if not (0.0 <= cutoff <= 90.0 or cutoff == NO_SPOT_CUTOFF):
             raise SceneError("spot_cutoff", "a number in [0, 90] or 180", self.spot_cutoff)
-        _checked(self, "spot_cutoff", cutoff)
+        set_checked(self, "spot_cutoff", cutoff)
         for name in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
-            _checked(
+            set_checked(
                 self,
                 name,
                 check_range(name, getattr(self, name), 0, None, "a number >= 0"),
@@ -340,8 +194,8 @@ class Material:
 
     def __post_init__(self) -> None:
         for name in ("emission", "ambient", "diffuse", "specular"):
-            _checked(self, name, check_color(name, getattr(self, name)))
-        _checked(self, "shininess", check_range("shininess", self.shininess, 0, 128))
+            set_checked(self, name, check_color(name, getattr(self, name)))
+        set_checked(self, "shininess", check_range("shininess", self.shininess, 0, 128))
 
 
 @keyword_errors
@@ -355,10 +209,10 @@ class LightModel:
     color_control: str = "single_color"
 
     def __post_init__(self) -> None:
-        _checked(self, "ambient", check_color("ambient", self.ambient))
-        _checked(self, "local_viewer", check_bool("local_viewer", self.local_viewer))
-        _checked(self, "two_side", check_bool("two_side", self.two_side))
-        _checked(
+        set_checked(self, "ambient", check_color("ambient", self.ambient))
+        set_checked(self, "local_viewer", check_bool("local_viewer", self.local_viewer))
+        set_checked(self, "two_side", check_bool("two_side", self.two_side))
+        set_checked(
             self,
             "color_control",
             check_choice("color_control", self.color_control, COLOR_CONTROLS),
@@ -381,144 +235,11 @@ class Fog:
     end: float = 1.0
 
     def __post_init__(self) -> None:
-        _checked(self, "mode", check_choice("mode", self.mode, FOG_MODES))
-        _checked(self, "color", check_color("color", self.color))
-        _checked(self, "density", check_range("density", self.density, 0, None, "a number >= 0"))
-        _checked(self, "start", check_float("start", self.start))
-        _checked(self, "end", check_float("end", self.end))
-
-
-@keyword_errors
-@dataclass(frozen=True)
-class Camera:
-    """gluLookAt followed by gluPerspective or glOrtho, or matrices given outright.
-
-    ``view`` (row-major 4x4, world -> eye, GL's convention: the camera looks down
-    -z with y up) replaces eye/target/up, as glLoadMatrix would; any invertible
-    matrix. ``projection_matrix`` (row-major 4x4, eye -> clip) replaces
-    projection/fovy/ortho/near/far. Giving a matrix together with values other
-    than the defaults for the fields it replaces is an error (a scene file's
-    loader also refuses the keys given at all). :meth:`look_at`, :meth:`from_intrinsics` and
-    :meth:`fit` build cameras from other descriptions (:mod:`glsl_fixedfunc.geometry.framing`).
-    """
-
-    eye: Vec3 = (0.0, 0.0, 3.0)
-    target: Vec3 = (0.0, 0.0, 0.0)
-    up: Vec3 = (0.0, 1.0, 0.0)
-    projection: str = "perspective"
-    fovy: float = 45.0
-    ortho: Vec4 = (-1.0, 1.0, -1.0, 1.0)
-    near: float = 0.1
-    far: float = 100.0
-    view: Matrix4 | None = None
-    projection_matrix: Matrix4 | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("eye", "target", "up"):
-            _checked(self, name, check_vector(name, getattr(self, name), 3))
-        _checked(self, "projection", check_choice("projection", self.projection, PROJECTIONS))
-        fovy = check_float("fovy", self.fovy)
-        if not 0.0 < fovy < 180.0:
-            raise SceneError("fovy", "a number in (0, 180)", self.fovy)
-        _checked(self, "fovy", fovy)
-        ortho = check_vector("ortho", self.ortho, 4)
-        if ortho[0] == ortho[1] or ortho[2] == ortho[3]:
-            raise SceneError("ortho", "left != right and bottom != top", list(self.ortho))
-        _checked(self, "ortho", ortho)
-        near = check_float("near", self.near)
-        far = check_float("far", self.far)
-        if self.projection == "perspective":
-            if near <= 0.0:
-                raise SceneError("near", "a number > 0 for a perspective projection", self.near)
-            if far <= near:
-                raise SceneError("far", f"a number > near ({_num(near)})", self.far)
-        elif far == near:
-            raise SceneError("far", f"a number != near ({_num(near)})", self.far)
-        _checked(self, "near", near)
-        _checked(self, "far", far)
-        if self.view is not None:
-            _checked(self, "view", _check_invertible("view", self.view))
-            if (self.eye, self.target, self.up) != _LOOK_AT_DEFAULTS:
-                raise SceneError(
-                    "view", "a view matrix or eye/target/up, not both", detail="both given"
-                )
-        else:
-            self._check_look_at()
-        if self.projection_matrix is not None:
-            _checked(
-                self,
-                "projection_matrix",
-                _check_invertible("projection_matrix", self.projection_matrix),
-            )
-            given = (self.projection, self.fovy, self.ortho, self.near, self.far)
-            if given != _PROJECTION_DEFAULTS:
-                raise SceneError(
-                    "projection_matrix",
-                    "a projection matrix or projection/fovy/ortho/near/far, not both",
-                    detail="both given",
-                )
-
-    def _check_look_at(self) -> None:
-        if self.eye == self.target:
-            raise SceneError("target", "a point other than eye", list(self.target))
-        # up must not be parallel to the viewing direction
-        d = [t - e for t, e in zip(self.target, self.eye, strict=False)]
-        u = self.up
-        cross = (d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0])
-        if math.sqrt(sum(c * c for c in cross)) <= 1e-12 * math.sqrt(sum(c * c for c in d)) * max(
-            math.sqrt(sum(c * c for c in u)), 1e-300
-        ):
-            raise SceneError("up", "a vector not parallel to target - eye", list(self.up))
-
-    @classmethod
-    def look_at(
-        cls, eye: Any, target: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0), **kwargs: Any
-    ) -> Camera:
-        """gluLookAt(eye, target, up) with the other fields as given."""
-        return cls(eye=eye, target=target, up=up, **kwargs)
-
-    @classmethod
-    def from_intrinsics(
-        cls,
-        fx: float,
-        fy: float,
-        cx: float,
-        cy: float,
-        width: int,
-        height: int,
-        near: float = 0.1,
-        far: float = 100.0,
-        pose: Any = None,
-        convention: str = "opencv",
-    ) -> Camera:
-        """A pinhole camera from calibration intrinsics; see
-        :func:`glsl_fixedfunc.geometry.framing.from_intrinsics`."""
-        from ..geometry.framing import from_intrinsics
-
-        return from_intrinsics(fx, fy, cx, cy, width, height, near, far, pose, convention)
-
-    @classmethod
-    def fit(cls, what: Any, **kwargs: Any) -> Camera:
-        """A camera that frames ``what`` (objects, a scene, a mesh or bounds); see
-        :func:`glsl_fixedfunc.geometry.framing.fit`."""
-        from ..geometry.framing import fit
-
-        return fit(what, **kwargs)
-
-
-_LOOK_AT_DEFAULTS = ((0.0, 0.0, 3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
-_PROJECTION_DEFAULTS = ("perspective", 45.0, (-1.0, 1.0, -1.0, 1.0), 0.1, 100.0)
-
-
-def _check_invertible(key: str, v: Any) -> Matrix4:
-    m = check_matrix(key, v)
-    try:
-        inverse = np.linalg.inv(np.array(m, dtype=np.float64))
-    except np.linalg.LinAlgError:
-        inverse = None
-    if inverse is None or not np.isfinite(inverse).all():
-        raise SceneError(key, "an invertible 4x4 matrix", detail="it is singular")
-    return m
+        set_checked(self, "mode", check_choice("mode", self.mode, FOG_MODES))
+        set_checked(self, "color", check_color("color", self.color))
+        set_checked(self, "density", check_range("density", self.density, 0, None, "a number >= 0"))
+        set_checked(self, "start", check_float("start", self.start))
+        set_checked(self, "end", check_float("end", self.end))
 
 
 @keyword_errors
@@ -534,19 +255,19 @@ class Output:
     antialias: str = "none"
 
     def __post_init__(self) -> None:
-        size = _as_list(self.size)
+        size = as_list(self.size)
         if not isinstance(size, (list, tuple)) or len(size) != 2:
             raise SceneError("size", "[width, height]: a list of 2 integers >= 1", size)
-        _checked(
+        set_checked(
             self,
             "size",
             (check_int("size[0]", size[0], 1), check_int("size[1]", size[1], 1)),
         )
-        _checked(self, "background", check_color("background", self.background))
+        set_checked(self, "background", check_color("background", self.background))
         samples = check_int("samples", self.samples, 0, 64)
         if samples & (samples - 1):
             raise SceneError("samples", "0 or a power of two up to 64", self.samples)
-        _checked(self, "samples", samples)
+        set_checked(self, "samples", samples)
         antialias = check_choice("antialias", self.antialias, ANTIALIAS_MODES)
         if antialias != "none" and samples:
             raise SceneError(
@@ -617,8 +338,8 @@ class Primitive:
                 if v <= 0:
                     raise SceneError(name, "a number > 0", v)
             merged[name] = v
-        _checked(self, "kind", kind)
-        _checked(self, "params", tuple(sorted(merged.items())))
+        set_checked(self, "kind", kind)
+        set_checked(self, "params", tuple(sorted(merged.items())))
 
     @classmethod
     def make(cls, kind: str, **params: Any) -> Primitive:
@@ -641,10 +362,10 @@ def _is_trimesh(value: Any) -> bool:
 def _kind_of(value: Any) -> Any:
     trimesh = sys.modules.get("trimesh")
     if trimesh is not None and isinstance(value, trimesh.Scene):
-        return _Text("a trimesh.Scene (load with trimesh.load(path, force='mesh'))")
+        return Text("a trimesh.Scene (load with trimesh.load(path, force='mesh'))")
     if isinstance(value, (int, float, bool, str)) or value is None:
         return value
-    return _Text(f"a {type(value).__module__}.{type(value).__qualname__}")
+    return Text(f"a {type(value).__module__}.{type(value).__qualname__}")
 
 
 @keyword_errors
@@ -672,7 +393,7 @@ class Texture:
         check_choice("env", self.env, TEXTURE_ENV_MODES)
         # kept as given, like the fog and clear colors: whoever draws it clamps it to
         # [0, 1] as glTexEnv does when GL_TEXTURE_ENV_COLOR is specified (3.8.13)
-        _checked(self, "env_color", check_color("env_color", self.env_color))
+        set_checked(self, "env_color", check_color("env_color", self.env_color))
         check_choice("wrap", self.wrap, TEXTURE_WRAP_MODES)
         check_choice("filter", self.filter, TEXTURE_FILTERS)
 
@@ -726,7 +447,7 @@ class Object:
             )
         mesh = self.mesh
         if isinstance(mesh, os.PathLike):
-            _checked(self, "mesh", os.fspath(mesh))
+            set_checked(self, "mesh", os.fspath(mesh))
         elif mesh is not None and not isinstance(mesh, (str, Mesh)) and not _is_trimesh(mesh):
             raise SceneError("mesh", MESH_KINDS, _kind_of(mesh))
         if self.primitive is not None and not isinstance(self.primitive, Primitive):
@@ -738,27 +459,27 @@ class Object:
         if self.shading is not None:
             check_choice("shading", self.shading, SHADING_CHOICES)
         if self.error_budget is not None:
-            _checked(self, "error_budget", _check_budget(self.error_budget))
+            set_checked(self, "error_budget", _check_budget(self.error_budget))
         if self.normals is not None:
             check_choice("normals", self.normals, NORMAL_SOURCES)
         check_choice("normalize", self.normalize, NORMALIZE_MODES)
         if self.lights is not None:
-            lights = _as_list(self.lights)
+            lights = as_list(self.lights)
             if not isinstance(lights, (list, tuple)):
                 raise SceneError("lights", "a list of light indices", self.lights)
             idx = tuple(
                 check_int(f"lights[{i}]", v, 0, MAX_LIGHTS - 1) for i, v in enumerate(lights)
             )
-            _checked(self, "lights", idx)
-        _checked(self, "lighting", check_bool("lighting", self.lighting))
-        _checked(self, "color", check_color("color", self.color))
+            set_checked(self, "lights", idx)
+        set_checked(self, "lighting", check_bool("lighting", self.lighting))
+        set_checked(self, "color", check_color("color", self.color))
         check_choice("color_material", self.color_material, COLOR_MATERIAL_MODES)
         check_choice("vertex_colors", self.vertex_colors, VERTEX_COLOR_SOURCES)
         if self.texture is not None:
             check_instance("texture", self.texture, Texture, "a Texture or None")
         check_choice("front_face", self.front_face, FRONT_FACES)
         check_choice("cull", self.cull, CULL_MODES)
-        _checked(self, "matrix", check_matrix("matrix", self.matrix))
+        set_checked(self, "matrix", check_matrix("matrix", self.matrix))
 
     @property
     def back(self) -> Material:
@@ -816,7 +537,7 @@ class Scene:
     source: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        lights = _as_list(self.lights)
+        lights = as_list(self.lights)
         if not isinstance(lights, (list, tuple)):
             raise SceneError("lights", "a list of lights", self.lights)
         if len(lights) > MAX_LIGHTS:
@@ -824,8 +545,8 @@ class Scene:
         for i, light in enumerate(lights):
             if not isinstance(light, Light):
                 raise SceneError(f"lights[{i}]", "a Light", light)
-        _checked(self, "lights", tuple(l.for_index(i) for i, l in enumerate(lights)))
-        objects = _as_list(self.objects)
+        set_checked(self, "lights", tuple(l.for_index(i) for i, l in enumerate(lights)))
+        objects = as_list(self.objects)
         if not isinstance(objects, (list, tuple)):
             raise SceneError("objects", "a list of objects", self.objects)
         objects = tuple(objects)
@@ -844,16 +565,16 @@ class Scene:
                             else "no light index: the scene has no lights",
                             li,
                         )
-        _checked(self, "objects", objects)
+        set_checked(self, "objects", objects)
         check_instance("light_model", self.light_model, LightModel, "a LightModel")
         if self.fog is not None:
             check_instance("fog", self.fog, Fog, "a Fog or None (fog off)")
         check_instance("camera", self.camera, Camera, "a Camera")
         check_instance("output", self.output, Output, "an Output")
         check_choice("shading", self.shading, SHADING_CHOICES)
-        _checked(self, "error_budget", _check_budget(self.error_budget))
+        set_checked(self, "error_budget", _check_budget(self.error_budget))
         if self.source is not None and not isinstance(self.source, str):
-            _checked(self, "source", os.fspath(self.source))
+            set_checked(self, "source", os.fspath(self.source))
 
     def object_lights(self, obj: Object) -> tuple[int, ...]:
         """Indices of the enabled lights that light ``obj``, ascending."""

@@ -1,6 +1,7 @@
 """The feature matrix and every scene in scenes/ against Mesa's own
-fixed-function pipeline: at most 1 LSB on at least 99.9% of pixels, identical
-coverage."""
+fixed-function pipeline: at most 1 LSB on at least 99.9% of the covered pixels,
+identical coverage, and at least the share of the frame each scene was measured
+to cover, less a little (two empty frames are not an agreement)."""
 
 from __future__ import annotations
 
@@ -16,9 +17,59 @@ from glsl_fixedfunc.verify.feature_matrix import ATTENUATED, SPOT, base_scene, c
 SCENES = sorted((Path(__file__).resolve().parent.parent / "scenes").glob("*.toml"))
 CONFIGS = dict(configurations())
 
+MATRIX_COVERS = 0.72
+"""The least share of the 96x96 frame a configuration of the matrix covers: the
+base scene's sphere and floor cover 0.734 (0.738 with MSAA)."""
+
+MATRIX_COVERS_EXCEPT = {
+    "cull front": 0.25,  # 0.257: the floor's front faces gone
+    "uniform scale, no normalize": 0.45,  # 0.457
+    "uniform scale, normalize": 0.45,
+    "uniform scale, rescale": 0.45,
+    "color material + rescale + fog linear": 0.45,
+    "ortho camera": 0.55,  # 0.556
+    "ortho + cull back + msaa": 0.55,
+    "non-uniform scale, no normalize": 0.65,  # 0.662
+    "non-uniform scale, normalize": 0.65,
+    "non-uniform scale, rescale": 0.65,
+    "non-uniform normalize + spot + fog exp": 0.65,
+    "rotated objects": 0.82,  # 0.829
+}
+
+SCENE_COVERS = {
+    "attenuation": 0.73,  # measured at 160x120: 0.742
+    "color_material": 0.25,  # 0.258
+    "eight_lights": 0.22,  # 0.228
+    "fog_exp": 0.20,  # 0.208
+    "fog_exp2": 0.20,
+    "fog_linear": 0.20,
+    "gold_sphere": 0.42,  # 0.428
+    "light_eye": 0.34,  # 0.347
+    "light_world": 0.34,
+    "local_viewer": 0.79,  # 0.798
+    "normalize_rescale": 0.31,  # 0.323
+    "separate_specular": 0.42,  # 0.428
+    "separate_specular_texture": 0.63,  # 0.642
+    "shading_modes": 0.40,  # 0.406
+    "spot": 0.70,  # 0.709
+    "textured_crate": 0.71,  # 0.724
+    "two_sided": 0.22,  # 0.229
+    "vertex_colors": 0.47,  # 0.481
+}
+"""The least share of the frame each scene in scenes/ covers at 160x120."""
+
+
+def _covered_share(f) -> float:
+    return f.covered / f.pixels
+
 
 def test_the_matrix_is_large_enough():
     assert len(CONFIGS) >= 40
+    assert set(MATRIX_COVERS_EXCEPT) <= set(CONFIGS)
+
+
+def test_every_scene_has_a_coverage_floor():
+    assert sorted(SCENE_COVERS) == [p.stem for p in SCENES]
 
 
 @pytest.mark.parametrize("shading", ["flat", "gouraud"])
@@ -26,6 +77,7 @@ def test_the_matrix_is_large_enough():
 def test_feature_matrix_against_mesa(renderer, oracle, name, shading):
     scene = CONFIGS[name].with_shading(shading)
     f = figures(renderer.render(scene), oracle.render(scene))
+    assert _covered_share(f) >= MATRIX_COVERS_EXCEPT.get(name, MATRIX_COVERS), f
     assert f.coverage_diff == 0
     assert f.share_over_1 <= 0.001, f
     assert f.max_lsb <= 2, f
@@ -35,6 +87,7 @@ def test_feature_matrix_against_mesa(renderer, oracle, name, shading):
 def test_every_scene_against_mesa(renderer, oracle, path):
     scene = load_scene(path).with_size(160, 120)
     cmp = compare(scene, "legacy", renderer=renderer, reference=oracle)
+    assert _covered_share(cmp.figures) >= SCENE_COVERS[path.stem], cmp.figures
     phong = any(o.shading_mode(scene.shading) == "phong" for o in scene.objects)
     if phong:
         # Phong has no fixed-function equivalent: the oracle draws it Gouraud and says so

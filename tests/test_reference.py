@@ -1,9 +1,10 @@
 """The float64 reference rasterizer against the GLSL renderer (llvmpipe here).
 
 Coverage is compared pixel for pixel (a pixel is covered where the depth buffer
-is below its clear value 1), colors within 1 LSB where both cover. The fill
-convention is pinned down on squares whose edges run exactly through pixel
-centers.
+is below its clear value 1), colors within 1 LSB where both cover; each scene
+must cover at least the share of the frame it was measured to cover, less a
+little, so that two empty images cannot agree. The fill convention is pinned
+down on squares whose edges run exactly through pixel centers.
 """
 
 from __future__ import annotations
@@ -151,6 +152,20 @@ SCENES = {
     "mixed": mixed,
 }
 
+COVERS = {
+    ("gold_sphere", "perspective"): 0.47,
+    ("gold_sphere", "ortho"): 0.45,
+    ("spot_torus", "perspective"): 0.33,
+    ("spot_torus", "ortho"): 0.33,
+    ("back_plane", "perspective"): 0.33,
+    ("back_plane", "ortho"): 0.29,
+    ("mixed", "perspective"): 0.61,
+    ("mixed", "ortho"): 0.34,
+}
+"""The least share of the frame each scene covers (covered in either image):
+measured 0.480, 0.463, 0.341, 0.341, 0.337, 0.304, 0.626 and 0.352 at 128x128,
+less about 0.01."""
+
 
 @pytest.fixture(scope="module")
 def reference():
@@ -158,15 +173,23 @@ def reference():
         yield ref
 
 
+def covered_share(ours, theirs) -> float:
+    """The share of the frame covered in either image."""
+    return float(((ours.depth < 1.0) | (theirs.depth < 1.0)).mean())
+
+
 def agreement(ours, theirs) -> tuple[float, float]:
-    """(share of pixels with the same coverage, share of pixels covered by both
-    whose colors are within 1 LSB on every channel)."""
+    """(share of the pixels covered in either image that both cover, share of
+    the pixels covered by both whose colors are within 1 LSB on every channel).
+    Two images that cover nothing have nothing to agree on: an AssertionError."""
     a = ours.depth < 1.0
     b = theirs.depth < 1.0
-    same_coverage = float((a == b).mean())
-    both = a & b
+    either, both = a | b, a & b
+    if not either.any():
+        raise AssertionError("neither image covers a pixel: nothing to compare")
+    same_coverage = float(both.sum() / either.sum())
     diff = np.abs(ours.color.astype(int) - theirs.color.astype(int)).max(axis=2)
-    within = float((diff[both] <= 1).mean()) if both.any() else 1.0
+    within = float((diff[both] <= 1).mean()) if both.any() else 0.0
     return same_coverage, within
 
 
@@ -177,7 +200,7 @@ def test_agrees_with_glsl(renderer, reference, name, camera, mode):
     scene = SCENES[name](CAMERAS[camera]).with_shading(mode)
     ours = renderer.render(scene)
     theirs = reference.render(scene)
-    assert (theirs.depth < 1.0).sum() > 1000, "the scene should cover a good part of the image"
+    assert covered_share(ours, theirs) >= COVERS[name, camera]
     same_coverage, within = agreement(ours, theirs)
     assert same_coverage >= 0.999, f"coverage identical on only {same_coverage:.4%}"
     assert within >= 0.999, f"only {within:.4%} of covered pixels within 1 LSB"
@@ -190,7 +213,9 @@ def test_agrees_with_mesa(oracle, reference, name, camera, mode):
     """The reference and Mesa's own fixed-function pipeline, independent of each
     other and of the GLSL path, agree on flat and Gouraud shading."""
     scene = SCENES[name](CAMERAS[camera]).with_shading(mode)
-    same_coverage, within = agreement(reference.render(scene), oracle.render(scene))
+    ours, mesa = reference.render(scene), oracle.render(scene)
+    assert covered_share(ours, mesa) >= COVERS[name, camera]
+    same_coverage, within = agreement(ours, mesa)
     assert same_coverage >= 0.999, f"coverage identical on only {same_coverage:.4%}"
     assert within >= 0.999, f"only {within:.4%} of covered pixels within 1 LSB"
 
@@ -211,9 +236,32 @@ def test_near_plane_clipping(renderer, reference):
     )
     for mode in MODES:
         s = scene.with_shading(mode)
-        same_coverage, within = agreement(renderer.render(s), reference.render(s))
+        ours, theirs = renderer.render(s), reference.render(s)
+        assert covered_share(ours, theirs) >= 0.65  # measured 0.664: the floor below the horizon
+        same_coverage, within = agreement(ours, theirs)
         assert same_coverage >= 0.999
         assert within >= 0.999
+
+
+def _behind_the_camera(scene: Scene) -> Scene:
+    """``scene`` with the camera turned round: every object behind it."""
+    cam = scene.camera
+    target = tuple(2.0 * e - t for e, t in zip(cam.eye, cam.target))
+    return replace(scene, camera=replace(cam, target=target))
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_nothing_drawn_is_no_agreement(renderer, reference, oracle, name):
+    """With the objects behind the camera no renderer draws a pixel, and the
+    comparison fails instead of finding the two empty frames alike."""
+    scene = _behind_the_camera(SCENES[name](CAMERAS["perspective"])).with_shading("gouraud")
+    images = [r.render(scene) for r in (renderer, reference, oracle)]
+    for img in images:
+        assert not (img.depth < 1.0).any()
+    for ours, theirs in ((images[0], images[1]), (images[1], images[2])):
+        assert covered_share(ours, theirs) == 0.0
+        with pytest.raises(AssertionError, match="neither image covers a pixel"):
+            agreement(ours, theirs)
 
 
 def test_clipping_keeps_barycentric_blends():

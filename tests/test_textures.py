@@ -108,8 +108,9 @@ def test_env_modes_against_the_reference(renderer, reference, env, shading):
         fog=None if env != "blend" else s.fog,
     ).with_shading(shading)
     f = figures(renderer.render(s), reference.render(s))
-    assert f.coverage_diff == 0
-    assert f.share_over_1 <= 0.001 and f.max_lsb <= 2, f
+    assert f.coverage_diff == 0 and f.covered >= 0.7 * f.pixels, f  # measured 0.734
+    # the share is of the covered pixels; measured at most 6 of 4698 (replace)
+    assert f.share_over_1 <= 0.0015 and f.max_lsb <= 2, f
 
 
 @pytest.mark.parametrize("wrap", ["repeat", "clamp_to_edge", "mirrored_repeat"])

@@ -4,9 +4,13 @@ References: ``legacy`` (Mesa's own fixed-function pipeline, through a
 compatibility-profile context), ``reference`` (the float64 software
 rasterizer) and ``analytic`` (ray-cast exact surfaces). The figures:
 
-- ``max_lsb``: the largest difference of any channel, in 8-bit steps (LSB);
-- ``share_over_1`` / ``share_over_2``: the share of pixels whose largest
-  channel difference exceeds 1 / 2 LSB;
+- ``covered``: the pixels covered by an object in either image (from the depth
+  buffers: below the clear value 1);
+- ``max_lsb``: the largest difference of any channel, in 8-bit steps (LSB),
+  over all pixels, background included;
+- ``share_over_1`` / ``share_over_2``: the share of the covered pixels whose
+  largest channel difference exceeds 1 / 2 LSB (NaN where nothing is covered:
+  there is no share to take);
 - ``mean_lsb``: the mean absolute difference over all channels and pixels;
 - ``psnr_db``: PSNR of the RGB channels (``inf`` for identical images);
 - ``coverage_diff``: pixels covered by an object in one image and background in
@@ -14,10 +18,11 @@ rasterizer) and ``analytic`` (ray-cast exact surfaces). The figures:
 - with float targets on both sides, ``float_mean_lsb`` and ``float_p99_lsb``:
   the same errors before quantization, so that errors below 1 LSB show.
 
-A comparison passes when at most ``max_share`` of the pixels differ by more
-than ``tolerance`` LSB and at most ``max_share / 5`` by more than
+A comparison passes when at most ``max_share`` of the covered pixels differ by
+more than ``tolerance`` LSB and at most ``max_share / 5`` by more than
 ``tolerance + 1`` (the defaults, 1 LSB, 0.5 % and 0.1 %, are the acceptance
-bounds for flat and Gouraud shading against Mesa).
+bounds for flat and Gouraud shading against Mesa). Two images that cover no
+pixel do not pass: they show nothing of the lighting to agree on.
 """
 
 from __future__ import annotations
@@ -36,7 +41,16 @@ from ..render.renderer import Renderer
 from .departures import Departure, find_departures
 from .report import heatmap, write_report
 
-__all__ = ["Comparison", "Figures", "compare", "figures", "heatmap", "write_report"]
+__all__ = [
+    "Comparison",
+    "Figures",
+    "compare",
+    "covered_pixels",
+    "figures",
+    "heatmap",
+    "passes",
+    "write_report",
+]
 
 AGAINST = ("legacy", "reference", "analytic")
 
@@ -50,6 +64,7 @@ class Figures:
     psnr_db: float
     coverage_diff: int
     pixels: int
+    covered: int = 0
     float_mean_lsb: float | None = None
     float_p99_lsb: float | None = None
 
@@ -57,6 +72,9 @@ class Figures:
         d = dict(self.__dict__)
         if math.isinf(self.psnr_db):
             d["psnr_db"] = "inf"
+        for key in ("share_over_1", "share_over_2"):
+            if math.isnan(d[key]):
+                d[key] = None  # nothing covered: no share (JSON has no NaN)
         return d
 
 
@@ -74,8 +92,8 @@ class DepartureNote:
         if self.at_limit is not None:
             f = self.at_limit
             text += (
-                f". Against {d.limit}: max {f.max_lsb} LSB, {f.share_over_1:.4%} of pixels "
-                f"over 1 LSB, coverage differs on {f.coverage_diff} pixels"
+                f". Against {d.limit}: max {f.max_lsb} LSB, {f.share_over_1:.4%} of covered "
+                f"pixels over 1 LSB, coverage differs on {f.coverage_diff} pixels"
             )
         return text
 
@@ -105,7 +123,8 @@ class Comparison:
 
     @property
     def passed(self) -> bool:
-        return passes(self.per_pixel, self.tolerance, self.max_share)
+        covered = covered_pixels(self.ours, self.reference)
+        return passes(self.per_pixel, self.tolerance, self.max_share, covered=covered)
 
     def as_dict(self) -> dict[str, object]:
         return {
@@ -129,11 +148,29 @@ def per_pixel_lsb(ours: Image, ref: Image) -> np.ndarray:
     return np.abs(ours.color.astype(np.int16) - ref.color.astype(np.int16)).max(axis=2)
 
 
-def passes(per_pixel: np.ndarray, tolerance: int = 1, max_share: float = 0.005) -> bool:
-    return bool(
-        (per_pixel > tolerance).mean() <= max_share
-        and (per_pixel > tolerance + 1).mean() <= max_share / 5
-    )
+def covered_pixels(ours: Image, ref: Image) -> np.ndarray:
+    """The pixels covered by an object in either image (depth below its clear
+    value 1 in one depth buffer or the other)."""
+    return (np.asarray(ours.depth) < 1.0) | (np.asarray(ref.depth) < 1.0)
+
+
+def passes(
+    per_pixel: np.ndarray,
+    tolerance: int = 1,
+    max_share: float = 0.005,
+    *,
+    covered: np.ndarray,
+) -> bool:
+    """At most ``max_share`` of the ``covered`` pixels more than ``tolerance``
+    LSB off and at most ``max_share / 5`` more than ``tolerance + 1``; False
+    where no pixel is covered."""
+    covered = np.asarray(covered, dtype=bool)
+    if covered.shape != per_pixel.shape:
+        raise ValueError(f"coverage {covered.shape} and differences {per_pixel.shape} differ")
+    if not covered.any():
+        return False
+    d = per_pixel[covered]
+    return bool((d > tolerance).mean() <= max_share and (d > tolerance + 1).mean() <= max_share / 5)
 
 
 def figures(ours: Image, ref: Image) -> Figures:
@@ -144,6 +181,9 @@ def figures(ours: Image, ref: Image) -> Figures:
     mse = float((diff[..., :3].astype(np.float64) ** 2).mean())
     psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0**2 / mse)
     coverage = int(((ours.depth < 1.0) != (ref.depth < 1.0)).sum())
+    covered = covered_pixels(ours, ref)
+    n_covered = int(covered.sum())
+    on_covered = per_pixel[covered]
     f_mean = f_p99 = None
     if ours.float_color is not None and ref.float_color is not None:
         both = (ours.depth < 1.0) & (ref.depth < 1.0)
@@ -158,12 +198,13 @@ def figures(ours: Image, ref: Image) -> Figures:
             f_p99 = float(np.percentile(fd.max(axis=1), 99))
     return Figures(
         max_lsb=int(per_pixel.max()),
-        share_over_1=float((per_pixel > 1).mean()),
-        share_over_2=float((per_pixel > 2).mean()),
+        share_over_1=float((on_covered > 1).mean()) if n_covered else math.nan,
+        share_over_2=float((on_covered > 2).mean()) if n_covered else math.nan,
         mean_lsb=float(diff.mean()),
         psnr_db=psnr,
         coverage_diff=coverage,
         pixels=int(per_pixel.size),
+        covered=n_covered,
         float_mean_lsb=f_mean,
         float_p99_lsb=f_p99,
     )
@@ -260,10 +301,11 @@ def _fmt(v: object) -> str:
 # ---------------------------------------------------------------- CLI
 
 
-def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
+def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's subparsers
+    """Add the ``compare`` command (``name``, one line of ``help``) to the command line."""
     import argparse
 
-    p = sub.add_parser("compare", help="compare our render of a scene with a reference")
+    p = sub.add_parser(name, help=help)
     p.add_argument("scene", help="scene file (.toml or .json)")
     p.add_argument(
         "--against",
@@ -371,14 +413,21 @@ def format_text(cmp: Comparison) -> str:
     f = cmp.figures
     lines = [
         f"{cmp.scene.source or 'scene'} against {cmp.against}: {'PASS' if cmp.passed else 'FAIL'}",
+        f"  covered pixels      {f.covered} of {f.pixels}",
         f"  max difference      {f.max_lsb} LSB",
-        f"  pixels over 1 LSB   {f.share_over_1:.4%}",
-        f"  pixels over 2 LSB   {f.share_over_2:.4%}",
+        f"  pixels over 1 LSB   {_share(f.share_over_1)} of the covered",
+        f"  pixels over 2 LSB   {_share(f.share_over_2)} of the covered",
         f"  mean difference     {f.mean_lsb:.4f} LSB",
         f"  PSNR                {_fmt(f.psnr_db)} dB",
         f"  coverage differs    {f.coverage_diff} of {f.pixels} pixels",
     ]
     if f.float_mean_lsb is not None:
         lines.append(f"  float mean / p99    {f.float_mean_lsb:.4f} / {f.float_p99_lsb:.4f} LSB")
+    if not f.covered:
+        lines.append("  note: neither image covers a pixel: nothing to compare")
     lines += [f"  note: {n}" for n in cmp.all_notes()]
     return "\n".join(lines)
+
+
+def _share(x: float) -> str:
+    return "none (nothing covered)" if math.isnan(x) else f"{x:.4%}"

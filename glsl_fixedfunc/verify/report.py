@@ -88,6 +88,13 @@ def _pct(x: float) -> str:
     return f"{x * 100:.4f} %"
 
 
+def _share(x: float, covered: int) -> str:
+    """A share of the covered pixels, with how many they are."""
+    if not covered:
+        return "none: no pixel is covered in either image"
+    return f"{_pct(x)} of the {covered} covered pixels"
+
+
 def figure_rows(cmp: Comparison) -> list[tuple[str, str]]:
     """(label, value with its unit) for the report's table."""
     f = cmp.figures
@@ -97,8 +104,9 @@ def figure_rows(cmp: Comparison) -> list[tuple[str, str]]:
         ("Compared with", REFERENCE_LABELS.get(cmp.against, cmp.against)),
         ("Image size", f"{width} × {height} pixels"),
         ("Largest difference", f"{f.max_lsb} LSB (steps of 1/255, any channel)"),
-        ("Pixels more than 1 LSB off", _pct(f.share_over_1)),
-        ("Pixels more than 2 LSB off", _pct(f.share_over_2)),
+        ("Pixels covered in either image", f"{f.covered} of {f.pixels}"),
+        ("Pixels more than 1 LSB off", _share(f.share_over_1, f.covered)),
+        ("Pixels more than 2 LSB off", _share(f.share_over_2, f.covered)),
         ("Mean difference", f"{f.mean_lsb:.4f} LSB (all channels and pixels)"),
         (
             "PSNR (RGB)",
@@ -116,8 +124,9 @@ def figure_rows(cmp: Comparison) -> list[tuple[str, str]]:
     rows.append(
         (
             "Tolerance",
-            f"at most {_pct(cmp.max_share)} of pixels over {cmp.tolerance} LSB and "
-            f"{_pct(cmp.max_share / 5)} over {cmp.tolerance + 1} LSB",
+            f"at most {_pct(cmp.max_share)} of the covered pixels over {cmp.tolerance} LSB "
+            f"and {_pct(cmp.max_share / 5)} over {cmp.tolerance + 1} LSB; "
+            "no pass where nothing is covered",
         )
     )
     rows.append(("Result", "pass" if cmp.passed else "fail"))
@@ -153,7 +162,7 @@ def _notes(cmp: Comparison) -> str:
             f = d.at_limit
             limit = (
                 f"<br>Against {html.escape(dep.limit)}: largest difference {f.max_lsb} LSB, "
-                f"{_pct(f.share_over_1)} of pixels over 1 LSB, {f.coverage_diff} pixels "
+                f"{_share(f.share_over_1, f.covered)} over 1 LSB, {f.coverage_diff} pixels "
                 "covered in one image only."
             )
         items.append(

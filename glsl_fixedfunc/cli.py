@@ -71,7 +71,10 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(EXIT_INPUT)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser. ``command`` is the command about to run: of the
+    optional commands (:data:`OPTIONAL_COMMANDS`) only its module is imported.
+    None builds the whole parser, every command with its options."""
     p = _Parser(
         prog="glsl-fixedfunc",
         description="Render scenes with OpenGL's fixed-function lighting reproduced in GLSL.",
@@ -195,24 +198,47 @@ def build_parser() -> argparse.ArgumentParser:
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
 
-    _add_optional_commands(sub)
+    _add_optional_commands(sub, command)
     return p
 
 
-def _add_optional_commands(sub: argparse._SubParsersAction) -> None:
-    """Commands whose modules register themselves (compare, bench, stability)."""
+OPTIONAL_COMMANDS: dict[str, tuple[str, str]] = {
+    "export": (
+        "glsl_fixedfunc.export",
+        "write a scene's shaders and uniform values for GLSL 3.30, GLSL ES 3.00 or WebGL 2",
+    ),
+    "compare": ("glsl_fixedfunc.verify.compare", "compare our render of a scene with a reference"),
+    "agreement": (
+        "glsl_fixedfunc.verify.agreement",
+        "measure agreement with Mesa's fixed-function pipeline, per feature",
+    ),
+    "bench": (
+        "glsl_fixedfunc.tools.bench",
+        "frame time against error over shading, tessellation, size and lights",
+    ),
+    "stability": (
+        "glsl_fixedfunc.tools.stability",
+        "measure where shading methods fail and check the renderer's numerical edges",
+    ),
+}
+"""The commands whose modules add their own options (``add_cli(sub, name, help)``):
+the export, the verification and the tools packages. Only the module of the
+command being run is imported; the others are listed by name and help."""
+
+
+def _add_optional_commands(sub: argparse._SubParsersAction, command: str | None) -> None:
     import importlib
 
-    for name in ("export", "verify.compare", "verify.agreement", "tools.bench", "tools.stability"):
-        try:
-            module = importlib.import_module(f"glsl_fixedfunc.{name}")
-        except ModuleNotFoundError as e:
-            if e.name == f"glsl_fixedfunc.{name}":
-                continue
-            raise
-        register = getattr(module, "add_cli", None)
-        if register is not None:
-            register(sub)
+    for name, (module, help_text) in OPTIONAL_COMMANDS.items():
+        if command is None or name == command:
+            importlib.import_module(module).add_cli(sub, name, help_text)
+        else:
+            sub.add_parser(name, help=help_text, add_help=False)
+
+
+def command_of(argv: Sequence[str]) -> str:
+    """The command ``argv`` runs: its first word that is not an option ("" if none)."""
+    return next((a for a in argv if not a.startswith("-")), "")
 
 
 def _count(low: int):  # noqa: ANN202 - an argparse type
@@ -260,6 +286,7 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 def _render_one(args: argparse.Namespace) -> int:
     from .model.loader import load_scene
+    from .output.collisions import Output, check_separate, scene_inputs
     from .output.files import check_outputs, image_format, image_writer, npy_writer, write_all
     from .render.renderer import Renderer
 
@@ -274,10 +301,13 @@ def _render_one(args: argparse.Namespace) -> int:
     if args.orbit is not None:
         return _render_orbit(args, scene)
     image_format(args.output)
-    paths = [args.output] + [p for p in (args.depth, args.float_out) if p]
-    check_outputs(paths)  # before any work: writable, regular, no path twice
+    named = [("-o", args.output), ("--depth", args.depth), ("--float", args.float_out)]
+    outputs = [Output(path, flag) for flag, path in named if path]
+    check_separate(outputs, scene_inputs(scene))  # no output is an input or another output
+    check_outputs([o.path for o in outputs])  # before any work: writable, regular
     with Renderer(args.backend, device=args.device) as r:
         image = r.render(scene, float_color=bool(args.float_out))
+    check_separate(outputs, scene_inputs(scene))  # with the files trimesh resolved drawing
     outputs = [(args.output, image_writer(args.output, image.color))]
     if args.depth:
         outputs.append((args.depth, npy_writer(image.depth_of(args.depth_kind))))
@@ -293,6 +323,7 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     from pathlib import Path
 
     from .geometry.framing import orbit
+    from .output.collisions import Output, check_separate, scene_inputs
     from .output.files import (
         check_outputs,
         image_format,
@@ -319,9 +350,13 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
         if len(set(names)) != len(names):
             raise OutputError(f"{out}: expected a pattern that numbers the frames (%03d)")
         image_format(names[0])
+        outputs = [Output(n, f"-o (frame {k})") for k, n in enumerate(names)]
+        check_separate(outputs, scene_inputs(scene))  # type: ignore[arg-type]
         make_folder(Path(names[0]).parent if str(Path(names[0]).parent) else ".")
         check_outputs(names)
     elif image_format(out) == "GIF":
+        outputs = [Output(out, "-o")]
+        check_separate(outputs, scene_inputs(scene))  # type: ignore[arg-type]
         check_outputs([out])
     else:
         raise OutputError(
@@ -330,6 +365,7 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
         )
     with Renderer(args.backend, device=args.device) as r:
         frames = [r.render(view).color for view in orbit(scene, args.orbit, args.orbit_axis)]  # type: ignore[arg-type]
+    check_separate(outputs, scene_inputs(scene))  # type: ignore[arg-type]
     if names:
         write_all([(n, image_writer(n, c)) for n, c in zip(names, frames, strict=True)])
     else:
@@ -384,7 +420,9 @@ def _signals_unwind() -> Iterator[None]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    """Run the command line on ``argv`` (``sys.argv[1:]`` if None); the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(command_of(argv))
     args = parser.parse_args(argv)
     handler = getattr(args, "handler", None) or COMMANDS[args.command]
     try:

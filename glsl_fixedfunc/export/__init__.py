@@ -98,10 +98,11 @@ def export_scene(scene: Scene, target: str, out: str | os.PathLike) -> list[Path
     return paths
 
 
-def add_cli(sub: argparse._SubParsersAction) -> None:
+def add_cli(sub: argparse._SubParsersAction, name: str, help: str) -> None:
+    """Add the ``export`` command (``name``, one line of ``help``) to the command line."""
     e = sub.add_parser(
-        "export",
-        help="write a scene's shaders and uniform values for GLSL 3.30, GLSL ES 3.00 or WebGL 2",
+        name,
+        help=help,
         description="Export the specialized shaders and the uniform values that reproduce "
         "a scene's fixed-function lighting, or print the equivalent legacy OpenGL calls.",
     )

@@ -35,10 +35,9 @@ def agreement_table(size: int = 96) -> str:
     return "\n".join(rows)
 
 
-def add_cli(sub) -> None:  # noqa: ANN001
-    p = sub.add_parser(
-        "agreement", help="measure agreement with Mesa's fixed-function pipeline, per feature"
-    )
+def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's subparsers
+    """Add the ``agreement`` command (``name``, one line of ``help``) to the command line."""
+    p = sub.add_parser(name, help=help)
     p.add_argument("--size", type=int, default=96, help="image width and height (default 96)")
     p.add_argument("--out", metavar="FILE.md", help="also write the table to a file")
     p.add_argument(

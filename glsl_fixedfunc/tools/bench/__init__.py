@@ -133,10 +133,9 @@ def run_bench(
 # ------------------------------------------------------------------------ cli
 
 
-def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
-    p = sub.add_parser(
-        "bench", help="frame time against error over shading, tessellation, size and lights"
-    )
+def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's subparsers
+    """Add the ``bench`` command (``name``, one line of ``help``) to the command line."""
+    p = sub.add_parser(name, help=help)
     p.add_argument("--quick", action="store_true", help="a small sweep (well under a minute)")
     p.add_argument(
         "--out", metavar="DIR", default="bench-out", help="output folder (default bench-out)"

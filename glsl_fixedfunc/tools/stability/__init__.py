@@ -418,11 +418,9 @@ def summary_text(report: dict[str, Any]) -> str:
 # ------------------------------------------------------------------------ cli
 
 
-def add_cli(sub) -> None:  # noqa: ANN001 - argparse's private subparsers type
-    p = sub.add_parser(
-        "stability",
-        help="measure where shading methods fail and check the renderer's numerical edges",
-    )
+def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's subparsers
+    """Add the ``stability`` command (``name``, one line of ``help``) to the command line."""
+    p = sub.add_parser(name, help=help)
     p.add_argument(
         "--out",
         metavar="DIR",

@@ -144,3 +144,28 @@ def test_wrap_modes_match_the_renderer(renderer, own_context):
         assert np.array_equal(ours, repeat) == (wrap == "repeat"), wrap
     with own_context:
         ff.release()
+
+
+def test_programs_are_kept_in_a_bounded_cache(own_context, monkeypatch):
+    """FixedFunction keeps at most MAX_PROGRAMS compiled variants, as the Renderer
+    does; the least recently used is released and compiled anew when asked for."""
+    from glsl_fixedfunc.render import binder
+
+    monkeypatch.setattr(binder, "MAX_PROGRAMS", 2)
+    ff = FixedFunction(own_context)
+    scenes = [load_scene(p) for p in SCENES]
+    programs, keys = [], []
+    for scene in scenes:
+        key = ff.object_plan(scene, 0).key
+        if key not in keys:
+            keys.append(key)
+            programs.append(ff.program(scene, 0))
+        if len(keys) == 3:
+            break
+    assert len(keys) == 3
+    assert type(programs[0].mglo).__name__ == "InvalidObject"  # released
+    assert type(programs[2].mglo).__name__ != "InvalidObject"
+    first = next(s for s in scenes if ff.object_plan(s, 0).key == keys[0])
+    again = ff.program(first, 0)
+    assert again is not programs[0] and type(again.mglo).__name__ != "InvalidObject"
+    ff.release()

@@ -37,34 +37,18 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import functools
+from collections.abc import Callable
 
 import moderngl
 import numpy as np
 
-from ..errors import RenderError
+from ..gl import egl
 from ..model.scene import Object, Scene
-from ..shading import std140, uniforms
-from ..shading.shader_key import ShaderKey
-from ..shading.shaders import SOURCE_NUMBERS, assemble
-from .plan import ObjectPlan, ScenePlan, mesh_attributes, plan_scene, vertex_data
+from ..shading import std140
+from .binder import MAX_PLANS, bind_texture, compile_program, program_cache, vertex_format
+from .plan import ObjectPlan, Planner, ScenePlan, vertex_data
 from .texture_cache import TextureCache
-
-
-def compile_program(ctx: moderngl.Context, key: ShaderKey) -> moderngl.Program:
-    """``key``'s program in ``ctx``, its uniform blocks set to their bindings;
-    compiler messages name the source files."""
-    vs, fs = assemble(key)
-    try:
-        prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
-    except moderngl.Error as e:
-        msg = str(e)
-        for n, name in SOURCE_NUMBERS.items():
-            msg = msg.replace(f"{n}:", f"{name}:")
-        raise RenderError(f"shader variant {key} failed to compile: {msg}") from None
-    for name, binding in std140.BINDING.items():
-        if name in prog:
-            prog[name].binding = binding
-    return prog
 
 
 class FixedFunction:
@@ -72,21 +56,17 @@ class FixedFunction:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._programs: dict[ShaderKey, moderngl.Program] = {}
-        self._plans: dict[Scene, ScenePlan] = {}
+        self._programs = program_cache()
+        self._planner = Planner(max_plans=MAX_PLANS)
         self._buffers = {
             b.name: ctx.buffer(reserve=b.size) for b in std140.BLOCKS
         }  # one buffer per block
         self._textures = TextureCache(_ForeignGL(ctx))  # type: ignore[arg-type]
 
     def plan(self, scene: Scene) -> ScenePlan:
-        """The scene's plan (kept per scene; "auto" shading resolved)."""
-        plan = self._plans.get(scene)
-        if plan is None:
-            if len(self._plans) >= 64:
-                self._plans.clear()
-            plan = self._plans[scene] = plan_scene(scene)
-        return plan
+        """The scene's plan ("auto" shading resolved), kept for the MAX_PLANS most
+        recently planned scenes as the Renderer keeps them."""
+        return self._planner.plan(scene)
 
     def object_plan(self, scene: Scene, obj: int | Object) -> ObjectPlan:
         plan = self.plan(scene)
@@ -104,7 +84,8 @@ class FixedFunction:
         key = self.object_plan(scene, obj).key
         prog = self._programs.get(key)
         if prog is None:
-            prog = self._programs[key] = compile_program(self.ctx, key)
+            prog = compile_program(self.ctx, key)
+            self._programs.put(key, prog)
         return prog
 
     def bind(self, scene: Scene, obj: int | Object) -> None:
@@ -117,14 +98,7 @@ class FixedFunction:
             buf.write(data)
             buf.bind_to_uniform_block(std140.BINDING[name])
         if op.texture is not None:
-            self.texture(scene, obj)
-            prog = self.program(scene, obj)
-            if "u_env_color" in prog:
-                tex = scene.objects[op.index].texture
-                assert tex is not None
-                prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
-            if "u_texture" in prog:
-                prog["u_texture"].value = 0
+            self._bind_texture(scene, op)
 
     def texture(self, scene: Scene, obj: int | Object) -> moderngl.Texture | None:
         """The object's texture, uploaded where it is not yet, bound to unit 0
@@ -132,17 +106,13 @@ class FixedFunction:
         An image beyond GL_MAX_TEXTURE_SIZE is a SceneError naming
         ``objects[i].texture.image``."""
         op = self.object_plan(scene, obj)
-        image = op.texture
-        if image is None:
-            return None
-        image.check_size(
-            int(self.ctx.info["GL_MAX_TEXTURE_SIZE"]),
-            f"objects[{op.index}].texture.image",
-            scene.source,
-        )
-        tex = scene.objects[op.index].texture
-        assert tex is not None
-        return self._textures.bind(image, tex.wrap, tex.filter)
+        return None if op.texture is None else self._bind_texture(scene, op)
+
+    def _bind_texture(self, scene: Scene, op: ObjectPlan) -> moderngl.Texture:
+        assert op.texture is not None
+        prog = self.program(scene, op.index)
+        max_size = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
+        return bind_texture(self._textures, scene, op.index, op.texture, prog, max_size)
 
     def vertex_data(self, scene: Scene, obj: int | Object) -> bytes:
         """The vertices the renderer draws for the object, interleaved float32."""
@@ -157,42 +127,45 @@ class FixedFunction:
         """moderngl's buffer format and attribute names for :meth:`vertex_data`
         (``("3f 3f", "in_position", "in_normal")``), where the program reads
         them; the others are skipped."""
-        op = self.object_plan(scene, obj)
-        prog = self.program(scene, obj)
-        present = [a for a, _ in mesh_attributes(op.mesh)]
-        fmt = " ".join(a.format if a.name in prog else f"{4 * a.components}x" for a in present)
-        return (fmt, *[a.name for a in present if a.name in prog])
+        return vertex_format(self.object_plan(scene, obj).mesh, self.program(scene, obj))
 
     def release(self) -> None:
-        for p in self._programs.values():
-            p.release()
+        """Release the programs, buffers and textures this instance made."""
+        self._programs.clear()
         for b in self._buffers.values():
             b.release()
         self._textures.release()
-        self._programs.clear()
-        self._plans.clear()
+        self._planner.clear()
 
 
 class _ForeignGL:
     """The context and function lookup a TextureCache needs, for a context the
     application made: GL functions moderngl does not wrap come from
-    eglGetProcAddress, else glXGetProcAddressARB (whichever finds it)."""
+    eglGetProcAddress (:func:`glsl_fixedfunc.gl.egl.proc_address`), else
+    glXGetProcAddressARB (whichever finds it)."""
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
 
     def proc_address(self, name: str) -> int:
-        for lib_name, fn in (("EGL", "eglGetProcAddress"), ("GL", "glXGetProcAddressARB")):
-            path = ctypes.util.find_library(lib_name)
-            if path is None:
-                continue
-            try:
-                f = getattr(ctypes.CDLL(path), fn)
-            except (OSError, AttributeError):
-                continue
-            f.restype = ctypes.c_void_p
-            f.argtypes = [ctypes.c_char_p]
-            addr = f(name.encode())
-            if addr:
-                return int(addr)
-        return 0
+        addr = egl.proc_address(name)
+        if addr:
+            return addr
+        glx = _glx_get_proc_address()
+        return int(glx(name.encode()) or 0) if glx is not None else 0
+
+
+@functools.cache
+def _glx_get_proc_address() -> Callable[[bytes], int | None] | None:
+    """libGL's glXGetProcAddressARB (GLX 1.4 section 3.3.12), loaded once; None
+    where there is no libGL."""
+    path = ctypes.util.find_library("GL")
+    if path is None:
+        return None
+    try:
+        f = ctypes.CDLL(path).glXGetProcAddressARB
+    except (OSError, AttributeError):
+        return None
+    f.restype = ctypes.c_void_p
+    f.argtypes = [ctypes.c_char_p]
+    return f  # type: ignore[no-any-return]

@@ -30,7 +30,6 @@ import moderngl
 import numpy as np
 
 from ..errors import RenderError
-from ..geometry.textures import TextureImage
 from ..geometry.triangles import VertexArrays
 from ..gl.context import FORK_MESSAGE, GLContext, create_context
 from ..lru import LRU
@@ -40,19 +39,22 @@ from ..passes.postfilter import PostFilter, prepare_attachments
 from ..passes.resolve import Resolver
 from ..shading import std140, uniforms
 from ..shading.shader_key import ShaderKey
-from .fixed_function import compile_program
-from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, mesh_attributes, vertex_data
+from .binder import (
+    MAX_PLANS,
+    MAX_PROGRAMS,
+    bind_texture,
+    compile_program,
+    program_cache,
+    vertex_format,
+)
+from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, vertex_data
 from .targets import MAX_TARGETS, check_output, target_cache
 from .texture_cache import TextureCache
 
-MAX_PLANS = 64
-"""Scenes whose prepared uniform bytes and meshes are kept."""
 MAX_MESHES = 256
 MAX_MESH_BYTES = 512 * 2**20
 """Meshes kept on the GPU: at most this many, and this many bytes of vertex and
 index data beyond the most recent one."""
-MAX_PROGRAMS = 128
-"""Compiled shader variants kept."""
 
 
 @dataclass
@@ -137,7 +139,9 @@ class Renderer:
         self._gl = context if context is not None else create_context(backend, device)
         self._owns_context = context is None
         self.ctx = self._gl.ctx
-        self._programs: LRU[ShaderKey, moderngl.Program] = LRU(MAX_PROGRAMS, self._evict_program)
+        self._programs: LRU[ShaderKey, moderngl.Program] = program_cache(
+            self._evict_vaos, MAX_PROGRAMS
+        )
         self.compile_count = 0
         self._meshes: LRU[int, _GPUMesh] = LRU(
             MAX_MESHES,
@@ -246,12 +250,12 @@ class Renderer:
             self.compile_count += 1
         return prog
 
-    def _evict_program(self, key: ShaderKey, prog: moderngl.Program) -> None:
+    def _evict_vaos(self, key: ShaderKey, prog: moderngl.Program) -> None:
+        """Release the vertex arrays of an evicted program (the cache releases it)."""
         for gm in self._meshes.values():
             vao = gm.vaos.pop(key, None)
             if vao is not None:
                 vao.release()
-        prog.release()
 
     def close(self) -> None:
         """Release every GL object and the context (with it current, then put back
@@ -419,11 +423,7 @@ class Renderer:
     def _vao(self, gm: _GPUMesh, key: ShaderKey, prog: moderngl.Program) -> moderngl.VertexArray:
         vao = gm.vaos.get(key)
         if vao is None:
-            # the interleaved attributes the program reads; the others are skipped
-            present = [a for a, _ in mesh_attributes(gm.mesh())]
-            fmt = " ".join(a.format if a.name in prog else f"{4 * a.components}x" for a in present)
-            names = [a.name for a in present if a.name in prog]
-            content = [(gm.vbo, fmt, *names)]
+            content = [(gm.vbo, *vertex_format(gm.mesh(), prog))]
             vao = self.ctx.vertex_array(prog, content, index_buffer=gm.ibo, index_element_size=4)
             gm.vaos[key] = vao
         return vao
@@ -444,16 +444,6 @@ class Renderer:
         if self._contents.get(buf.glo) != data:
             buf.write(data)
             self._contents[buf.glo] = data
-
-    def _bind_texture(self, scene: Scene, i: int, image: TextureImage, prog: Any) -> None:
-        """Object ``i``'s texture on unit 0 with its wrap, filter and environment
-        color; an image beyond GL_MAX_TEXTURE_SIZE is refused."""
-        image.check_size(self._gl.max_texture_size, f"objects[{i}].texture.image", scene.source)
-        tex = scene.objects[i].texture
-        assert tex is not None
-        self._textures.bind(image, tex.wrap, tex.filter)
-        if "u_env_color" in prog:
-            prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
 
     def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
         ctx = self.ctx
@@ -485,7 +475,9 @@ class Renderer:
                 self._write(buf, op.blocks[block])
                 buf.bind_to_uniform_block(std140.BINDING[block])
             if op.texture is not None:
-                self._bind_texture(scene, op.index, op.texture, prog)
+                bind_texture(
+                    self._textures, scene, op.index, op.texture, prog, self._gl.max_texture_size
+                )
             ctx.front_face = op.front_face
             if op.cull == "none":
                 ctx.disable(moderngl.CULL_FACE)

@@ -33,6 +33,10 @@ FILTERS = {
 }
 
 
+TEXTURE_UNIT = 0
+"""The texture unit an object's texture is bound to (the programs' ``u_texture``)."""
+
+
 @dataclass
 class _Entry:
     texture: moderngl.Texture
@@ -63,7 +67,7 @@ class TextureCache:
         e = self._entries.get(image.key)
         if e is None:
             e = self._upload(image)
-        e.texture.use(0)
+        e.texture.use(TEXTURE_UNIT)
         if filter != e.filter:
             if filter == "mipmap" and not e.mipmaps:
                 e.texture.build_mipmaps()  # glGenerateMipmap: the context's own levels

@@ -1,0 +1,93 @@
+"""Binding one object for a draw, the one way for both drawing front ends.
+
+:class:`~glsl_fixedfunc.render.renderer.Renderer` (its own headless context) and
+:class:`~glsl_fixedfunc.render.fixed_function.FixedFunction` (a context the
+application owns) compile the same programs, read the same interleaved
+vertices and bind textures the same way; the functions here are that one way,
+and the limits of the caches both keep are defined here once.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import moderngl
+
+from ..errors import RenderError
+from ..geometry.textures import TextureImage
+from ..lru import LRU
+from ..model.scene import Scene
+from ..shading import std140, uniforms
+from ..shading.shader_key import ShaderKey
+from ..shading.shaders import SOURCE_NUMBERS, assemble
+from .plan import mesh_attributes
+from .texture_cache import TEXTURE_UNIT, TextureCache
+
+MAX_PLANS = 64
+"""Scenes whose prepared uniform bytes and meshes are kept."""
+MAX_PROGRAMS = 128
+"""Compiled shader variants kept."""
+
+
+def compile_program(ctx: moderngl.Context, key: ShaderKey) -> moderngl.Program:
+    """``key``'s program in ``ctx``, its uniform blocks set to their bindings;
+    compiler messages name the source files."""
+    vs, fs = assemble(key)
+    try:
+        prog = ctx.program(vertex_shader=vs, fragment_shader=fs)
+    except moderngl.Error as e:
+        msg = str(e)
+        for n, name in SOURCE_NUMBERS.items():
+            msg = msg.replace(f"{n}:", f"{name}:")
+        raise RenderError(f"shader variant {key} failed to compile: {msg}") from None
+    for name, binding in std140.BINDING.items():
+        if name in prog:
+            prog[name].binding = binding
+    return prog
+
+
+def program_cache(on_evict: Any = None, capacity: int | None = None) -> LRU:
+    """The bounded cache of compiled programs by :class:`ShaderKey`: the least
+    recently used goes first, released (after ``on_evict(key, program)``, if given).
+    ``capacity`` defaults to :data:`MAX_PROGRAMS`."""
+
+    def evict(key: ShaderKey, prog: moderngl.Program) -> None:
+        if on_evict is not None:
+            on_evict(key, prog)
+        prog.release()
+
+    return LRU(MAX_PROGRAMS if capacity is None else capacity, evict)
+
+
+def vertex_format(mesh: Any, prog: moderngl.Program) -> tuple[str, ...]:
+    """moderngl's buffer format and attribute names for ``mesh``'s interleaved
+    vertices (:func:`~glsl_fixedfunc.render.plan.vertex_data`) as ``prog`` reads
+    them: ``("3f 3f", "in_position", "in_normal")``; attributes the program does
+    not read are skipped (``12x``)."""
+    present = [a for a, _ in mesh_attributes(mesh)]
+    fmt = " ".join(a.format if a.name in prog else f"{4 * a.components}x" for a in present)
+    return (fmt, *[a.name for a in present if a.name in prog])
+
+
+def bind_texture(
+    textures: TextureCache,
+    scene: Scene,
+    index: int,
+    image: TextureImage,
+    prog: moderngl.Program,
+    max_size: int,
+) -> moderngl.Texture:
+    """Object ``index``'s texture bound to :data:`TEXTURE_UNIT` with its wrap and
+    filter modes (glTexParameteri; OpenGL 2.1 sections 3.8.4, 3.8.7-3.8.10) and the
+    environment color set, clamped as glTexEnv clamps GL_TEXTURE_ENV_COLOR
+    (section 3.8.13). An image beyond GL_MAX_TEXTURE_SIZE (``max_size``) is a
+    SceneError naming ``objects[index].texture.image``."""
+    image.check_size(max_size, f"objects[{index}].texture.image", scene.source)
+    tex = scene.objects[index].texture
+    assert tex is not None
+    bound = textures.bind(image, tex.wrap, tex.filter)
+    if "u_env_color" in prog:
+        prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
+    if "u_texture" in prog:
+        prog["u_texture"].value = TEXTURE_UNIT
+    return bound

@@ -1,13 +1,19 @@
 """One source for every limit and encoding: glsl_fixedfunc/encoding.py.
 
 The GLSL spells none of them out; the assembled shaders get them as #defines,
-and the std140 layouts derive their array sizes from the same numbers."""
+and the std140 layouts derive their array sizes from the same numbers. The
+checks stand outside that one source: the driver compiles the emitted defines
+and hands back what the GLSL sees; the numbers with a meaning in OpenGL are
+written out as the specification gives them and read from Mesa's
+fixed-function state; the block sizes are the ones GL reports."""
 
 from __future__ import annotations
 
 import ctypes
 import re
 
+import moderngl
+import numpy as np
 import pytest
 
 from glsl_fixedfunc import encoding
@@ -20,34 +26,176 @@ from glsl_fixedfunc.shading.shaders import assemble, shader_dir, source
 SHADER_FILES = sorted(p.name for p in shader_dir().glob("*.glsl"))
 
 
-def _defines(text: str) -> dict[str, str]:
-    out = {}
-    for line in text.splitlines():
-        m = re.match(r"#define (\w+) (.+)$", line)
-        if m:
-            out[m.group(1)] = m.group(2)
-    return out
+def _prelude(key: ShaderKey) -> str:
+    """What an assembled vertex stage has before its lighting code: #version, the
+    key's defines and the uniform blocks (with the LightSource struct)."""
+    vertex, _ = assemble(key)
+    return vertex.split("#line 1 2\n", 1)[0]
 
 
-def test_assembled_shaders_define_the_python_constants():
-    for key in (ShaderKey("gouraud"), ShaderKey.uber_key("phong")):
-        for stage in assemble(key):
-            d = _defines(stage)
-            assert int(d["MAX_LIGHTS"]) == MAX_LIGHTS == 8
-            assert int(d["PRODUCTS"]) == encoding.PRODUCTS == 2 * MAX_LIGHTS
-            for prefix, ids in (
-                ("SHADING", encoding.SHADING_IDS),
-                ("NORMALIZE", encoding.NORMALIZE_IDS),
-                ("FOG", encoding.FOG_IDS),
-            ):
-                for name, value in ids.items():
-                    assert int(d[f"{prefix}_{name.upper()}"]) == value
-            for name, bit in encoding.FEATURE_BITS.items():
-                assert int(d[f"FEATURE_{name.upper()}"]) == bit
-            for name, bit in encoding.COLOR_MATERIAL_BITS.items():
-                assert int(d[f"CM_BIT_{name.upper()}"]) == bit
-            assert float(d["NO_SPOT_COS"]) == encoding.NO_SPOT_COS
-            assert int(d["FACE_BACK"]) == encoding.FACES.index("back")
+def _run_vertex_shader(ctx, body: str, count: int, inputs=None) -> np.ndarray:
+    """Run ``body`` (a vertex shader writing the int ``v_out``) for ``count``
+    vertices and read ``v_out`` back by transform feedback."""
+    prog = ctx.program(vertex_shader=body, varyings=["v_out"])
+    out = ctx.buffer(reserve=count * 4)
+    buffers = []
+    content = []
+    for name, data in (inputs or {}).items():
+        buf = ctx.buffer(np.ascontiguousarray(data, np.float32).tobytes())
+        buffers.append(buf)
+        content.append((buf, "4f", name))
+    vao = ctx.vertex_array(prog, content)
+    vao.transform(out, mode=moderngl.POINTS, vertices=count)
+    assert ctx.error == "GL_NO_ERROR"
+    values = np.frombuffer(out.read(), np.int32).copy()
+    for obj in (vao, out, prog, *buffers):
+        obj.release()
+    return values
+
+
+@pytest.fixture
+def ctx():
+    with Renderer() as r:  # its context is current from here on
+        # a draw needs a complete framebuffer, even with rasterization off
+        fbo = r.ctx.simple_framebuffer((1, 1))
+        fbo.use()
+        yield r.ctx
+        fbo.release()
+
+
+def _named_ids() -> dict[str, int]:
+    """Every integer the Python side encodes, by the name of its #define."""
+    named = {
+        "MAX_LIGHTS": encoding.MAX_LIGHTS,
+        "PRODUCTS": encoding.PRODUCTS,
+        "NORMALIZE_RUNTIME": encoding.NORMALIZE_RUNTIME,
+        "FOG_RUNTIME": encoding.FOG_RUNTIME,
+    }
+    named |= {f"FACE_{f.upper()}": i for i, f in enumerate(encoding.FACES)}
+    for prefix, ids in (
+        ("SHADING", encoding.SHADING_IDS),
+        ("NORMALIZE", encoding.NORMALIZE_IDS),
+        ("FOG", encoding.FOG_IDS),
+        ("TEXENV", encoding.TEXENV_IDS),
+        ("FEATURE", encoding.FEATURE_BITS),
+        ("CM_BIT", encoding.COLOR_MATERIAL_BITS),
+    ):
+        named |= {f"{prefix}_{name.upper()}": value for name, value in ids.items()}
+    return named
+
+
+@pytest.mark.parametrize("key", [ShaderKey("gouraud"), ShaderKey.uber_key("phong")])
+def test_the_compiled_glsl_sees_the_python_numbers(ctx, key):
+    """The driver compiles the assembled prelude and a shader that writes every
+    id, limit and bit out: each is the number the Python side packs."""
+    named = _named_ids()
+    names = list(named)
+    body = (
+        _prelude(key)
+        + f"const int IDS[{len(names)}] = int[{len(names)}]({', '.join(names)});\n"
+        + "flat out int v_out;\n"
+        + "void main() { v_out = IDS[gl_VertexID]; gl_Position = vec4(0.0); }\n"
+    )
+    seen = _run_vertex_shader(ctx, body, len(names))
+    assert dict(zip(names, seen.tolist())) == named
+    # the product index, as the shader forms it and as the packing does
+    pairs = [(f, light) for f in range(len(encoding.FACES)) for light in range(MAX_LIGHTS)]
+    body = (
+        _prelude(key)
+        + f"const ivec2 PAIRS[{len(pairs)}] = ivec2[{len(pairs)}]("
+        + ", ".join(f"ivec2({f}, {light})" for f, light in pairs)
+        + ");\nflat out int v_out;\n"
+        + "void main() { ivec2 p = PAIRS[gl_VertexID];\n"
+        + "    v_out = PRODUCT_INDEX(p.x, p.y); gl_Position = vec4(0.0); }\n"
+    )
+    seen = _run_vertex_shader(ctx, body, len(pairs))
+    assert seen.tolist() == [encoding.product_index(f, light) for f, light in pairs]
+    assert seen.tolist() == list(range(16))  # front lights 0-7, then back lights 0-7
+
+
+def test_the_limits_are_the_specifications():
+    """The numbers with a meaning outside this package, as OpenGL 2.1 gives them:
+    at least 8 lights (table 6.46, GL_MAX_LIGHTS, which Mesa reports as 8), the
+    default spot cutoff 180 degrees and attenuation (1, 0, 0) (table 2.10), and
+    the cosine of 180 degrees."""
+    assert MAX_LIGHTS == encoding.MAX_LIGHTS == 8
+    assert encoding.PRODUCTS == 16 and encoding.FACES == ("front", "back")
+    assert encoding.NO_SPOT_CUTOFF == 180.0 and encoding.NO_SPOT_COS == -1.0
+    assert encoding.UNATTENUATED == (1.0, 0.0, 0.0)
+
+
+def test_mesa_reports_the_limits_and_defaults():
+    """Mesa's own fixed-function state, in a fresh compatibility context:
+    GL_MAX_LIGHTS and every light's default cutoff and attenuation."""
+    from glsl_fixedfunc.verify.legacy import LegacyRenderer
+
+    GL = pytest.importorskip("OpenGL.GL")
+    with LegacyRenderer() as oracle, oracle.current():
+        assert int(GL.glGetIntegerv(GL.GL_MAX_LIGHTS)) == MAX_LIGHTS
+        for i in range(MAX_LIGHTS):
+            light = GL.GL_LIGHT0 + i
+            assert (
+                float(np.ravel(GL.glGetLightfv(light, GL.GL_SPOT_CUTOFF))[0])
+                == encoding.NO_SPOT_CUTOFF
+            )
+            factors = tuple(
+                float(np.ravel(GL.glGetLightfv(light, pname))[0])
+                for pname in (
+                    GL.GL_CONSTANT_ATTENUATION,
+                    GL.GL_LINEAR_ATTENUATION,
+                    GL.GL_QUADRATIC_ATTENUATION,
+                )
+            )
+            assert factors == encoding.UNATTENUATED
+
+
+# (position w, spot cutoff, attenuation factors): positional, spot, attenuated
+PREDICATE_CASES = [
+    ((0.0, 180.0, (1.0, 0.0, 0.0)), (False, False, False)),
+    ((1.0, 180.0, (1.0, 0.0, 0.0)), (True, False, False)),
+    ((2.0, 90.0, (1.0, 0.0, 0.0)), (True, True, False)),
+    ((1.0, 0.0, (1.0, 0.0, 0.0)), (True, True, False)),
+    ((1.0, 180.0, (1.0, 0.0, 0.5)), (True, False, True)),
+    ((1.0, 45.0, (2.0, 0.0, 0.0)), (True, True, True)),
+    ((1.0, 180.0, (1.0, 0.2, 0.0)), (True, False, True)),
+    ((0.0, 30.0, (2.0, 1.0, 1.0)), (False, True, False)),  # directional: never attenuated
+    ((-1.0, 89.0, (0.5, 0.0, 0.0)), (True, True, True)),
+]
+
+
+def test_the_glsl_light_predicates_agree_with_the_python(ctx):
+    """LIGHT_POSITIONAL, LIGHT_SPOT and LIGHT_ATTENUATED evaluated by the driver
+    on lights packed as the uniforms pack them (the cosine of the cutoff in
+    spot_direction.w), against the specification's cases written out and the
+    Python predicates."""
+    n = len(PREDICATE_CASES)
+    position = np.zeros((n, 4))
+    spot = np.zeros((n, 4))
+    attenuation = np.zeros((n, 4))
+    for i, ((w, cutoff, factors), _) in enumerate(PREDICATE_CASES):
+        position[i] = (0.0, 0.0, 1.0, w)
+        spot[i] = (0.0, 0.0, -1.0, encoding.spot_cos(cutoff))
+        attenuation[i, :3] = factors
+    body = (
+        _prelude(ShaderKey("gouraud"))
+        + "in vec4 in_position;\nin vec4 in_spot;\nin vec4 in_attenuation;\n"
+        + "flat out int v_out;\n"
+        + "void main() {\n"
+        + "    LightSource L;\n"
+        + "    L.position = in_position;\n"
+        + "    L.spot_direction = in_spot;\n"
+        + "    L.attenuation = in_attenuation;\n"
+        + "    v_out = (LIGHT_POSITIONAL(L) ? 1 : 0) + (LIGHT_SPOT(L) ? 2 : 0)\n"
+        + "        + (LIGHT_ATTENUATED(L) ? 4 : 0);\n"
+        + "    gl_Position = vec4(0.0);\n"
+        + "}\n"
+    )
+    inputs = {"in_position": position, "in_spot": spot, "in_attenuation": attenuation}
+    seen = _run_vertex_shader(ctx, body, n, inputs)
+    for ((w, cutoff, factors), expected), bits in zip(PREDICATE_CASES, seen.tolist()):
+        glsl = (bool(bits & 1), bool(bits & 2), bool(bits & 4))
+        python = (w != 0.0, encoding.is_spot(cutoff), encoding.is_attenuated(w, factors))
+        assert glsl == expected == python, (w, cutoff, factors)
 
 
 def test_the_ids_cover_every_mode_of_the_scene_model():
@@ -100,11 +248,12 @@ def test_light_predicates_follow_the_encoding():
 
 
 def test_std140_arrays_follow_max_lights():
-    assert std140.LIGHTS.size == MAX_LIGHTS * std140.lights_layout(1).size
-    assert std140.PRODUCTS.offset("u_diffuse_product[0]") == len(encoding.FACES) * MAX_LIGHTS * 16
-    assert std140.LIGHTS.offset(f"u_light[{MAX_LIGHTS - 1}].position") == (
-        (MAX_LIGHTS - 1) * 112 + 48
-    )
+    """std140 by hand: a LightSource is 7 vec4 (112 bytes), position the fourth;
+    each product array 16 vec4 (2 faces x 8 lights)."""
+    assert std140.LIGHTS.size == 8 * 112
+    assert std140.PRODUCTS.offset("u_diffuse_product[0]") == 16 * 16
+    assert std140.PRODUCTS.size == 3 * 16 * 16
+    assert std140.LIGHTS.offset("u_light[7].position") == 7 * 112 + 3 * 16
 
 
 def _block_size(program_id: int, name: str) -> int:

@@ -3,7 +3,7 @@
 // vertex for flat and Gouraud shading, the fragment stage per fragment for
 // Phong shading.
 //
-// The variant is chosen by macros that glsl_fixedfunc/shader_key.py emits:
+// The variant is chosen by macros that glsl_fixedfunc/shading/shader_key.py emits:
 //   FOR_EACH_LIGHT(X)      X(index, positional, spot, attenuated, specular) per light
 //   HAS_LOCAL_VIEWER       GL_LIGHT_MODEL_LOCAL_VIEWER
 //   HAS_SEPARATE_SPECULAR  GL_SEPARATE_SPECULAR_COLOR
@@ -15,8 +15,16 @@
 //                          light-material products come from the CPU
 // In a specialized program each is a constant (true, false, a number) and the
 // compiler folds away what the scene does not use; in the uber-shader they
-// read uniforms (blocks.glsl) and every feature is a runtime branch. Features
-// are tested with plain `if`, never with the preprocessor.
+// read uniforms (blocks.glsl) and every feature is a runtime branch.
+//
+// The rule for every shader file: a feature of the equations (a light's shape,
+// the light model, the normalize mode, color material, fog, the texture
+// environment) is tested with a plain `if` on such a constant, never with the
+// preprocessor. The preprocessor decides only what a stage declares and reads:
+// the attributes, varyings and samplers a variant has (TEXTURE, VERTEX_COLOR),
+// the uber-shader's switch uniforms (UBER), and which stage lights (SHADING:
+// the vertex stage for flat and Gouraud, the fragment stage for Phong). This
+// file has no preprocessor conditional at all (tests/test_style.py checks both).
 
 // (n . h)^Srm, where Srm = 0 gives 1 (GL's 0^0 = 1; GLSL's pow(0, 0) is undefined).
 float specular_power(float n_dot_h, float shininess) {

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import moderngl
 
-from ..shading.shaders import GLSL_VERSION, source
+from ..shading.shaders import GLSL_VERSION, numbered
 from .screen import SAMPLER_UNITS, ScreenPasses, vertex_source
 
 EDGE_SLOPE = 0.25
@@ -65,8 +65,7 @@ def assemble(name: str) -> tuple[str, str]:
         GLSL_VERSION
         + "#extension GL_ARB_texture_gather : enable\n"
         + defines(name)
-        + "#line 1 7\n"
-        + source("post_fragment.glsl")
+        + numbered("post_fragment.glsl")
     )
     return vertex, fragment
 

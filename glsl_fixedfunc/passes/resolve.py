@@ -20,7 +20,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from ..shading.shaders import GLSL_VERSION, source
+from ..shading.shaders import GLSL_VERSION, numbered
 from .screen import SAMPLER_UNITS, ScreenPasses, vertex_source
 
 EXTENSION = "GL_ARB_shader_texture_image_samples"
@@ -39,8 +39,7 @@ def assemble(samples: int | None) -> tuple[str, str]:
         GLSL_VERSION
         + f"#extension {EXTENSION} : require\n"
         + which
-        + "#line 1 8\n"
-        + source("resolve_fragment.glsl")
+        + numbered("resolve_fragment.glsl")
     )
     return vertex, fragment
 

@@ -8,7 +8,7 @@ from collections.abc import Callable, Hashable
 
 import moderngl
 
-from ..shading.shaders import GLSL_VERSION, source
+from ..shading.shaders import GLSL_VERSION, numbered
 
 SAMPLER_UNITS = {
     "u_resolve_color": 12,
@@ -21,8 +21,8 @@ share a unit (objects' textures use unit 0)."""
 
 
 def vertex_source() -> str:
-    """The vertex stage every such pass shares (its #line source number 6)."""
-    return GLSL_VERSION + "#line 1 6\n" + source("screen_vertex.glsl")
+    """The vertex stage every such pass shares."""
+    return GLSL_VERSION + numbered("screen_vertex.glsl")
 
 
 class ScreenPasses:

@@ -59,9 +59,33 @@ def shader_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "shaders"
 
 
+SOURCE_FILES = (
+    "blocks.glsl",
+    "lighting.glsl",
+    "vertex.glsl",
+    "fragment.glsl",
+    "varyings.glsl",
+    "screen_vertex.glsl",
+    "post_fragment.glsl",
+    "resolve_fragment.glsl",
+)
+"""The GLSL files of ``shaders/`` that go into programs; a file's ``#line`` source
+string number (GLSL 3.30 section 3.3) is its place here, from 1."""
+
+SOURCE_NUMBERS = {i: name for i, name in enumerate(SOURCE_FILES, start=1)}
+"""The ``#line`` source numbers in assembled shaders, for compiler messages."""
+
+
 @cache
 def source(name: str) -> str:
+    """The text of ``shaders/NAME``."""
     return (shader_dir() / name).read_text(encoding="utf-8")
+
+
+def numbered(name: str) -> str:
+    """``shaders/NAME`` after the ``#line 1 N`` that makes compiler messages count
+    its lines from 1 under its source number N (:data:`SOURCE_FILES`)."""
+    return f"#line 1 {SOURCE_FILES.index(name) + 1}\n" + source(name)
 
 
 def assemble(key: ShaderKey) -> tuple[str, str]:
@@ -70,27 +94,10 @@ def assemble(key: ShaderKey) -> tuple[str, str]:
         GLSL_VERSION
         + key.defines()
         + attribute_defines()
-        + "#line 1 1\n"
-        + source("blocks.glsl")
-        + "#line 1 2\n"
-        + source("lighting.glsl")
+        + numbered("blocks.glsl")
+        + numbered("lighting.glsl")
     )
-    varyings = "#line 1 5\n" + source("varyings.glsl")
-    vertex = common + "#define VARYING_IO out\n" + varyings + "#line 1 3\n" + source("vertex.glsl")
-    fragment = (
-        common + "#define VARYING_IO in\n" + varyings + "#line 1 4\n" + source("fragment.glsl")
-    )
+    varyings = numbered("varyings.glsl")
+    vertex = common + "#define VARYING_IO out\n" + varyings + numbered("vertex.glsl")
+    fragment = common + "#define VARYING_IO in\n" + varyings + numbered("fragment.glsl")
     return vertex, fragment
-
-
-SOURCE_NUMBERS = {
-    1: "blocks.glsl",
-    2: "lighting.glsl",
-    3: "vertex.glsl",
-    4: "fragment.glsl",
-    5: "varyings.glsl",
-    6: "screen_vertex.glsl",
-    7: "post_fragment.glsl",
-    8: "resolve_fragment.glsl",
-}
-"""The #line source numbers in assembled shaders, for compiler messages."""

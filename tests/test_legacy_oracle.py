@@ -11,6 +11,7 @@ import pytest
 pytest.importorskip("OpenGL")
 
 from glsl_fixedfunc.errors import ContextError, RenderError  # noqa: E402
+from glsl_fixedfunc.gl.current import egl_current  # noqa: E402
 from glsl_fixedfunc.model.materials import GOLD
 from glsl_fixedfunc.model.scene import (  # noqa: E402
     Camera,
@@ -96,10 +97,7 @@ def test_info_names_a_compatibility_context(oracle: LegacyRenderer) -> None:
 
 
 def test_egl_failures_name_the_egl_error() -> None:
-    class FakeEGLError(Exception):
-        err = 0x3001
-
-    err = legacy._egl_failure("eglInitialize", FakeEGLError())
+    err = legacy._egl_failure("eglInitialize", 0x3001)
     assert isinstance(err, ContextError)
     assert "EGL_NOT_INITIALIZED" in str(err) and "eglInitialize" in str(err)
     assert "0x3001" not in str(err)
@@ -205,16 +203,20 @@ def test_alternating_renders_agree_and_do_not_leak(
         assert np.array_equal(a.depth, b.depth)
 
 
-def test_render_leaves_the_previous_context_current(
+def test_the_oracle_and_the_renderer_in_turn_each_make_their_own_context_current(
     renderer: Renderer, oracle: LegacyRenderer
 ) -> None:
-    renderer.render(quad_scene())  # makes the GLSL renderer's context current
-    before = legacy._current_egl()
-    assert before is not None
-    oracle.render(quad_scene())
-    after = legacy._current_egl()
-    assert after is not None
-    assert [legacy._handle(h) for h in after] == [legacy._handle(h) for h in before]
+    """A context of this package is not switched back to (glsl_fixedfunc.gl.current):
+    each operation makes its own current, so drawing in turn changes no image.
+    An application's context is put back (tests/test_caller_context.py)."""
+    first = renderer.render(quad_scene())
+    assert egl_current()[3] != oracle._context
+    first_oracle = oracle.render(quad_scene())
+    assert egl_current()[3] == oracle._context
+    again = renderer.render(quad_scene())
+    assert egl_current()[3] != oracle._context
+    assert again.color.tobytes() == first.color.tobytes()
+    assert oracle.render(quad_scene()).color.tobytes() == first_oracle.color.tobytes()
 
 
 def test_renderer_made_after_the_oracle_still_works(oracle: LegacyRenderer) -> None:

@@ -25,7 +25,6 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
-import re
 from dataclasses import dataclass, field
 
 import moderngl
@@ -36,23 +35,8 @@ from .current import Binding, EGLBinding, egl_current, egl_library
 
 BACKENDS = ("egl", "osmesa")
 
-EGL_ERRORS = {
-    0x3000: "EGL_SUCCESS",
-    0x3001: "EGL_NOT_INITIALIZED",
-    0x3002: "EGL_BAD_ACCESS",
-    0x3003: "EGL_BAD_ALLOC",
-    0x3004: "EGL_BAD_ATTRIBUTE",
-    0x3005: "EGL_BAD_CONFIG",
-    0x3006: "EGL_BAD_CONTEXT",
-    0x3007: "EGL_BAD_CURRENT_SURFACE",
-    0x3008: "EGL_BAD_DISPLAY",
-    0x3009: "EGL_BAD_MATCH",
-    0x300A: "EGL_BAD_NATIVE_PIXMAP",
-    0x300B: "EGL_BAD_NATIVE_WINDOW",
-    0x300C: "EGL_BAD_PARAMETER",
-    0x300D: "EGL_BAD_SURFACE",
-    0x300E: "EGL_CONTEXT_LOST",
-}
+EGL_ERRORS = egl.EGL_ERRORS
+"""The EGL error names (the one table, :data:`glsl_fixedfunc.gl.egl.EGL_ERRORS`)."""
 
 EGL_PACKAGES = "libegl1 libegl-mesa0 libgl1-mesa-dri"
 OSMESA_PACKAGES = "libosmesa6"
@@ -94,17 +78,8 @@ def check_not_forked(what: str = "cannot create an OpenGL context here") -> None
 
 
 def egl_error_name(code: int) -> str:
-    return EGL_ERRORS.get(code, f"unknown EGL error 0x{code:04X}")
-
-
-def _name_egl_codes(text: str) -> str:
-    """Replace EGL error numbers in a message by their names."""
-
-    def repl(m: re.Match[str]) -> str:
-        code = int(m.group(0), 16)
-        return egl_error_name(code) if code in EGL_ERRORS else m.group(0)
-
-    return re.sub(r"0x30[0-9A-Fa-f]{2}", repl, text)
+    """The name of the EGL error ``code`` (:func:`glsl_fixedfunc.gl.egl.error_name`)."""
+    return egl.error_name(code)
 
 
 @dataclass
@@ -161,11 +136,7 @@ class GLContext:
         """The address of the OpenGL function ``name`` in this context (0 if none),
         for the few calls moderngl does not wrap."""
         if self._loader is None:
-            name_egl = ctypes.util.find_library("EGL") or "libEGL.so.1"
-            lib = ctypes.CDLL(name_egl)
-            lib.eglGetProcAddress.restype = ctypes.c_void_p
-            lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-            self._loader = _EGLLoader(lib)
+            self._loader = _EGLLoader(egl.library())
         return int(self._loader.load_opengl_function(name))  # type: ignore[attr-defined]
 
     def make_current(self) -> None:
@@ -231,7 +202,7 @@ def _create_egl_on_device(device: int) -> moderngl.Context:
     try:
         return moderngl.create_standalone_context(backend="egl", require=330, device_index=device)
     except Exception as e:
-        text = _name_egl_codes(str(e)) or type(e).__name__
+        text = egl.name_codes(str(e)) or type(e).__name__
         raise ContextError(
             f"cannot create an EGL context on device {device}: {text} "
             "(glsl-fixedfunc info --devices lists the devices)"
@@ -242,7 +213,7 @@ def _create_egl_default() -> moderngl.Context | GLContext:
     try:
         return moderngl.create_standalone_context(backend="egl", require=330)
     except Exception as e:  # glcontext raises plain Exceptions with EGL codes in them
-        text = _name_egl_codes(str(e)) or type(e).__name__
+        text = egl.name_codes(str(e)) or type(e).__name__
         try:
             # moderngl's EGL backend picks an EGL device; Mesa's surfaceless
             # platform needs none and may still work
@@ -328,17 +299,10 @@ def egl_diagnose() -> str | None:
     """Which EGL call fails, and with which error, on the default display: a short
     text such as ``eglInitialize failed: EGL_NOT_INITIALIZED``; ``None`` where the
     default display initializes (the failure is elsewhere)."""
-    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
     try:
-        lib = ctypes.CDLL(name)
-    except OSError:
-        return "libEGL.so.1 cannot be loaded"
-    lib.eglGetError.restype = ctypes.c_int
-    lib.eglGetDisplay.restype = ctypes.c_void_p
-    lib.eglGetDisplay.argtypes = [ctypes.c_void_p]
-    lib.eglInitialize.restype = ctypes.c_uint
-    lib.eglInitialize.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
-    lib.eglTerminate.argtypes = [ctypes.c_void_p]
+        lib = egl.library()
+    except ContextError as e:
+        return str(e)
     dpy = lib.eglGetDisplay(None)
     if not dpy:
         return f"eglGetDisplay failed: {egl_error_name(lib.eglGetError())}"

@@ -20,47 +20,32 @@ last made current in this thread is remembered for that reason.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import threading
 import weakref
 from collections.abc import Callable
 
-_EGL_DRAW = 0x3059
-_EGL_READ = 0x305A
+from . import egl
 
 _tls = threading.local()
 _known: weakref.WeakValueDictionary[int, Binding] = weakref.WeakValueDictionary()
-_egl_lib: ctypes.CDLL | None = None
 
 
 def egl_library() -> ctypes.CDLL | None:
-    """libEGL with the four queries of the current context set up (None where it
-    cannot be loaded)."""
-    global _egl_lib
-    if _egl_lib is None:
-        name = ctypes.util.find_library("EGL") or "libEGL.so.1"
-        try:
-            lib = ctypes.CDLL(name)
-            for fn in ("eglGetCurrentContext", "eglGetCurrentDisplay", "eglGetCurrentSurface"):
-                getattr(lib, fn).restype = ctypes.c_void_p
-            lib.eglGetCurrentSurface.argtypes = [ctypes.c_int]
-            lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
-            lib.eglMakeCurrent.restype = ctypes.c_uint
-        except (OSError, AttributeError):
-            return None
-        _egl_lib = lib
-    return _egl_lib
+    """libEGL (:func:`glsl_fixedfunc.gl.egl.library`), None where it cannot be
+    loaded."""
+    return egl.library_or_none()
 
 
 def egl_current() -> tuple[int | None, int | None, int | None, int | None]:
-    """(display, draw surface, read surface, context) current in this thread."""
-    lib = _egl_lib
+    """(display, draw surface, read surface, context) current in this thread
+    (EGL 1.4 section 3.7.4, eglGetCurrentContext and the like)."""
+    lib = egl.library_or_none()
     if lib is None:
         return (None, None, None, None)
     return (
         lib.eglGetCurrentDisplay(),
-        lib.eglGetCurrentSurface(_EGL_DRAW),
-        lib.eglGetCurrentSurface(_EGL_READ),
+        lib.eglGetCurrentSurface(egl.EGL_DRAW),
+        lib.eglGetCurrentSurface(egl.EGL_READ),
         lib.eglGetCurrentContext(),
     )
 
@@ -109,12 +94,13 @@ class Binding:
         if token is None:
             return
         dpy, draw, read, ctx = token  # type: ignore[misc]
-        if ctx and ctx != self.handle and ctx not in _known and _egl_lib is not None:
+        lib = egl.library_or_none()
+        if ctx and ctx != self.handle and ctx not in _known and lib is not None:
             if self.backend != "egl":
                 # OSMesa took the GL dispatch while EGL still reports ``ctx``:
                 # rebinding the current context would change nothing
-                _egl_lib.eglMakeCurrent(dpy, None, None, None)
-            _egl_lib.eglMakeCurrent(dpy, draw, read, ctx)
+                lib.eglMakeCurrent(dpy, None, None, None)
+            lib.eglMakeCurrent(dpy, draw, read, ctx)
             _tls.last = None
 
     def retire(self) -> None:
@@ -129,9 +115,7 @@ class EGLBinding(Binding):
     """An EGL context, made current with the surfaces it was made current with first."""
 
     def __init__(self, display: int, draw: int | None, read: int | None, handle: int) -> None:
-        lib = egl_library()
-        if lib is None:  # pragma: no cover - the context was made through libEGL
-            raise OSError("libEGL cannot be loaded")
+        lib = egl.library()
 
         def bind() -> None:
             if lib.eglGetCurrentContext() == handle:
@@ -140,7 +124,7 @@ class EGLBinding(Binding):
                 # and eglMakeCurrent of the current context changes nothing
                 lib.eglMakeCurrent(display, None, None, None)
             if not lib.eglMakeCurrent(display, draw, read, handle):
-                raise OSError("eglMakeCurrent failed")
+                raise OSError(f"eglMakeCurrent failed: {egl.error_name(lib.eglGetError())}")
 
         def is_current() -> bool:
             return lib.eglGetCurrentContext() == handle

@@ -10,10 +10,11 @@ takes the same list).
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..errors import ContextError
+from . import egl
 
 _EGL_EXTENSIONS = 0x3055
 _EGL_DRM_DEVICE_FILE_EXT = 0x3233
@@ -45,39 +46,25 @@ class EGLDevice:
         return f"{self.index}: {what} [{kind}]"
 
 
-def _egl() -> ctypes.CDLL:
-    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
-    try:
-        lib = ctypes.CDLL(name)
-    except OSError:
-        raise ContextError("libEGL.so.1 cannot be loaded") from None
-    lib.eglGetProcAddress.restype = ctypes.c_void_p
-    lib.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-    return lib
-
-
-def _proc(lib: ctypes.CDLL, name: str, restype: object, *argtypes: object) -> object:
-    addr = lib.eglGetProcAddress(name.encode())
-    if not addr:
+def _proc(name: str, restype: object, *argtypes: object) -> Callable[..., object]:
+    fn = egl.extension(name, restype, *argtypes)
+    if fn is None:
         raise ContextError(f"{name} is not available: EGL_EXT_device_enumeration is missing")
-    return ctypes.CFUNCTYPE(restype, *argtypes)(addr)
+    return fn
 
 
 def list_devices(*, probe: bool = True) -> list[EGLDevice]:
     """The EGL devices in eglQueryDevicesEXT's order; with ``probe`` a context is
     made on each to read its GL_RENDERER."""
-    lib = _egl()
+    egl.library()  # ContextError where libEGL cannot be loaded
     query = _proc(
-        lib,
         "eglQueryDevicesEXT",
         ctypes.c_uint,
         ctypes.c_int,
         ctypes.POINTER(ctypes.c_void_p),
         ctypes.POINTER(ctypes.c_int),
     )
-    query_string = _proc(
-        lib, "eglQueryDeviceStringEXT", ctypes.c_char_p, ctypes.c_void_p, ctypes.c_int
-    )
+    query_string = _proc("eglQueryDeviceStringEXT", ctypes.c_char_p, ctypes.c_void_p, ctypes.c_int)
     handles = (ctypes.c_void_p * MAX_DEVICES)()
     count = ctypes.c_int()
     if not query(MAX_DEVICES, handles, ctypes.byref(count)):

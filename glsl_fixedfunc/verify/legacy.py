@@ -15,9 +15,11 @@ Both pipelines are fed the same numbers: the arrays of
 ``view @ model`` formed in float64 and rounded to float32, as
 :func:`~glsl_fixedfunc.shading.uniforms.object_matrices` forms it.
 
-The oracle's context is made current for each render and the context that was
-current before (the GLSL renderer's, say) is made current again afterwards, so
-that both renderers can be used in turn in one process and thread.
+The oracle's context is made current for each operation, and an application's
+EGL context that was current before is current again afterwards; the GLSL
+renderer's context, like every context of this package, is made current by
+its own operations (:mod:`glsl_fixedfunc.gl.current` says why), so that both
+renderers can be used in turn in one process and thread.
 
 Phong shading has no fixed-function equivalent: such objects are drawn with
 Gouraud shading (``GL_SMOOTH``) and the result's :attr:`LegacyImage.notes`
@@ -27,7 +29,6 @@ says so.
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import os
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -39,7 +40,8 @@ from ..errors import ContextError, RenderError
 from ..geometry.textures import texture_image
 from ..geometry.triangles import build_mesh
 from ..gl import egl
-from ..gl.context import check_not_forked, egl_error_name, note_context_made
+from ..gl.context import check_not_forked, note_context_made
+from ..gl.current import EGLBinding
 from ..lru import LRU
 from ..model.gl_names import (
     COLOR_MATERIAL_MODES,
@@ -58,7 +60,7 @@ from ..render.targets import MAX_TARGETS, check_output, target_cache
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
 try:
-    from OpenGL import EGL, GL, contextdata
+    from OpenGL import GL, contextdata
     from OpenGL.error import GLError
 
     _IMPORT_ERROR: Exception | None = None
@@ -103,14 +105,6 @@ def _enum(name: str) -> int:
     return int(getattr(GL, name))
 
 
-def _egl_code(e: Exception) -> int | None:
-    err = getattr(e, "err", None)
-    try:
-        return int(err) if err is not None else None
-    except (TypeError, ValueError):
-        return None
-
-
 class LegacyRenderer:
     """Renders scenes through the fixed-function pipeline of a compatibility-profile
     context (OpenGL 2.1 sections 2.11-2.14 and 3.10).
@@ -133,11 +127,12 @@ class LegacyRenderer:
             _delete_target, MAX_TARGETS
         )
         self.last_notes: tuple[str, ...] = ()
-        previous = _current_egl()
-        self._display, self._context = _create_compat_context()
+        self._egl = _create_compat_context()
+        self._display, self._context = self._egl.display, self._egl.handle
+        self._binding = EGLBinding(self._display, None, None, self._context)
         self._closed = False
+        token = self._activate()
         try:
-            self._make_current()
             self._info = {
                 "GL_RENDERER": GL.glGetString(GL.GL_RENDERER).decode(),
                 "GL_VERSION": GL.glGetString(GL.GL_VERSION).decode(),
@@ -155,10 +150,10 @@ class LegacyRenderer:
                     "pipeline"
                 )
         except BaseException:
+            self._binding.restore(token)
             self.close()
             raise
-        finally:
-            _restore_egl(previous, self._display)
+        self._binding.restore(token)
 
     # ----------------------------------------------------------------- public
 
@@ -169,15 +164,15 @@ class LegacyRenderer:
     @contextlib.contextmanager
     def current(self) -> Iterator[None]:
         """Make the oracle's context current for direct GL calls (state queries,
-        error checks) and the previous context current again afterwards."""
+        error checks), and an application's context that was current before current
+        again afterwards."""
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
-        previous = _current_egl()
+        token = self._activate()
         try:
-            self._make_current()
             yield
         finally:
-            _restore_egl(previous, self._display)
+            self._binding.restore(token)
 
     def render(self, scene: Scene) -> LegacyImage:
         """Draw ``scene`` with the fixed-function pipeline and read it back."""
@@ -185,9 +180,8 @@ class LegacyRenderer:
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
         check_output(scene, self._max_size, self._max_samples)
-        previous = _current_egl()
+        token = self._activate()
         try:
-            self._make_current()
             color, depth, notes = self._draw(scene)
         except GLError as e:
             raise RenderError(
@@ -195,7 +189,7 @@ class LegacyRenderer:
                 f"{getattr(e, 'description', None) or e}"
             ) from None
         finally:
-            _restore_egl(previous, self._display)
+            self._binding.restore(token)
         self.last_notes = notes
         return LegacyImage(color, depth, None, notes)
 
@@ -214,9 +208,8 @@ class LegacyRenderer:
             raise RenderError("this LegacyRenderer is closed")
         check_output(scene, self._max_size, self._max_samples)
         statements = parse(text)
-        previous = _current_egl()
+        token = self._activate()
         try:
-            self._make_current()
             target = self._begin(scene)
             for i in range(MAX_LIGHTS):
                 GL.glDisable(GL.GL_LIGHT0 + i)
@@ -238,7 +231,7 @@ class LegacyRenderer:
                 f"replay: {getattr(e, 'description', None) or e}"
             ) from None
         finally:
-            _restore_egl(previous, self._display)
+            self._binding.restore(token)
         notes = _phong_notes(scene)
         self.last_notes = notes
         return LegacyImage(color, depth, None, notes)
@@ -249,18 +242,21 @@ class LegacyRenderer:
         if self._closed:
             return
         self._closed = True
-        previous = _current_egl()
+        token, active = None, False
         try:
-            self._make_current()
-            self._targets.clear()
-            # PyOpenGL keeps the client arrays it was given per context
-            contextdata.cleanupContext()
+            token, active = self._activate(), True
+        except ContextError:
+            pass  # it cannot be made current: destroy it all the same
+        try:
+            if active:
+                self._targets.clear()
+                # PyOpenGL keeps the client arrays it was given per context
+                contextdata.cleanupContext()
         finally:
             self._targets.data.clear()  # what is left is destroyed with the context
-            if _is_current(previous, self._context):
-                previous = None
-            _restore_egl(previous, self._display)
-            EGL.eglDestroyContext(self._display, self._context)
+            self._egl.destroy()  # released first where it is current
+            self._binding.retire()
+            self._binding.restore(token)
 
     def __enter__(self) -> LegacyRenderer:
         return self
@@ -270,21 +266,14 @@ class LegacyRenderer:
 
     # --------------------------------------------------------------- internals
 
-    def _make_current(self) -> None:
+    def _activate(self) -> object:
+        """Make the oracle's context current (:meth:`EGLBinding.activate
+        <glsl_fixedfunc.gl.current.Binding.activate>`); the token for
+        ``self._binding.restore``, which puts back an application's context."""
         try:
-            ok = EGL.eglMakeCurrent(
-                self._display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, self._context
-            )
-        except GLError as e:
-            raise ContextError(
-                f"cannot make the legacy OpenGL context current: "
-                f"{egl_error_name(_egl_code(e) or 0)}"
-            ) from None
-        if not ok:
-            raise ContextError(
-                "cannot make the legacy OpenGL context current: "
-                f"{egl_error_name(int(EGL.eglGetError()))}"
-            )
+            return self._binding.activate()
+        except OSError as e:
+            raise ContextError(f"cannot make the legacy OpenGL context current: {e}") from None
 
     def _target(self, width: int, height: int, samples: int) -> _Target:
         """An FBO with an RGBA8 color and a 24-bit depth renderbuffer (multisampled
@@ -619,71 +608,9 @@ def flush_material() -> None:
 
 # ----------------------------------------------------------------- EGL helpers
 
-_Current = tuple[Any, Any, Any, Any]  # display, draw surface, read surface, context
 
-
-def _is_null(handle: Any) -> bool:
-    if handle is None:
-        return True
-    return not _handle(handle)
-
-
-def _current_egl() -> _Current | None:
-    """The EGL display, surfaces and context current in this thread, or None."""
-    ctx = EGL.eglGetCurrentContext()
-    if _is_null(ctx):
-        return None
-    return (
-        EGL.eglGetCurrentDisplay(),
-        EGL.eglGetCurrentSurface(EGL.EGL_DRAW),
-        EGL.eglGetCurrentSurface(EGL.EGL_READ),
-        ctx,
-    )
-
-
-def _handle(handle: Any) -> int | None:
-    """An EGL handle's address, None for a null handle (PyOpenGL hands handles out
-    as ctypes pointers to opaque structures)."""
-    if handle is None:
-        return None
-    try:
-        return ctypes.cast(handle, ctypes.c_void_p).value
-    except (TypeError, ctypes.ArgumentError):
-        value = getattr(handle, "value", handle)
-        return int(value) if value else None
-
-
-def _is_current(current: _Current | None, context: Any) -> bool:
-    if current is None:
-        return False
-    return _handle(current[3]) == _handle(context)
-
-
-def _restore_egl(previous: _Current | None, own_display: Any) -> None:
-    """Make ``previous`` current again, or release the thread's context if there was
-    none (EGL 1.4 section 3.7.3: eglMakeCurrent).
-
-    A context that was destroyed while current stays current until released; once
-    the oracle's context has replaced it, it is gone, and making it current again
-    fails (EGL_BAD_CONTEXT). The thread is then left with no current context."""
-    if previous is not None:
-        try:
-            if EGL.eglMakeCurrent(*previous):
-                return
-        except GLError:
-            pass
-    EGL.eglMakeCurrent(own_display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
-
-
-def _egl_failure(what: str, e: Exception | None = None, code: int | None = None) -> ContextError:
-    if code is None and e is not None:
-        code = _egl_code(e)
-    if code is None:
-        try:
-            code = int(EGL.eglGetError())
-        except Exception:  # no EGL to ask
-            code = None
-    name = egl_error_name(code) if code is not None else "no EGL error reported"
+def _egl_failure(what: str, code: int | None) -> ContextError:
+    name = egl.error_name(code) if code is not None else "no EGL error reported"
     return ContextError(
         f"cannot create the legacy OpenGL (compatibility profile) context: {what} failed "
         f"({name}). Install Mesa's EGL libraries "
@@ -691,7 +618,7 @@ def _egl_failure(what: str, e: Exception | None = None, code: int | None = None)
     )
 
 
-def _create_compat_context() -> tuple[Any, Any]:
+def _create_compat_context() -> egl.SurfacelessContext:
     """A compatibility-profile context on Mesa's surfaceless display (the one
     setup the renderer's fallback uses too, :mod:`glsl_fixedfunc.gl.egl`)."""
     check_not_forked("cannot create the legacy oracle's context here")
@@ -699,7 +626,7 @@ def _create_compat_context() -> tuple[Any, Any]:
     try:
         c = egl.create_context("compat", default_fallback=True)
     except egl.EGLFailure as e:
-        raise _egl_failure(e.what, code=e.code) from None
+        raise _egl_failure(e.what, e.code) from None
     except egl.NoOpenGLConfig:
         raise ContextError(
             "cannot create the legacy OpenGL (compatibility profile) context: EGL has no "
@@ -709,4 +636,4 @@ def _create_compat_context() -> tuple[Any, Any]:
         raise ContextError(
             f"cannot create the legacy OpenGL (compatibility profile) context: {e}"
         ) from None
-    return c.display, c.handle
+    return c

@@ -5,6 +5,7 @@ headless Chromium; the values in uniforms.json are the scene's."""
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import re
@@ -144,9 +145,6 @@ def test_uniforms_json_holds_the_scenes_values(exported):
     assert obj["variant"] == "gouraud_l0ps" and obj["variant"] in doc["variants"]
     blocks = {b["name"]: b for b in obj["blocks"]}
     assert [b["binding"] for b in obj["blocks"]] == list(range(len(std140.BLOCKS)))
-    for b in obj["blocks"]:  # the members are the bytes, by name
-        layout = std140.BLOCKS[b["binding"]]
-        assert layout.pack(b["members"]).hex() == b["std140"]
     light = blocks["Lights"]["members"]
     assert light["u_light[0].diffuse"] == [1.0, 0.95, 0.8, 1.0]
     assert light["u_light[0].attenuation"][3] == 8.0  # spot exponent
@@ -169,6 +167,89 @@ def test_uniforms_json_holds_the_scenes_values(exported):
     assert verts.size == obj["mesh"]["vertex_count"] * 6
     # a floor at z = 0 of size 4
     assert np.allclose(verts.reshape(-1, 6)[:, 2], 0) and verts.reshape(-1, 6)[:, 0].max() == 2
+
+
+def _gl_query(program_id: int, name: str, pname: int) -> int:
+    """One glGetActiveUniformsiv value of the uniform ``name`` (the GL name)."""
+    GL = pytest.importorskip("OpenGL.GL")
+    raw = pytest.importorskip("OpenGL.raw.GL.VERSION.GL_3_1")
+    buf = ctypes.create_string_buffer(name.encode())
+    c_names = (ctypes.POINTER(ctypes.c_char) * 1)(ctypes.cast(buf, ctypes.POINTER(ctypes.c_char)))
+    index = (ctypes.c_uint * 1)()
+    raw.glGetUniformIndices(program_id, 1, c_names, index)
+    assert index[0] != GL.GL_INVALID_INDEX, f"{name} is no active uniform"
+    value = (ctypes.c_int * 1)()
+    raw.glGetActiveUniformsiv(program_id, 1, index, pname, value)
+    return int(value[0])
+
+
+def _read_as_gl_lays_out(program_id: int, data: bytes, name: str) -> np.ndarray:
+    """The member ``name`` read from a block's bytes where GL's own introspection
+    (offset, array stride, matrix stride, type) of the compiled program puts it:
+    a matrix as rows, the way uniforms.json writes it."""
+    GL = pytest.importorskip("OpenGL.GL")
+    element = re.fullmatch(r"(.*\w)\[(\d+)\]", name)
+    if element:  # an array of a basic type: one uniform "name[0]" with a stride
+        gl_name, k = element.group(1) + "[0]", int(element.group(2))
+        offset = _gl_query(program_id, gl_name, GL.GL_UNIFORM_OFFSET)
+        offset += k * _gl_query(program_id, gl_name, GL.GL_UNIFORM_ARRAY_STRIDE)
+    else:
+        gl_name = name
+        offset = _gl_query(program_id, gl_name, GL.GL_UNIFORM_OFFSET)
+    kind = _gl_query(program_id, gl_name, GL.GL_UNIFORM_TYPE)
+    if kind == GL.GL_FLOAT_MAT4:
+        stride = _gl_query(program_id, gl_name, GL.GL_UNIFORM_MATRIX_STRIDE)
+        assert _gl_query(program_id, gl_name, GL.GL_UNIFORM_IS_ROW_MAJOR) == 0
+        columns = [np.frombuffer(data, "<f4", 4, offset + c * stride) for c in range(4)]
+        return np.stack(columns, axis=1)
+    count, dtype = {
+        GL.GL_FLOAT: (1, "<f4"),
+        GL.GL_FLOAT_VEC4: (4, "<f4"),
+        GL.GL_INT: (1, "<i4"),
+    }[kind]
+    values = np.frombuffer(data, dtype, count, offset)
+    return values[0] if count == 1 else values
+
+
+@pytest.mark.parametrize("stem", ["spot", "two_sided", "textured_crate", "fog_exp2"])
+def test_uniforms_json_members_are_where_gl_reads_them(exported, stem):
+    """Each block's bytes in uniforms.json, compiled from the exported files and
+    read at the offsets GL's introspection reports, hold the values the file
+    names member by member (the export packs the bytes with its own std140
+    layout; the driver is the independent judge of where each member lies)."""
+    from glsl_fixedfunc.render.renderer import Renderer
+
+    GL = pytest.importorskip("OpenGL.GL")
+    raw = pytest.importorskip("OpenGL.raw.GL.VERSION.GL_3_1")
+    folder = exported["glsl330", stem]
+    doc = json.loads((folder / "uniforms.json").read_text())
+    checked = 0
+    with Renderer() as r:  # its context is current from here on
+        programs = {}
+        for name, v in doc["variants"].items():
+            programs[name] = r.ctx.program(
+                vertex_shader=(folder / v["vertex"]).read_text(),
+                fragment_shader=(folder / v["fragment"]).read_text(),
+            )
+        for obj in doc["objects"]:
+            prog = programs[obj["variant"]].glo
+            for b in obj["blocks"]:
+                data = bytes.fromhex(b["std140"])
+                index = raw.glGetUniformBlockIndex(prog, b["name"].encode())
+                assert index != GL.GL_INVALID_INDEX, b["name"]
+                size = (ctypes.c_int * 1)()
+                raw.glGetActiveUniformBlockiv(prog, index, GL.GL_UNIFORM_BLOCK_DATA_SIZE, size)
+                assert len(data) == size[0], b["name"]
+                assert b["members"], b["name"]
+                for member, value in b["members"].items():
+                    seen = _read_as_gl_lays_out(prog, data, member)
+                    want = np.asarray(value, dtype=seen.dtype)
+                    assert np.array_equal(seen, want), (stem, b["name"], member, seen, want)
+                    checked += 1
+        for prog in programs.values():
+            prog.release()
+    # every object: 8 lights x 7, 2 faces x 5, 3 x 16 products, 1, 2 and 5 more
+    assert checked == len(doc["objects"]) * (56 + 10 + 48 + 1 + 2 + 5)
 
 
 def test_uniforms_json_describes_the_texture_and_the_png_holds_it(exported):

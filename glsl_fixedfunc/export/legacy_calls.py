@@ -32,6 +32,7 @@ from ..model.gl_names import (
 )
 from ..model.scene import Light, Material, Scene
 from ..render.plan import ObjectPlan, ScenePlan
+from .escape import c_comment
 from .sources import variant_name
 
 
@@ -70,8 +71,9 @@ def legacy_calls(plan: ScenePlan) -> str:
     scene = plan.scene
     out = _Out()
     width, height = scene.output.size
+    name = c_comment(scene.source) if scene.source else "scene"
     out.lines.append(
-        f"/* {scene.source or 'scene'}: the OpenGL 2.1 fixed-function state that the exported "
+        f"/* {name}: the OpenGL 2.1 fixed-function state that the exported "
         "shaders and uniform blocks replace (each call: the uniform that holds it) */"
     )
     out.call(f"glViewport(0, 0, {width}, {height});", "state.viewport")

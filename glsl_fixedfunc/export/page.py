@@ -20,12 +20,11 @@ reads it); an error is written there as ``error: ...``.
 from __future__ import annotations
 
 import base64
-import html
-import json
 
 from ..render.plan import ScenePlan
 from ..shading import std140, uniforms
 from . import values
+from .escape import html_text, script_json
 
 _SCRIPT = r"""
 "use strict";
@@ -201,21 +200,20 @@ def page_data(plan: ScenePlan, variants: dict) -> dict:
 
 
 def page(plan: ScenePlan, variants: dict, title: str) -> str:
-    """The page's HTML."""
+    """The page's HTML; ``title``: the scene's name, as text (escaped here)."""
     width, height = plan.scene.output.size
-    data = json.dumps(page_data(plan, variants), separators=(",", ":"))
-    data = data.replace("</", "<\\/")  # keep "</script>" out of the JSON
+    data = script_json(page_data(plan, variants))
     return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
-<title>{html.escape(title)}</title>
+<title>{html_text(title)}</title>
 <style>body {{ background: #444; color: #ddd; font: 14px sans-serif; margin: 1em; }}
 canvas {{ display: block; }} #result {{ white-space: pre-wrap; word-break: break-all; }}</style>
 </head>
 <body>
 <canvas id="canvas" width="{width}" height="{height}"></canvas>
-<p>{html.escape(title)}: OpenGL fixed-function lighting in WebGL 2 (glsl_fixedfunc).
+<p>{html_text(title)}: OpenGL fixed-function lighting in WebGL 2 (glsl_fixedfunc).
 Append <code>#dump</code> to the URL to get the image as a PNG data URL below.</p>
 <pre id="result"></pre>
 <script type="application/json" id="scene-data">{data}</script>

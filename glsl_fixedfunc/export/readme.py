@@ -4,14 +4,18 @@ from __future__ import annotations
 
 from ..render.plan import ATTRIBUTES, ScenePlan
 from ..shading import std140
+from .escape import markdown_code, markdown_text
 from .sources import describe
 
 
 def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
+    """The README of an export for ``target``; ``title``: the scene's name, as
+    text (escaped here, as the scene's path is)."""
     width, height = plan.scene.output.size
-    lines = [f"# {title}: OpenGL fixed-function lighting as {_DIALECT[target]}", ""]
+    source = markdown_code(plan.scene.source) if plan.scene.source else "a scene"
+    lines = [f"# {markdown_text(title)}: OpenGL fixed-function lighting as {_DIALECT[target]}", ""]
     lines += [
-        f"Exported by glsl_fixedfunc from `{plan.scene.source or 'a scene'}`: the programs "
+        f"Exported by glsl_fixedfunc from {source}: the programs "
         "and uniform values that reproduce the scene's glLight / glMaterial / "
         "glLightModel / glShadeModel / glFog result. Output size "
         f"{width} x {height}, {len(plan.objects)} object(s), {len(variants)} variant(s):",

@@ -1,13 +1,16 @@
 """The frame benchmark: each kind of change changes what it says and nothing
-else, the rows carry both pipelines' times, and the command writes its files."""
+else, both pipelines draw the same frames, the rows carry both pipelines'
+times, and the files hold them. No timing is asserted."""
 
 from __future__ import annotations
 
+import csv
 import math
 
 import pytest
 
 from glsl_fixedfunc.tools.bench import frames
+from glsl_fixedfunc.verify.compare import figures
 
 
 def _same(a, b) -> bool:
@@ -32,28 +35,66 @@ def test_each_change_changes_only_its_part():
         frames.next_scene(base, "zoom", 1)
 
 
-def test_rows_time_both_pipelines_on_the_same_frames(renderer, oracle, tmp_path):
+def _positive(x) -> bool:
+    return isinstance(x, float) and math.isfinite(x) and x > 0
+
+
+@pytest.mark.parametrize("change", frames.CHANGES)
+def test_both_pipelines_draw_the_same_frames(renderer, oracle, change):
+    """The frames a row times on both pipelines, made as the measurement makes
+    them (Gouraud, every frame from the last), are the same picture on each:
+    Mesa's within 1 LSB of ours on the covered pixels, coverage identical, the
+    sphere covering a good part of the frame (measured 0.53 at 32 px)."""
+    scene = frames.frame_scene(1, 32)
+    for i in range(4):
+        scene = frames.next_scene(scene, change, i)
+        f = figures(renderer.render(scene), oracle.render(scene))
+        assert f.covered >= 0.5 * f.pixels and f.coverage_diff == 0, (change, i, f)
+        assert f.share_over_1 <= 0.001, (change, i, f)
+
+
+def test_rows_carry_both_pipelines_times_and_the_files_hold_them(renderer, oracle, tmp_path):
+    """What is measured is a finite positive time; the table and the CSV hold
+    what was measured. (How the times compare is the benchmark's finding, not
+    a test's.)"""
     rows = [
         frames.measure_point(renderer, oracle, frames.Point(change, "gouraud", 1, 32), 2, 1)
         for change in frames.CHANGES
     ]
     for r in rows:
-        assert r["triangles"] == 80
-        assert 0 < r["python_ms"] < r["ours_ms"] and r["draw_ms"] > 0
-        assert r["ours_ms"] == pytest.approx(r["python_ms"] + r["draw_ms"], rel=0.5)
-        assert r["legacy_ms"] > 0 and r["ratio"] == pytest.approx(r["ours_ms"] / r["legacy_ms"])
+        assert r["triangles"] == 20 * 4**1  # the icosphere of subdivision 1
+        for key in ("python_ms", "draw_ms", "ours_ms", "legacy_ms", "ratio"):
+            assert _positive(r[key]), (key, r)
     alone = frames.loop_python(renderer, frames=3, warmup=1, size=32)
-    assert 0 < alone < max(r["ours_ms"] for r in rows)  # Python is a part of a frame
+    assert _positive(alone)
     scale = frames.object_scaling(renderer, counts=(1, 3), frames=5)
-    assert [n for n, _ in scale] == [1, 3] and all(ms > 0 for _, ms in scale)
+    assert [n for n, _ in scale] == [1, 3] and all(_positive(ms) for _, ms in scale)
     side = frames.side_by_side(renderer, 1, 32, frames=2, warmup=1)
-    assert side["triangles"] == 80 and set(side["ms"]) == set(frames.SIDE_BY_SIDE)
-    assert all(ms > 0 for ms in side["ms"].values())
+    assert side["triangles"] == 80 and len(side["ms"]) == 6  # the six the docs name
+    assert {(sh, n, aa) for sh, n, aa in side["ms"]} == {
+        (sh, n, aa)
+        for sh in ("gouraud", "phong")
+        for n, aa in ((0, "none"), (4, "none"), (0, "post"))
+    }
+    assert all(_positive(ms) for ms in side["ms"].values())
     md = frames.write_results(tmp_path / "out", rows, scale, {"load": "test"}, [side])
     text = md.read_text(encoding="utf-8")
     assert "## Side by side: shading and anti-aliasing (moving camera)" in text
-    assert "| 80 | 32 | " in text and "| Phong / Gouraud |" in text
+    # the side-by-side row: triangles, size, six times and five ratios, as measured
+    line = next(x for x in text.splitlines() if x.startswith("| 80 | 32 | "))
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert len(cells) == 2 + 6 + 5
+    assert sorted(float(c) for c in cells[2:8]) == sorted(
+        float(f"{ms:.2f}") for ms in side["ms"].values()
+    )
+    assert all(c.endswith("x") and float(c[:-1]) >= 0 for c in cells[8:])
     assert "| camera | gouraud | 80 | 32 | 0 |" in text
     assert "Gouraud / Mesa's pipeline, material, 80 triangles, 32px" in text
-    csv = (tmp_path / "out" / "frames.csv").read_text(encoding="utf-8").splitlines()
-    assert csv[0].split(",") == list(frames.COLUMNS) and len(csv) == 4
+    with open(tmp_path / "out" / "frames.csv", newline="", encoding="utf-8") as fh:
+        table = list(csv.DictReader(fh))
+    assert len(table) == len(rows)
+    for r, written in zip(rows, table):
+        assert (written["change"], written["shading"]) == (r["change"], "gouraud")
+        assert int(written["triangles"]) == 80 and int(written["size"]) == 32
+        for key in ("python_ms", "draw_ms", "ours_ms", "legacy_ms", "ratio"):
+            assert float(written[key]) == pytest.approx(r[key], rel=0.01, abs=0.001), key

@@ -7,7 +7,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test lint format bench agreement clean
+.PHONY: setup demo test api lint format bench agreement clean
 
 setup: $(STAMP)
 
@@ -25,6 +25,10 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# The API reference, from the docstrings (pdoc, in the test extra): build/api/index.html
+api: $(STAMP)
+	$(BIN)/python scripts/api_docs.py build/api
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

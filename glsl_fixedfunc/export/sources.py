@@ -26,6 +26,7 @@ from ..shading.shaders import GLSL_VERSION, assemble
 from .preprocess import fold_constant_branches, resolve
 
 TARGETS = ("glsl330", "es300", "webgl2")
+"""The export's targets: GLSL 3.30 core, GLSL ES 3.00, a WebGL 2 page."""
 
 ES_HEADER = (
     "#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler2D;\n"

@@ -126,6 +126,7 @@ class Mesh:
 
     @property
     def triangle_count(self) -> int:
+        """The number of triangles (rows of ``faces``)."""
         return int(self.faces.shape[0])
 
     def to_trimesh(self) -> Any:

@@ -220,6 +220,8 @@ class LightModel:
 
     @property
     def separate_specular(self) -> bool:
+        """Whether the specular color is added after texturing
+        (GL_SEPARATE_SPECULAR_COLOR)."""
         return self.color_control == "separate_specular_color"
 
 
@@ -343,9 +345,12 @@ class Primitive:
 
     @classmethod
     def make(cls, kind: str, **params: Any) -> Primitive:
+        """The primitive ``kind`` with its parameters as keywords:
+        ``Primitive.make("icosphere", subdivisions=4)``."""
         return cls(kind, tuple(params.items()))
 
     def get(self, name: str) -> Any:
+        """The value of the parameter ``name`` (a KeyError where it is not set)."""
         return dict(self.params)[name]
 
 
@@ -399,6 +404,7 @@ class Texture:
 
     @property
     def from_mesh(self) -> bool:
+        """Whether the image is the mesh's own (``image = "mesh"``)."""
         return self.image == MESH_IMAGE
 
 
@@ -483,6 +489,8 @@ class Object:
 
     @property
     def back(self) -> Material:
+        """The back faces' material: ``back_material``, or ``material`` where
+        none is given."""
         return self.back_material if self.back_material is not None else self.material
 
     def in_force(self, material: Material) -> Material:
@@ -503,9 +511,12 @@ class Object:
         return material
 
     def shading_mode(self, default: str = "gouraud") -> str:
+        """The object's shading, or ``default`` (the scene's) where it sets none."""
         return self.shading if self.shading is not None else default
 
     def normal_source(self, shading: str) -> str:
+        """Where the normals come from under ``shading``: the object's
+        ``normals``, else faceted for flat shading and smooth otherwise."""
         if self.normals is not None:
             return self.normals
         return "faceted" if shading == "flat" else "smooth"
@@ -591,6 +602,7 @@ class Scene:
         )
 
     def with_size(self, width: int, height: int) -> Scene:
+        """The same scene with the output size ``width`` x ``height``."""
         return replace(self, output=replace(self.output, size=(width, height)))
 
 

@@ -39,6 +39,7 @@ class Image:
 
     @property
     def size(self) -> tuple[int, int]:
+        """(width, height) in pixels."""
         return (int(self.color.shape[1]), int(self.color.shape[0]))
 
     @cached_property
@@ -106,6 +107,8 @@ class Image:
         save_npy(path, self.depth_of(kind))
 
     def save_float(self, path: str | os.PathLike) -> None:
+        """Write :attr:`float_color` (RGBA float32, before quantization) to ``path``
+        as ``.npy``, atomically; a ValueError where the image has none."""
         if self.float_color is None:
             raise ValueError("this image was rendered without a float target")
         save_npy(path, self.float_color)

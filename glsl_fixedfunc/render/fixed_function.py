@@ -69,6 +69,8 @@ class FixedFunction:
         return self._planner.plan(scene)
 
     def object_plan(self, scene: Scene, obj: int | Object) -> ObjectPlan:
+        """The plan of one object of ``scene``, given by its index or as the
+        object itself (a ValueError where it is not in the scene)."""
         plan = self.plan(scene)
         if isinstance(obj, Object):
             matches = [i for i, o in enumerate(scene.objects) if o is obj]

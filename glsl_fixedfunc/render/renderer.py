@@ -200,10 +200,12 @@ class Renderer:
 
     @property
     def backend(self) -> str:
+        """The context's backend: ``"egl"`` or ``"osmesa"``."""
         return self._gl.backend
 
     @property
     def info(self) -> dict[str, str]:
+        """The backend, GL_RENDERER and GL_VERSION of the Renderer's context."""
         with self._current():
             return {
                 "backend": self._gl.backend,

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import csv
+import json
 import tomllib
 
 from glsl_fixedfunc.model.loader import parse_scene
@@ -35,4 +37,13 @@ def test_report_files(tmp_path):
         "| 256x256 | (b) one --out-dir command, --jobs 1 | 10 | 1.00 | 10.0 | 4.0x | 1.00x |" in md
     )
     assert "- load average before: 0.10 0.20 0.30" in md
-    assert (tmp_path / "batch.csv").read_text().splitlines()[0] == ",".join(batch_bench.COLUMNS)
+    # the CSV and the JSON hold the rows given, every field of them
+    with open(tmp_path / "batch.csv", newline="") as f:
+        table = list(csv.DictReader(f))
+    assert len(table) == len(rows)
+    for r, written in zip(rows, table):
+        assert set(written) == set(r)
+        assert written["way"] == r["way"] and written["what"] == r["what"]
+        assert float(written["wall_s"]) == r["wall_s"] and int(written["images"]) == 10
+    doc = json.loads((tmp_path / "batch.json").read_text())
+    assert doc["rows"] == rows and doc["meta"] == {"load average before": "0.10 0.20 0.30"}

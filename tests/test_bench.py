@@ -34,16 +34,28 @@ def _by(rows, mode, lights):
     return {r["subdivisions"]: r for r in rows if r["mode"] == mode and r["lights"] == lights}
 
 
-def test_csv_has_the_header_and_a_row_per_point(tiny):
+def test_csv_has_a_row_per_point_holding_what_was_measured(tiny):
     out, rows = tiny
-    expected = len(bench.tiny_plan().points)
-    assert expected == 3 * 3 * 2
+    points = bench.tiny_plan().points
+    assert len(rows) == len(points)
     with open(out / "bench.csv", newline="") as f:
-        table = list(csv.reader(f))
-    assert tuple(table[0]) == bench.COLUMNS
-    assert len(table) == 1 + expected
-    assert len(rows) == expected
-    assert {r[0] for r in table[1:]} == set(bench.MODES)
+        header = next(csv.reader(f))
+        f.seek(0)
+        table = list(csv.DictReader(f))
+    assert len(set(header)) == len(header)
+    assert len(table) == len(points)
+    assert all(None not in t and len(t) == len(header) for t in table)  # no ragged rows
+    assert {t["mode"] for t in table} == {"flat", "gouraud", "phong"}
+    for p, r, t in zip(points, rows, table):
+        assert (t["mode"], int(t["subdivisions"]), t["lights"]) == (
+            p.mode,
+            p.subdivisions,
+            p.lights,
+        )
+        assert int(t["width"]) == int(t["height"]) == p.size
+        assert int(t["triangles"]) == 20 * 4**p.subdivisions  # the icosphere
+        for key in ("warm_ms", "err_mean_lsb", "err_p99_lsb"):
+            assert float(t[key]) == pytest.approx(r[key], rel=0.01, abs=0.01), key
 
 
 def test_chart_is_a_png(tiny):
@@ -83,12 +95,13 @@ def test_error_falls_with_tessellation(tiny):
     assert all(phong[s]["err_mean_lsb"] < gouraud[s]["err_mean_lsb"] for s in (1, 2, 3))
 
 
-def test_times_are_positive(tiny):
+def test_times_are_finite_and_positive(tiny):
     _, rows = tiny
     for r in rows:
-        assert r["warm_ms"] > 0 and r["first_ms"] > 0
+        assert math.isfinite(r["warm_ms"]) and r["warm_ms"] > 0
+        assert math.isfinite(r["first_ms"]) and r["first_ms"] > 0
         for key in ("legacy_ms", "uber_ms"):
-            assert r[key] is None or r[key] > 0
+            assert r[key] is None or (math.isfinite(r[key]) and r[key] > 0)
         assert r["triangles"] == 20 * 4 ** r["subdivisions"]
 
 
@@ -145,18 +158,26 @@ def test_missing_matplotlib_is_a_clear_error(monkeypatch, tmp_path):
 
 
 def test_plans():
+    """The million-triangle point has a million triangles, and every sweep is a
+    grid: at each size, subdivision and light setup it measures one mode, it
+    measures every mode the size has (so that the modes compare point by point)."""
     quick, full = bench.quick_plan(), bench.full_plan()
-    assert quick.frames == 5 and full.frames == 15
-    assert {p.subdivisions for p in quick.points} == {1, 2, 3, 4}
-    assert {p.size for p in full.points if p.series == bench.SWEEP} == {256, 512, 1024}
-    assert {p.subdivisions for p in full.points if p.size == 1024 and p.series == "sweep"} == {
-        1,
-        3,
-        5,
-        7,
-    }
     million = [p for p in full.points if p.series == bench.MILLION]
     assert len(million) == 1 and 20 * 4 ** million[0].subdivisions >= 1_000_000
+    for plan in (quick, full, bench.tiny_plan()):
+        assert plan.frames > 0 and plan.warmup >= 0
+        sweep = [p for p in plan.points if p.series == bench.SWEEP]
+        assert len(set(sweep)) == len(sweep)
+        for size in {p.size for p in sweep}:
+            modes = {p.mode for p in sweep if p.size == size}
+            cells = {(p.subdivisions, p.lights) for p in sweep if p.size == size}
+            for sub, lights in cells:
+                here = {
+                    p.mode
+                    for p in sweep
+                    if (p.size, p.subdivisions, p.lights) == (size, sub, lights)
+                }
+                assert here == modes, (plan.name, size, sub, lights)
 
 
 def test_cli_registers_bench(monkeypatch, tmp_path, capsys):

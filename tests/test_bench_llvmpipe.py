@@ -4,6 +4,8 @@ writes its table."""
 
 from __future__ import annotations
 
+import math
+
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.tools.bench import llvmpipe
 
@@ -20,7 +22,7 @@ def test_every_group_is_measured():
     for group, n in GROUPS.items():
         cases = [(c, ms) for g, c, ms in rows if g == group]
         assert len(cases) == n, group
-        assert all(ms > 0 for _, ms in cases)
+        assert all(math.isfinite(ms) and ms > 0 for _, ms in cases), (group, cases)
 
 
 def test_culling_back_faces_of_the_closed_sphere_changes_almost_nothing_single_sampled():

@@ -13,8 +13,7 @@ import sys
 from contextlib import ExitStack
 
 from ..errors import UsageError
-from .collisions import check_batch
-from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths, run_batch
+from .jobs import BatchOptions, expand_scene_args, run_batch
 
 EXIT_OK = 0
 EXIT_FAILED = 2
@@ -53,8 +52,6 @@ def render_batch(args: argparse.Namespace) -> int:
         raise UsageError("--jobs and --scheduler do not go together: Dask's workers render")
     options = options_from(args)
     scenes = expand_scene_args(args.scene)
-    outputs = (output_paths(job, options) for job in make_jobs(scenes))
-    check_batch(zip(scenes, outputs), args.manifest)  # before anything is written
     devices = args.devices or ((args.device,) if args.device is not None else None)
     with ExitStack() as stack:
         manifest = None

@@ -302,12 +302,12 @@ def _render_one(args: argparse.Namespace) -> int:
         return _render_orbit(args, scene)
     image_format(args.output)
     named = [("-o", args.output), ("--depth", args.depth), ("--float", args.float_out)]
-    outputs = [Output(path, flag) for flag, path in named if path]
-    check_separate(outputs, scene_inputs(scene))  # no output is an input or another output
-    check_outputs([o.path for o in outputs])  # before any work: writable, regular
+    targets = [Output(path, flag) for flag, path in named if path]
+    check_separate(targets, scene_inputs(scene))  # no output is an input or another output
+    check_outputs([t.path for t in targets])  # before any work: writable, regular
     with Renderer(args.backend, device=args.device) as r:
         image = r.render(scene, float_color=bool(args.float_out))
-    check_separate(outputs, scene_inputs(scene))  # with the files trimesh resolved drawing
+    check_separate(targets, scene_inputs(scene))  # with the files trimesh resolved drawing
     outputs = [(args.output, image_writer(args.output, image.color))]
     if args.depth:
         outputs.append((args.depth, npy_writer(image.depth_of(args.depth_kind))))
@@ -350,13 +350,13 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
         if len(set(names)) != len(names):
             raise OutputError(f"{out}: expected a pattern that numbers the frames (%03d)")
         image_format(names[0])
-        outputs = [Output(n, f"-o (frame {k})") for k, n in enumerate(names)]
-        check_separate(outputs, scene_inputs(scene))  # type: ignore[arg-type]
+        targets = [Output(n, f"-o (frame {k})") for k, n in enumerate(names)]
+        check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
         make_folder(Path(names[0]).parent if str(Path(names[0]).parent) else ".")
         check_outputs(names)
     elif image_format(out) == "GIF":
-        outputs = [Output(out, "-o")]
-        check_separate(outputs, scene_inputs(scene))  # type: ignore[arg-type]
+        targets = [Output(out, "-o")]
+        check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
         check_outputs([out])
     else:
         raise OutputError(
@@ -365,7 +365,7 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
         )
     with Renderer(args.backend, device=args.device) as r:
         frames = [r.render(view).color for view in orbit(scene, args.orbit, args.orbit_axis)]  # type: ignore[arg-type]
-    check_separate(outputs, scene_inputs(scene))  # type: ignore[arg-type]
+    check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
     if names:
         write_all([(n, image_writer(n, c)) for n, c in zip(names, frames, strict=True)])
     else:

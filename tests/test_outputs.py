@@ -96,8 +96,8 @@ def test_the_same_path_twice_is_an_error(tmp_path, capsys):
     files = _keep(tmp_path)
     assert main(_render(tmp_path, "--depth", str(tmp_path / "keep.png"))) == 2
     assert capsys.readouterr().err.strip() == (
-        f"{ERR}{tmp_path / 'keep.png'}: the same file as the output {tmp_path / 'keep.png'}: "
-        "give each output its own path"
+        f"{ERR}{tmp_path / 'keep.png'}: the output --depth is the same file as the output -o "
+        f"{tmp_path / 'keep.png'}: give each output its own path"
     )
     _unchanged(tmp_path, files)
 

@@ -13,7 +13,9 @@ import sys
 from contextlib import ExitStack
 
 from ..errors import UsageError
-from .jobs import BatchOptions, expand_scene_args, run_batch
+from .collisions import check_batch
+from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths
+from .run import run_batch
 
 EXIT_OK = 0
 EXIT_FAILED = 2
@@ -52,6 +54,8 @@ def render_batch(args: argparse.Namespace) -> int:
         raise UsageError("--jobs and --scheduler do not go together: Dask's workers render")
     options = options_from(args)
     scenes = expand_scene_args(args.scene)
+    outputs = (output_paths(job, options) for job in make_jobs(scenes))
+    check_batch(zip(scenes, outputs), args.manifest)  # before anything is written
     devices = args.devices or ((args.device,) if args.device is not None else None)
     with ExitStack() as stack:
         manifest = None

@@ -30,6 +30,7 @@ import os
 from pathlib import Path
 
 from ..model.scene import Scene
+from ..output.collisions import Output, check_separate, scene_inputs
 from ..output.files import make_folder, write_all
 from ..render.plan import ScenePlan, plan_scene
 from .legacy_calls import legacy_calls
@@ -90,8 +91,11 @@ def export_scene(scene: Scene, target: str, out: str | os.PathLike) -> list[Path
     """Write the export of ``scene`` for ``target`` into the folder ``out``
     (made where missing); returns the paths written. Every file is prepared in
     memory first, then all are written as one (:func:`~glsl_fixedfunc.output.files.write_all`):
-    on a failure none is replaced."""
+    on a failure none is replaced. No file written may be one of the scene's files
+    (:func:`~glsl_fixedfunc.output.collisions.check_separate`)."""
     files = export_files(scene, target)
+    written = [Output(os.path.join(os.fspath(out), name), "--out") for name in files]
+    check_separate(written, scene_inputs(scene))
     folder = make_folder(out)
     paths = [folder / name for name in files]
     write_all([(p, lambda f, data=data: f.write(data)) for p, data in zip(paths, files.values())])

@@ -39,7 +39,7 @@ from ..model.scene import Scene
 from ..output.image import Image
 from ..render.renderer import Renderer
 from .departures import Departure, find_departures
-from .report import heatmap, write_report
+from .report import check_report_paths, heatmap, write_report
 
 __all__ = [
     "Comparison",
@@ -388,6 +388,7 @@ def _cmd_compare(args) -> int:  # noqa: ANN001
         scene = scene.with_shading(args.shading)
     if args.out:
         _check_dir(args.out)
+        check_report_paths(scene, args.out)
     cmp = compare(scene, args.against, tolerance=args.tolerance, max_share=args.max_share)
     if args.out:
         write_report(cmp, args.out)

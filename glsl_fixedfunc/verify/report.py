@@ -23,6 +23,7 @@ import numpy as np
 from ..export.escape import printable
 
 if TYPE_CHECKING:
+    from ..model.scene import Scene
     from .compare import Comparison
 
 AMPLIFY = 32.0
@@ -65,11 +66,26 @@ def png_bytes(rgb: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
+REPORT_FILES = ("ours.png", "reference.png", "diff.png", "report.html")
+"""The files a report writes into its folder."""
+
+
+def check_report_paths(scene: Scene, out_dir: str | os.PathLike) -> None:
+    """That no file of the report in ``out_dir`` is one of the scene's files (its
+    scene file, meshes and the files trimesh resolved for them, texture images)."""
+    from ..output.collisions import Output, check_separate, scene_inputs
+
+    outputs = [Output(os.path.join(os.fspath(out_dir), n), "--out") for n in REPORT_FILES]
+    check_separate(outputs, scene_inputs(scene))
+
+
 def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
     """ours.png, reference.png, diff.png and the self-contained report.html in
-    ``out_dir``; returns the path of report.html."""
+    ``out_dir``; returns the path of report.html. None of them may be one of the
+    scene's files (:func:`check_report_paths`)."""
     from ..output.files import make_folder, save_text, write_atomic
 
+    check_report_paths(cmp.scene, out_dir)
     out = make_folder(out_dir)
     images = {
         "ours.png": png_bytes(cmp.ours.color),

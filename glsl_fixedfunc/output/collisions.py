@@ -1,0 +1,132 @@
+"""No output of a run replaces one of its inputs or another of its outputs.
+
+Every command that writes files lists what it writes (:class:`Output`: the
+path and which option or kind of file it is) and what it reads
+(:class:`Input`: scene files, mesh files and the files trimesh resolved for
+them, texture images; :func:`scene_inputs` lists a scene's), and calls
+:func:`check_separate` before anything is written. Two paths are the same file
+when their real paths (symbolic links resolved, in the folders too) are equal,
+or, for files that exist, when they are the same inode (``st_dev`` and
+``st_ino``: hard links, bind mounts, case-insensitive names).
+
+A new kind of output is one more :class:`Output` in the caller's list.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from ..errors import FixedFuncError, OutputError
+from ..model.scene import MESH_IMAGE
+
+if TYPE_CHECKING:
+    from ..model.scene import Scene
+
+
+@dataclass(frozen=True)
+class Output:
+    """A file a run writes: ``path`` as given, ``role`` the option or kind that
+    names it (``-o``, ``--depth``, ``--manifest``, ``image``, ...) and ``of``
+    what it belongs to (a batch's scene), if anything."""
+
+    path: str
+    role: str
+    of: str | None = None
+
+    def subject(self) -> str:
+        return f"the output {self.role}{_of(self.of)}"
+
+    def described(self) -> str:
+        return f"the output {self.role} {self.path}{_of(self.of)}"
+
+
+@dataclass(frozen=True)
+class Input:
+    """A file a run reads: ``path``, ``role`` (``scene file``, ``mesh file``,
+    ``texture image``, ``file``) and ``of`` what refers to it (the scene file,
+    the mesh), if anything."""
+
+    path: str
+    role: str
+    of: str | None = None
+
+    def described(self) -> str:
+        return f"the input {self.role} {self.path}{_of(self.of)}"
+
+
+def _of(owner: str | None) -> str:
+    return f" of {owner}" if owner else ""
+
+
+def file_identity(path: str | os.PathLike[str]) -> tuple[object, ...]:
+    """What a path names: the inode of an existing file (``st_dev``, ``st_ino``),
+    else its real path (symbolic links resolved, case folded where the system
+    folds it)."""
+    try:
+        real = os.path.realpath(path)
+    except (OSError, ValueError):
+        return ("name", os.fspath(path))
+    try:
+        st = os.stat(real)
+    except (OSError, ValueError):
+        return ("path", os.path.normcase(real))
+    return ("file", st.st_dev, st.st_ino)
+
+
+def check_separate(outputs: Iterable[Output], inputs: Iterable[Input] = ()) -> None:
+    """Raise :class:`~glsl_fixedfunc.errors.OutputError` naming both where an
+    output is the same file as an input or as an earlier output; nothing is
+    written or made here."""
+    read: dict[tuple[object, ...], Input] = {}
+    for inp in inputs:
+        read.setdefault(file_identity(inp.path), inp)
+    written: dict[tuple[object, ...], Output] = {}
+    for out in outputs:
+        key = file_identity(out.path)
+        source = read.get(key)
+        if source is not None:
+            raise OutputError(
+                f"{out.path}: {out.subject()} is {source.described()}: give the output another path"
+            )
+        earlier = written.get(key)
+        if earlier is not None:
+            raise OutputError(
+                f"{out.path}: {out.subject()} is the same file as {earlier.described()}: "
+                "give each output its own path"
+            )
+        written[key] = out
+
+
+def scene_inputs(scene: Scene, *, load_meshes: bool = False) -> list[Input]:
+    """The files ``scene`` is made of: its scene file, its mesh files with the files
+    trimesh resolved loading them (an OBJ's MTL and images, a glTF's buffers), and
+    its texture images. The resolved files are those of the meshes this process has
+    loaded (by rendering, say); ``load_meshes`` loads the others first (a mesh that
+    cannot be loaded is left to the renderer to report)."""
+    source = getattr(scene, "source", None)
+    found = [Input(os.fspath(source), "scene file")] if source else []
+    for obj in getattr(scene, "objects", ()):
+        mesh = getattr(obj, "mesh", None)
+        if isinstance(mesh, (str, os.PathLike)):
+            path = os.fspath(mesh)
+            found.append(Input(path, "mesh file", source))
+            found.extend(Input(p, "file", f"the mesh {path}") for p in _resolved(path, load_meshes))
+        image = getattr(getattr(obj, "texture", None), "image", None)
+        if isinstance(image, (str, os.PathLike)) and os.fspath(image) != MESH_IMAGE:
+            found.append(Input(os.fspath(image), "texture image", source))
+    return found
+
+
+def _resolved(mesh: str, load: bool) -> list[str]:
+    """The existing files trimesh read loading ``mesh``, as far as known here."""
+    from ..geometry.triangles import load_mesh_file, mesh_inputs
+
+    if load:
+        try:
+            load_mesh_file(mesh)
+        except FixedFuncError:
+            pass
+    return [p for p, mtime, _ in mesh_inputs(mesh)[1:] if mtime >= 0]

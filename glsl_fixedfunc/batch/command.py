@@ -14,8 +14,7 @@ from contextlib import ExitStack
 
 from ..errors import UsageError
 from .collisions import check_batch
-from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths
-from .run import run_batch
+from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths, run_batch
 
 EXIT_OK = 0
 EXIT_FAILED = 2

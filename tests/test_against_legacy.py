@@ -109,7 +109,7 @@ def test_shininess_zero_follows_the_spec_where_mesa_departs(renderer, oracle, li
     """With shininess 0 the specification's factor (n.h)^0 is 1 wherever n.L > 0.
     Mesa's fixed-function program gives 1 only for lights without attenuation or
     spot; for those it evaluates (n.L)^(n.L). The renderer follows the
-    specification (README, "Where Mesa departs")."""
+    specification (docs/ACCURACY.md, "Where Mesa departs")."""
     scene = _shininess_zero(base_scene(64), light).with_shading("flat")
     ours = renderer.render(scene)
     mesa = oracle.render(scene)

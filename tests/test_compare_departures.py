@@ -1,6 +1,6 @@
 """`compare --against legacy` names Mesa's known departures from the specification:
 the case, the scene keys that trigger it and the figures against Mesa at the limit
-(README, "Where Mesa departs")."""
+(docs/ACCURACY.md, "Where Mesa departs")."""
 
 from __future__ import annotations
 

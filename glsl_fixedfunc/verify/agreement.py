@@ -1,6 +1,6 @@
 """``glsl-fixedfunc agreement``: the measured agreement with Mesa's fixed-function
 pipeline for every configuration of the feature matrix, as a markdown table
-(the one in the README)."""
+(docs/agreement.md, which docs/ACCURACY.md links)."""
 
 from __future__ import annotations
 

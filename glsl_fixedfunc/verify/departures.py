@@ -1,8 +1,8 @@
 """Where Mesa 22.3's fixed-function pipeline departs from the specification, and
 which keys of a scene make it do so.
 
-The renderer follows OpenGL 2.1 where Mesa's result is a defect (README, "Where
-Mesa departs"); a comparison against Mesa then differs for a reason that is not
+The renderer follows OpenGL 2.1 where Mesa's result is a defect (docs/ACCURACY.md,
+"Where Mesa departs"); a comparison against Mesa then differs for a reason that is not
 the renderer's. :func:`find_departures` names each such case a scene hits, the
 keys that trigger it and, where there is one, a scene "at the limit" that Mesa
 draws as the specification says (shininess 1e-6 for 0), so that

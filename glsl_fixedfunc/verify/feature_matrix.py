@@ -1,7 +1,7 @@
 """The feature matrix: every lighting feature toggled one at a time and in
 combinations, on one base scene. Used by the test suite (each configuration
 against Mesa's fixed-function pipeline) and by ``glsl-fixedfunc agreement``,
-which prints the table of measured agreement in the README.
+which prints the table of measured agreement (docs/agreement.md).
 """
 
 from __future__ import annotations

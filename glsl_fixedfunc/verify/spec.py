@@ -106,7 +106,7 @@ def light_equation(
             s = unit(sl.spot_direction)
             c = np.sum(-VP * s, axis=1)
             cos_cut = math.cos(math.radians(L.spot_cutoff))
-            # The cone excludes its boundary (Mesa's comparison, documented in README)
+            # The cone excludes its boundary (Mesa's comparison, documented in docs/ACCURACY.md)
             spot = np.where(c > cos_cut, np.abs(c) ** L.spot_exponent, 0.0)
         else:
             spot = np.ones(N)

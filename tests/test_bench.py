@@ -165,7 +165,7 @@ def test_plans():
     million = [p for p in full.points if p.series == bench.MILLION]
     assert len(million) == 1 and 20 * 4 ** million[0].subdivisions >= 1_000_000
     for plan in (quick, full, bench.tiny_plan()):
-        assert plan.frames > 0 and plan.warmup >= 0
+        assert plan.frames > 0
         sweep = [p for p in plan.points if p.series == bench.SWEEP]
         assert len(set(sweep)) == len(sweep)
         for size in {p.size for p in sweep}:

@@ -87,7 +87,7 @@ def test_rows_carry_both_pipelines_times_and_the_files_hold_them(renderer, oracl
     assert sorted(float(c) for c in cells[2:8]) == sorted(
         float(f"{ms:.2f}") for ms in side["ms"].values()
     )
-    assert all(c.endswith("x") and float(c[:-1]) >= 0 for c in cells[8:])
+    assert all(c.endswith("x") and float(c[:-1]) > 0 for c in cells[8:])
     assert "| camera | gouraud | 80 | 32 | 0 |" in text
     assert "Gouraud / Mesa's pipeline, material, 80 triangles, 32px" in text
     with open(tmp_path / "out" / "frames.csv", newline="", encoding="utf-8") as fh:

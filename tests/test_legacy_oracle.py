@@ -203,20 +203,16 @@ def test_alternating_renders_agree_and_do_not_leak(
         assert np.array_equal(a.depth, b.depth)
 
 
-def test_the_oracle_and_the_renderer_in_turn_each_make_their_own_context_current(
+def test_render_leaves_the_previous_context_current(
     renderer: Renderer, oracle: LegacyRenderer
 ) -> None:
-    """A context of this package is not switched back to (glsl_fixedfunc.gl.current):
-    each operation makes its own current, so drawing in turn changes no image.
-    An application's context is put back (tests/test_caller_context.py)."""
-    first = renderer.render(quad_scene())
-    assert egl_current()[3] != oracle._context
-    first_oracle = oracle.render(quad_scene())
-    assert egl_current()[3] == oracle._context
-    again = renderer.render(quad_scene())
-    assert egl_current()[3] != oracle._context
-    assert again.color.tobytes() == first.color.tobytes()
-    assert oracle.render(quad_scene()).color.tobytes() == first_oracle.color.tobytes()
+    outer = egl_current()
+    with renderer._current():  # the GLSL renderer's context current, as an application may
+        before = egl_current()
+        assert before[3] and before[3] != oracle._context
+        oracle.render(quad_scene())
+        assert egl_current() == before
+    assert egl_current() == outer
 
 
 def test_renderer_made_after_the_oracle_still_works(oracle: LegacyRenderer) -> None:
@@ -260,8 +256,8 @@ def test_gold_icosphere_agrees_with_glsl(
     cov = coverage(glsl)
     assert 0.2 < cov.mean() < 0.8
     assert (cov == coverage(orc)).all()
-    within = (lsb_diff(glsl, orc) <= 1).mean()
-    assert within >= 0.999, f"{within:.5f} of pixels within 1 LSB"
+    within = (lsb_diff(glsl, orc) <= 1)[cov | coverage(orc)].mean()
+    assert within >= 0.999, f"{within:.5f} of the covered pixels within 1 LSB"
     assert np.array_equal(glsl.depth < 1.0, orc.depth < 1.0)
     assert np.abs(glsl.depth - orc.depth).max() <= 1e-6
 
@@ -276,7 +272,8 @@ def test_msaa_resolves_like_the_glsl_renderer(renderer: Renderer, oracle: Legacy
     blended = coverage(msaa) & (lsb_diff(plain, msaa) > 8)
     assert 0 < blended.sum() < 0.1 * blended.size
     assert (coverage(glsl) == coverage(msaa)).all()
-    assert (lsb_diff(glsl, msaa) <= 1).mean() >= 0.999
+    assert coverage(msaa).mean() > 0.2
+    assert (lsb_diff(glsl, msaa) <= 1)[coverage(msaa)].mean() >= 0.999
 
 
 def test_color_material_tracks_after_an_object_with_the_same_color(

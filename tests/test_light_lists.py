@@ -50,6 +50,7 @@ def test_a_listed_disabled_light_stays_off(renderer, oracle, shading):
         assert figures(ours, renderer.render(alone.with_shading("phong"))).max_lsb == 0
     else:
         f = figures(ours, oracle.render(alone.with_shading(fixed)))
+        assert f.covered >= 0.55 * f.pixels, f  # measured 0.5625
         assert f.max_lsb <= 1 and f.coverage_diff == 0, f
     lit = renderer.render(listed_on.with_shading(shading))
     assert figures(ours, lit).max_lsb > 32  # light 1 would be visible if it were on
@@ -59,6 +60,7 @@ def test_an_unlisted_enabled_light_does_not_light_the_object(renderer, oracle):
     only_key = _scene((WHITE_KEY, RED_FILL), (0,))
     alone = _scene((WHITE_KEY,), None)
     f = figures(renderer.render(only_key), oracle.render(alone))
+    assert f.covered >= 0.55 * f.pixels, f  # measured 0.5625
     assert f.max_lsb <= 1 and f.coverage_diff == 0, f
     both = renderer.render(_scene((WHITE_KEY, RED_FILL), None))
     assert figures(renderer.render(only_key), both).max_lsb > 32

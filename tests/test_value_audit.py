@@ -486,6 +486,7 @@ def test_rendered_values_match_mesa(renderer, oracle, reference, row):
     ours = renderer.render(scene)
     mesa = oracle.render(scene)
     for f in (figures(ours, mesa), figures(reference.render(scene), mesa)):
+        assert f.covered >= 0.3 * f.pixels, f  # measured 0.375 to 0.660 of the frame
         assert f.coverage_diff == 0, f
         assert f.max_lsb <= 1, f
     if row.treatment == "any finite":

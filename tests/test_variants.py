@@ -138,6 +138,8 @@ def test_uber_shader_draws_the_same_images():
             for shading in ("flat", "gouraud", "phong"):
                 sc = s.with_shading(shading)
                 f = figures(special.render(sc), uber.render(sc))
+                # measured: 0.257 of the frame covered (cull front) to 0.83
+                assert f.covered >= 0.25 * f.pixels, (name, shading, f)
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
         # one per shading mode and vertex input (a color per vertex or not,
         # texture coordinates or not); the texture environment is a switch

@@ -119,7 +119,11 @@ def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, t
     (measured: identical, 0 LSB, in every scene, the textured ones included)."""
     assert {"textured_crate", "separate_specular_texture"} <= {p.stem for p in ALL_SCENES}
     for path in ALL_SCENES:
-        ours = renderer.render(load_scene(path)).color
+        image = renderer.render(load_scene(path))
+        # two frames of background alone would agree: every scene covers at least
+        # 0.196 of its frame (normalize_rescale)
+        assert (image.depth < 1.0).mean() >= 0.19, path.stem
+        ours = image.color
         theirs = draw_export(exported[target, path.stem])
         d = np.abs(ours.astype(int) - theirs.astype(int)).max(axis=2)
         assert (d > 1).mean() <= 0.001, (path.stem, int(d.max()))

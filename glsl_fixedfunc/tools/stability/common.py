@@ -91,18 +91,22 @@ def _finite(img: Any) -> bool:
 
 
 def _within(ours: Any, theirs: Any, tolerance: int = 1) -> dict[str, Any]:
-    """Pixel agreement of two 8-bit images: the share of pixels more than
-    ``tolerance`` LSB apart on some channel, the largest difference and the
-    pixels covered in one and not the other."""
+    """Pixel agreement of two 8-bit images: the share of the pixels covered in
+    either image that are more than ``tolerance`` LSB apart on some channel (1.0
+    where neither covers a pixel: nothing agrees), the largest difference and
+    the pixels covered in one and not the other."""
     d = np.abs(ours.color.astype(np.int16) - theirs.color.astype(np.int16)).max(axis=2)
+    covered = _covered(ours) | _covered(theirs)
     coverage = int((_covered(ours) != _covered(theirs)).sum())
+    over = d > tolerance
     return {
         "max_lsb": int(d.max()),
-        "share_over_1": float((d > tolerance).mean()),
-        "pixels_over_1": int((d > tolerance).sum()),
+        "covered": int(covered.sum()),
+        "share_over_1": float(over[covered].mean()) if covered.any() else 1.0,
+        "pixels_over_1": int(over.sum()),
         "coverage_diff": coverage,
     }
 
 
 def _agrees(w: dict[str, Any], share: float = MESA_SHARE) -> bool:
-    return w["coverage_diff"] == 0 and w["share_over_1"] <= share
+    return w["covered"] > 0 and w["coverage_diff"] == 0 and w["share_over_1"] <= share

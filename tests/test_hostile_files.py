@@ -176,6 +176,25 @@ def test_values_beyond_float32_are_refused(tmp_path, capsys, text, key):
     )
 
 
+def test_the_largest_float32_as_printed_is_accepted(tmp_path):
+    """3.4028235e38 rounds to FLOAT32_MAX: the limit the messages print is a value
+    the format takes (it was refused, being a little above FLOAT32_MAX in float64)."""
+    path = tmp_path / "max.toml"
+    path.write_text("[[lights]]\ndiffuse = [3.4028235e38, 1, 1, 1]\n")
+    assert load_scene(path).lights[0].diffuse[0] == 3.4028235e38
+
+
+def test_an_obj_vertex_beyond_float32(tmp_path, capsys):
+    """It drew a blank image with exit 0."""
+    (tmp_path / "far.obj").write_text("v -1e39 -1 0\nv 1 -1 0\nv 1 1 0\nf 1 2 3\n")
+    code, err, path = _cli(tmp_path, "far.toml", '[[objects]]\nmesh = "far.obj"\n', capsys)
+    assert (code, err) == (
+        2,
+        f"{ERR}{path}: objects[0].mesh: expected vertex coordinates of magnitude at most "
+        f"3.4028235e+38 (float32), got '{tmp_path / 'far.obj'}' (vertex 0 has -1e+39)",
+    )
+
+
 @pytest.mark.parametrize(
     "kwargs,message",
     [

@@ -179,6 +179,24 @@ BAD = [
         lambda: Mesh(np.eye(3), [[0, 1, 2]], texture=np.zeros((4, 4, 3), np.uint8)),
         "texture: expected texture coordinates (uv) with it (no uv given)",
     ),
+    (
+        lambda: Mesh(np.eye(3) * -1e39, [[0, 1, 2]]),
+        "vertices: expected numbers of magnitude at most 3.4028235e+38 (float32) "
+        "(row 0 has -1e+39)",
+    ),
+    (
+        lambda: Mesh(np.eye(3), [[0, 1, 2]], normals=[[0, 0, 1], [0, 0, 1], [0, 0, 3.5e38]]),
+        "normals: expected numbers of magnitude at most 3.4028235e+38 (float32) "
+        "(row 2 has 3.5e+38)",
+    ),
+    (
+        lambda: Mesh(np.eye(3), [[0, 1, 2]], uv=[[0, 0], [1, -3.5e38], [0, 1]]),
+        "uv: expected numbers of magnitude at most 3.4028235e+38 (float32) (row 1 has -3.5e+38)",
+    ),
+    (
+        lambda: Object(mesh=Mesh(np.eye(3), [[0, 1, 2]]), matrix=np.eye(4) * 1e39),
+        "matrix[0][0]: expected a number of magnitude at most 3.4028235e+38 (float32), got 1e+39",
+    ),
 ]
 
 
@@ -203,6 +221,75 @@ def test_a_bad_trimesh_is_reported_at_render_time(renderer) -> None:
     )
 
 
+QUAD_V = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], float)
+QUAD_F = [[0, 1, 2], [0, 2, 3]]
+
+
+def test_vertices_beyond_float32_are_refused_not_drawn_blank(renderer, tmp_path) -> None:
+    """A Trimesh and an OBJ line ``v -1e39 -1 0``: refused naming the mesh and the
+    vertex (they drew a blank image), as a Mesh and scene files refuse them."""
+    tm = trimesh.Trimesh(QUAD_V * 1e39, QUAD_F, process=False)
+    with pytest.raises(MeshError) as info:
+        renderer.render(scene_of(tm))
+    assert str(info.value) == (
+        "objects[0].mesh: expected vertex coordinates of magnitude at most 3.4028235e+38 "
+        "(float32) (vertex 0 has -1e+39)"
+    )
+    obj = tmp_path / "far.obj"
+    obj.write_text("v 0 0 0\nv -1e39 -1 0\nv 1 1 0\nf 1 2 3\n")
+    with pytest.raises(MeshError) as info:
+        renderer.render(scene_of(str(obj)))
+    assert str(info.value) == (
+        "objects[0].mesh: expected vertex coordinates of magnitude at most 3.4028235e+38 "
+        f"(float32), got '{obj}' (vertex 1 has -1e+39)"
+    )
+
+
+def test_the_largest_float32_is_accepted(renderer) -> None:
+    """3.4028235e38 (FLOAT32_MAX as printed; it rounds to FLOAT32_MAX) is a float32:
+    accepted in every array; the next value that rounds to infinity is not."""
+    from glsl_fixedfunc.model.checks import FLOAT32_MAX, FLOAT32_OVERFLOW
+
+    assert np.float32(3.4028235e38) == np.float32(FLOAT32_MAX)
+    for big in (3.4028235e38, -3.4028235e38, FLOAT32_MAX, np.nextafter(FLOAT32_OVERFLOW, 0)):
+        v = np.vstack([np.eye(3), [[big, 0, 0]]])
+        m = Mesh(v, [[0, 1, 2]], normals=np.full((4, 3), big), uv=np.full((4, 2), big))
+        assert np.isfinite(np.float32(m.vertices[3, 0]))
+        renderer.render(scene_of(m, normals="mesh"))  # drawn, whatever it shows
+        renderer.render(scene_of(trimesh.Trimesh(v, [[0, 1, 2]], process=False)))
+    with pytest.raises(MeshError, match=r"^vertices: .* \(row 3 has 3\.40282e\+38\)$"):
+        Mesh(np.vstack([np.eye(3), [[FLOAT32_OVERFLOW, 0, 0]]]), [[0, 1, 2]])
+
+
+def test_stored_normals_beyond_float32_are_refused(renderer) -> None:
+    tm = trimesh.Trimesh(
+        QUAD_V, QUAD_F, vertex_normals=np.tile([0, 0, 1e39], (4, 1)), process=False
+    )
+    with pytest.raises(MeshError) as info:
+        renderer.render(scene_of(tm, normals="mesh"))
+    assert str(info.value) == (
+        "objects[0].mesh: expected vertex normals of magnitude at most 3.4028235e+38 "
+        "(float32) (normal 0 has 1e+39)"
+    )
+
+
+def test_a_trimesh_with_a_nan_uv_is_refused_as_a_mesh_is(renderer) -> None:
+    """It was drawn with that coordinate as 0, where Mesh refuses the same array."""
+    from glsl_fixedfunc import Texture
+
+    uv = [[0, 0], [np.nan, 0], [1, 1], [0, 1]]
+    with pytest.raises(MeshError, match=r"^uv: expected finite numbers \(row 1 is NaN"):
+        Mesh(QUAD_V, QUAD_F, uv=uv)
+    tm = trimesh.Trimesh(QUAD_V, QUAD_F, process=False)
+    tm.visual = trimesh.visual.TextureVisuals(uv=uv)
+    checker = str(ROOT / "glsl_fixedfunc" / "data" / "checker.png")
+    with pytest.raises(MeshError) as info:
+        renderer.render(scene_of(tm, texture=Texture(image=checker)))
+    assert str(info.value) == (
+        "objects[0].mesh: expected finite texture coordinates (uv row 1 is NaN or infinite)"
+    )
+
+
 def test_mesh_visuals_reach_the_trimesh() -> None:
     v, f = np.eye(3), [[0, 1, 2]]
     colored = Mesh(v, f, colors=np.array([[1.0, 0.0, 0.0], [0, 1, 0], [0, 0, 0.5]]))
@@ -214,7 +301,8 @@ def test_mesh_visuals_reach_the_trimesh() -> None:
     textured = Mesh(v, f, uv=[[0, 0], [1, 0], [0, 1]], texture=np.full((2, 2, 3), 7, np.uint8))
     tm = textured.to_trimesh()
     np.testing.assert_array_equal(tm.visual.uv, [[0, 0], [1, 0], [0, 1]])
-    assert np.asarray(tm.visual.material.image).max() == 7
+    # kept as its RGBA8 texels
+    assert np.asarray(tm.visual.material.image).tolist() == [[[7, 7, 7, 255]] * 2] * 2
 
 
 def test_vertex_colors_from_memory_are_the_files(renderer) -> None:

@@ -411,3 +411,210 @@ def test_editing_the_png_of_an_obj_and_mtl_changes_the_next_render(renderer, tmp
     assert drawn.sum() > 10
     assert (after[drawn][:, :3] == (10, 200, 30)).all()
     assert not np.array_equal(before, after)
+
+
+# ---------------------------------------------------------------- 16-bit and float texels
+
+
+def _png_chunk(kind: bytes, data: bytes) -> bytes:
+    import struct
+    import zlib
+
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def _paeth(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    p = a + b - c
+    pa, pb, pc = np.abs(p - a), np.abs(p - b), np.abs(p - c)
+    return np.where((pa <= pb) & (pa <= pc), a, np.where(pb <= pc, b, c))
+
+
+def png16(samples: np.ndarray, color_type: int) -> bytes:
+    """A 16-bit PNG written by hand (Pillow writes none of several channels): the
+    (H, W, C) unsigned shorts, row k filtered with PNG filter k mod 5 (None, Sub,
+    Up, Average, Paeth), so that undoing every filter is exercised."""
+    import struct
+    import zlib
+
+    h, w, channels = samples.shape
+    bpp = 2 * channels
+    raw = np.ascontiguousarray(samples, ">u2").view(np.uint8).reshape(h, w * bpp).astype(np.int64)
+    rows = []
+    for y in range(h):
+        x = raw[y]
+        prior = raw[y - 1] if y else np.zeros_like(x)
+        left = np.concatenate([np.zeros(bpp, np.int64), x[:-bpp]])
+        up_left = np.concatenate([np.zeros(bpp, np.int64), prior[:-bpp]])
+        kind = y % 5
+        predictor = [0, left, prior, (left + prior) // 2, _paeth(left, prior, up_left)][kind]
+        rows.append(bytes([kind]) + ((x - predictor) % 256).astype(np.uint8).tobytes())
+    header = struct.pack(">IIBBBBB", w, h, 16, color_type, 0, 0, 0)
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + _png_chunk(b"IHDR", header)
+        + _png_chunk(b"IDAT", zlib.compress(b"".join(rows)))
+        + _png_chunk(b"IEND", b"")
+    )
+
+
+def mesa_texels(oracle, data: np.ndarray, fmt: str, kind: str) -> np.ndarray:
+    """What Mesa stores for ``data`` given to glTexImage2D (internal format
+    GL_RGBA8, ``fmt``/``kind`` the data's format and type), read back with
+    glGetTexImage as RGBA unsigned bytes: the independent reference of the
+    conversion to texels (section 3.8.1, table 2.9)."""
+    from OpenGL import GL
+
+    h, w = data.shape[:2]
+    with oracle.current():
+        name = GL.glGenTextures(1)
+        try:
+            GL.glBindTexture(GL.GL_TEXTURE_2D, name)
+            GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+            GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+            GL.glTexImage2D(
+                GL.GL_TEXTURE_2D, 0, GL.GL_RGBA8, w, h, 0,
+                getattr(GL, f"GL_{fmt}"), getattr(GL, f"GL_{kind}"), np.ascontiguousarray(data),
+            )  # fmt: skip
+            out = GL.glGetTexImage(GL.GL_TEXTURE_2D, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
+        finally:
+            GL.glDeleteTextures(1, [name])
+    return np.frombuffer(out, np.uint8).reshape(h, w, 4)
+
+
+def test_a_16_bit_gray_png_renders_its_value(renderer, oracle, tmp_path):
+    """150 x 257 in a 16-bit PNG is 150 / 255 (table 2.9: c / 65535), not the
+    saturated white Pillow's conversion to 8 bits made of it."""
+    path = tmp_path / "gray16.png"
+    Image.fromarray(np.full((4, 4), 150 * 257, np.uint16)).save(path)
+    assert path.read_bytes()[24] == 16  # IHDR's bit depth: the file is 16-bit
+    for env in ("replace", "modulate"):  # unlit, current color white: both give the texel
+        s = _square(Texture(image=str(path), env=env, filter="nearest"), size=8)
+        img = renderer.render(s)
+        assert (img.color == (150, 150, 150, 255)).all(), env
+        assert figures(img, oracle.render(s)).max_lsb == 0
+
+
+@pytest.mark.parametrize(
+    "color_type,fmt", [(0, "LUMINANCE"), (2, "RGB"), (4, "LUMINANCE_ALPHA"), (6, "RGBA")]
+)
+def test_16_bit_pngs_are_the_texels_mesa_stores(oracle, tmp_path, color_type, fmt):
+    """Every 16-bit PNG color type, all five row filters, random samples: the
+    texels are what Mesa's glTexImage2D stores for the same unsigned shorts, and
+    round(c x 255 / 65535) (Pillow alone keeps c // 256 of several channels)."""
+    from glsl_fixedfunc.geometry.textures import texture_image
+
+    channels = {0: 1, 2: 3, 4: 2, 6: 4}[color_type]
+    samples = np.random.default_rng(color_type).integers(0, 65536, (10, 7, channels), np.uint16)
+    samples[0, :2] = [[150 * 257] * channels, [255] * channels]  # 150, and 1 not 0
+    path = tmp_path / f"type{color_type}.png"
+    path.write_bytes(png16(samples, color_type))
+    got = texture_image(Object(primitive=Primitive.make("plane"), texture=Texture(str(path))))
+    top_first = got.pixels[::-1]
+    # glTexImage2D's rows are as given here, top first
+    want = mesa_texels(oracle, samples, fmt, "UNSIGNED_SHORT")
+    assert np.array_equal(top_first, want)
+    expanded = {1: [0, 0, 0], 2: [0, 0, 0, 1], 3: [0, 1, 2], 4: [0, 1, 2, 3]}[channels]
+    computed = np.round(samples[..., expanded] * 255.0 / 65535.0).astype(np.uint8)
+    assert np.array_equal(top_first[..., : len(expanded)], computed)
+    assert tuple(top_first[0, 0, :3]) == (150, 150, 150) and top_first[0, 1, 0] == 1
+
+
+def test_the_transparent_color_of_a_16_bit_png(tmp_path):
+    """A tRNS chunk's 16-bit color is alpha 0, every other pixel alpha 255."""
+    from glsl_fixedfunc.geometry.textures import texture_image
+
+    samples = np.array([[[1000, 2000, 3000], [1000, 2000, 3001]]], np.uint16)
+    data = png16(samples, 2)
+    trns = _png_chunk(b"tRNS", np.array([1000, 2000, 3000], ">u2").tobytes())
+    path = tmp_path / "trns.png"
+    path.write_bytes(data[:-12] + trns + data[-12:])  # before IEND
+    got = texture_image(Object(primitive=Primitive.make("plane"), texture=Texture(str(path))))
+    assert got.pixels[0, :, 3].tolist() == [0, 255]
+
+
+def test_float_and_unsigned_short_conversions_are_mesas(oracle):
+    """Every unsigned short, and floats at every halfway point (k + 0.5) / 255
+    (rounded to even as Mesa rounds), below 0, above 1 and infinite."""
+    from glsl_fixedfunc.model.texels import float_to_8, unsigned_short_to_8
+
+    c = np.arange(65536, dtype=np.uint16).reshape(256, 256)
+    assert np.array_equal(
+        mesa_texels(oracle, c, "LUMINANCE", "UNSIGNED_SHORT")[..., 0], unsigned_short_to_8(c)
+    )
+    k = np.arange(256)
+    f = np.concatenate([(k + 0.5) / 255, k / 255, [-1.0, 2.0, np.inf, -np.inf, 1e-45, 0.999]])
+    f = f.astype(np.float32).reshape(1, -1)
+    ours = float_to_8(f)
+    assert np.array_equal(mesa_texels(oracle, f, "LUMINANCE", "FLOAT")[..., 0], ours)
+    assert (ours != np.floor(f * np.float32(255) + np.float32(0.5))).any()  # ties to even
+    assert ours[0, -6:].tolist() == [0, 255, 255, 0, 0, 255]
+
+
+@pytest.mark.parametrize(
+    "mode,values,texel",
+    [
+        ("I;16", np.full((2, 2), 150 * 257, np.uint16), 150),
+        ("I;16B", np.full((2, 2), 150 * 257, ">u2"), 150),
+        ("I;16", np.full((2, 2), 255, np.uint16), 1),
+        ("F", np.full((2, 2), 150 / 255, np.float32), 150),
+        ("F", np.full((2, 2), 7.5, np.float32), 255),
+        ("F", np.full((2, 2), -0.5, np.float32), 0),
+    ],
+)
+def test_pil_images_in_memory_of_16_bit_and_float_pixels(renderer, oracle, mode, values, texel):
+    """``Mesh(texture=PIL image)`` in mode I;16 or F: c / 65535 and the float
+    clamped to [0, 1], then 8 bits (mode I;16 came out white and F black)."""
+    from glsl_fixedfunc import Mesh
+
+    im = Image.fromarray(values)
+    assert im.mode == mode
+    m = Mesh(
+        vertices=[[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]],
+        faces=[[0, 1, 2], [0, 2, 3]],
+        uv=[[0, 0], [1, 0], [1, 1], [0, 1]],
+        texture=im,
+    )
+    s = _square(Texture(image="mesh", env="replace", filter="nearest"), size=4)
+    s = replace(s, objects=(replace(s.objects[0], primitive=None, mesh=m),))
+    img = renderer.render(s)
+    assert (img.color == (texel, texel, texel, 255)).all()
+    assert figures(img, oracle.render(s)).max_lsb == 0
+
+
+@pytest.mark.parametrize(
+    "mode,reason",
+    [
+        ("I", "32-bit signed integers have no one reading as texels: convert the image to "
+              "I;16 (c / 65535), F (clamped to [0, 1]) or an 8-bit mode"),
+        ("LAB", "CIELAB needs a color profile to become RGB: convert the image to RGB first"),
+    ],
+)  # fmt: skip
+def test_modes_without_a_reading_as_texels_are_refused_by_name(renderer, tmp_path, mode, reason):
+    from glsl_fixedfunc import Mesh
+    from glsl_fixedfunc.model.texels import MODES_EXPECTED
+
+    im = Image.new(mode, (2, 2))
+    with pytest.raises(MeshError) as info:
+        Mesh(np.eye(3), [[0, 1, 2]], uv=np.zeros((3, 2)), texture=im)
+    assert str(info.value) == f"texture: expected {MODES_EXPECTED} (mode {mode}: {reason})"
+    assert MODES_EXPECTED.startswith("an image of 8-bit channels (1, L, P, PA, LA, La, RGB,")
+    if mode == "I":  # a file in mode I: a 32-bit TIFF
+        path = tmp_path / "i32.tif"
+        Image.fromarray(np.full((2, 2), 70000, np.int32)).save(path)
+        assert Image.open(path).mode == "I"
+        with pytest.raises(SceneError) as info:
+            renderer.render(_square(Texture(image=str(path))))
+        assert str(info.value) == (
+            f"objects[0].texture.image: expected {MODES_EXPECTED}, got '{path}' (mode I: {reason})"
+        )
+
+
+@pytest.mark.parametrize("mode", ["1", "L", "P", "PA", "LA", "La", "RGBa", "CMYK", "YCbCr", "HSV"])
+def test_8_bit_modes_are_pillows_rgba(mode):
+    """The 8-bit modes become the RGBA Pillow converts them to (La by way of LA)."""
+    from glsl_fixedfunc.model.texels import image_rgba8
+
+    rgba = Image.fromarray(np.random.default_rng(1).integers(0, 256, (3, 5, 4), np.uint8), "RGBA")
+    im = rgba.convert(mode)
+    want = np.asarray((im.convert("LA") if mode == "La" else im).convert("RGBA"))
+    assert np.array_equal(image_rgba8(im), want)

@@ -3,10 +3,17 @@ section 3.8.1, glTexImage2D).
 
 An image file is read with Pillow; ``image = "mesh"`` takes the material image
 trimesh loaded with the mesh (OBJ+MTL ``map_Kd``, glTF base color texture).
-Either way the image becomes RGBA8 (an image without alpha gets alpha 255) and
-its rows are reordered bottom row first: glTexImage2D's first row is t = 0, and
+Either way the image becomes RGBA8 as glTexImage2D stores it in a GL_RGBA8
+texture (:mod:`glsl_fixedfunc.model.texels`: 16-bit and float images converted
+to [0, 1] and then to 8 bits, an image without alpha gets alpha 255) and its
+rows are reordered bottom row first: glTexImage2D's first row is t = 0, and
 texture coordinate (0, 0) is the image's bottom-left corner. Images are cached
 by file, modification time and size, like mesh files.
+
+Pillow reads a 16-bit PNG of several channels (RGB, RGBA, gray with alpha) as 8
+bits, the high byte of each sample; such a file is decoded a second time for
+the low bytes, so that its texels are the unsigned shorts' c / 65535 rounded to
+8 bits (table 2.9) and not c / 256 cut down.
 """
 
 from __future__ import annotations
@@ -20,6 +27,7 @@ import numpy as np
 
 from ..errors import MeshError, SceneError
 from ..model.scene import Object
+from ..model.texels import TexelError, image_rgba8, luminance_rgba8, unsigned_short_to_8
 from .triangles import load_mesh_file, mesh_inputs, object_triangles
 
 IMAGE_EXPECTED = "a PNG or JPEG image Pillow can read"
@@ -103,20 +111,31 @@ def _memory_image(obj: Object) -> TextureImage:
             "with the mesh)",
             detail="the mesh has none",
         )
-    pixels = _rgba8(image)
+    try:
+        pixels = _rgba8(image)
+    except TexelError as e:
+        raise SceneError("texture.image", e.expected, detail=e.detail) from None
     digest = hashlib.sha1(pixels.tobytes()).hexdigest()
     return TextureImage(pixels, (f"<in-memory image {digest}>", 0, pixels.size), "<in-memory>")
 
 
 @lru_cache(maxsize=16)
 def _file_image(path: str, mtime_ns: int, size: int) -> TextureImage:
-    from PIL import Image, UnidentifiedImageError
+    from PIL import UnidentifiedImageError
 
     try:
-        with Image.open(path) as im:
-            im.load()
-            pixels = _rgba8(im)
-    except (OSError, UnidentifiedImageError, ValueError) as e:
+        with open(path, "rb") as f:
+            pixels = _decoded(f)
+    except TexelError as e:
+        raise SceneError("texture.image", e.expected, path, detail=e.detail) from None
+    except UnidentifiedImageError:  # its own text names the file object, not the path
+        raise SceneError(
+            "texture.image",
+            IMAGE_EXPECTED,
+            path,
+            detail=f"UnidentifiedImageError: cannot identify image file {path!r}",
+        ) from None
+    except (OSError, ValueError) as e:
         raise SceneError(
             "texture.image", IMAGE_EXPECTED, path, detail=f"{type(e).__name__}: {e}"
         ) from None
@@ -138,6 +157,8 @@ def _mesh_image(inputs: tuple[tuple[str, int, int], ...]) -> TextureImage:
         )
     try:
         pixels = _rgba8(image)
+    except TexelError as e:
+        raise SceneError("texture.image", e.expected, path, detail=e.detail) from None
     except (OSError, ValueError) as e:
         raise SceneError(
             "texture.image", IMAGE_EXPECTED, path, detail=f"{type(e).__name__}: {e}"
@@ -146,8 +167,64 @@ def _mesh_image(inputs: tuple[tuple[str, int, int], ...]) -> TextureImage:
 
 
 def _rgba8(im: object) -> np.ndarray:
-    """A PIL image as RGBA8, bottom row first."""
-    rgba = np.asarray(im.convert("RGBA"), dtype=np.uint8)  # type: ignore[attr-defined]
-    if rgba.ndim != 3 or rgba.shape[0] == 0 or rgba.shape[1] == 0:
-        raise ValueError("an empty image")
-    return np.ascontiguousarray(rgba[::-1])
+    """A PIL image as RGBA8 texels (:func:`~glsl_fixedfunc.model.texels.image_rgba8`),
+    bottom row first."""
+    return np.ascontiguousarray(image_rgba8(im)[::-1])
+
+
+PNG16_LOW_BYTES = {"RGB;16B": "RGB;16L", "RGBA;16B": "RGBA;16L", "LA;16B": "RGBA"}
+"""For each raw mode Pillow decodes a 16-bit PNG of several channels with (keeping
+the high byte of each big-endian sample), the raw mode that gives the low bytes
+instead with the same bytes per pixel (so that PNG's filters are undone alike):
+the little-endian unpacker takes the second byte of each pair; for gray with
+alpha, plain RGBA keeps all four bytes of a pixel."""
+
+
+def _decoded(f: Any) -> np.ndarray:
+    """The RGBA8 texels (bottom row first) of the image file open as ``f``."""
+    from PIL import Image
+
+    with Image.open(f) as im:
+        rawmode = _png_rawmode(im)
+        im.load()
+        if rawmode == "I;16B" and im.mode == "I":  # a 16-bit gray PNG, older Pillow
+            c = np.asarray(im).astype(np.uint16)
+            return np.ascontiguousarray(luminance_rgba8(unsigned_short_to_8(c))[::-1])
+        if rawmode not in PNG16_LOW_BYTES:
+            return _rgba8(im)
+        transparency = im.info.get("transparency")
+        high = np.asarray(im)
+    low = _decode_as(f, PNG16_LOW_BYTES[rawmode])
+    if rawmode == "LA;16B":  # low holds every byte: L high, L low, A high, A low
+        gray = (low[..., 0].astype(np.uint16) << 8) | low[..., 1]
+        alpha = (low[..., 2].astype(np.uint16) << 8) | low[..., 3]
+        rgba16 = np.stack([gray, gray, gray, alpha], axis=-1)
+    else:
+        rgba16 = (high.astype(np.uint16) << 8) | low
+        if rgba16.shape[-1] == 3:
+            opaque = np.full(rgba16.shape[:2] + (1,), 65535, np.uint16)
+            if isinstance(transparency, tuple) and len(transparency) == 3:
+                opaque[(rgba16 == np.array(transparency, np.uint16)).all(axis=-1)] = 0
+            rgba16 = np.concatenate([rgba16, opaque], axis=-1)
+    return np.ascontiguousarray(unsigned_short_to_8(rgba16)[::-1])
+
+
+def _png_rawmode(im: Any) -> str | None:
+    """The raw mode a PNG's pixels are decoded with (before ``load``), else None."""
+    if im.format != "PNG" or len(im.tile) != 1:
+        return None
+    args = im.tile[0][3]
+    return args if isinstance(args, str) else None
+
+
+def _decode_as(f: Any, rawmode: str) -> np.ndarray:
+    """The image file ``f`` decoded once more, its one tile with ``rawmode``."""
+    from PIL import Image
+
+    f.seek(0)
+    with Image.open(f) as im:
+        (tile,) = im.tile
+        im.tile = [tile._replace(args=rawmode) if hasattr(tile, "_replace") else
+                   (*tile[:3], rawmode)]  # fmt: skip
+        im.load()
+        return np.asarray(im)

@@ -18,6 +18,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import MeshError
+from ..model.checks import FLOAT32_EXPECTED, fits_float32
 from ..model.inputs import input_file_problem
 from ..model.mesh import Mesh
 from ..model.scene import Object, Primitive
@@ -308,6 +309,8 @@ def triangles_from_trimesh(m: object, what: str | None, path: str | None = None)
     faces = np.asarray(getattr(m, "faces", np.zeros((0, 3))), np.int64)
     check_triangles(vertices, faces, what)
     colors, uv, image = visual_arrays(getattr(m, "visual", None), len(vertices))
+    if uv is not None:  # refused as a Mesh refuses the same array
+        check_numbers(uv, what, "texture coordinates", "uv row")
     return Triangles(vertices, faces, None, m, path, colors, uv, image)
 
 
@@ -335,7 +338,7 @@ def visual_arrays(visual: object, count: int) -> tuple[np.ndarray | None, ...]:
         if raw is not None:
             a = np.asarray(raw, np.float64)
             if a.ndim == 2 and a.shape[0] == count and a.shape[1] >= 2:
-                uv = np.where(np.isfinite(a[:, :2]), a[:, :2], 0.0)
+                uv = a[:, :2]
         image = _material_image(getattr(visual, "material", None))
     return colors, uv, image
 
@@ -373,13 +376,26 @@ def check_triangles(vertices: np.ndarray, faces: np.ndarray, what: str | None) -
         or faces.shape[1] != 3
     ):
         raise MeshError("mesh", "a mesh with at least one triangle", what)
-    if not np.isfinite(vertices).all():
-        bad = int(np.argwhere(~np.isfinite(vertices).all(axis=1))[0][0])
-        raise MeshError(
-            "mesh", "finite vertex coordinates", what, detail=f"vertex {bad} is NaN or infinite"
-        )
+    check_numbers(vertices, what, "vertex coordinates", "vertex")
     if faces.min() < 0 or faces.max() >= len(vertices):
         raise MeshError("mesh", "faces that index existing vertices", what)
+
+
+def check_numbers(a: np.ndarray, what: str | None, noun: str, row: str) -> None:
+    """Raise MeshError (key ``mesh``, naming the mesh ``what``, the row and its
+    value) unless every value of the (N, k) array ``a`` is finite and within
+    float32, in which everything is drawn (as scene files refuse such numbers)."""
+    finite = np.isfinite(a).all(axis=1)
+    if not finite.all():
+        bad = int(np.argmin(finite))
+        raise MeshError("mesh", f"finite {noun}", what, detail=f"{row} {bad} is NaN or infinite")
+    fits = fits_float32(a)
+    if not fits.all():
+        bad = int(np.argmin(fits.all(axis=1)))
+        value = float(a[bad][~fits[bad]][0])
+        raise MeshError(
+            "mesh", f"{noun} {FLOAT32_EXPECTED}", what, detail=f"{row} {bad} has {value:g}"
+        )
 
 
 def face_unit_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -492,6 +508,7 @@ def _build(
     else:
         if source == "mesh":
             normals = tri.stored_normals()
+            check_numbers(normals, tri.path, "vertex normals", "normal")
         else:
             normals = smooth_normals(vertices, faces)
         positions = vertices

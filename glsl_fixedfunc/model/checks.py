@@ -43,6 +43,17 @@ def as_list(v: Any) -> Any:
 FLOAT32_MAX = float(np.finfo(np.float32).max)
 """The largest float32: every number is drawn in float32, a larger one would be
 infinite there (a blank image), so it is refused."""
+FLOAT32_OVERFLOW = 2.0**128 - 2.0**103
+"""The smallest magnitude that rounds to infinity in float32: halfway between
+FLOAT32_MAX and 2**128, where rounding to nearest even goes up. Anything below
+it (3.4028235e38 included, FLOAT32_MAX as printed) rounds to a finite float32."""
+FLOAT32_EXPECTED = f"of magnitude at most {FLOAT32_MAX:.8g} (float32)"
+
+
+def fits_float32(a: Any) -> Any:
+    """Whether each (finite) value rounds to a finite float32: a bool, or a bool
+    array for an array."""
+    return np.abs(a) < FLOAT32_OVERFLOW
 
 
 def check_float(key: str, v: Any, *, finite: bool = True) -> float:
@@ -54,8 +65,8 @@ def check_float(key: str, v: Any, *, finite: bool = True) -> float:
         f = math.inf if v > 0 else -math.inf
     if finite and not math.isfinite(f):
         raise SceneError(key, "a finite number", v)
-    if math.isfinite(f) and abs(f) > FLOAT32_MAX:
-        raise SceneError(key, f"a number of magnitude at most {FLOAT32_MAX:.8g} (float32)", v)
+    if math.isfinite(f) and not fits_float32(f):
+        raise SceneError(key, f"a number {FLOAT32_EXPECTED}", v)
     return f
 
 
@@ -131,7 +142,7 @@ def check_color(key: str, v: Any) -> Color:
 def check_matrix(key: str, v: Any) -> Matrix4:
     if isinstance(v, np.ndarray) and v.shape == (4, 4) and v.dtype.kind in "fiu":
         a = v.astype(np.float64)  # the common case from numpy, checked at once
-        if np.isfinite(a).all():
+        if np.isfinite(a).all() and fits_float32(a).all():
             return tuple(map(tuple, a.tolist()))  # type: ignore[return-value]
     given, v = v, as_list(v)
     if (

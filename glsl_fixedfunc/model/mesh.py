@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import MeshError, keyword_errors
+from .checks import FLOAT32_EXPECTED, fits_float32
+from .texels import TexelError, image_rgba8
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -48,12 +50,20 @@ def _array(key: str, value: Any, columns: tuple[int, ...], rows: int | None, wha
 
 
 def _finite(key: str, a: np.ndarray) -> np.ndarray:
+    """``a`` as float64, refused (MeshError naming ``key`` and the row) where a value
+    is NaN or infinite or beyond float32, in which every array is drawn (as
+    scene files refuse such numbers)."""
     f = np.asarray(a, np.float64)
     bad = ~np.isfinite(f).all(axis=1)
     if bad.any():
         raise MeshError(
             key, "finite numbers", detail=f"row {int(np.argmax(bad))} is NaN or infinite"
         )
+    big = ~fits_float32(f).all(axis=1)
+    if big.any():
+        row = int(np.argmax(big))
+        value = f[row][~fits_float32(f[row])][0]
+        raise MeshError(key, f"numbers {FLOAT32_EXPECTED}", detail=f"row {row} has {value:g}")
     return f
 
 
@@ -71,7 +81,10 @@ class Mesh:
       files: uint8, or floats in [0, 1] rounded to 8 bits;
     - ``uv``: (V, 2) texture coordinates, origin at the image's bottom-left;
     - ``texture``: the material's image, a PIL image or an (H, W, 3|4) uint8 array
-      (row 0 at the top); it needs ``uv``.
+      (row 0 at the top); it needs ``uv``. It is kept as the RGBA8 texels
+      glTexImage2D would store (:mod:`glsl_fixedfunc.model.texels`: a 16-bit or
+      float image converted to [0, 1] and then to 8 bits; a mode that has no
+      reading as texels is refused).
 
     A mesh has one visual, as a trimesh does: colors or texture coordinates, not
     both. Equality is identity: GPU buffers are kept per Mesh object, for as long
@@ -184,10 +197,18 @@ def _image(value: Any) -> Any:
     from PIL import Image as PILImage
 
     if isinstance(value, PILImage.Image):
-        return value.copy()
-    a = np.asarray(value)
-    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] not in (3, 4):
-        raise MeshError(
-            "texture", "a PIL image or an (H, W, 3|4) uint8 array", detail=f"got {_shape_text(a)}"
-        )
-    return PILImage.fromarray(np.ascontiguousarray(a), "RGBA" if a.shape[2] == 4 else "RGB")
+        image = value
+    else:
+        a = np.asarray(value)
+        if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] not in (3, 4):
+            raise MeshError(
+                "texture",
+                "a PIL image or an (H, W, 3|4) uint8 array",
+                detail=f"got {_shape_text(a)}",
+            )
+        image = PILImage.fromarray(np.ascontiguousarray(a), "RGBA" if a.shape[2] == 4 else "RGB")
+    try:
+        texels = image_rgba8(image)
+    except TexelError as e:
+        raise MeshError("texture", e.expected, detail=e.detail) from None
+    return PILImage.fromarray(texels, "RGBA")

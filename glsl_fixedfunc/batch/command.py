@@ -13,7 +13,7 @@ import sys
 from contextlib import ExitStack
 
 from ..errors import UsageError
-from .collisions import check_batch
+from ..output.collisions import Output, check_scene_files
 from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths, run_batch
 
 EXIT_OK = 0
@@ -54,7 +54,8 @@ def render_batch(args: argparse.Namespace) -> int:
     options = options_from(args)
     scenes = expand_scene_args(args.scene)
     outputs = (output_paths(job, options) for job in make_jobs(scenes))
-    check_batch(zip(scenes, outputs), args.manifest)  # before anything is written
+    extra = [Output(args.manifest, "--manifest")] if args.manifest is not None else []
+    check_scene_files(zip(scenes, outputs), extra)  # before anything is written
     devices = args.devices or ((args.device,) if args.device is not None else None)
     with ExitStack() as stack:
         manifest = None

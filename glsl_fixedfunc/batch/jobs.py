@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..errors import FixedFuncError, OutputError, SceneFileError
 from ..model.scene import Scene
-from .collisions import check_scene
+from ..output.collisions import check_scene_outputs
 
 if TYPE_CHECKING:
     from ..output.image import Image
@@ -248,7 +248,7 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
         image = renderer.render(_overridden(scene, options), float_color=options.float_color)
         if not outputs:
             return done("rendered", image=image)
-        check_scene(outputs, scene.source or job.stem, scene)  # no output is an input
+        check_scene_outputs(outputs, scene.source or job.stem, scene)  # no output is an input
         write_outputs(image, outputs, options.depth_kind)
         return done("rendered", outputs=tuple(outputs.values()))
     except FixedFuncError as e:

@@ -12,9 +12,14 @@ result into the canvas. The canvas's context keeps its drawing buffer
 (``preserveDrawingBuffer``) and stores straight alpha (``premultipliedAlpha:
 false``), so ``toDataURL`` gives the framebuffer's bytes unchanged.
 
-With ``#dump`` at the end of the URL the PNG data URL is written into the
-element with id ``result`` once drawn (``chromium --headless --dump-dom``
-reads it); an error is written there as ``error: ...``.
+The canvas is the page's first element, at its origin, with no margin, border
+or padding, at one CSS pixel per canvas pixel where the device pixel ratio is
+1; the caption and ``#result`` come below it. A screenshot of the page at the
+canvas's size (``chromium --headless --window-size=W,H --screenshot``) is
+therefore the image itself where the image is opaque (where alpha is below 1
+the page's background shows through). With ``#dump`` at the end of the URL the PNG data URL is
+written into the element with id ``result`` once drawn (``chromium --headless
+--dump-dom`` reads it); an error is written there as ``error: ...``.
 """
 
 from __future__ import annotations
@@ -208,8 +213,11 @@ def page(plan: ScenePlan, variants: dict, title: str) -> str:
 <head>
 <meta charset="utf-8">
 <title>{html_text(title)}</title>
-<style>body {{ background: #444; color: #ddd; font: 14px sans-serif; margin: 1em; }}
-canvas {{ display: block; }} #result {{ white-space: pre-wrap; word-break: break-all; }}</style>
+<style>html, body {{ margin: 0; padding: 0; }}
+body {{ background: #444; color: #ddd; font: 14px sans-serif; }}
+canvas {{ display: block; margin: 0; border: 0; }}
+p, pre {{ margin: 0; padding: 0.5em 1em; }}
+#result {{ white-space: pre-wrap; word-break: break-all; }}</style>
 </head>
 <body>
 <canvas id="canvas" width="{width}" height="{height}"></canvas>

@@ -95,6 +95,8 @@ _WEBGL = """## Files
   into the element `#result`, e.g.
   `chromium-headless-shell --headless --use-angle=swiftshader
   --enable-unsafe-swiftshader --dump-dom 'file:///.../index.html#dump'`.
+  The canvas sits at the page's origin with nothing over it, so a screenshot
+  at the canvas's size (`--window-size=W,H --screenshot`) is the image too.
 
 The page shows the porting steps in about 100 lines of JavaScript: compile each
 variant, `uniformBlockBinding` per block, one uniform buffer per block with

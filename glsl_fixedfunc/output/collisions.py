@@ -4,7 +4,10 @@ Every command that writes files lists what it writes (:class:`Output`: the
 path and which option or kind of file it is) and what it reads
 (:class:`Input`: scene files, mesh files and the files trimesh resolved for
 them, texture images; :func:`scene_inputs` lists a scene's), and calls
-:func:`check_separate` before anything is written. Two paths are the same file
+:func:`check_separate` before anything is written. A batch checks all its
+scenes first (:func:`check_scene_files`) and each scene again right before it
+writes (:func:`check_scene_outputs`), when the files trimesh resolved loading
+its meshes are known. Two paths are the same file
 when their real paths (symbolic links resolved, in the folders too) are equal,
 or, for files that exist, when they are the same inode (``st_dev`` and
 ``st_ino``: hard links, bind mounts, case-insensitive names).
@@ -15,7 +18,7 @@ A new kind of output is one more :class:`Output` in the caller's list.
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -100,12 +103,11 @@ def check_separate(outputs: Iterable[Output], inputs: Iterable[Input] = ()) -> N
         written[key] = out
 
 
-def scene_inputs(scene: Scene, *, load_meshes: bool = False) -> list[Input]:
+def scene_inputs(scene: Scene) -> list[Input]:
     """The files ``scene`` is made of: its scene file, its mesh files with the files
-    trimesh resolved loading them (an OBJ's MTL and images, a glTF's buffers), and
-    its texture images. The resolved files are those of the meshes this process has
-    loaded (by rendering, say); ``load_meshes`` loads the others first (a mesh that
-    cannot be loaded is left to the renderer to report)."""
+    trimesh resolved loading them (an OBJ's MTL and images, a glTF's buffers) as
+    far as this process has loaded them (by rendering, say), and its texture
+    images."""
     source = getattr(scene, "source", None)
     found = [Input(os.fspath(source), "scene file")] if source else []
     for obj in getattr(scene, "objects", ()):
@@ -113,20 +115,70 @@ def scene_inputs(scene: Scene, *, load_meshes: bool = False) -> list[Input]:
         if isinstance(mesh, (str, os.PathLike)):
             path = os.fspath(mesh)
             found.append(Input(path, "mesh file", source))
-            found.extend(Input(p, "file", f"the mesh {path}") for p in _resolved(path, load_meshes))
+            found.extend(Input(p, "file", f"the mesh {path}") for p in _resolved(path))
         image = getattr(getattr(obj, "texture", None), "image", None)
         if isinstance(image, (str, os.PathLike)) and os.fspath(image) != MESH_IMAGE:
             found.append(Input(os.fspath(image), "texture image", source))
     return found
 
 
-def _resolved(mesh: str, load: bool) -> list[str]:
-    """The existing files trimesh read loading ``mesh``, as far as known here."""
-    from ..geometry.triangles import load_mesh_file, mesh_inputs
+def _resolved(mesh: str) -> list[str]:
+    """The existing files trimesh read when this process last loaded ``mesh``."""
+    from ..geometry.triangles import mesh_inputs
 
-    if load:
-        try:
-            load_mesh_file(mesh)
-        except FixedFuncError:
-            pass
     return [p for p, mtime, _ in mesh_inputs(mesh)[1:] if mtime >= 0]
+
+
+# --------------------------------------------------------------------------
+# Many scenes, each with its outputs by kind (the batch command)
+# --------------------------------------------------------------------------
+
+KIND_ROLES = {"color": "image", "depth": "depth", "float": "float color"}
+"""What messages call each output of a scene by its kind (the kind itself where
+missing): a new kind needs no entry."""
+
+
+def kind_outputs(paths: Mapping[str, str], scene: str) -> list[Output]:
+    """One scene's outputs (``paths`` by kind), named as belonging to ``scene``."""
+    return [Output(path, KIND_ROLES.get(kind, kind), scene) for kind, path in paths.items()]
+
+
+def check_scene_outputs(paths: Mapping[str, str], name: str, scene: Scene) -> None:
+    """That none of one scene's outputs (``paths`` by kind) is one of its files or
+    another of its outputs, right before they are written; ``name`` is how
+    messages name the scene."""
+    check_separate(kind_outputs(paths, name), scene_inputs(scene))
+
+
+def check_scene_files(
+    scenes: Iterable[tuple[str, Mapping[str, str]]], extra: Iterable[Output] = ()
+) -> None:
+    """Before many scenes write anything: ``scenes`` gives each scene file with its
+    outputs by kind, ``extra`` the run's other outputs (a manifest). No output may
+    be a file of any of the scenes (its scene file, mesh files, texture images; a
+    scene file that does not load counts alone, and fails when its turn comes),
+    and no extra output may be a scene's output. Two scenes with the same output
+    paths are no collision here: the batch refuses the second on its own."""
+    inputs: list[Input] = []
+    outputs: list[Output] = []
+    claimed: set[str] = set()
+    for path, paths in scenes:
+        inputs.append(Input(path, "scene file"))
+        inputs.extend(_files_of(path))
+        for out in kind_outputs(paths, path):
+            key = os.path.abspath(out.path)
+            if key not in claimed:
+                claimed.add(key)
+                outputs.append(out)
+    check_separate([*outputs, *extra], inputs)
+
+
+def _files_of(path: str) -> list[Input]:
+    """The mesh files and texture images of the scene file ``path``, where it loads."""
+    from ..model.loader import load_scene
+
+    try:
+        scene = load_scene(path)
+    except (FixedFuncError, OSError):
+        return []
+    return [inp for inp in scene_inputs(scene) if inp.role != "scene file"]

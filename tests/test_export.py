@@ -309,14 +309,16 @@ def browser_rows(tmp_path_factory):
 
 def test_the_webgl2_page_draws_every_scene_as_the_renderer_does(browser_rows):
     """Every scene in one browser launch (SwiftShader's WebGL 2). Measured: at most
-    0.167% of pixels more than 2 LSB off (spot: one row of pixels along the
-    floor's far edge, which passes 0.01 px from the pixel centres and falls to
-    the other side in a rasterizer with 4 subpixel bits); every difference over
-    2 LSB lies on an edge but for at most 4 pixels a scene."""
+    0.211% of the covered pixels more than 2 LSB off (spot: one row of pixels
+    along the floor's far edge, which passes 0.01 px from the pixel centres and
+    falls to the other side in a rasterizer with 4 subpixel bits); every
+    difference over 2 LSB lies on an edge but for at most 4 pixels a scene; each
+    scene covers at least 0.196 of its frame (normalize_rescale)."""
     assert len(browser_rows) == len(SCENES)
     for name, f in browser_rows:
-        assert f["over_2"] <= 0.0017, (name, f)
-        assert f["coverage_differs"] <= 0.0017 * f["pixels"], (name, f)
+        assert f["covered"] >= 0.19 * f["pixels"], (name, f)
+        assert f["over_2"] <= 0.0022, (name, f)
+        assert f["coverage_differs"] <= 0.0022 * f["covered"], (name, f)
         assert f["over_2_elsewhere"] <= 4, (name, f)
     by_name = dict(browser_rows)
     assert {"textured_crate", "separate_specular_texture"} <= set(by_name)
@@ -333,7 +335,11 @@ def test_agreement_counts_coverage_and_edges():
     f = agreement(ours, theirs, bg)
     assert f["max_lsb"] == 100 and f["coverage_differs"] == 1
     assert f["over_2_coverage"] == 1 and f["over_2_at_edges"] == 1
-    assert f["over_2"] == 2 / 16
+    assert f["covered"] == 4 and f["over_2"] == 2 / 4  # a share of the covered pixels
+    # two frames of background alone: nothing covered, no agreement
+    empty = np.zeros((4, 4, 4), np.uint8)
+    f = agreement(empty, empty.copy(), bg)
+    assert f["covered"] == 0 and f["max_lsb"] == 0 and f["over_1"] == f["over_2"] == 1.0
 
 
 def test_the_page_carries_the_texels_and_the_texture_state():

@@ -398,9 +398,11 @@ def marked_background(scene):
 
 def agreement(ours: np.ndarray, theirs: np.ndarray, background) -> dict:
     """Figures of ``theirs`` against ``ours`` (both drawn on a background of alpha
-    0, :func:`marked_background`): the largest difference and the share of pixels
-    more than 1 and 2 LSB off on the scene's own background, the pixels whose
-    coverage differs, and how many of the other pixels more than 2 LSB off lie
+    0, :func:`marked_background`): the largest difference on the scene's own
+    background, the pixels covered in either image and the share of them more
+    than 1 and 2 LSB off (1.0 where neither image covers a pixel: two empty
+    frames are no agreement), the pixels whose coverage differs, and how many
+    of the other pixels more than 2 LSB off lie
     beside an edge: on a silhouette (a neighbour in ``ours`` is uncovered: the
     colour is interpolated at a sample near or beyond the triangle's edge) or
     taking a value that ``ours`` has within one pixel (a sample that fell to the
@@ -411,6 +413,7 @@ def agreement(ours: np.ndarray, theirs: np.ndarray, background) -> dict:
     b = np.where(covered_b[..., None], theirs.astype(int), bg)
     d = np.abs(a - b).max(axis=2)
     same_coverage = covered_a == covered_b
+    covered = covered_a | covered_b
     ys, xs = np.nonzero((d > 2) & same_coverage)
     at_edge = 0
     for y, x in zip(ys, xs):
@@ -421,9 +424,10 @@ def agreement(ours: np.ndarray, theirs: np.ndarray, background) -> dict:
             at_edge += 1
     return {
         "pixels": int(d.size),
+        "covered": int(covered.sum()),
         "max_lsb": int(d.max()),
-        "over_1": float((d > 1).mean()),
-        "over_2": float((d > 2).mean()),
+        "over_1": float((d[covered] > 1).mean()) if covered.any() else 1.0,
+        "over_2": float((d[covered] > 2).mean()) if covered.any() else 1.0,
         "coverage_differs": int((covered_a != covered_b).sum()),
         "over_2_coverage": int(((d > 2) & ~same_coverage).sum()),
         "over_2_at_edges": at_edge,
@@ -457,7 +461,7 @@ def measure_browser(scene_files: Sequence[str | os.PathLike], folder: str | os.P
 
 def markdown_table(rows: list) -> str:
     lines = [
-        "| scene | max LSB | > 1 LSB | > 2 LSB | coverage differs (pixels) "
+        "| scene | max LSB | covered > 1 LSB | covered > 2 LSB | coverage differs (pixels) "
         "| > 2 LSB: coverage / beside an edge / elsewhere |",
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]

@@ -81,7 +81,7 @@ def __getattr__(name: str):
 
         return load_scene
     if name == "render_many":
-        from .batch.jobs import render_many
+        from .batch.run import render_many
 
         return render_many
     raise AttributeError(name)

@@ -17,9 +17,10 @@ import pytest
 from PIL import Image as PILImage
 
 from glsl_fixedfunc import Light, Material, Object, Primitive, Scene, load_scene
-from glsl_fixedfunc.batch.jobs import Written, render_many, up_to_date
+from glsl_fixedfunc.batch.jobs import Written, up_to_date
 from glsl_fixedfunc.batch.pool import llvmpipe_threads
 from glsl_fixedfunc.batch.progress import Progress
+from glsl_fixedfunc.batch.run import render_many
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.errors import SceneError, SceneFileError
 

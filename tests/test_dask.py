@@ -18,7 +18,8 @@ distributed = pytest.importorskip("distributed")
 
 from glsl_fixedfunc import Light, Material, Object, Primitive, Scene, load_scene  # noqa: E402
 from glsl_fixedfunc.batch.cluster import PLUGIN_NAME  # noqa: E402
-from glsl_fixedfunc.batch.jobs import Written, render_many  # noqa: E402
+from glsl_fixedfunc.batch.jobs import Written  # noqa: E402
+from glsl_fixedfunc.batch.run import render_many  # noqa: E402
 from glsl_fixedfunc.errors import SceneError  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent

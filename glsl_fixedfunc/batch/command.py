@@ -14,7 +14,8 @@ from contextlib import ExitStack
 
 from ..errors import UsageError
 from ..output.collisions import Output, check_scene_files
-from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths, run_batch
+from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths
+from .run import run_batch
 
 EXIT_OK = 0
 EXIT_FAILED = 2

@@ -1,13 +1,12 @@
-"""Many scenes in one run: :func:`render_many` and the job every worker runs.
+"""The work of one scene of a batch, wherever it runs: :class:`Job`, :func:`run_job`.
 
-A batch is a sequence of scenes (file paths or :class:`~glsl_fixedfunc.model.scene.Scene`
-objects, a generator too). Each runs through :func:`run_job` on a long-lived
-:class:`~glsl_fixedfunc.render.renderer.Renderer`, so programs, meshes and targets
-are reused from scene to scene: in this process (``jobs=1``), in worker
-processes (``jobs=N``, :mod:`glsl_fixedfunc.batch.pool`) or on a Dask cluster
-(``client=``, :mod:`glsl_fixedfunc.batch.cluster`, imported only then). Results
-come back in the order the scenes were given, whichever worker finished first.
-A scene that fails is one result among the others; it stops nothing.
+A batch (:mod:`glsl_fixedfunc.batch.run`) numbers its scenes into :class:`Job`
+objects (:func:`make_jobs`); whichever worker takes a job, in this process,
+in a worker process (:mod:`glsl_fixedfunc.batch.pool`) or on a Dask worker
+(:mod:`glsl_fixedfunc.batch.cluster`), runs it through :func:`run_job` on its
+long-lived :class:`~glsl_fixedfunc.render.renderer.Renderer` and hands back an
+:class:`Outcome`. A scene that fails is one outcome among the others; it stops
+nothing. This module imports neither the pool nor Dask: they import it.
 
 With an output folder each scene writes ``DIR/<stem>.png`` (``<stem>.depth.npy``
 and ``<stem>.float.npy`` beside it where asked), the stem being the scene
@@ -254,7 +253,7 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
     except FixedFuncError as e:
         return done("failed", error=str(e), exception=e)
     except Exception as e:  # a scene must not stop the batch, whatever it raises
-        text = f"{_name(job)}: {type(e).__name__}: {e}"
+        text = f"{scene_name(job)}: {type(e).__name__}: {e}"
         return done("failed", error=text, exception=BatchItemError(text))
 
 
@@ -273,7 +272,9 @@ def write_outputs(image: Image, outputs: dict[str, str], depth_kind: str = "wind
     write_all(writers)
 
 
-def _name(job: Job) -> str:
+def scene_name(job: Job) -> str:
+    """How messages name a job's scene: its file, or the output stem of a Scene
+    without one."""
     if isinstance(job.scene, Scene):
         return job.scene.source or job.stem
     return job.scene
@@ -282,140 +283,19 @@ def _name(job: Job) -> str:
 def failed_outcome(job: Job, error: BaseException, worker: str = "", ms: float = 0.0) -> Outcome:
     """A failure that happened outside :func:`run_job` (a worker died, a scene
     file could not be read before sending)."""
-    text = str(error) if isinstance(error, FixedFuncError) else f"{_name(job)}: {error}"
+    text = str(error) if isinstance(error, FixedFuncError) else f"{scene_name(job)}: {error}"
     return Outcome(job.index, "failed", error=text, exception=error, ms=ms, worker=worker)
 
 
-class _Names:
+class OutputNames:
     """Refuses a second scene that would write over a first one's outputs."""
 
     def __init__(self) -> None:
         self._seen: dict[str, str] = {}
 
     def check(self, job: Job) -> Job:
-        first = self._seen.setdefault(job.stem, _name(job))
-        if first == _name(job):
+        first = self._seen.setdefault(job.stem, scene_name(job))
+        if first == scene_name(job):
             return job
-        text = f"{_name(job)}: its outputs ({job.stem}.*) would replace those of {first}"
+        text = f"{scene_name(job)}: its outputs ({job.stem}.*) would replace those of {first}"
         return replace(job, refusal=text)
-
-
-# --------------------------------------------------------------------------
-# The batch
-# --------------------------------------------------------------------------
-
-
-def run_batch(
-    scenes: Iterable[str | os.PathLike[str] | Scene],
-    options: BatchOptions,
-    *,
-    jobs: int = 1,
-    client: Any = None,
-    device: int | None = None,
-    devices: tuple[int, ...] | None = None,
-    progress: Any = None,
-) -> Iterator[tuple[Job, Outcome]]:
-    """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
-
-    ``jobs`` worker processes (1: this process), or the Dask ``client``'s
-    workers; ``device``/``devices``: the EGL devices, spread over the workers.
-    ``progress``: an object with ``update(outcome)``, or None.
-    """
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
-    if options.out_dir is not None:
-        from ..output.files import make_folder
-
-        make_folder(options.out_dir)
-    if devices is None and device is not None:
-        devices = (device,)
-    sent: dict[int, Job] = {}
-
-    def numbered() -> Iterator[Job]:
-        names = _Names()
-        for job in make_jobs(scenes):
-            if options.out_dir is not None:
-                job = names.check(job)
-            sent[job.index] = job
-            yield job
-
-    if client is not None:
-        from .cluster import run_on_dask
-
-        stream = run_on_dask(client, numbered(), options, devices=devices)
-    elif jobs == 1:
-        stream = _run_here(numbered(), options, devices)
-    else:
-        from .pool import run_pool
-
-        stream = run_pool(numbered(), options, jobs, devices=devices)
-    for outcome in stream:
-        job = sent.pop(outcome.index)
-        if progress is not None:
-            progress.update(outcome)
-        yield job, outcome
-
-
-def _run_here(
-    jobs: Iterator[Job], options: BatchOptions, devices: tuple[int, ...] | None
-) -> Iterator[Outcome]:
-    from ..render.renderer import Renderer
-
-    device = devices[0] if devices else None
-    with Renderer(options.backend, device=device) as renderer:
-        for job in jobs:
-            yield run_job(renderer, job, options)
-
-
-def render_many(
-    scenes: Iterable[str | os.PathLike[str] | Scene],
-    out_dir: str | os.PathLike[str] | None = None,
-    jobs: int = 1,
-    client: Any = None,
-    progress: bool = False,
-    **options: Any,
-) -> Iterator[tuple[str | os.PathLike[str] | Scene, Image | Written | FixedFuncError]]:
-    """Render many scenes, yielding ``(scene, result)`` in the order given.
-
-    ``scenes``: scene file paths or :class:`Scene` objects, any iterable (a
-    generator is consumed as the batch goes). ``result`` is the
-    :class:`~glsl_fixedfunc.output.image.Image`, or with ``out_dir`` a :class:`Written`
-    naming the files written there, or the error (a
-    :class:`~glsl_fixedfunc.errors.FixedFuncError`) for a scene that failed.
-    ``jobs``: worker processes (spawned, each with its own Renderer); ``client``:
-    a ``distributed.Client`` whose workers render instead (``pip install
-    'glsl-fixedfunc[dask]'``). ``progress``: a progress bar on stderr where it is
-    a terminal. Further keywords: those of :class:`BatchOptions` (``size``,
-    ``shading``, ``error_budget``, ``depth``, ``float_color``, ``skip_existing``,
-    ``backend``) and ``device``/``devices`` (EGL device numbers).
-    """
-    device = options.pop("device", None)
-    devices = options.pop("devices", None)
-    opts = BatchOptions(out_dir=os.fspath(out_dir) if out_dir is not None else None, **options)
-    bar = None
-    if progress:
-        from .progress import Progress
-
-        total = len(scenes) if hasattr(scenes, "__len__") else None  # type: ignore[arg-type]
-        bar = Progress(total)
-    try:
-        for job, outcome in run_batch(
-            scenes, opts, jobs=jobs, client=client, device=device, devices=devices, progress=bar
-        ):
-            yield _original(job), _result(outcome)
-    finally:
-        if bar is not None:
-            bar.close()
-
-
-def _original(job: Job) -> str | Scene:
-    return job.scene
-
-
-def _result(outcome: Outcome) -> Image | Written | FixedFuncError:
-    if outcome.failed:
-        exc = outcome.exception
-        return exc if isinstance(exc, FixedFuncError) else BatchItemError(outcome.error or "")
-    if outcome.image is not None:
-        return outcome.image
-    return Written(tuple(Path(p) for p in outcome.outputs), outcome.status == "skipped")

@@ -1,0 +1,152 @@
+"""Many scenes in one run: :func:`render_many` and :func:`run_batch`.
+
+A batch is a sequence of scenes (file paths or :class:`~glsl_fixedfunc.model.scene.Scene`
+objects, a generator too). Each becomes a :class:`~glsl_fixedfunc.batch.jobs.Job`
+run through :func:`~glsl_fixedfunc.batch.jobs.run_job` on a long-lived
+:class:`~glsl_fixedfunc.render.renderer.Renderer`, so programs, meshes and
+targets are reused from scene to scene: in this process (``jobs=1``), in
+worker processes (``jobs=N``, :mod:`glsl_fixedfunc.batch.pool`) or on a Dask
+cluster (``client=``, :mod:`glsl_fixedfunc.batch.cluster`, imported only then,
+Dask being optional). Results come back in the order the scenes were given,
+whichever worker finished first.
+
+The dependencies go one way: :mod:`~glsl_fixedfunc.batch.jobs` (one scene) is
+imported by the pool and by the Dask module, and this module chooses between
+them; the ``--out-dir`` command (:mod:`~glsl_fixedfunc.batch.command`) sits on top.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Iterator
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..errors import FixedFuncError
+from ..model.scene import Scene
+from .jobs import (
+    BatchItemError,
+    BatchOptions,
+    Job,
+    Outcome,
+    OutputNames,
+    Written,
+    make_jobs,
+    run_job,
+)
+from .pool import run_pool
+
+if TYPE_CHECKING:
+    from ..output.image import Image
+
+
+def run_batch(
+    scenes: Iterable[str | os.PathLike[str] | Scene],
+    options: BatchOptions,
+    *,
+    jobs: int = 1,
+    client: Any = None,
+    device: int | None = None,
+    devices: tuple[int, ...] | None = None,
+    progress: Any = None,
+) -> Iterator[tuple[Job, Outcome]]:
+    """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
+
+    ``jobs`` worker processes (1: this process), or the Dask ``client``'s
+    workers; ``device``/``devices``: the EGL devices, spread over the workers.
+    ``progress``: an object with ``update(outcome)``, or None.
+    """
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
+    if options.out_dir is not None:
+        from ..output.files import make_folder
+
+        make_folder(options.out_dir)
+    if devices is None and device is not None:
+        devices = (device,)
+    sent: dict[int, Job] = {}
+
+    def numbered() -> Iterator[Job]:
+        names = OutputNames()
+        for job in make_jobs(scenes):
+            if options.out_dir is not None:
+                job = names.check(job)
+            sent[job.index] = job
+            yield job
+
+    if client is not None:
+        from .cluster import run_on_dask  # Dask is optional: imported only for a client
+
+        stream = run_on_dask(client, numbered(), options, devices=devices)
+    elif jobs == 1:
+        stream = _run_here(numbered(), options, devices)
+    else:
+        stream = run_pool(numbered(), options, jobs, devices=devices)
+    for outcome in stream:
+        job = sent.pop(outcome.index)
+        if progress is not None:
+            progress.update(outcome)
+        yield job, outcome
+
+
+def _run_here(
+    jobs: Iterator[Job], options: BatchOptions, devices: tuple[int, ...] | None
+) -> Iterator[Outcome]:
+    """The jobs run one after the other on a Renderer of this process."""
+    from ..render.renderer import Renderer
+
+    device = devices[0] if devices else None
+    with Renderer(options.backend, device=device) as renderer:
+        for job in jobs:
+            yield run_job(renderer, job, options)
+
+
+def render_many(
+    scenes: Iterable[str | os.PathLike[str] | Scene],
+    out_dir: str | os.PathLike[str] | None = None,
+    jobs: int = 1,
+    client: Any = None,
+    progress: bool = False,
+    **options: Any,
+) -> Iterator[tuple[str | os.PathLike[str] | Scene, Image | Written | FixedFuncError]]:
+    """Render many scenes, yielding ``(scene, result)`` in the order given.
+
+    ``scenes``: scene file paths or :class:`Scene` objects, any iterable (a
+    generator is consumed as the batch goes). ``result`` is the
+    :class:`~glsl_fixedfunc.output.image.Image`, or with ``out_dir`` a :class:`Written`
+    naming the files written there, or the error (a
+    :class:`~glsl_fixedfunc.errors.FixedFuncError`) for a scene that failed.
+    ``jobs``: worker processes (spawned, each with its own Renderer); ``client``:
+    a ``distributed.Client`` whose workers render instead (``pip install
+    'glsl-fixedfunc[dask]'``). ``progress``: a progress bar on stderr where it is
+    a terminal. Further keywords: those of :class:`BatchOptions` (``size``,
+    ``shading``, ``error_budget``, ``depth``, ``float_color``, ``skip_existing``,
+    ``backend``) and ``device``/``devices`` (EGL device numbers).
+    """
+    device = options.pop("device", None)
+    devices = options.pop("devices", None)
+    opts = BatchOptions(out_dir=os.fspath(out_dir) if out_dir is not None else None, **options)
+    bar = None
+    if progress:
+        from .progress import Progress
+
+        total = len(scenes) if hasattr(scenes, "__len__") else None  # type: ignore[arg-type]
+        bar = Progress(total)
+    try:
+        for job, outcome in run_batch(
+            scenes, opts, jobs=jobs, client=client, device=device, devices=devices, progress=bar
+        ):
+            yield job.scene, _result(outcome)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _result(outcome: Outcome) -> Image | Written | FixedFuncError:
+    """What :func:`render_many` yields for an outcome."""
+    if outcome.failed:
+        exc = outcome.exception
+        return exc if isinstance(exc, FixedFuncError) else BatchItemError(outcome.error or "")
+    if outcome.image is not None:
+        return outcome.image
+    return Written(tuple(Path(p) for p in outcome.outputs), outcome.status == "skipped")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import functools
+import inspect
 from dataclasses import fields
 from typing import Any
 
@@ -137,7 +138,9 @@ def keyword_errors(cls: type) -> type:
     """Make an unknown keyword argument of ``cls(...)`` (or ``dataclasses.replace``)
     an :class:`UnknownKeyError` with a suggestion, rather than a bare TypeError."""
     init = cls.__init__
+    # the fields, then the init-only arguments (dataclasses.InitVar) after them
     names = tuple(f.name for f in fields(cls))
+    names += tuple(p for p in inspect.signature(init).parameters if p not in names + ("self",))
 
     @functools.wraps(init)
     def __init__(self: Any, *args: Any, **kwargs: Any) -> None:

@@ -504,6 +504,9 @@ MATERIAL = "emission, ambient, diffuse, specular, shininess"
 OBJECT = (
     "mesh, primitive, material, back_material, shading, normals, normalize, lights, lighting, "
     "color, color_material, vertex_colors, texture, front_face, cull, error_budget, "
+    "alpha_test, alpha_func, alpha_ref, blend, blend_src_rgb, blend_dst_rgb, blend_src_alpha, "
+    "blend_dst_alpha, blend_equation_rgb, blend_equation_alpha, blend_color, depth_test, "
+    "depth_func, depth_mask, color_mask, blend_src, blend_dst, blend_equation, "
     "transform, matrix"
 )
 KINDS = '"icosphere", "uv_sphere", "box", "torus", "cylinder", "plane"'

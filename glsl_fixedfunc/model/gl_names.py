@@ -40,3 +40,42 @@ TEXTURE_FILTERS = {
     "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
 }
 """(GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER) of each filter."""
+
+# Per-fragment operations (OpenGL 2.1 chapter 4)
+
+COMPARE_FUNCS = {
+    name: f"GL_{name.upper()}"
+    for name in ("never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always")
+}
+"""glAlphaFunc's and glDepthFunc's functions (sections 4.1.4, 4.1.5)."""
+
+BLEND_FACTORS = {
+    name: f"GL_{name.upper()}"
+    for name in (
+        "zero",
+        "one",
+        "src_color",
+        "one_minus_src_color",
+        "dst_color",
+        "one_minus_dst_color",
+        "src_alpha",
+        "one_minus_src_alpha",
+        "dst_alpha",
+        "one_minus_dst_alpha",
+        "constant_color",
+        "one_minus_constant_color",
+        "constant_alpha",
+        "one_minus_constant_alpha",
+        "src_alpha_saturate",
+    )
+}
+"""glBlendFuncSeparate's factors (section 4.1.8, table 4.2)."""
+
+BLEND_EQUATIONS = {
+    "add": "GL_FUNC_ADD",
+    "subtract": "GL_FUNC_SUBTRACT",
+    "reverse_subtract": "GL_FUNC_REVERSE_SUBTRACT",
+    "min": "GL_MIN",
+    "max": "GL_MAX",
+}
+"""glBlendEquationSeparate's modes (section 4.1.8, table 4.1)."""

@@ -31,6 +31,7 @@ import numpy as np
 from ..errors import MeshError, SceneError, SceneFileError, shorten
 from .inputs import input_file_problem
 from .scene import (
+    BLEND_SHORTHANDS,
     MAX_LIGHTS,
     MAX_OBJECTS,
     MESH_IMAGE,
@@ -82,7 +83,12 @@ SECTIONS: dict[str, type] = {
 }
 """Top-level tables that map one to one onto a dataclass (absent: its default; fog: off)."""
 
-OBJECT_KEYS = (*(k for k in field_names(Object) if k != "matrix"), "transform", "matrix")
+OBJECT_KEYS = (
+    *(k for k in field_names(Object) if k != "matrix"),
+    *BLEND_SHORTHANDS,  # glBlendFunc / glBlendEquation: both halves at once
+    "transform",
+    "matrix",
+)
 TRANSFORM_STEPS: dict[str, tuple[int, Callable[..., np.ndarray]]] = {
     "translate": (3, translate),
     "rotate": (4, rotate),

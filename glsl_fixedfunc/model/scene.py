@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 import sys
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import InitVar, dataclass, field, fields, replace
 from typing import Any
 
 from ..encoding import MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
@@ -72,6 +72,37 @@ geometric edges of the single-sampled image (see glsl_fixedfunc.passes.postfilte
 MESH_IMAGE = "mesh"
 """``Texture.image`` for the mesh file's own material image."""
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
+
+# Per-fragment operations (OpenGL 2.1 chapter 4): the choices of each key.
+COMPARE_FUNCS = ("never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always")
+"""glAlphaFunc's and glDepthFunc's functions (sections 4.1.4 and 4.1.5)."""
+BLEND_FACTORS = (
+    "zero",
+    "one",
+    "src_color",
+    "one_minus_src_color",
+    "dst_color",
+    "one_minus_dst_color",
+    "src_alpha",
+    "one_minus_src_alpha",
+    "dst_alpha",
+    "one_minus_dst_alpha",
+    "constant_color",
+    "one_minus_constant_color",
+    "constant_alpha",
+    "one_minus_constant_alpha",
+    "src_alpha_saturate",
+)
+"""glBlendFunc(Separate)'s source factors (section 4.1.8, table 4.2)."""
+BLEND_DST_FACTORS = BLEND_FACTORS[:-1]
+"""Its destination factors: all but src_alpha_saturate, "valid only for source RGB
+and alpha blending functions" (table 4.2)."""
+BLEND_EQUATIONS = ("add", "subtract", "reverse_subtract", "min", "max")
+"""glBlendEquation(Separate)'s modes (section 4.1.8, table 4.1): GL_FUNC_ADD,
+GL_FUNC_SUBTRACT, GL_FUNC_REVERSE_SUBTRACT, GL_MIN, GL_MAX."""
+BLEND_SHORTHANDS = ("blend_src", "blend_dst", "blend_equation")
+"""Object arguments (and scene file keys) that set the RGB and alpha halves of a
+blend key at once, as glBlendFunc and glBlendEquation do."""
 
 IDENTITY: Matrix4 = (
     (1.0, 0.0, 0.0, 0.0),
@@ -426,6 +457,21 @@ class Object:
     see :mod:`glsl_fixedfunc.render.auto`). ``vertex_colors`` "mesh" makes a mesh's
     per-vertex colors the current color at each vertex (glColorPointer), "none"
     ignores them. ``texture`` is the object's one texture unit, or None.
+
+    The per-fragment operations (OpenGL 2.1 chapter 4) are per object, with GL's
+    defaults, set before the object's draw as an application sets them: the alpha
+    test (``alpha_test``, glAlphaFunc's ``alpha_func`` and ``alpha_ref``, section
+    4.1.4; the reference is kept as given and clamped to [0, 1] when drawn, as
+    glAlphaFunc clamps it), the depth test (``depth_test``, glDepthFunc's
+    ``depth_func``, glDepthMask's ``depth_mask``, section 4.1.5), blending
+    (``blend``, glBlendFuncSeparate's ``blend_src_rgb``, ``blend_dst_rgb``,
+    ``blend_src_alpha``, ``blend_dst_alpha``, glBlendEquationSeparate's
+    ``blend_equation_rgb`` and ``blend_equation_alpha``, glBlendColor's
+    ``blend_color``, kept as given and clamped when drawn; section 4.1.8) and
+    glColorMask's ``color_mask`` (section 4.2.2). Objects are drawn in the order
+    of ``Scene.objects``. The arguments ``blend_src``, ``blend_dst`` (glBlendFunc)
+    and ``blend_equation`` (glBlendEquation) set both halves at once; they are not
+    fields, and giving one with a different RGB or alpha value is an error.
     """
 
     mesh: str | Mesh | Any | None = None
@@ -445,8 +491,33 @@ class Object:
     cull: str = "none"
     matrix: Matrix4 = IDENTITY
     error_budget: float | None = None
+    # per-fragment operations (chapter 4), GL's defaults
+    alpha_test: bool = False
+    alpha_func: str = "always"
+    alpha_ref: float = 0.0
+    blend: bool = False
+    blend_src_rgb: str = "one"
+    blend_dst_rgb: str = "zero"
+    blend_src_alpha: str = "one"
+    blend_dst_alpha: str = "zero"
+    blend_equation_rgb: str = "add"
+    blend_equation_alpha: str = "add"
+    blend_color: Color = (0.0, 0.0, 0.0, 0.0)
+    depth_test: bool = True
+    depth_func: str = "less"
+    depth_mask: bool = True
+    color_mask: tuple[bool, bool, bool, bool] = (True, True, True, True)
+    # glBlendFunc / glBlendEquation: both halves at once (BLEND_SHORTHANDS)
+    blend_src: InitVar[str | None] = None
+    blend_dst: InitVar[str | None] = None
+    blend_equation: InitVar[str | None] = None
 
-    def __post_init__(self) -> None:
+    def __post_init__(
+        self,
+        blend_src: str | None = None,
+        blend_dst: str | None = None,
+        blend_equation: str | None = None,
+    ) -> None:
         if (self.mesh is None) == (self.primitive is None):
             raise SceneError(
                 "mesh", "exactly one of `mesh` and `primitive`", detail="both or neither given"
@@ -486,6 +557,52 @@ class Object:
         check_choice("front_face", self.front_face, FRONT_FACES)
         check_choice("cull", self.cull, CULL_MODES)
         set_checked(self, "matrix", check_matrix("matrix", self.matrix))
+        self._check_fragment_ops(blend_src, blend_dst, blend_equation)
+
+    def _check_fragment_ops(
+        self, blend_src: str | None, blend_dst: str | None, blend_equation: str | None
+    ) -> None:
+        """The per-fragment operations' keys (chapter 4), the shorthands applied."""
+        for name in ("alpha_test", "blend", "depth_test", "depth_mask"):
+            set_checked(self, name, check_bool(name, getattr(self, name)))
+        check_choice("alpha_func", self.alpha_func, COMPARE_FUNCS)
+        set_checked(self, "alpha_ref", check_float("alpha_ref", self.alpha_ref))
+        check_choice("depth_func", self.depth_func, COMPARE_FUNCS)
+        for half in ("rgb", "alpha"):
+            check_choice(f"blend_src_{half}", getattr(self, f"blend_src_{half}"), BLEND_FACTORS)
+            _check_dst_factor(f"blend_dst_{half}", getattr(self, f"blend_dst_{half}"))
+            check_choice(
+                f"blend_equation_{half}", getattr(self, f"blend_equation_{half}"), BLEND_EQUATIONS
+            )
+        set_checked(self, "blend_color", check_color("blend_color", self.blend_color))
+        set_checked(self, "color_mask", _check_mask("color_mask", self.color_mask))
+        for short, value, choices in (
+            ("blend_src", blend_src, BLEND_FACTORS),
+            ("blend_dst", blend_dst, BLEND_DST_FACTORS),
+            ("blend_equation", blend_equation, BLEND_EQUATIONS),
+        ):
+            if value is None:
+                continue
+            if short == "blend_dst":
+                _check_dst_factor(short, value)
+            else:
+                check_choice(short, value, choices)
+            halves = (f"{short}_rgb", f"{short}_alpha")
+            default = _OBJECT_DEFAULTS[halves[0]]
+            for half in halves:
+                if getattr(self, half) not in (default, value):
+                    raise SceneError(
+                        short,
+                        f"{short} or {halves[0]} and {halves[1]}, not both",
+                        detail=f"{short} = {value!r}, {half} = {getattr(self, half)!r}",
+                    )
+                set_checked(self, half, value)
+
+    @property
+    def fragment_ops_default(self) -> bool:
+        """Whether every per-fragment operation has GL's default (no alpha test, no
+        blending, depth test GL_LESS writing depth, every color written)."""
+        return all(getattr(self, name) == v for name, v in _FRAGMENT_DEFAULTS.items())
 
     @property
     def back(self) -> Material:
@@ -604,6 +721,42 @@ class Scene:
     def with_size(self, width: int, height: int) -> Scene:
         """The same scene with the output size ``width`` x ``height``."""
         return replace(self, output=replace(self.output, size=(width, height)))
+
+
+def _check_dst_factor(key: str, v: Any) -> str:
+    """A destination blend factor: src_alpha_saturate is a source factor only."""
+    if v == "src_alpha_saturate":
+        raise SceneError(
+            key,
+            "one of " + ", ".join(f'"{c}"' for c in BLEND_DST_FACTORS),
+            v,
+            detail="src_alpha_saturate is a source factor only (OpenGL 2.1 table 4.2)",
+        )
+    return check_choice(key, v, BLEND_DST_FACTORS)
+
+
+def _check_mask(key: str, v: Any) -> tuple[bool, bool, bool, bool]:
+    """glColorMask's red, green, blue and alpha: a list of 4 booleans."""
+    given, v = v, as_list(v)
+    if not isinstance(v, (list, tuple)) or len(v) != 4:
+        raise SceneError(key, "a list of 4 booleans (red, green, blue, alpha)", given)
+    return tuple(check_bool(f"{key}[{i}]", x) for i, x in enumerate(v))  # type: ignore[return-value]
+
+
+_OBJECT_DEFAULTS = {f.name: f.default for f in fields(Object)}
+_FRAGMENT_DEFAULTS = {
+    name: _OBJECT_DEFAULTS[name]
+    for name in (
+        "alpha_test",
+        "blend",
+        "depth_test",
+        "depth_func",
+        "depth_mask",
+        "color_mask",
+    )
+}
+"""What leaves the per-fragment operations as GL starts them: with the alpha test and
+blending off, their parameters change nothing."""
 
 
 def _check_budget(v: Any) -> float:

@@ -55,7 +55,7 @@ def _run_vertex_shader(ctx, body: str, count: int, inputs=None) -> np.ndarray:
 
 @pytest.fixture
 def ctx():
-    with Renderer() as r:  # its context is current from here on
+    with Renderer() as r, r.current():  # its context current for the calls below
         # a draw needs a complete framebuffer, even with rasterization off
         fbo = r.ctx.simple_framebuffer((1, 1))
         fbo.use()
@@ -278,7 +278,7 @@ def test_gl_block_sizes_follow_the_emitted_limit(max_lights):
     vs, fs = (
         s.replace(encoding.glsl_defines(), encoding.glsl_defines(max_lights)) for s in assemble(key)
     )
-    with Renderer() as r:  # its context is current from here on
+    with Renderer() as r, r.current():  # its context current for the calls below
         prog = r.ctx.program(vertex_shader=vs, fragment_shader=fs)
         assert _block_size(prog.glo, "Lights") == std140.lights_layout(max_lights).size
         assert _block_size(prog.glo, "Products") == std140.products_layout(max_lights).size

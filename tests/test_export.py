@@ -228,7 +228,7 @@ def test_uniforms_json_members_are_where_gl_reads_them(exported, stem):
     folder = exported["glsl330", stem]
     doc = json.loads((folder / "uniforms.json").read_text())
     checked = 0
-    with Renderer() as r:  # its context is current from here on
+    with Renderer() as r, r.current():  # its context current for the calls below
         programs = {}
         for name, v in doc["variants"].items():
             programs[name] = r.ctx.program(

@@ -10,8 +10,12 @@ When no context can be made the error names the EGL error (``EGL_NOT_INITIALIZED
 not ``0x3001``) and the Debian packages that provide what is missing.
 
 Each context comes with a :class:`~glsl_fixedfunc.gl.current.Binding`: every
-operation makes its context current first and puts back what was current
-before (:meth:`GLContext.activate`, :meth:`GLContext.restore`).
+operation makes its context current first and makes current again what was
+current before (:meth:`GLContext.activate`, :meth:`GLContext.restore`): an
+application's context, another of this package's, or nothing. Making a
+context does too: :func:`create_context` returns with what was current before
+current again, and :meth:`GLContext.release` puts it back after the context
+is destroyed.
 
 fork: llvmpipe's rasterizer threads and the driver's locks do not survive
 ``fork()``, so a process forked from one that made a context would hang in
@@ -31,7 +35,7 @@ import moderngl
 
 from ..errors import ContextError, RenderError
 from . import egl
-from .current import Binding, EGLBinding, egl_current, egl_library
+from .current import Binding, EGLBinding, Saved, egl_current, egl_library, saved
 
 BACKENDS = ("egl", "osmesa")
 
@@ -84,7 +88,9 @@ def egl_error_name(code: int) -> str:
 
 @dataclass
 class GLContext:
-    """A current, headless OpenGL context and what it is."""
+    """A headless OpenGL context and what it is. It is made current by
+    :meth:`activate`; moderngl's ``info`` and ``extensions`` of it are read when
+    it is made, so the properties below query no context."""
 
     ctx: moderngl.Context
     backend: str
@@ -112,7 +118,7 @@ class GLContext:
     def max_samples(self) -> int:
         return int(self.ctx.info.get("GL_MAX_SAMPLES", 0) or 0)
 
-    def activate(self) -> object:
+    def activate(self) -> Saved | None:
         """Make this context current; a token for :meth:`restore`."""
         if self.binding is None:
             raise RenderError("this OpenGL context has been released")
@@ -121,9 +127,9 @@ class GLContext:
         except OSError as e:
             raise RenderError(f"cannot make the {self.backend} context current: {e}") from None
 
-    def restore(self, token: object) -> None:
+    def restore(self, token: Saved | None) -> None:
         """Make current again what was current before the :meth:`activate` that gave
-        ``token`` (where that is cheap; see :mod:`glsl_fixedfunc.gl.current`)."""
+        ``token`` (:meth:`glsl_fixedfunc.gl.current.Binding.restore`)."""
         if self.binding is not None:
             self.binding.restore(token)
 
@@ -142,13 +148,16 @@ class GLContext:
     def make_current(self) -> None:
         self.activate()
 
-    def release(self) -> None:
+    def release(self, token: Saved | None = None) -> None:
         """Destroy the context, with it current while its objects go; then put back
-        what was current before."""
+        what was current before: before the :meth:`activate` that gave ``token``
+        where the caller made this context current already (a Renderer's close)."""
         binding, self.binding = self.binding, None
         if binding is None:
             return
-        token = binding.activate() if binding.alive else None
+        own = binding.activate() if binding.alive else None
+        if token is None:
+            token = own
         try:
             self.ctx.release()
         finally:
@@ -164,10 +173,16 @@ class GLContext:
 
 
 def create_context(backend: str = "egl", device: int | None = None) -> GLContext:
-    """A new headless context on ``backend`` ("egl" or "osmesa"), current;
-    ``device`` picks EGL device number ``device`` of those
-    EGL_EXT_device_enumeration lists (``glsl-fixedfunc info --devices``),
-    ``None`` the first (with the surfaceless platform as fallback).
+    """A new headless context on ``backend`` ("egl" or "osmesa"); ``device``
+    picks EGL device number ``device`` of those EGL_EXT_device_enumeration lists
+    (``glsl-fixedfunc info --devices``), ``None`` the first (with the
+    surfaceless platform as fallback).
+
+    Making a context makes it current (moderngl's EGL backend, eglMakeCurrent,
+    OSMesaMakeCurrent); what was current before (an application's EGL context,
+    another of this package's, or nothing) is made current again before this
+    returns (EGL 1.4 section 3.7.3), so that the application's next GL calls
+    reach its own context. :meth:`GLContext.activate` makes the new one current.
 
     Raises RenderError in a process forked from one that had a context."""
     if backend not in BACKENDS:
@@ -175,8 +190,15 @@ def create_context(backend: str = "egl", device: int | None = None) -> GLContext
     if device is not None and backend != "egl":
         raise ContextError(f"a device number applies to the egl backend only, not {backend}")
     check_not_forked()
+    before = saved()
     gl = _create_egl(device) if backend == "egl" else _create_osmesa()
     note_context_made()
+    try:
+        # read while the new context is current; moderngl keeps both
+        gl.ctx.info  # noqa: B018
+        gl.ctx.extensions  # noqa: B018
+    finally:
+        gl.restore(before)
     return gl
 
 
@@ -404,7 +426,10 @@ def _create_osmesa_with(lib: ctypes.CDLL) -> GLContext:
     def is_current() -> bool:
         return lib.OSMesaGetCurrentContext() == handle
 
-    binding = Binding("osmesa", handle, bind, is_current)
+    def unbind() -> None:
+        lib.OSMesaMakeCurrent(None, None, 0, 0, 0)  # no context current (OSMesa's release)
+
+    binding = Binding("osmesa", handle, bind, is_current, unbind)
     try:
         binding.bind()
     except OSError:

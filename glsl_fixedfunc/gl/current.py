@@ -2,15 +2,21 @@
 
 A context is current per thread (EGL 1.4 section 3.7.3, ``eglMakeCurrent``;
 OSMesa's ``OSMesaMakeCurrent``), and every GL call goes to the current one.
-Each :class:`Binding` makes one context current and, afterwards, puts back
-what was current before where that is cheap:
+Each :class:`Binding` makes one context current for an operation and,
+afterwards, makes current again exactly what was current before
+(:meth:`Binding.activate`, :meth:`Binding.restore`):
 
-- an EGL context that this process did not make through this package (a
-  moderngl context of the application, say) is restored as EGL reports it;
-- a context of this package is not switched back to: each makes itself
-  current when it is used, and switching back would double the switches
-  (about 0.15 ms each on llvmpipe) when Renderers alternate;
-- where nothing was current, the context just used stays current.
+- an EGL context made elsewhere (a moderngl context of the application, say)
+  is made current again with the surfaces EGL reported for it;
+- a context of this package (another Renderer's, the legacy oracle's) is
+  made current again through its own Binding;
+- where nothing was current, nothing is current afterwards: a context of this
+  package is never left current for an application's stray GL calls to reach.
+
+Where the context is current already the operation costs no switch. Where it
+is not, it costs two: about 9 us to make a context current and 16 us to
+release it after a 64 x 64 frame on llvmpipe (2-core Intel Xeon), against
+about 0.4 ms for the frame.
 
 Mesa's EGL and OSMesa share one GL dispatch, so an EGL context that EGL still
 reports as current may have been displaced by an OSMesa context; the binding
@@ -23,11 +29,11 @@ import ctypes
 import threading
 import weakref
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from . import egl
 
 _tls = threading.local()
-_known: weakref.WeakValueDictionary[int, Binding] = weakref.WeakValueDictionary()
 
 
 def egl_library() -> ctypes.CDLL | None:
@@ -50,12 +56,35 @@ def egl_current() -> tuple[int | None, int | None, int | None, int | None]:
     )
 
 
+@dataclass(frozen=True)
+class Saved:
+    """What was current in this thread: the EGL state EGL reports and, where one
+    of this package's contexts holds the GL dispatch, its Binding."""
+
+    egl: tuple[int | None, int | None, int | None, int | None]
+    binding: Binding | None
+
+
+def _last() -> Binding | None:
+    ref = getattr(_tls, "last", None)
+    return ref() if ref is not None else None
+
+
+def saved() -> Saved:
+    """What is current in this thread now, for :meth:`Binding.restore`."""
+    last = _last()
+    if last is not None and not (last.alive and last.is_current()):
+        last = None
+    return Saved(egl_current(), last)
+
+
 class Binding:
     """One context and how to make it current.
 
     ``handle`` identifies the context (EGLContext or OSMesaContext); ``bind``
-    makes it current unconditionally; ``is_current`` asks the library whether it
-    is current. :meth:`activate` and :meth:`restore` bracket every operation.
+    makes it current unconditionally; ``unbind`` makes no context current;
+    ``is_current`` asks the library whether it is current. :meth:`activate` and
+    :meth:`restore` bracket every operation.
     """
 
     def __init__(
@@ -64,50 +93,71 @@ class Binding:
         handle: int,
         bind: Callable[[], None],
         is_current: Callable[[], bool],
+        unbind: Callable[[], None],
     ) -> None:
         self.backend = backend
         self.handle = handle
         self._bind = bind
         self._is_current = is_current
+        self._unbind = unbind
         self.alive = True
-        _known[handle] = self
 
     def bind(self) -> None:
         self._bind()
         _tls.last = weakref.ref(self)
 
-    def activate(self) -> object:
-        """Make this context current; a token for :meth:`restore` (None where it
-        already was)."""
-        ref = getattr(_tls, "last", None)
-        if ref is not None and ref() is self and self._is_current():
-            return None
-        egl = egl_current()
-        self.bind()
-        return egl
+    def is_current(self) -> bool:
+        return self._is_current()
 
-    def restore(self, token: object) -> None:
-        """Put back what was current before the :meth:`activate` that gave ``token``:
-        an EGL context made elsewhere in the process. A context of this package is
-        not switched back to (that would cost a second switch per operation; every
-        Binding makes its own context current when it is used)."""
+    def activate(self) -> Saved | None:
+        """Make this context current; a token for :meth:`restore` (None where it
+        already was, so there is nothing to put back)."""
+        if _last() is self and self._is_current():
+            return None
+        token = saved()
+        self.bind()
+        return token
+
+    def restore(self, token: Saved | None) -> None:
+        """Make current again what was current before the :meth:`activate` (or the
+        :func:`saved`) that gave ``token``: a context of this package through its
+        Binding, an EGL context made elsewhere as EGL reported it, or nothing.
+
+        A context that was destroyed while current cannot be made current again
+        (EGL_BAD_CONTEXT); the thread is then left with no current context."""
         if token is None:
             return
-        dpy, draw, read, ctx = token  # type: ignore[misc]
+        other = token.binding
+        if other is not None and other is not self and other.alive:
+            try:
+                other.bind()
+                return
+            except OSError:
+                pass  # gone: leave nothing current
+        dpy, draw, read, ctx = token.egl
         lib = egl.library_or_none()
-        if ctx and ctx != self.handle and ctx not in _known and lib is not None:
+        if ctx and lib is not None and other is None:
+            if ctx == self.handle:
+                return  # this context was current before, and is
             if self.backend != "egl":
                 # OSMesa took the GL dispatch while EGL still reports ``ctx``:
                 # rebinding the current context would change nothing
                 lib.eglMakeCurrent(dpy, None, None, None)
-            lib.eglMakeCurrent(dpy, draw, read, ctx)
-            _tls.last = None
+            if lib.eglMakeCurrent(dpy, draw, read, ctx):
+                _tls.last = None
+                return
+        self.release_current()
+
+    def release_current(self) -> None:
+        """Make no context current in this thread (this context's library's
+        release: eglMakeCurrent or OSMesaMakeCurrent with no context)."""
+        self._unbind()
+        _tls.last = None
 
     def retire(self) -> None:
         """The context is destroyed: never bind it again."""
         self.alive = False
-        _known.pop(self.handle, None)
-        if getattr(_tls, "last", None) is not None and _tls.last() is self:
+        if _last() is self:
             _tls.last = None
 
 
@@ -129,4 +179,8 @@ class EGLBinding(Binding):
         def is_current() -> bool:
             return lib.eglGetCurrentContext() == handle
 
-        super().__init__("egl", handle, bind, is_current)
+        def unbind() -> None:
+            current = lib.eglGetCurrentDisplay() or display
+            lib.eglMakeCurrent(current, None, None, None)
+
+        super().__init__("egl", handle, bind, is_current, unbind)

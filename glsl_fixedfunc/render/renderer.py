@@ -157,11 +157,11 @@ class Renderer:
         self._planner = Planner(self.uber, max_plans=MAX_PLANS)
         self._contents: dict[int, bytes] = {}
         self._dead_meshes: list[int] = []
-        self._textures = TextureCache(self._gl)
-        self._post = PostFilter(self.ctx)
-        self._resolver = Resolver(self.ctx)
-        token = self._gl.activate()
+        token = self._gl.activate()  # what follows is made in this context
         try:
+            self._textures = TextureCache(self._gl)
+            self._post = PostFilter(self.ctx)
+            self._resolver = Resolver(self.ctx)
             self._frame_ubos = {
                 name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
                 for name in FRAME_BLOCKS
@@ -202,6 +202,16 @@ class Renderer:
     def backend(self) -> str:
         """The context's backend: ``"egl"`` or ``"osmesa"``."""
         return self._gl.backend
+
+    @contextmanager
+    def current(self) -> Iterator[None]:
+        """This Renderer's context current for the duration, for GL calls of your
+        own through :attr:`ctx` (objects, state queries); what was current before
+        is current again afterwards. Outside it, and outside the Renderer's own
+        operations, the Renderer's context is not current (EGL 1.4 section 3.7.3:
+        the calls of the thread go to the context current in it)."""
+        with self._current():
+            yield
 
     @property
     def info(self) -> dict[str, str]:
@@ -288,7 +298,7 @@ class Renderer:
             self._object_ubos.clear()
             self._contents.clear()
             if self._owns_context:
-                self._gl.release()
+                self._gl.release(token)  # destroyed, then what was current put back
             else:
                 self._gl.restore(token)
 

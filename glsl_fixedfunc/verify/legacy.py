@@ -15,10 +15,9 @@ Both pipelines are fed the same numbers: the arrays of
 ``view @ model`` formed in float64 and rounded to float32, as
 :func:`~glsl_fixedfunc.shading.uniforms.object_matrices` forms it.
 
-The oracle's context is made current for each operation, and an application's
-EGL context that was current before is current again afterwards; the GLSL
-renderer's context, like every context of this package, is made current by
-its own operations (:mod:`glsl_fixedfunc.gl.current` says why), so that both
+The oracle's context is made current for each operation, and what was
+current before (the GLSL renderer's context, an application's, or none) is
+current again afterwards (:mod:`glsl_fixedfunc.gl.current`), so that both
 renderers can be used in turn in one process and thread.
 
 Phong shading has no fixed-function equivalent: such objects are drawn with
@@ -164,8 +163,7 @@ class LegacyRenderer:
     @contextlib.contextmanager
     def current(self) -> Iterator[None]:
         """Make the oracle's context current for direct GL calls (state queries,
-        error checks), and an application's context that was current before current
-        again afterwards."""
+        error checks), and what was current before current again afterwards."""
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
         token = self._activate()
@@ -269,7 +267,7 @@ class LegacyRenderer:
     def _activate(self) -> object:
         """Make the oracle's context current (:meth:`EGLBinding.activate
         <glsl_fixedfunc.gl.current.Binding.activate>`); the token for
-        ``self._binding.restore``, which puts back an application's context."""
+        ``self._binding.restore``, which makes current again what was before."""
         try:
             return self._binding.activate()
         except OSError as e:

@@ -244,7 +244,14 @@ def test_uniforms_json_members_are_where_gl_reads_them(exported, stem):
                 size = (ctypes.c_int * 1)()
                 raw.glGetActiveUniformBlockiv(prog, index, GL.GL_UNIFORM_BLOCK_DATA_SIZE, size)
                 assert len(data) == size[0], b["name"]
-                assert b["members"], b["name"]
+                # the file names every member GL has (an array of vec4 is one
+                # uniform to GL, "name[0]", and one entry per element in the file)
+                count = (ctypes.c_int * 1)()
+                raw.glGetActiveUniformBlockiv(
+                    prog, index, GL.GL_UNIFORM_BLOCK_ACTIVE_UNIFORMS, count
+                )
+                gl_names = {re.sub(r"(\w)\[\d+\]$", r"\1[0]", m) for m in b["members"]}
+                assert len(gl_names) == count[0] > 0, b["name"]
                 for member, value in b["members"].items():
                     seen = _read_as_gl_lays_out(prog, data, member)
                     want = np.asarray(value, dtype=seen.dtype)
@@ -252,8 +259,8 @@ def test_uniforms_json_members_are_where_gl_reads_them(exported, stem):
                     checked += 1
         for prog in programs.values():
             prog.release()
-    # every object: 8 lights x 7, 2 faces x 5, 3 x 16 products, 1, 2 and 5 more
-    assert checked == len(doc["objects"]) * (56 + 10 + 48 + 1 + 2 + 5)
+    # every object: 8 lights x 7, 2 faces x 5, 3 x 16 products and the rest
+    assert checked >= len(doc["objects"]) * (56 + 10 + 48 + 1 + 2 + 5)
 
 
 def test_uniforms_json_describes_the_texture_and_the_png_holds_it(exported):

@@ -24,6 +24,7 @@ from glsl_fixedfunc.model.scene import (
     Output,
     Primitive,
     Scene,
+    Texture,
 )
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -113,6 +114,111 @@ def test_a_fifo_as_the_scene_file_does_not_block(tmp_path):
     )
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"{ERR}{fifo}: cannot read the scene file: not a regular file"
+
+
+FIFO_RENDER = """
+import sys
+from glsl_fixedfunc import Object, Primitive, Renderer, Scene, SceneError, Texture
+kind, path = sys.argv[1:]
+if kind == "texture":
+    obj = Object(primitive=Primitive.make("plane"), texture=Texture(path))
+elif kind == "mesh image":
+    obj = Object(mesh=path, texture=Texture("mesh"))
+else:
+    obj = Object(mesh=path)
+with Renderer() as r:
+    try:
+        r.render(Scene(objects=(obj,)).with_size(8, 8))
+    except SceneError as e:
+        print(e)
+"""
+
+
+def _fifo_files(tmp_path: Path, kind: str) -> tuple[Path, Path]:
+    """(the path given, the FIFO) for each way a FIFO can be named from Python."""
+    quad = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\n"
+    if kind == "texture":
+        fifo = given = tmp_path / "fifo.png"
+    elif kind == "mesh":
+        fifo = given = tmp_path / "fifo.obj"
+    elif kind == "mtl":
+        given, fifo = tmp_path / "quad.obj", tmp_path / "quad.mtl"
+        given.write_text("mtllib quad.mtl\nusemtl m\n" + quad)
+    else:  # the MTL's image
+        given, fifo = tmp_path / "quad.obj", tmp_path / "fifo.png"
+        given.write_text("mtllib quad.mtl\nusemtl m\n" + quad)
+        (tmp_path / "quad.mtl").write_text("newmtl m\nKd 1 1 1\nmap_Kd fifo.png\n")
+    os.mkfifo(fifo)
+    return given, fifo
+
+
+@pytest.mark.parametrize("kind", ["texture", "mesh", "mtl", "mesh image"])
+def test_a_fifo_named_from_python_does_not_block(tmp_path, kind):
+    """``Texture("fifo.png")`` blocked ``render`` for ever (scene files refused
+    FIFOs, the Python API did not); a FIFO as the mesh, its MTL or the MTL's image
+    likewise, each refused before anything opens it."""
+    given, fifo = _fifo_files(tmp_path, kind)
+    proc = subprocess.run(
+        [sys.executable, "-c", FIFO_RENDER, "texture" if kind == "texture" else
+         "mesh image" if kind == "mesh image" else "mesh", str(given)],
+        capture_output=True, text=True, cwd=ROOT, timeout=60,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    if kind == "texture":
+        want = f"texture.image: expected a readable image file, got '{fifo}' (not a regular file)"
+    elif kind == "mesh":
+        want = f"mesh: expected a mesh file, got '{fifo}' (not a regular file)"
+    else:
+        want = (
+            "mesh: expected a mesh file whose material and image files are regular files, "
+            f"got '{given}' ({fifo}: not a regular file)"
+        )
+    assert proc.stdout.strip() == f"objects[0].{want}"
+
+
+def test_a_fifo_as_the_mtl_of_a_scene_files_mesh(tmp_path):
+    given, fifo = _fifo_files(tmp_path, "mtl")
+    (tmp_path / "s.toml").write_text('[[objects]]\nmesh = "quad.obj"\n')
+    proc = subprocess.run(
+        [sys.executable, "-m", "glsl_fixedfunc", "render", str(tmp_path / "s.toml"),
+         "-o", str(tmp_path / "o.png"), "--size", "8x8"],
+        capture_output=True, text=True, cwd=ROOT, timeout=60,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == (
+        f"{ERR}{tmp_path / 's.toml'}: objects[0].mesh: expected a mesh file whose material "
+        f"and image files are regular files, got '{given}' ({fifo}: not a regular file)"
+    )
+
+
+def test_an_image_swapped_for_a_fifo_after_the_check_does_not_block(tmp_path, monkeypatch):
+    """The image is opened without blocking and refused unless the open file is a
+    regular one, so a FIFO put in its place after the path was checked is refused
+    too (the check is made to pass here to stand for that swap). SIGALRM ends the
+    test, failed, where the open blocks."""
+    import signal
+
+    from glsl_fixedfunc.geometry import textures
+
+    fifo = tmp_path / "late.png"
+    os.mkfifo(fifo)
+    monkeypatch.setattr(textures, "input_file_problem", lambda path: None)
+    obj = Object(primitive=Primitive.make("plane"), texture=Texture(str(fifo)))
+
+    def blocked(*_: object) -> None:
+        raise TimeoutError("the texture's open blocked on the FIFO")
+
+    previous = signal.signal(signal.SIGALRM, blocked)
+    signal.alarm(20)
+    try:
+        with pytest.raises(SceneError) as info:
+            textures.texture_image(obj)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    assert str(info.value) == (
+        f"texture.image: expected a readable image file, got '{fifo}' (not a regular file)"
+    )
 
 
 def test_a_scene_file_beyond_16_mib(tmp_path, capsys):

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import MeshError, SceneError
+from ..model.inputs import NotRegularFile, input_file_problem, open_input_file
 from ..model.scene import Object
 from ..model.texels import TexelError, image_rgba8, luminance_rgba8, unsigned_short_to_8
 from .triangles import load_mesh_file, mesh_inputs, object_triangles
@@ -77,10 +78,14 @@ def texture_key(obj: Object) -> tuple[str, int, int]:
             'a mesh file for image = "mesh" (a primitive has no image of its own)',
             obj.primitive.kind if obj.primitive is not None else None,
         )
+    key = "texture.image" if not obj.texture.from_mesh else "mesh"
+    if not obj.texture.from_mesh:  # (a mesh file is checked as it is loaded)
+        problem = input_file_problem(path)  # before anything opens it: a FIFO would block
+        if problem is not None:
+            raise SceneError(key, "a readable image file", path, detail=problem)
     try:
         st = os.stat(path)
     except OSError as e:
-        key = "texture.image" if not obj.texture.from_mesh else "mesh"
         raise SceneError(key, "a readable image file", path, detail=e.strerror) from None
     return (path, st.st_mtime_ns, st.st_size)
 
@@ -124,8 +129,10 @@ def _file_image(path: str, mtime_ns: int, size: int) -> TextureImage:
     from PIL import UnidentifiedImageError
 
     try:
-        with open(path, "rb") as f:
+        with open_input_file(path) as f:
             pixels = _decoded(f)
+    except NotRegularFile as e:
+        raise SceneError("texture.image", "a readable image file", path, detail=str(e)) from None
     except TexelError as e:
         raise SceneError("texture.image", e.expected, path, detail=e.detail) from None
     except UnidentifiedImageError:  # its own text names the file object, not the path

@@ -226,21 +226,38 @@ def load_mesh_file(path: str) -> Triangles:
     return tri
 
 
+class _NotRegular(OSError):
+    """A file a mesh file refers to that exists and is no regular file (a FIFO, a
+    device, a socket): trimesh is kept from opening it, which could block."""
+
+
 def _recording_resolver(path: str):  # noqa: ANN202
     """trimesh's resolver for files beside ``path``, noting the stamp of every
-    file it is asked for (as it is before being read)."""
+    file it is asked for (as it is before being read), and refusing to open one
+    that :func:`~glsl_fixedfunc.model.inputs.input_file_problem` finds no regular
+    file (``refused`` keeps its path; a folder is left to trimesh, whose open
+    fails at once)."""
     from trimesh.resolvers import FilePathResolver
 
     class Recording(FilePathResolver):
         def get(self, name: str):  # noqa: ANN202
+            opened = None  # the first that exists is the one trimesh opens
             for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
                 full = os.path.join(self.parent, candidate)
                 if all(s[0] != full for s in self.stamps):
                     self.stamps.append(file_stamp(full))
+                if opened is None and os.path.exists(full):
+                    opened = full
+            if opened is not None and not os.path.isdir(opened):
+                problem = input_file_problem(opened)
+                if problem == "not a regular file":
+                    self.refused.append(opened)
+                    raise _NotRegular(problem)
             return super().get(name)
 
     r = Recording(path)
     r.stamps = []
+    r.refused = []
     return r
 
 
@@ -263,6 +280,8 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
     resolver = _recording_resolver(path)
     try:
         m = trimesh.load(path, force="mesh", process=False, resolver=resolver)
+    except _NotRegular:
+        pass  # reported below
     except ImportError:  # trimesh guessing the text encoding of what is no text
         kind = os.path.splitext(path)[1].lstrip(".").upper() or "mesh"
         raise MeshError(
@@ -272,6 +291,13 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
         raise MeshError(
             "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
         ) from None
+    if resolver.refused:  # whether or not trimesh went on without it
+        raise MeshError(
+            "mesh",
+            "a mesh file whose material and image files are regular files",
+            path,
+            detail=f"{resolver.refused[0]}: not a regular file",
+        )
     return triangles_from_trimesh(m, path, path), tuple(resolver.stamps)
 
 

@@ -25,7 +25,7 @@ from glsl_fixedfunc.model.scene import (  # noqa: E402
 )
 from glsl_fixedfunc.output.image import Image  # noqa: E402
 from glsl_fixedfunc.render.renderer import Renderer  # noqa: E402
-from glsl_fixedfunc.verify import legacy  # noqa: E402
+from glsl_fixedfunc.verify import mesa_context  # noqa: E402
 from glsl_fixedfunc.verify.legacy import PHONG_NOTE, LegacyImage, LegacyRenderer  # noqa: E402
 
 BACKGROUND = (0.1, 0.2, 0.3, 1.0)
@@ -97,10 +97,40 @@ def test_info_names_a_compatibility_context(oracle: LegacyRenderer) -> None:
 
 
 def test_egl_failures_name_the_egl_error() -> None:
-    err = legacy._egl_failure("eglInitialize", 0x3001)
+    err = mesa_context._egl_failure("eglInitialize", 0x3001)
     assert isinstance(err, ContextError)
     assert "EGL_NOT_INITIALIZED" in str(err) and "eglInitialize" in str(err)
     assert "0x3001" not in str(err)
+
+
+def test_a_second_oracle_raises_gl_errors_as_the_first_did() -> None:
+    """PyOpenGL checks errors in the context it was told of (OpenGL.dispatch): the
+    oracle tells it of each switch and of the destroyed context, so an oracle made
+    after another was closed (perhaps at the same address) still sees its errors."""
+    from OpenGL import GL
+    from OpenGL.error import GLError
+
+    def error_of_a_bad_shininess(o: LegacyRenderer) -> int | None:
+        with o.current():
+            try:
+                GL.glMaterialf(GL.GL_FRONT, GL.GL_SHININESS, 129.0)  # over 128: 2.14.2
+            except GLError as e:
+                return int(e.err)
+        return None
+
+    for _ in range(2):
+        with LegacyRenderer() as o:
+            assert error_of_a_bad_shininess(o) == GL.GL_INVALID_VALUE
+
+
+def test_gl_failures_name_the_function_and_the_error() -> None:
+    from OpenGL import GL
+    from OpenGL.error import GLError
+
+    e = GLError(err=GL.GL_INVALID_ENUM, baseOperation=GL.glShadeModel, cArguments=(3553,))
+    assert mesa_context.gl_failure(e) == "glShadeModel failed: GL_INVALID_ENUM"
+    e = GLError(err=0x0999, baseOperation=None)
+    assert mesa_context.gl_failure(e) == "a GL call failed: GL error 0x0999"
 
 
 def test_closed_oracle_refuses_to_render() -> None:

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from glsl_fixedfunc import fit
+from glsl_fixedfunc.errors import RenderError
 from glsl_fixedfunc.export import legacy_calls
 from glsl_fixedfunc.model.loader import load_scene
 from glsl_fixedfunc.model.scene import Camera, Light, Material, Object, Output, Primitive, Scene
@@ -146,6 +147,20 @@ def test_an_unknown_function_names_its_line(oracle):
     with pytest.raises(ReplayError) as e:
         oracle.replay(text, _scene())
     assert str(e.value) == "line 2: glFrobnicate(1.0f);: unknown function glFrobnicate"
+
+
+def test_a_gl_error_names_the_line_the_statement_and_the_gl_function(oracle):
+    """A call of the right kinds that GL refuses (glShadeModel takes GL_FLAT or
+    GL_SMOOTH: OpenGL 2.1 section 2.14.7, GL_INVALID_ENUM otherwise)."""
+    text = "glViewport(0, 0, 16, 16);\nglShadeModel(GL_TEXTURE_2D);\n"
+    with pytest.raises(RenderError) as e:
+        oracle.replay(text, _scene().with_size(16, 16))
+    assert str(e.value) == (
+        "line 2: glShadeModel(GL_TEXTURE_2D);: the legacy oracle's glShadeModel failed: "
+        "GL_INVALID_ENUM"
+    )
+    # and the oracle draws on: the error is not left behind for the next call
+    assert oracle.replay(legacy_calls(plan_scene(_scene())), _scene()).color.any()
 
 
 def test_wrong_arguments_and_names_are_refused():

@@ -28,7 +28,6 @@ says so.
 from __future__ import annotations
 
 import contextlib
-import os
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -38,9 +37,6 @@ import numpy as np
 from ..errors import ContextError, RenderError
 from ..geometry.textures import texture_image
 from ..geometry.triangles import build_mesh
-from ..gl import egl
-from ..gl.context import check_not_forked, note_context_made
-from ..gl.current import EGLBinding
 from ..lru import LRU
 from ..model.gl_names import (
     COLOR_MATERIAL_MODES,
@@ -54,18 +50,8 @@ from ..model.transforms import gl_float32, model_matrix, projection_matrix, view
 from ..output.image import Image
 from ..render.auto import resolve as resolve_auto
 from ..render.targets import MAX_TARGETS, check_output, target_cache
-
-# PyOpenGL picks its platform once, when OpenGL is first imported.
-os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
-
-try:
-    from OpenGL import GL, contextdata
-    from OpenGL.error import GLError
-
-    _IMPORT_ERROR: Exception | None = None
-except Exception as e:  # PyOpenGL missing, or libEGL / libOpenGL missing
-    _IMPORT_ERROR = e
-
+from .mesa_context import GL, GLError, MesaContext, flush_material, gl_failure
+from .replay import execute, parse
 
 PHONG_NOTE = "phong has no fixed-function equivalent: drawn with Gouraud shading (GL_SMOOTH)"
 
@@ -114,23 +100,15 @@ class LegacyRenderer:
     """
 
     def __init__(self) -> None:
-        if _IMPORT_ERROR is not None:
-            raise ContextError(
-                "cannot create the legacy OpenGL context: PyOpenGL with EGL is not "
-                f"available ({type(_IMPORT_ERROR).__name__}: {_IMPORT_ERROR}). "
-                "Install PyOpenGL (pip install 'glsl-fixedfunc[legacy]') and Mesa's EGL "
-                "libraries (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)"
-            )
         self._closed = True
         self._targets: LRU[tuple[int, int, int], _Target] = target_cache(
             _delete_target, MAX_TARGETS
         )
         self.last_notes: tuple[str, ...] = ()
-        self._egl = _create_compat_context()
-        self._display, self._context = self._egl.display, self._egl.handle
-        self._binding = EGLBinding(self._display, None, None, self._context)
+        self._gl = MesaContext()
+        self._display, self._context = self._gl.display, self._gl.handle
         self._closed = False
-        token = self._activate()
+        token = self._gl.activate()
         try:
             self._info = {
                 "GL_RENDERER": GL.glGetString(GL.GL_RENDERER).decode(),
@@ -149,10 +127,10 @@ class LegacyRenderer:
                     "pipeline"
                 )
         except BaseException:
-            self._binding.restore(token)
+            self._gl.restore(token)
             self.close()
             raise
-        self._binding.restore(token)
+        self._gl.restore(token)
 
     # ----------------------------------------------------------------- public
 
@@ -166,11 +144,11 @@ class LegacyRenderer:
         error checks), and what was current before current again afterwards."""
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
-        token = self._activate()
+        token = self._gl.activate()
         try:
             yield
         finally:
-            self._binding.restore(token)
+            self._gl.restore(token)
 
     def render(self, scene: Scene) -> LegacyImage:
         """Draw ``scene`` with the fixed-function pipeline and read it back."""
@@ -178,16 +156,13 @@ class LegacyRenderer:
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
         check_output(scene, self._max_size, self._max_samples)
-        token = self._activate()
+        token = self._gl.activate()
         try:
             color, depth, notes = self._draw(scene)
         except GLError as e:
-            raise RenderError(
-                f"the legacy oracle's {getattr(e, 'baseOperation', None)!r} failed: "
-                f"{getattr(e, 'description', None) or e}"
-            ) from None
+            raise RenderError(f"the legacy oracle's {gl_failure(e)}") from None
         finally:
-            self._binding.restore(token)
+            self._gl.restore(token)
         self.last_notes = notes
         return LegacyImage(color, depth, None, notes)
 
@@ -198,15 +173,15 @@ class LegacyRenderer:
         vertex data and texels are ``scene``'s (:mod:`.replay`). The listing
         assumes GL's initial state; what :meth:`render` changes and the listing
         does not set (lights beyond the scene's, dithering, blending, the write
-        masks) is returned to that state first."""
-        from .replay import execute, parse
-
+        masks) is returned to that state first. A GL error of one of the
+        listing's calls is a RenderError naming its line, the statement and the
+        GL function (:func:`.replay.execute`)."""
         scene = resolve_auto(scene)
         if self._closed:
             raise RenderError("this LegacyRenderer is closed")
         check_output(scene, self._max_size, self._max_samples)
         statements = parse(text)
-        token = self._activate()
+        token = self._gl.activate()
         try:
             target = self._begin(scene)
             for i in range(MAX_LIGHTS):
@@ -223,13 +198,10 @@ class LegacyRenderer:
                     GL.glDisableClientState(array)
                 GL.glDisable(GL.GL_TEXTURE_2D)
             color, depth = self._read_back(scene, target)
-        except GLError as e:
-            raise RenderError(
-                f"the legacy oracle's {getattr(e, 'baseOperation', None)!r} failed in the "
-                f"replay: {getattr(e, 'description', None) or e}"
-            ) from None
+        except GLError as e:  # outside the listing's calls: setting up, reading back
+            raise RenderError(f"the legacy oracle's {gl_failure(e)} in the replay") from None
         finally:
-            self._binding.restore(token)
+            self._gl.restore(token)
         notes = _phong_notes(scene)
         self.last_notes = notes
         return LegacyImage(color, depth, None, notes)
@@ -242,19 +214,15 @@ class LegacyRenderer:
         self._closed = True
         token, active = None, False
         try:
-            token, active = self._activate(), True
+            token, active = self._gl.activate(), True
         except ContextError:
             pass  # it cannot be made current: destroy it all the same
         try:
             if active:
                 self._targets.clear()
-                # PyOpenGL keeps the client arrays it was given per context
-                contextdata.cleanupContext()
         finally:
             self._targets.data.clear()  # what is left is destroyed with the context
-            self._egl.destroy()  # released first where it is current
-            self._binding.retire()
-            self._binding.restore(token)
+            self._gl.destroy(token, current=active)
 
     def __enter__(self) -> LegacyRenderer:
         return self
@@ -263,15 +231,6 @@ class LegacyRenderer:
         self.close()
 
     # --------------------------------------------------------------- internals
-
-    def _activate(self) -> object:
-        """Make the oracle's context current (:meth:`EGLBinding.activate
-        <glsl_fixedfunc.gl.current.Binding.activate>`); the token for
-        ``self._binding.restore``, which makes current again what was before."""
-        try:
-            return self._binding.activate()
-        except OSError as e:
-            raise ContextError(f"cannot make the legacy OpenGL context current: {e}") from None
 
     def _target(self, width: int, height: int, samples: int) -> _Target:
         """An FBO with an RGBA8 color and a 24-bit depth renderbuffer (multisampled
@@ -582,56 +541,3 @@ def _phong_notes(scene: Scene) -> tuple[str, ...]:
         for i, obj in enumerate(scene.objects)
         if obj.shading_mode(scene.shading) == "phong"
     )
-
-
-def flush_material() -> None:
-    """Make pending glMaterial values take effect now.
-
-    OpenGL 2.1 section 2.14.3 says parameters under glColorMaterial always track
-    the current color. Mesa 22.3 applies glMaterial values set outside Begin/End
-    lazily: they become attributes of its immediate-mode vertex, copied into the
-    material at each flush of current state where they differ from it. Its
-    color tracking, though, is applied again at such a flush only when the
-    current color changed. So after glEnable(GL_COLOR_MATERIAL) and a glColor
-    equal to the current color (an object drawn after another of the same color),
-    the draw's flush puts the stale glMaterial value over the tracked one and the
-    object is drawn with its material instead of its color. A glGet before the
-    tracking is enabled flushes fully (the pending values are applied and leave the
-    immediate-mode vertex); measured with the replay of two such objects
-    (tests/test_legacy_replay.py), a flush after glEnable(GL_COLOR_MATERIAL), after
-    glColor or before the draw does not help. One here, between the glMaterial
-    calls and glColorMaterial, orders the updates as the specification does."""
-    GL.glGetMaterialfv(GL.GL_FRONT, GL.GL_SHININESS)
-
-
-# ----------------------------------------------------------------- EGL helpers
-
-
-def _egl_failure(what: str, code: int | None) -> ContextError:
-    name = egl.error_name(code) if code is not None else "no EGL error reported"
-    return ContextError(
-        f"cannot create the legacy OpenGL (compatibility profile) context: {what} failed "
-        f"({name}). Install Mesa's EGL libraries "
-        "(Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)"
-    )
-
-
-def _create_compat_context() -> egl.SurfacelessContext:
-    """A compatibility-profile context on Mesa's surfaceless display (the one
-    setup the renderer's fallback uses too, :mod:`glsl_fixedfunc.gl.egl`)."""
-    check_not_forked("cannot create the legacy oracle's context here")
-    note_context_made()
-    try:
-        c = egl.create_context("compat", default_fallback=True)
-    except egl.EGLFailure as e:
-        raise _egl_failure(e.what, e.code) from None
-    except egl.NoOpenGLConfig:
-        raise ContextError(
-            "cannot create the legacy OpenGL (compatibility profile) context: EGL has no "
-            "config with EGL_OPENGL_BIT (no desktop OpenGL driver)"
-        ) from None
-    except ContextError as e:
-        raise ContextError(
-            f"cannot create the legacy OpenGL (compatibility profile) context: {e}"
-        ) from None
-    return c

@@ -36,16 +36,13 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import FixedFuncError
+from ..errors import FixedFuncError, RenderError
 from ..geometry.textures import texture_image
 from ..geometry.triangles import VertexArrays, build_mesh
 from ..model.scene import Scene
-from .legacy import flush_material
 
-try:
-    from OpenGL import GL
-except Exception:  # PyOpenGL missing: parse() still works, execute() cannot run
-    GL = None  # type: ignore[assignment]
+# GL is None where PyOpenGL is missing: parse() still works, execute() cannot run
+from .mesa_context import GL, GLError, flush_material, gl_failure
 
 
 class ReplayError(FixedFuncError, ValueError):
@@ -568,7 +565,7 @@ def _handlers(r: _Replay) -> dict[str, Callable[[list[Any]], None]]:
         # copies them into the material again at the draw's flush, re-applying color
         # tracking only where the current color changed: an object with the color
         # of the one before would be drawn with its glMaterial values instead of its
-        # color (legacy.flush_material says why). The listing is what a correct GL
+        # color (mesa_context.flush_material says why). The listing is what a correct GL
         # program issues (section 2.14.3); this flush, before tracking starts, makes
         # Mesa honour that order, as the oracle's own drawing does.
         flush_material()
@@ -644,7 +641,10 @@ def check(statements: list[Statement]) -> None:
 
 def execute(statements: list[Statement], scene: Scene) -> None:
     """Issue ``statements`` in the current (compatibility-profile) context, with
-    ``scene``'s vertex data and texels for the names of :data:`DATA`."""
+    ``scene``'s vertex data and texels for the names of :data:`DATA`. A GL error
+    (OpenGL 2.1 section 2.5) is a RenderError naming the line, the statement, the
+    GL function and the error: ``line 12: glShadeModel(GL_TEXTURE_2D);: the legacy
+    oracle's glShadeModel failed: GL_INVALID_ENUM``."""
     check(statements)
     r = _Replay(scene)
     handlers = _handlers(r)
@@ -654,6 +654,10 @@ def execute(statements: list[Statement], scene: Scene) -> None:
                 handlers[st.name]([_value(a) for a in st.args])
             except _Refused as e:
                 raise ReplayError(f"line {st.line}: {st.text}: {e}") from None
+            except GLError as e:
+                raise RenderError(
+                    f"line {st.line}: {st.text}: the legacy oracle's {gl_failure(e)}"
+                ) from None
         r.finish()
     finally:
         r.release()

@@ -18,6 +18,7 @@ from contextlib import contextmanager
 from dataclasses import replace
 
 from .errors import ContextError, FixedFuncError, OutputError, RenderError, UsageError
+from .model.sizes import parse_size
 from .output.image import DEPTH_KINDS
 from .version import __version__
 
@@ -25,19 +26,6 @@ EXIT_OK = 0
 EXIT_TOLERANCE = 1
 EXIT_INPUT = 2
 EXIT_CONTEXT = 3
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        w, h = text.lower().split("x")
-        size = (int(w), int(h))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected WIDTHxHEIGHT (e.g. 512x512), got {text!r}"
-        ) from None
-    if size[0] < 1 or size[1] < 1:
-        raise argparse.ArgumentTypeError(f"expected a width and height >= 1, got {text!r}")
-    return size
 
 
 def _frames(text: str) -> int:
@@ -104,7 +92,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         metavar="DIR",
         help="folder for the outputs of many scenes: DIR/<stem>.png for each scene file",
     )
-    r.add_argument("--size", type=_size, help="override output.size, as WIDTHxHEIGHT")
+    r.add_argument("--size", type=parse_size, help="override output.size, as WIDTHxHEIGHT")
     r.add_argument(
         "--shading",
         choices=("flat", "gouraud", "phong", "auto"),

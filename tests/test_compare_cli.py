@@ -118,3 +118,20 @@ def test_a_scene_behind_the_camera_fails(tmp_path, capsys, against):
     text = capsys.readouterr().out
     assert code == 1
     assert "FAIL" in text and "neither image covers a pixel: nothing to compare" in text
+
+
+@pytest.mark.parametrize("command", ["render", "compare"])
+@pytest.mark.parametrize(
+    ("size", "message"),
+    [
+        ("12by3", "expected WIDTHxHEIGHT (e.g. 512x512), got '12by3'"),
+        ("0x4", "expected a width and height >= 1, got '0x4'"),
+    ],
+)
+def test_both_commands_read_size_with_the_one_parser(capsys, command, size, message):
+    """render and compare take --size through glsl_fixedfunc.model.sizes (compare
+    imported the command line's own parser before)."""
+    with pytest.raises(SystemExit) as e:
+        main([command, str(ROOT / "scenes" / "gold_sphere.toml"), "--size", size])
+    assert e.value.code == 2
+    assert f"argument --size: {message}" in capsys.readouterr().err

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model.scene import Scene
+from ..model.sizes import parse_size
 from ..output.image import Image
 from ..render.renderer import Renderer
 from .departures import Departure, find_departures
@@ -334,7 +335,7 @@ def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's sub
         "by more than --tolerance + 1) for the comparison to pass; exit 1 otherwise "
         "(default 0.005)",
     )
-    p.add_argument("--size", type=_size_arg, help="override output.size, as WIDTHxHEIGHT")
+    p.add_argument("--size", type=parse_size, help="override output.size, as WIDTHxHEIGHT")
     p.add_argument(
         "--shading", choices=("flat", "gouraud", "phong"), help="shading for every object"
     )
@@ -370,12 +371,6 @@ def _share_arg(text: str) -> float:
             f"expected a fraction of the pixels in [0, 1], got {text!r}"
         )
     return value
-
-
-def _size_arg(text: str) -> tuple[int, int]:
-    from ..cli import _size
-
-    return _size(text)
 
 
 def _cmd_compare(args) -> int:  # noqa: ANN001

@@ -16,7 +16,7 @@ import io
 import math
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -24,7 +24,38 @@ from ..export.escape import printable
 
 if TYPE_CHECKING:
     from ..model.scene import Scene
-    from .compare import Comparison
+    from ..output.image import Image
+
+
+class Compared(Protocol):
+    """What the report reads of a comparison. The report sits below the module
+    that compares (:mod:`glsl_fixedfunc.verify.compare`, whose ``Comparison``
+    this describes, writes the report), so it names the attributes it reads
+    instead of importing the class."""
+
+    @property
+    def scene(self) -> Scene: ...
+    @property
+    def against(self) -> str: ...
+    @property
+    def figures(self) -> Any: ...  # compare.Figures
+    @property
+    def ours(self) -> Image: ...
+    @property
+    def reference(self) -> Image: ...
+    @property
+    def notes(self) -> tuple[str, ...]: ...
+    @property
+    def tolerance(self) -> int: ...
+    @property
+    def max_share(self) -> float: ...
+    @property
+    def per_pixel(self) -> np.ndarray: ...
+    @property
+    def departures(self) -> tuple[Any, ...]: ...  # compare.DepartureNote
+    @property
+    def passed(self) -> bool: ...
+
 
 AMPLIFY = 32.0
 """The heatmap's gain: a difference of d LSB is drawn at d * AMPLIFY / 255 of full scale."""
@@ -48,7 +79,7 @@ def heat_rgb(lsb: np.ndarray, amplify: float = AMPLIFY) -> np.ndarray:
     return (rgb * 255.0 + 0.5).astype(np.uint8)
 
 
-def heatmap(cmp: Comparison, amplify: float = AMPLIFY) -> np.ndarray:
+def heatmap(cmp: Compared, amplify: float = AMPLIFY) -> np.ndarray:
     """An RGB image of the difference per pixel (:func:`heat_rgb`); pixels covered
     in one image only in magenta."""
     rgb = heat_rgb(cmp.per_pixel, amplify)
@@ -79,7 +110,7 @@ def check_report_paths(scene: Scene, out_dir: str | os.PathLike) -> None:
     check_separate(outputs, scene_inputs(scene))
 
 
-def write_report(cmp: Comparison, out_dir: str | os.PathLike) -> Path:
+def write_report(cmp: Compared, out_dir: str | os.PathLike) -> Path:
     """ours.png, reference.png, diff.png and the self-contained report.html in
     ``out_dir``; returns the path of report.html. None of them may be one of the
     scene's files (:func:`check_report_paths`)."""
@@ -113,7 +144,7 @@ def _share(x: float, covered: int) -> str:
     return f"{_pct(x)} of the {covered} covered pixels"
 
 
-def figure_rows(cmp: Comparison) -> list[tuple[str, str]]:
+def figure_rows(cmp: Compared) -> list[tuple[str, str]]:
     """(label, value with its unit) for the report's table."""
     f = cmp.figures
     width, height = cmp.scene.output.size
@@ -170,7 +201,7 @@ def _legend() -> str:
     )
 
 
-def _notes(cmp: Comparison) -> str:
+def _notes(cmp: Compared) -> str:
     items = [f"<li>{html.escape(n)}</li>" for n in cmp.notes]
     for d in cmp.departures:
         dep = d.departure
@@ -190,7 +221,7 @@ def _notes(cmp: Comparison) -> str:
     return "<ul>" + ("".join(items) or "<li>none</li>") + "</ul>"
 
 
-def page(cmp: Comparison, images: dict[str, bytes]) -> str:
+def page(cmp: Compared, images: dict[str, bytes]) -> str:
     """The HTML of the report, images inline."""
     against = REFERENCE_LABELS.get(cmp.against, cmp.against)
     name = printable(cmp.scene.source) if cmp.scene.source else "scene"

@@ -221,6 +221,70 @@ def test_an_image_swapped_for_a_fifo_after_the_check_does_not_block(tmp_path, mo
     )
 
 
+def _claimed_png(width: int, height: int) -> bytes:
+    """A PNG whose header (IHDR, with a valid CRC) claims ``width`` x ``height`` 8-bit
+    gray pixels, followed by an IDAT of one compressed byte."""
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = struct.pack(">I", zlib.crc32(kind + data))
+        return struct.pack(">I", len(data)) + kind + data + crc
+
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", ihdr)
+        + chunk(b"IDAT", zlib.compress(b"\0"))
+        + chunk(b"IEND", b"")
+    )
+
+
+BOMB = (
+    "texture.image: expected an image of at most 178,956,970 pixels (Pillow's "
+    "decompression-bomb limit, twice PIL.Image.MAX_IMAGE_PIXELS), got '{path}' "
+    "(DecompressionBombError: Image size (3600000000 pixels) exceeds limit of 178956970 "
+    "pixels, could be decompression bomb DOS attack.)"
+)
+TEXTURED = '[[objects]]\nprimitive = {{ kind = "plane" }}\ntexture = {{ image = "{image}" }}\n'
+
+
+def test_a_png_claiming_60000_x_60000_pixels(tmp_path, capsys, renderer):
+    """Pillow's DecompressionBombError went out as a traceback with exit 1 (the
+    comparison-over-tolerance code): exit 2, naming texture.image and the limit."""
+    from PIL import Image as PILImage
+
+    assert PILImage.MAX_IMAGE_PIXELS == 89_478_485  # the limit the message states
+    bomb = tmp_path / "bomb.png"
+    bomb.write_bytes(_claimed_png(60000, 60000))
+    assert bomb.stat().st_size < 100
+    code, err, path = _cli(tmp_path, "bomb.toml", TEXTURED.format(image="bomb.png"), capsys)
+    assert (code, err) == (2, f"{ERR}{path}: objects[0].{BOMB.format(path=bomb)}")
+    scene = Scene(objects=(Object(primitive=Primitive.make("plane"), texture=Texture(str(bomb))),))
+    with pytest.raises(SceneError) as info:
+        renderer.render(scene.with_size(8, 8))
+    assert str(info.value) == f"objects[0].{BOMB.format(path=bomb)}"
+    assert info.value.key == "objects[0].texture.image"
+
+
+def test_a_png_claiming_60000_x_60000_pixels_in_a_batch(tmp_path):
+    """The batch reports the scene and renders the others, exit 2."""
+    (tmp_path / "bomb.png").write_bytes(_claimed_png(60000, 60000))
+    (tmp_path / "a.toml").write_text(TEXTURED.format(image="bomb.png"))
+    (tmp_path / "b.toml").write_text(SPHERE)
+    out = tmp_path / "D"
+    proc = subprocess.run(
+        [sys.executable, "-m", "glsl_fixedfunc", "render", str(tmp_path / "a.toml"),
+         str(tmp_path / "b.toml"), "--out-dir", str(out), "--size", "8x8"],
+        capture_output=True, text=True, cwd=ROOT, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert proc.stderr.splitlines() == [
+        f"{ERR}{tmp_path / 'a.toml'}: objects[0].{BOMB.format(path=tmp_path / 'bomb.png')}",
+        "1 rendered, 1 failed",
+    ]
+    assert sorted(p.name for p in out.iterdir()) == ["b.png"]
+
+
 def test_a_scene_file_beyond_16_mib(tmp_path, capsys):
     path = tmp_path / "huge.toml"
     with open(path, "wb") as f:

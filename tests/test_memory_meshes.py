@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+from PIL import Image as PILImage
 
 from glsl_fixedfunc import Light, Material, Mesh, MeshError, Object, Output, Scene, SceneError
 from glsl_fixedfunc.errors import UnknownKeyError
@@ -180,6 +181,19 @@ BAD = [
         "texture: expected texture coordinates (uv) with it (no uv given)",
     ),
     (
+        lambda: Mesh(
+            np.eye(3), [[0, 1, 2]], uv=np.zeros((3, 2)), texture=np.zeros((0, 4, 3), "u1")
+        ),
+        "texture: expected an image of at least 1 x 1 pixels "
+        "(got an array of shape (0, 4, 3) (uint8))",
+    ),
+    (
+        lambda: Mesh(
+            np.eye(3), [[0, 1, 2]], uv=np.zeros((3, 2)), texture=PILImage.new("L", (4, 0))
+        ),
+        "texture: expected an image of at least 1 x 1 pixels (4 x 0 pixels)",
+    ),
+    (
         lambda: Mesh(np.eye(3) * -1e39, [[0, 1, 2]]),
         "vertices: expected numbers of magnitude at most 3.4028235e+38 (float32) "
         "(row 0 has -1e+39)",
@@ -287,6 +301,22 @@ def test_a_trimesh_with_a_nan_uv_is_refused_as_a_mesh_is(renderer) -> None:
         renderer.render(scene_of(tm, texture=Texture(image=checker)))
     assert str(info.value) == (
         "objects[0].mesh: expected finite texture coordinates (uv row 1 is NaN or infinite)"
+    )
+
+
+def test_a_trimesh_with_an_empty_image(renderer) -> None:
+    """It raised a bare ``ValueError: an empty image``: a scene error naming the
+    texture."""
+    from glsl_fixedfunc import Texture
+
+    tm = trimesh.Trimesh(QUAD_V, QUAD_F, process=False)
+    tm.visual = trimesh.visual.TextureVisuals(
+        uv=[[0, 0], [1, 0], [1, 1], [0, 1]], image=PILImage.new("RGB", (4, 0))
+    )
+    with pytest.raises(SceneError) as info:
+        renderer.render(scene_of(tm, texture=Texture(image="mesh")))
+    assert str(info.value) == (
+        "objects[0].texture.image: expected an image of at least 1 x 1 pixels (4 x 0 pixels)"
     )
 
 

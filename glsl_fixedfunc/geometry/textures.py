@@ -126,11 +126,15 @@ def _memory_image(obj: Object) -> TextureImage:
 
 @lru_cache(maxsize=16)
 def _file_image(path: str, mtime_ns: int, size: int) -> TextureImage:
-    from PIL import UnidentifiedImageError
+    from PIL import Image, UnidentifiedImageError
 
     try:
         with open_input_file(path) as f:
             pixels = _decoded(f)
+    except Image.DecompressionBombError as e:  # raised where the header claims the size
+        raise SceneError(
+            "texture.image", _bomb_expected(), path, detail=f"DecompressionBombError: {e}"
+        ) from None
     except NotRegularFile as e:
         raise SceneError("texture.image", "a readable image file", path, detail=str(e)) from None
     except TexelError as e:
@@ -147,6 +151,19 @@ def _file_image(path: str, mtime_ns: int, size: int) -> TextureImage:
             "texture.image", IMAGE_EXPECTED, path, detail=f"{type(e).__name__}: {e}"
         ) from None
     return TextureImage(pixels, (path, mtime_ns, size), path)
+
+
+def _bomb_expected() -> str:
+    """What an image may be under Pillow's decompression-bomb limit (which refuses
+    an image whose header claims more than twice ``PIL.Image.MAX_IMAGE_PIXELS``
+    pixels before any of them is decoded)."""
+    from PIL import Image
+
+    limit = 2 * (Image.MAX_IMAGE_PIXELS or 0)
+    return (
+        f"an image of at most {limit:,} pixels (Pillow's decompression-bomb limit, "
+        "twice PIL.Image.MAX_IMAGE_PIXELS)"
+    )
 
 
 @lru_cache(maxsize=16)

@@ -206,6 +206,10 @@ def _image(value: Any) -> Any:
                 "a PIL image or an (H, W, 3|4) uint8 array",
                 detail=f"got {_shape_text(a)}",
             )
+        if a.shape[0] == 0 or a.shape[1] == 0:
+            raise MeshError(
+                "texture", "an image of at least 1 x 1 pixels", detail=f"got {_shape_text(a)}"
+            )
         image = PILImage.fromarray(np.ascontiguousarray(a), "RGBA" if a.shape[2] == 4 else "RGB")
     try:
         texels = image_rgba8(image)

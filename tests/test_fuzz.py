@@ -312,3 +312,250 @@ def test_huge_integers_in_toml(key, n, as_list, tmp_path_factory):
         load_scene(path)
     except SceneError as e:
         _one_line(e, str(path))
+
+
+# ---------------------------------------------------------------- texture modes and sizes
+
+PIL_MODES = [
+    "1", "CMYK", "F", "HSV", "I", "I;16", "I;16B", "I;16L", "I;16N", "L", "LA", "LAB", "La",
+    "P", "PA", "RGB", "RGBA", "RGBX", "RGBa", "YCbCr",
+]  # fmt: skip
+"""Every mode of Pillow's Image.MODES."""
+
+
+@st.composite
+def pil_images(draw):
+    """An image of any PIL mode, 0 to 6 pixels wide and tall, of any bytes (NaN and
+    infinite floats included for mode F)."""
+    from PIL import Image
+
+    mode = draw(st.sampled_from(PIL_MODES))
+    size = (draw(st.integers(0, 6)), draw(st.integers(0, 6)))
+    count = len(Image.new(mode, size).tobytes())
+    return Image.frombytes(mode, size, draw(st.binary(min_size=count, max_size=count)))
+
+
+def _texels_as_expected(im, texels: np.ndarray) -> None:
+    """What each mode's texels must be, from the image's own values: Pillow's RGBA
+    for 8-bit modes, c / 65535 to the nearest 8-bit value for 16-bit ones, a float
+    clamped to [0, 1] within half a step of f x 255 for F (R = G = B, A = 255)."""
+    from PIL import Image
+
+    w, h = im.size
+    assert texels.shape == (h, w, 4) and texels.dtype == np.uint8
+    if im.mode in ("I;16", "I;16B", "I;16L", "I;16N"):
+        c = np.asarray(im).astype(np.float64)
+        want = np.floor(c * 255.0 / 65535.0 + 0.5)
+        assert (texels[..., :3] == want[..., None]).all() and (texels[..., 3] == 255).all()
+    elif im.mode == "F":
+        f = np.clip(np.asarray(im).astype(np.float64), 0.0, 1.0) * 255.0
+        assert (np.abs(texels[..., 0] - f) <= 0.5).all()
+        assert (texels[..., 1] == texels[..., 0]).all() and (texels[..., 3] == 255).all()
+    else:
+        base = im.convert("LA") if im.mode == "La" else im
+        assert np.array_equal(texels, np.asarray(base.convert("RGBA")))
+    assert Image.fromarray(texels, "RGBA").size == im.size
+
+
+@FAST
+@given(im=pil_images())
+def test_texture_images_of_any_mode_and_size(im):
+    """A PIL image of any mode and size as ``Mesh(texture=...)``: its texels as
+    glTexImage2D would store them, or a one-line MeshError naming ``texture`` (no
+    pixels, mode I or LAB, a NaN float), never another exception."""
+    from glsl_fixedfunc.model.mesh import Mesh
+
+    try:
+        m = Mesh(np.eye(3), [[0, 1, 2]], uv=np.zeros((3, 2)), texture=im)
+    except SceneError as e:
+        text = str(e)
+        assert text.startswith("texture: expected ") and "\n" not in text, text
+        w, h = im.size
+        f = np.asarray(im).astype(np.float64) if im.mode == "F" else None
+        assert (
+            w == 0 or h == 0 or im.mode in ("I", "LAB") or (f is not None and np.isnan(f).any())
+        ), text
+        return
+    _texels_as_expected(im, np.asarray(m.texture))
+
+
+@HOSTILE
+@given(im=pil_images(), fmt=st.sampled_from(["PNG", "TIFF"]))
+def test_texture_files_of_any_mode_and_size(im, fmt, tmp_path_factory):
+    """The same images saved as PNG or TIFF where Pillow can save them: the file's
+    texels are the image's (bottom row first) or a one-line SceneError naming
+    ``texture.image``."""
+    from hypothesis import assume
+    from PIL import Image
+
+    from glsl_fixedfunc.geometry.textures import texture_image
+    from glsl_fixedfunc.model.scene import Object, Primitive, Texture
+
+    path = tmp_path_factory.mktemp("fuzz") / f"image.{fmt.lower()}"
+    try:
+        im.save(path, fmt)
+    except (OSError, ValueError, KeyError, SystemError):  # a mode or size the format lacks
+        assume(False)
+    obj = Object(primitive=Primitive.make("plane"), texture=Texture(str(path)))
+    try:
+        got = texture_image(obj)
+    except SceneError as e:
+        text = str(e)
+        assert text.startswith("texture.image: expected ") and "\n" not in text, text
+        return
+    with Image.open(path) as back:  # as Pillow reads it back (PNG keeps I;16, not I;16B)
+        back.load()
+        _texels_as_expected(back, np.ascontiguousarray(got.pixels[::-1]))
+
+
+def _claimed_png(width: int, height: int, depth: int, color_type: int) -> bytes:
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = struct.pack(">I", zlib.crc32(kind + data))
+        return struct.pack(">I", len(data)) + kind + data + crc
+
+    ihdr = struct.pack(">IIBBBBB", width, height, depth, color_type, 0, 0, 0)
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", ihdr)
+        + chunk(b"IDAT", zlib.compress(b"\0"))
+        + chunk(b"IEND", b"")
+    )
+
+
+@HOSTILE
+@given(
+    width=st.one_of(st.integers(0, 8), st.integers(13_400, 2**31 - 1)),
+    height=st.one_of(st.integers(0, 8), st.integers(13_400, 2**31 - 1)),
+    kind=st.sampled_from([(8, 0), (16, 0), (8, 2), (16, 2), (8, 4), (16, 4), (8, 6), (16, 6)]),
+)
+def test_png_headers_claiming_any_size(width, height, kind, tmp_path_factory):
+    """A PNG claiming any size up to 2**31 - 1 a side, of every color type at 8 and
+    16 bits, with one byte of pixel data: a one-line SceneError naming
+    ``texture.image`` (truncated, not a PNG, beyond Pillow's decompression-bomb
+    limit), never a traceback or a long allocation. Sizes between 9 and 13,399 a
+    side are left out: a few of them pass the limit and Pillow allocates them."""
+    import warnings
+
+    from hypothesis import assume
+
+    from glsl_fixedfunc.geometry.textures import texture_image
+    from glsl_fixedfunc.model.scene import Object, Primitive, Texture
+
+    assume(width * height <= 64 or width * height > 2 * 89_478_485)
+    path = tmp_path_factory.mktemp("fuzz") / "claimed.png"
+    path.write_bytes(_claimed_png(width, height, *kind))
+    obj = Object(primitive=Primitive.make("plane"), texture=Texture(str(path)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            texture_image(obj)
+        except SceneError as e:
+            text = str(e)
+            assert text.startswith("texture.image: expected ") and "\n" not in text, text
+            if width * height > 2 * 89_478_485:
+                assert "decompression-bomb limit" in text, text
+            return
+    raise AssertionError(f"a {width} x {height} PNG of one byte was read")
+
+
+# ---------------------------------------------------------------- arrays at the float32 limits
+
+FLOAT32_EDGE = [
+    3.4028235e38, float(np.finfo(np.float32).max), float(np.nextafter(2.0**128 - 2.0**103, 0)),
+    2.0**128 - 2.0**103, 3.5e38, 1e39, 1e308, math.inf, math.nan, 1.0, 0.5, 0.0, -0.0, 5e-324,
+]  # fmt: skip
+"""Values about the float32 limit: the largest float32 as printed and as it is, the
+largest float64 that rounds to it, the smallest that rounds to infinity, beyond."""
+
+
+QUAD_VERTICES = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
+
+
+@st.composite
+def edge_arrays(draw):
+    """(field, array) for a Mesh of 4 vertices: an ordinary array with one value
+    about the float32 limit (either sign) at a random place."""
+    field = draw(st.sampled_from(["vertices", "normals", "uv", "colors"]))
+    columns = {"vertices": 3, "normals": 3, "uv": 2, "colors": draw(st.sampled_from([3, 4]))}
+    base = {
+        "vertices": QUAD_VERTICES,
+        "normals": [[0, 0, 1]] * 4,
+        "uv": [[0, 0], [1, 0], [1, 1], [0, 1]],
+        "colors": [[0.2, 0.4, 0.6, 1.0]] * 4,
+    }[field]
+    a = np.array([row[: columns[field]] for row in base], np.float64)
+    value = draw(st.sampled_from(FLOAT32_EDGE)) * draw(st.sampled_from([1.0, -1.0]))
+    a[draw(st.integers(0, 3)), draw(st.integers(0, columns[field] - 1))] = value
+    return field, a, value
+
+
+def _fits(value: float) -> bool:
+    return math.isfinite(value) and abs(value) < 2.0**128 - 2.0**103
+
+
+@HOSTILE
+@given(case=edge_arrays())
+def test_mesh_arrays_at_the_float32_limits(case, renderer):
+    """Vertices, normals and texture coordinates: accepted exactly where every
+    value is finite and rounds to a finite float32 (3.4028235e38 and FLOAT32_MAX
+    are, 3.5e38 is not), refused naming the field and the row otherwise; colors
+    are floats in [0, 1]. The same arrays as a Trimesh are accepted and refused
+    alike, and what is accepted draws without an exception."""
+    import trimesh
+
+    from glsl_fixedfunc.geometry.triangles import memory_triangles
+    from glsl_fixedfunc.model.mesh import Mesh
+    from glsl_fixedfunc.model.scene import Camera, Object, Output, Scene
+
+    field, a, value = case
+    faces = [[0, 1, 2], [0, 2, 3]]
+    vertices = a if field == "vertices" else np.array(QUAD_VERTICES, np.float64)
+    kwargs = {} if field == "vertices" else {field: a}
+    ok = _fits(value) if field != "colors" else 0.0 <= value <= 1.0
+    try:
+        m = Mesh(vertices, faces, **kwargs)
+    except SceneError as e:
+        assert not ok, str(e)
+        text = str(e)
+        assert text.startswith(f"{field}: expected ") and "\n" not in text, text
+        assert "row " in text or field == "colors", text
+    else:
+        assert ok, f"{field} with {value!r} was accepted"
+        s = Scene(
+            objects=(Object(mesh=m, normals="mesh" if field == "normals" else None),),
+            camera=Camera(projection="ortho", ortho=(-2, 2, -2, 2)),
+            output=Output(size=(8, 8)),
+        )
+        assert np.isfinite(renderer.render(s, float_color=True).float_color).all()
+    if field in ("vertices", "uv"):  # a Trimesh of the same arrays
+        tm = trimesh.Trimesh(vertices, faces, process=False)
+        if field == "uv":
+            tm.visual = trimesh.visual.TextureVisuals(uv=a)
+        try:
+            memory_triangles(tm)
+        except SceneError as e:
+            assert not ok, str(e)
+            assert str(e).startswith("mesh: expected ") and "\n" not in str(e)
+        else:
+            assert ok, f"a Trimesh's {field} with {value!r} was accepted"
+
+
+@HOSTILE
+@given(value=st.sampled_from(FLOAT32_EDGE), sign=st.sampled_from([1.0, -1.0]))
+def test_numpy_matrices_at_the_float32_limits(value, sign):
+    """An Object's matrix given as a numpy array is checked as a list is (the fast
+    path for arrays took 1e39)."""
+    from glsl_fixedfunc.model.scene import Object, Primitive
+
+    m = np.eye(4)
+    m[1, 3] = value * sign
+    try:
+        Object(primitive=Primitive.make("plane"), matrix=m)
+    except SceneError as e:
+        assert not _fits(value), str(e)
+        assert str(e).startswith("matrix[1][3]: expected a")
+    else:
+        assert _fits(value)

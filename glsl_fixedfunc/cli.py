@@ -164,6 +164,13 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "--scheduler", metavar="ADDRESS", help="render on this Dask scheduler's workers"
     )
     batch.add_argument(
+        "--scheduler-timeout",
+        type=_seconds,
+        metavar="SECONDS",
+        help="give up connecting to the scheduler, or waiting for a worker, after this long "
+        "(default 10)",
+    )
+    batch.add_argument(
         "--manifest", metavar="FILE.jsonl", help="one JSON line per scene: outputs, status, time"
     )
     batch.add_argument(
@@ -242,6 +249,16 @@ def _count(low: int):  # noqa: ANN202 - an argparse type
     return parse
 
 
+def _seconds(text: str) -> float:
+    try:
+        seconds = float(text)
+    except ValueError:
+        seconds = 0.0
+    if not 0 < seconds < float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a number of seconds > 0, got {text!r}")
+    return seconds
+
+
 def _device_list(text: str) -> tuple[int, ...]:
     try:
         devices = tuple(int(t) for t in text.split(","))
@@ -259,7 +276,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         from .batch.command import render_batch
 
         return render_batch(args)
-    for name in ("jobs", "devices", "scheduler", "manifest", "skip_existing"):
+    for name in ("jobs", "devices", "scheduler", "scheduler_timeout", "manifest", "skip_existing"):
         value = getattr(args, name)
         if value not in (None, False, 1):
             flag = "--" + name.replace("_", "-")

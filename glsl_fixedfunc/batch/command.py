@@ -52,6 +52,9 @@ def render_batch(args: argparse.Namespace) -> int:
         raise UsageError("--orbit renders one scene: give it -o, not --out-dir")
     if args.scheduler is not None and args.jobs != 1:
         raise UsageError("--jobs and --scheduler do not go together: Dask's workers render")
+    timeout = getattr(args, "scheduler_timeout", None)
+    if timeout is not None and args.scheduler is None:
+        raise UsageError("--scheduler-timeout applies to --scheduler")
     options = options_from(args)
     scenes = expand_scene_args(args.scene)
     outputs = (output_paths(job, options) for job in make_jobs(scenes))
@@ -59,6 +62,9 @@ def render_batch(args: argparse.Namespace) -> int:
     check_scene_files(zip(scenes, outputs), extra)  # before anything is written
     devices = args.devices or ((args.device,) if args.device is not None else None)
     with ExitStack() as stack:
+        client = None
+        if args.scheduler is not None:  # before the manifest: a failure here writes nothing
+            client = stack.enter_context(_client(args.scheduler, timeout))
         manifest = None
         if args.manifest is not None:
             from .manifest import ManifestWriter
@@ -68,12 +74,15 @@ def render_batch(args: argparse.Namespace) -> int:
 
         bar = Progress(len(scenes), enabled=False if args.quiet else None)
         stack.callback(bar.close)
-        client = None
-        if args.scheduler is not None:
-            client = stack.enter_context(_client(args.scheduler))
         counts = {"rendered": 0, "skipped": 0, "failed": 0}
         for job, outcome in run_batch(
-            scenes, options, jobs=args.jobs, client=client, devices=devices, progress=bar
+            scenes,
+            options,
+            jobs=args.jobs,
+            client=client,
+            devices=devices,
+            progress=bar,
+            scheduler_timeout=timeout,
         ):
             counts[outcome.status] += 1
             if manifest is not None:
@@ -88,14 +97,14 @@ def render_batch(args: argparse.Namespace) -> int:
     return EXIT_FAILED if counts["failed"] else EXIT_OK
 
 
-def _client(address: str):  # noqa: ANN202 - a distributed.Client
+def _client(address: str, timeout: float | None):  # noqa: ANN202 - a distributed.Client
+    """A client of the scheduler at ``address`` (connected within ``timeout`` s)."""
     try:
-        from distributed import Client
-    except ModuleNotFoundError:
+        from .cluster import DEFAULT_TIMEOUT_S, connect
+    except ModuleNotFoundError as e:
+        if e.name not in ("distributed", "dask"):
+            raise
         raise UsageError(
             "--scheduler needs Dask: pip install 'glsl-fixedfunc[dask]' (dask and distributed)"
         ) from None
-    try:
-        return Client(address, timeout="20s")
-    except (OSError, TimeoutError) as e:
-        raise UsageError(f"--scheduler {address}: cannot connect: {e}") from None
+    return connect(address, DEFAULT_TIMEOUT_S if timeout is None else timeout, name="--scheduler")

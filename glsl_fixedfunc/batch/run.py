@@ -49,12 +49,16 @@ def run_batch(
     device: int | None = None,
     devices: tuple[int, ...] | None = None,
     progress: Any = None,
+    scheduler_timeout: float | None = None,
 ) -> Iterator[tuple[Job, Outcome]]:
     """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
 
     ``jobs`` worker processes (1: this process), or the Dask ``client``'s
     workers; ``device``/``devices``: the EGL devices, spread over the workers.
     ``progress``: an object with ``update(outcome)``, or None.
+    ``scheduler_timeout``: with a ``client``, how long to wait for a first worker
+    and how long the cluster may be without workers while a scene waits, in
+    seconds (None: :data:`~glsl_fixedfunc.batch.cluster.DEFAULT_TIMEOUT_S`).
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
@@ -75,9 +79,10 @@ def run_batch(
             yield job
 
     if client is not None:
-        from .cluster import run_on_dask  # Dask is optional: imported only for a client
+        from .cluster import DEFAULT_TIMEOUT_S, run_on_dask  # Dask is optional
 
-        stream = run_on_dask(client, numbered(), options, devices=devices)
+        timeout = DEFAULT_TIMEOUT_S if scheduler_timeout is None else scheduler_timeout
+        stream = run_on_dask(client, numbered(), options, devices=devices, timeout=timeout)
     elif jobs == 1:
         stream = _run_here(numbered(), options, devices)
     else:
@@ -107,6 +112,7 @@ def render_many(
     jobs: int = 1,
     client: Any = None,
     progress: bool = False,
+    scheduler_timeout: float | None = None,
     **options: Any,
 ) -> Iterator[tuple[str | os.PathLike[str] | Scene, Image | Written | FixedFuncError]]:
     """Render many scenes, yielding ``(scene, result)`` in the order given.
@@ -118,7 +124,11 @@ def render_many(
     :class:`~glsl_fixedfunc.errors.FixedFuncError`) for a scene that failed.
     ``jobs``: worker processes (spawned, each with its own Renderer); ``client``:
     a ``distributed.Client`` whose workers render instead (``pip install
-    'glsl-fixedfunc[dask]'``). ``progress``: a progress bar on stderr where it is
+    'glsl-fixedfunc[dask]'``; :func:`glsl_fixedfunc.batch.cluster.connect` makes
+    one in bounded time); ``scheduler_timeout``: how long to wait for the client's
+    first worker, and for workers while a scene waits, before a
+    :class:`~glsl_fixedfunc.batch.cluster.SchedulerError` (seconds, 10 by default).
+    ``progress``: a progress bar on stderr where it is
     a terminal. Further keywords: those of :class:`BatchOptions` (``size``,
     ``shading``, ``error_budget``, ``depth``, ``float_color``, ``skip_existing``,
     ``backend``) and ``device``/``devices`` (EGL device numbers).
@@ -134,7 +144,14 @@ def render_many(
         bar = Progress(total)
     try:
         for job, outcome in run_batch(
-            scenes, opts, jobs=jobs, client=client, device=device, devices=devices, progress=bar
+            scenes,
+            opts,
+            jobs=jobs,
+            client=client,
+            device=device,
+            devices=devices,
+            progress=bar,
+            scheduler_timeout=scheduler_timeout,
         ):
             yield job.scene, _result(outcome)
     finally:

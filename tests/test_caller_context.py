@@ -266,3 +266,49 @@ def test_another_renderers_context_current_before_is_current_afterwards(renderer
             other.render(SCENES[0])
             assert egl_current() == before, "render()"
         assert egl_current() == before, "close()"
+
+
+_U, _I, _F, _B = ctypes.c_uint, ctypes.c_int, ctypes.c_float, ctypes.c_ubyte
+OWN_STATE = {
+    # GL calls an application may make in Renderer.current() that changed the
+    # Renderer's next image before it put the state back (measured: 114 to 183 LSB)
+    "polygon mode GL_LINE": [("glPolygonMode", (_U, _U), (0x0408, 0x1B01))],
+    "polygon offset": [
+        ("glEnable", (_U,), (0x8037,)),
+        ("glPolygonOffset", (_F, _F), (10.0, 10.0)),
+    ],
+    "depth range": [("glDepthRange", (ctypes.c_double, ctypes.c_double), (0.5, 1.0))],
+    "pack row length": [("glPixelStorei", (_U, _I), (0x0D02, 7))],
+    "first vertex provoking": [("glProvokingVertex", (_U,), (0x8E4D,))],
+    "primitive restart at index 0": [
+        ("glEnable", (_U,), (0x8F9D,)),
+        ("glPrimitiveRestartIndex", (_U,), (0,)),
+    ],
+    "scissor": [("glEnable", (_U,), (0x0C11,)), ("glScissor", (_I,) * 4, (0, 0, 4, 4))],
+    "multisample off": [("glDisable", (_U,), (0x809D,))],
+    "sampler on unit 0": [],  # made below: a sampler with GL_NEAREST bound to unit 0
+}
+FLAT = replace(
+    SCENES[0],
+    objects=tuple(replace(o, shading="flat") for o in SCENES[0].objects),
+)
+
+
+@pytest.mark.parametrize("what", list(OWN_STATE))
+def test_state_changed_in_renderer_current_does_not_change_its_images(what):
+    scenes = (*SCENES, MSAA, FLAT)
+    with Renderer() as r:
+        want = [r.render(s) for s in scenes]
+        with r.current():
+            for name, argtypes, args in OWN_STATE[what]:
+                _gl(name, None, *argtypes)(*args)
+            if what == "sampler on unit 0":
+                sampler = r.ctx.sampler(filter=(moderngl.NEAREST, moderngl.NEAREST))
+                sampler.use(0)
+            assert r.ctx.error == "GL_NO_ERROR"
+        with r.current():
+            assert r.ctx.error == "GL_NO_ERROR"  # and putting it back made none
+        for s, image in zip(scenes, want, strict=True):
+            got = r.render(s)
+            assert np.array_equal(got.color, image.color), (what, s.source)
+            assert np.array_equal(got.depth, image.depth), (what, s.source)

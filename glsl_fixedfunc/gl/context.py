@@ -30,6 +30,7 @@ import ctypes
 import ctypes.util
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 import moderngl
 
@@ -41,6 +42,28 @@ BACKENDS = ("egl", "osmesa")
 
 EGL_ERRORS = egl.EGL_ERRORS
 """The EGL error names (the one table, :data:`glsl_fixedfunc.gl.egl.EGL_ERRORS`)."""
+
+# What GLContext.reset_state puts back (OpenGL 3.3 core profile, tables 6.x).
+_RESET_DISABLED = (
+    0x8F9D,  # GL_PRIMITIVE_RESTART
+    0x0B41,  # GL_POLYGON_SMOOTH
+    0x0BF2,  # GL_COLOR_LOGIC_OP
+    0x0B90,  # GL_STENCIL_TEST
+    0x0C11,  # GL_SCISSOR_TEST
+    0x809E,  # GL_SAMPLE_ALPHA_TO_COVERAGE
+    0x809F,  # GL_SAMPLE_ALPHA_TO_ONE
+    0x80A0,  # GL_SAMPLE_COVERAGE
+    0x8E51,  # GL_SAMPLE_MASK
+    0x8DB9,  # GL_FRAMEBUFFER_SRGB
+    *range(0x3000, 0x3008),  # GL_CLIP_DISTANCE0 .. 7
+)
+_RESET_PIXEL_STORE = (
+    0x0D00, 0x0D01, 0x0D02, 0x0D03, 0x0D04, 0x806B, 0x806C,  # GL_PACK_SWAP_BYTES ..
+    0x0CF0, 0x0CF1, 0x0CF2, 0x0CF3, 0x0CF4, 0x806D, 0x806E,  # GL_UNPACK_SWAP_BYTES ..
+)  # fmt: skip
+_RESET_SAMPLER_UNITS = 8
+_GL_CLAMP_READ_COLOR = 0x891C
+_GL_FIXED_ONLY = 0x891D
 
 EGL_PACKAGES = "libegl1 libegl-mesa0 libgl1-mesa-dri"
 OSMESA_PACKAGES = "libosmesa6"
@@ -98,6 +121,7 @@ class GLContext:
     _keep: list = field(default_factory=list, repr=False)
     _release: object = field(default=None, repr=False)
     _loader: object = field(default=None, repr=False)
+    _reset_gl: dict[str, Any] | None = field(default=None, repr=False)
 
     @property
     def renderer(self) -> str:
@@ -144,6 +168,51 @@ class GLContext:
         if self._loader is None:
             self._loader = _EGLLoader(egl.library())
         return int(self._loader.load_opengl_function(name))  # type: ignore[attr-defined]
+
+    def reset_state(self) -> None:
+        """Put back, in this context (current), GL's initial values of the state
+        the package's drawing relies on and does not set for each frame: after GL
+        calls of an application's own in it (``Renderer.current()``). moderngl's
+        setters where it has them, so that what it keeps of them stays true:
+        polygon mode GL_FILL, no polygon offset, the last vertex provoking
+        (OpenGL 3.3 section 2.18), GL_MULTISAMPLE on, no depth clamp and the depth
+        range [0, 1] (2.13.1); the rest through GL: primitive restart, polygon
+        smoothing, logic op, stencil, scissor, sample coverage, sample mask, sRGB
+        writes and the clip distances off, no sampler objects on the texture
+        units the package uses, glClampColor(GL_CLAMP_READ_COLOR, GL_FIXED_ONLY)
+        and every pack and unpack parameter but the alignments (table 3.1:
+        moderngl sets those for each transfer) at their initial values."""
+        ctx = self.ctx
+        ctx.wireframe = False
+        ctx.polygon_offset = (0.0, 0.0)
+        ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION
+        ctx.multisample = True
+        ctx.depth_clamp_range = None
+        gl = self._reset_functions()
+        for cap in _RESET_DISABLED:
+            gl["glDisable"](cap)
+        for unit in range(_RESET_SAMPLER_UNITS):
+            gl["glBindSampler"](unit, 0)
+        gl["glClampColor"](_GL_CLAMP_READ_COLOR, _GL_FIXED_ONLY)
+        for pname in _RESET_PIXEL_STORE:
+            gl["glPixelStorei"](pname, 0)
+
+    def _reset_functions(self) -> dict[str, object]:
+        if self._reset_gl is None:
+            signatures = {
+                "glDisable": (ctypes.c_uint,),
+                "glBindSampler": (ctypes.c_uint, ctypes.c_uint),
+                "glClampColor": (ctypes.c_uint, ctypes.c_uint),
+                "glPixelStorei": (ctypes.c_uint, ctypes.c_int),
+            }
+            gl = {}
+            for name, argtypes in signatures.items():
+                addr = self.proc_address(name)
+                if not addr:
+                    raise RenderError(f"{name} is not available in this context")
+                gl[name] = ctypes.CFUNCTYPE(None, *argtypes)(addr)
+            self._reset_gl = gl
+        return self._reset_gl
 
     def make_current(self) -> None:
         self.activate()

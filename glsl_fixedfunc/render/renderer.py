@@ -209,9 +209,15 @@ class Renderer:
         own through :attr:`ctx` (objects, state queries); what was current before
         is current again afterwards. Outside it, and outside the Renderer's own
         operations, the Renderer's context is not current (EGL 1.4 section 3.7.3:
-        the calls of the thread go to the context current in it)."""
+        the calls of the thread go to the context current in it). State you change
+        in it that the Renderer does not set for each frame is put back at the end
+        (:meth:`~glsl_fixedfunc.gl.context.GLContext.reset_state`), so that its
+        images stay what they were."""
         with self._current():
-            yield
+            try:
+                yield
+            finally:
+                self._gl.reset_state()
 
     @property
     def info(self) -> dict[str, str]:

@@ -383,3 +383,63 @@ def test_skip_existing_sees_the_material_image_of_image_mesh():
     assert files[0] == crate
     assert {os.path.basename(f) for f in files} == {"crate.obj", "crate.mtl", "crate.png"}
     assert scene_inputs(Scene(objects=(Object(mesh=crate),))) == [crate]
+
+
+def test_plan_workers_caps_at_scenes_cores_and_memory(monkeypatch):
+    from glsl_fixedfunc.batch import pool
+
+    monkeypatch.setattr(pool, "cpu_count", lambda: 8)
+    monkeypatch.setattr(pool, "available_memory", lambda: 2**30)
+    assert pool.plan_workers(24, 2) == (2, "one per scene")
+    assert pool.plan_workers(2, 10) == (2, None)
+    assert pool.plan_workers(3, None) == (3, None)  # a generator: the count is not known
+    assert pool.plan_workers(24, None) == (
+        4, "what 1.0 GiB of available memory holds at 256 MiB a worker"
+    )  # fmt: skip
+    monkeypatch.setattr(pool, "available_memory", lambda: None)  # not readable: no limit
+    assert pool.plan_workers(10000, None) == (8, "one per core (8 cores)")
+    assert pool.plan_workers(24, 0) == (1, "one per scene")
+    monkeypatch.setattr(pool, "available_memory", lambda: 2**20)  # less than one worker's
+    assert pool.plan_workers(2, None)[0] == 1
+
+
+def test_available_memory_reads_the_system():
+    from glsl_fixedfunc.batch.pool import available_memory
+
+    with open("/proc/meminfo") as f:
+        line = next(x for x in f if x.startswith("MemAvailable:"))
+    free = int(line.split()[1]) * 1024
+    assert 0 < available_memory() <= free * 1.5
+
+
+def test_jobs_24_for_two_scenes_starts_two_workers(monkeypatch, tmp_path, capsys):
+    from glsl_fixedfunc.batch import pool
+
+    monkeypatch.setattr(pool, "cpu_count", lambda: 8)
+    started: list[int] = []
+    start = pool._Pool._start
+
+    def counted(self, slot):
+        started.append(slot)
+        return start(self, slot)
+
+    monkeypatch.setattr(pool._Pool, "_start", counted)
+    scenes = [str(SCENES / f"{n}.toml") for n in ("spot", "gold_sphere")]
+    args = ["render", *scenes, "--out-dir", str(tmp_path), "--size", SIZE, "--jobs", "24"]
+    assert main(args) == 0
+    assert started == [0, 1]
+    assert capsys.readouterr().err.splitlines() == [
+        "glsl-fixedfunc: --jobs 24: 2 worker processes, one per scene",
+        "2 rendered, 0 failed",
+    ]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["gold_sphere.png", "spot.png"]
+
+
+def test_render_many_warns_once_when_it_starts_fewer_workers(monkeypatch):
+    from glsl_fixedfunc.batch import pool
+
+    monkeypatch.setattr(pool, "cpu_count", lambda: 8)
+    with pytest.warns(RuntimeWarning) as caught:
+        results = list(render_many([_gold(0), _gold(1)], jobs=5))
+    assert [str(w.message) for w in caught] == ["jobs=5: 2 worker processes, one per scene"]
+    assert [type(r).__name__ for _, r in results] == ["Image", "Image"]

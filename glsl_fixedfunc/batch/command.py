@@ -83,6 +83,7 @@ def render_batch(args: argparse.Namespace) -> int:
             devices=devices,
             progress=bar,
             scheduler_timeout=timeout,
+            notice=lambda text: bar.line(f"glsl-fixedfunc: --jobs {args.jobs}: {text}"),
         ):
             counts[outcome.status] += 1
             if manifest is not None:

@@ -13,6 +13,10 @@ which scene a worker holds: a worker that dies (a crash in the driver, a kill)
 fails that scene alone and is replaced. Outcomes are yielded in the order of
 the jobs; at most ``WINDOW_PER_WORKER`` jobs per worker run ahead of the
 oldest unfinished one.
+
+The number of workers asked for is a wish: :func:`plan_workers` caps it at the
+number of scenes, at the cores this process may run on and at what the
+available memory holds at :data:`WORKER_MEMORY` a worker.
 """
 
 from __future__ import annotations
@@ -32,6 +36,11 @@ START_METHOD = "spawn"
 WINDOW_PER_WORKER = 4
 READY_TIMEOUT_S = 120.0
 """How long a new worker may take to import and make its context."""
+WORKER_MEMORY = 256 * 2**20
+"""The memory budgeted for each worker. Measured here (llvmpipe, the 18 scene
+files of scenes/ rendered twice by 2 workers): 159-169 MiB resident (88-97 MiB
+proportional set size) at 256x256, 186-199 MiB (115-129 MiB) at 1024x1024;
+the rest is room for larger meshes and textures."""
 
 
 def cpu_count() -> int:
@@ -39,6 +48,60 @@ def cpu_count() -> int:
         return len(os.sched_getaffinity(0))
     except (AttributeError, OSError):  # pragma: no cover - not Linux
         return os.cpu_count() or 1
+
+
+def available_memory() -> int | None:
+    """Bytes this process could still take: the system's MemAvailable, or less
+    where a cgroup (v2) limit leaves less; None where neither can be read."""
+    found: list[int] = []
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    found.append(int(line.split()[1]) * 1024)
+                    break
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        with open("/sys/fs/cgroup/memory.max", encoding="ascii") as f:
+            limit = f.read().strip()
+        with open("/sys/fs/cgroup/memory.current", encoding="ascii") as f:
+            current = int(f.read().strip())
+        if limit != "max":
+            found.append(max(int(limit) - current, 0))
+    except (OSError, ValueError):
+        pass
+    return min(found) if found else None
+
+
+def _size(n: int) -> str:
+    return f"{n / 2**30:.1f} GiB" if n >= 2**30 else f"{n / 2**20:.0f} MiB"
+
+
+def plan_workers(requested: int, scenes: int | None) -> tuple[int, str | None]:
+    """How many of ``requested`` workers to start for ``scenes`` scenes (None: not
+    known, a generator): at most one per scene, one per core and as many as the
+    available memory holds at :data:`WORKER_MEMORY` each, and at least one.
+    The second value says which limit applied, where one did (None otherwise)."""
+    limits: list[tuple[int, str]] = []
+    if scenes is not None:
+        limits.append((max(scenes, 1), "one per scene"))
+    cores = cpu_count()
+    limits.append((cores, f"one per core ({cores} {'core' if cores == 1 else 'cores'})"))
+    memory = available_memory()
+    if memory is not None:
+        fits = max(memory // WORKER_MEMORY, 1)
+        limits.append(
+            (
+                fits,
+                f"what {_size(memory)} of available memory holds at "
+                f"{_size(WORKER_MEMORY)} a worker",
+            )  # fmt: skip
+        )
+    count, why = min(limits, key=lambda limit: limit[0])
+    if count >= requested:
+        return requested, None
+    return count, why
 
 
 def llvmpipe_threads(workers: int) -> int | None:

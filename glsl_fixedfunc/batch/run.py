@@ -18,7 +18,8 @@ them; the ``--out-dir`` command (:mod:`~glsl_fixedfunc.batch.command`) sits on t
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Iterator
+import warnings
+from collections.abc import Callable, Iterable, Iterator, Sized
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -34,7 +35,7 @@ from .jobs import (
     make_jobs,
     run_job,
 )
-from .pool import run_pool
+from .pool import plan_workers, run_pool
 
 if TYPE_CHECKING:
     from ..output.image import Image
@@ -50,6 +51,7 @@ def run_batch(
     devices: tuple[int, ...] | None = None,
     progress: Any = None,
     scheduler_timeout: float | None = None,
+    notice: Callable[[str], None] | None = None,
 ) -> Iterator[tuple[Job, Outcome]]:
     """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
 
@@ -59,6 +61,9 @@ def run_batch(
     ``scheduler_timeout``: with a ``client``, how long to wait for a first worker
     and how long the cluster may be without workers while a scene waits, in
     seconds (None: :data:`~glsl_fixedfunc.batch.cluster.DEFAULT_TIMEOUT_S`).
+    ``notice``: where fewer workers start than ``jobs`` asks for
+    (:func:`~glsl_fixedfunc.batch.pool.plan_workers`), called once with what
+    starts and why (``2 worker processes, one per scene``).
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
@@ -86,7 +91,12 @@ def run_batch(
     elif jobs == 1:
         stream = _run_here(numbered(), options, devices)
     else:
-        stream = run_pool(numbered(), options, jobs, devices=devices)
+        total = len(scenes) if isinstance(scenes, Sized) else None
+        workers, why = plan_workers(jobs, total)
+        if why is not None and notice is not None:
+            plural = "process" if workers == 1 else "processes"
+            notice(f"{workers} worker {plural}, {why}")
+        stream = run_pool(numbered(), options, workers, devices=devices)
     for outcome in stream:
         job = sent.pop(outcome.index)
         if progress is not None:
@@ -129,7 +139,9 @@ def render_many(
     first worker, and for workers while a scene waits, before a
     :class:`~glsl_fixedfunc.batch.cluster.SchedulerError` (seconds, 10 by default).
     ``progress``: a progress bar on stderr where it is
-    a terminal. Further keywords: those of :class:`BatchOptions` (``size``,
+    a terminal. Fewer workers than ``jobs`` start where there are fewer scenes,
+    cores or memory (a ``RuntimeWarning`` says so). Further keywords: those of
+    :class:`BatchOptions` (``size``,
     ``shading``, ``error_budget``, ``depth``, ``float_color``, ``skip_existing``,
     ``backend``) and ``device``/``devices`` (EGL device numbers).
     """
@@ -152,6 +164,7 @@ def render_many(
             devices=devices,
             progress=bar,
             scheduler_timeout=scheduler_timeout,
+            notice=lambda text: warnings.warn(f"jobs={jobs}: {text}", RuntimeWarning, stacklevel=3),
         ):
             yield job.scene, _result(outcome)
     finally:

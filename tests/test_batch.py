@@ -211,7 +211,9 @@ def test_render_many_takes_a_generator_on_workers_and_writes_files(tmp_path, ren
 
 def test_render_many_errors_survive_the_trip_from_a_worker(tmp_path):
     (tmp_path / "a.json").write_text('{"lights": [{"diffuse": [1, 2]}]}')
-    [(_, err)] = list(render_many([str(tmp_path / "a.json")], jobs=2))
+    with pytest.warns(RuntimeWarning, match="^jobs=2: 1 worker process, one per scene$") as w:
+        [(_, err)] = list(render_many([str(tmp_path / "a.json")], jobs=2))
+    assert w[0].filename == __file__  # the warning points at the caller's line
     assert isinstance(err, SceneError) and err.key == "lights[0].diffuse"
     assert err.file == str(tmp_path / "a.json")
 

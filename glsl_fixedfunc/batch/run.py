@@ -164,7 +164,7 @@ def render_many(
             devices=devices,
             progress=bar,
             scheduler_timeout=scheduler_timeout,
-            notice=lambda text: warnings.warn(f"jobs={jobs}: {text}", RuntimeWarning, stacklevel=3),
+            notice=lambda text: warnings.warn(f"jobs={jobs}: {text}", RuntimeWarning, stacklevel=4),
         ):
             yield job.scene, _result(outcome)
     finally:

@@ -5,10 +5,13 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
+import re
 import shutil
 import signal
 import subprocess
 import sys
+import threading
+import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -245,7 +248,11 @@ def test_a_worker_that_dies_fails_its_scene_only(tmp_path):
     failed = [r for _, r in results if not hasattr(r, "color")]
     assert len(results) == 24 and len(failed) <= 1
     for err in failed:
-        assert "the worker process died while rendering it (exit code -9)" in str(err)
+        assert re.fullmatch(
+            r"scene_00\d\d: the worker process died while rendering it "
+            r"\(exit code -9: killed by SIGKILL\)",
+            str(err),
+        ), str(err)
     assert multiprocessing.active_children() == []
 
 
@@ -445,3 +452,82 @@ def test_render_many_warns_once_when_it_starts_fewer_workers(monkeypatch):
         results = list(render_many([_gold(0), _gold(1)], jobs=5))
     assert [str(w.message) for w in caught] == ["jobs=5: 2 worker processes, one per scene"]
     assert [type(r).__name__ for _, r in results] == ["Image", "Image"]
+
+
+def _sized(folder: Path, name: str, size: int) -> str:
+    """gold_sphere.toml as ``folder/name.toml``, drawn at size x size."""
+    text = (SCENES / "gold_sphere.toml").read_text()
+    assert "size = [512, 512]" in text
+    (folder / f"{name}.toml").write_text(
+        text.replace("size = [512, 512]", f"size = [{size}, {size}]")
+    )
+    return str(folder / f"{name}.toml")
+
+
+def test_a_worker_killed_mid_scene_names_the_scene(tmp_path, capsys):
+    """The worker rendering a large scene is killed: stderr names that scene."""
+    (tmp_path / "s").mkdir()
+    out, manifest = tmp_path / "o", tmp_path / "m.jsonl"
+    scenes = [_sized(tmp_path / "s", "a", 32), _sized(tmp_path / "s", "big", 4096)]
+    scenes += [_sized(tmp_path / "s", n, 32) for n in ("c", "d")]
+    killed: list[str] = []
+
+    def kill_the_second_worker() -> None:  # it holds big.toml (job 1) while a.png appears
+        deadline = time.monotonic() + 120
+        while not (out / "a.png").exists() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        for child in multiprocessing.active_children():
+            if child.name == "glsl-fixedfunc local-1":
+                os.kill(child.pid, signal.SIGKILL)
+                killed.append(child.name)
+
+    thread = threading.Thread(target=kill_the_second_worker)
+    thread.start()
+    try:
+        code = main(["render", *scenes, "--out-dir", str(out), "--jobs", "2",
+                     "--manifest", str(manifest)])  # fmt: skip
+    finally:
+        thread.join(timeout=130)
+    assert killed == ["glsl-fixedfunc local-1"]
+    message = (
+        f"{scenes[1]}: the worker process died while rendering it (exit code -9: killed by SIGKILL)"
+    )
+    assert code == 2
+    assert capsys.readouterr().err.splitlines() == [
+        f"glsl-fixedfunc: error: {message}",
+        "3 rendered, 1 failed",
+    ]
+    rows = [json.loads(x) for x in manifest.read_text().splitlines()]
+    assert [(r["status"], r["error"]) for r in rows] == [
+        ("rendered", None), ("failed", message), ("rendered", None), ("rendered", None)
+    ]  # fmt: skip
+    assert sorted(p.name for p in out.iterdir()) == ["a.png", "c.png", "d.png"]
+
+
+SCRIPT_WITHOUT_GUARD = """\
+from glsl_fixedfunc import Light, Object, Primitive, Scene, render_many
+
+scene = Scene(objects=(Object(primitive=Primitive.make("icosphere")),), lights=(Light(),))
+for _, image in render_many([scene.with_size(16, 16)] * 2, jobs=2):
+    print(type(image).__name__)
+"""
+
+
+def test_a_script_without_the_main_guard_is_told_what_to_add(tmp_path):
+    script = tmp_path / "batch.py"
+    script.write_text(SCRIPT_WITHOUT_GUARD)
+    res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         cwd=ROOT, timeout=120)  # fmt: skip
+    assert res.returncode == 1 and res.stdout == ""
+    assert res.stderr.splitlines()[-1] == (
+        "glsl_fixedfunc.batch.pool.WorkerStartError: the worker processes cannot start: each "
+        f"one imports {script}, which starts the batch again (worker processes are spawned, "
+        'not forked): put the code that starts it under if __name__ == "__main__":'
+    )
+    assert res.stderr.count("Traceback") == 1  # the script's own; the workers print nothing
+    assert "bootstrapping" not in res.stderr
+    guarded = "def run():\n" + "".join(f"    {x}\n" for x in SCRIPT_WITHOUT_GUARD.splitlines())
+    script.write_text(guarded + 'if __name__ == "__main__":\n    run()\n')
+    res = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         cwd=ROOT, timeout=120)  # fmt: skip
+    assert (res.returncode, res.stdout) == (0, "Image\nImage\n"), res.stderr

@@ -24,23 +24,62 @@ from __future__ import annotations
 import multiprocessing
 import os
 import pickle
+import signal
+import sys
 from collections import deque
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from multiprocessing.connection import Connection, wait
 
 from ..errors import ContextError, FixedFuncError, RenderError
-from .jobs import BatchItemError, BatchOptions, Job, Outcome, failed_outcome, run_job
+from .jobs import (
+    BatchItemError,
+    BatchOptions,
+    Job,
+    Outcome,
+    failed_outcome,
+    run_job,
+    scene_name,
+)
 
 START_METHOD = "spawn"
 WINDOW_PER_WORKER = 4
 READY_TIMEOUT_S = 120.0
 """How long a new worker may take to import and make its context."""
+RESTARTED_EXIT = 86
+"""The exit status of a spawned worker whose import of the main module started
+a batch again (a script without ``if __name__ == "__main__":``)."""
 WORKER_MEMORY = 256 * 2**20
 """The memory budgeted for each worker. Measured here (llvmpipe, the 18 scene
 files of scenes/ rendered twice by 2 workers): 159-169 MiB resident (88-97 MiB
 proportional set size) at 256x256, 186-199 MiB (115-129 MiB) at 1024x1024;
 the rest is room for larger meshes and textures."""
+
+
+class WorkerStartError(FixedFuncError):
+    """The worker processes cannot start: the main module, which every spawned
+    worker imports, starts the batch again when imported."""
+
+
+def exit_text(code: int | None) -> str:
+    """A worker's exit status in words: ``exit code -9: killed by SIGKILL``."""
+    if code is not None and code < 0:
+        try:
+            return f"exit code {code}: killed by {signal.Signals(-code).name}"
+        except ValueError:
+            pass
+    return f"exit code {code}"
+
+
+def _restarted_by_import() -> bool:
+    """Whether this process is a spawned child still importing its parent's main
+    module (multiprocessing's own test before it refuses to start a process)."""
+    return bool(getattr(multiprocessing.current_process(), "_inheriting", False))
+
+
+def _main_module() -> str:
+    main = sys.modules.get("__main__")
+    return getattr(main, "__file__", None) or "the main module"
 
 
 def cpu_count() -> int:
@@ -156,6 +195,11 @@ class _Worker:
 
 class _Pool:
     def __init__(self, options: BatchOptions, size: int, devices: tuple[int, ...] | None) -> None:
+        if _restarted_by_import():
+            # A worker importing a script that starts a batch at import: leave quietly,
+            # with the status that tells the parent why (instead of multiprocessing's
+            # RuntimeError traceback from every worker).
+            raise SystemExit(RESTARTED_EXIT)
         self.options = options
         self.devices = devices
         self.threads = llvmpipe_threads(size)
@@ -195,8 +239,15 @@ class _Pool:
         try:
             kind, detail = w.conn.recv()
         except (EOFError, OSError):
+            w.process.join(timeout=5.0)
+            if w.process.exitcode == RESTARTED_EXIT:
+                raise WorkerStartError(
+                    f"the worker processes cannot start: each one imports {_main_module()}, "
+                    "which starts the batch again (worker processes are spawned, not forked): "
+                    'put the code that starts it under if __name__ == "__main__":'
+                ) from None
             raise RenderError(
-                f"worker {w.name} died while starting (exit code {w.process.exitcode})"
+                f"worker {w.name} died while starting ({exit_text(w.process.exitcode)})"
             ) from None
         if kind != "ready":
             raise detail
@@ -272,10 +323,11 @@ def _schedule(pool: _Pool, jobs: Iterator[Job], size: int) -> Iterator[Outcome]:
                 idle.append(w)
             elif broken or w.process.sentinel in ready or not w.process.is_alive():
                 w.process.join(timeout=5.0)
-                error = BatchItemError(
-                    f"the worker process died while rendering it (exit code {w.process.exitcode})"
-                )
                 assert w.job is not None
+                error = BatchItemError(
+                    f"{scene_name(w.job)}: the worker process died while rendering it "
+                    f"({exit_text(w.process.exitcode)})"
+                )
                 done[w.job.index] = failed_outcome(w.job, error, worker=w.name)
                 idle.append(pool.replace(w))
         while next_out in done:

@@ -12,7 +12,7 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parent.parent / "glsl_fixedfunc"
 BATCH = PACKAGE / "batch"
 
-ORDER = ["progress", "jobs", "manifest", "pool", "cluster", "run", "command"]
+ORDER = ["signals", "progress", "jobs", "manifest", "pool", "cluster", "run", "command"]
 """The batch modules, lowest first: each may import only those before it."""
 
 HIGHER = ("export", "verify", "tools", "cli")
@@ -62,7 +62,7 @@ def test_batch_imports_only_lower_batch_modules():
 
 def test_jobs_knows_neither_the_pool_nor_dask():
     assert batch_imports("jobs") == set()
-    assert batch_imports("pool") == {"jobs"}
+    assert batch_imports("pool") == {"jobs", "signals"}
     assert batch_imports("cluster") == {"jobs"}
 
 

@@ -16,6 +16,7 @@ from ..errors import UsageError
 from ..output.collisions import Output, check_scene_files
 from .jobs import BatchOptions, expand_scene_args, make_jobs, output_paths
 from .run import run_batch
+from .signals import StopRequest
 
 EXIT_OK = 0
 EXIT_FAILED = 2
@@ -61,7 +62,8 @@ def render_batch(args: argparse.Namespace) -> int:
     extra = [Output(args.manifest, "--manifest")] if args.manifest is not None else []
     check_scene_files(zip(scenes, outputs), extra)  # before anything is written
     devices = args.devices or ((args.device,) if args.device is not None else None)
-    with ExitStack() as stack:
+    stop = StopRequest()  # Ctrl-C, SIGTERM, SIGHUP: the scenes in progress finish first
+    with stop, ExitStack() as stack:
         client = None
         if args.scheduler is not None:  # before the manifest: a failure here writes nothing
             client = stack.enter_context(_client(args.scheduler, timeout))
@@ -84,12 +86,14 @@ def render_batch(args: argparse.Namespace) -> int:
             progress=bar,
             scheduler_timeout=timeout,
             notice=lambda text: bar.line(f"glsl-fixedfunc: --jobs {args.jobs}: {text}"),
+            stop=stop.requested,
         ):
             counts[outcome.status] += 1
             if manifest is not None:
                 manifest.write(job, outcome)
             if outcome.failed:
                 bar.line(f"glsl-fixedfunc: error: {outcome.error}")
+    stop.deliver()  # a signal that stopped the batch takes its course, the manifest written
     summary = f"{counts['rendered']} rendered, {counts['failed']} failed"
     if counts["skipped"]:
         summary += f", {counts['skipped']} skipped"

@@ -41,6 +41,7 @@ from .jobs import (
     run_job,
     scene_name,
 )
+from .signals import WorkerStopped, blocked, detach_worker
 
 START_METHOD = "spawn"
 WINDOW_PER_WORKER = 4
@@ -130,13 +131,8 @@ def plan_workers(requested: int, scenes: int | None) -> tuple[int, str | None]:
     memory = available_memory()
     if memory is not None:
         fits = max(memory // WORKER_MEMORY, 1)
-        limits.append(
-            (
-                fits,
-                f"what {_size(memory)} of available memory holds at "
-                f"{_size(WORKER_MEMORY)} a worker",
-            )  # fmt: skip
-        )
+        why = f"what {_size(memory)} of available memory holds at {_size(WORKER_MEMORY)} a worker"
+        limits.append((fits, why))
     count, why = min(limits, key=lambda limit: limit[0])
     if count >= requested:
         return requested, None
@@ -158,7 +154,20 @@ def llvmpipe_threads(workers: int) -> int | None:
 def _worker_main(
     conn: Connection, name: str, options: BatchOptions, device: int | None, threads: int | None
 ) -> None:
-    """A worker's life: make a Renderer, then run jobs until told to stop."""
+    """A worker's life: out of the terminal's signals, make a Renderer, then run
+    jobs until told to stop (or until SIGTERM, or until the parent is gone)."""
+    detach_worker()
+    try:
+        _serve(conn, name, options, device, threads)
+    except WorkerStopped:
+        raise SystemExit(128 + signal.SIGTERM) from None
+    except (BrokenPipeError, ConnectionResetError, EOFError):
+        pass  # the parent is gone: nobody to tell
+
+
+def _serve(
+    conn: Connection, name: str, options: BatchOptions, device: int | None, threads: int | None
+) -> None:
     if threads is not None:
         os.environ["LP_NUM_THREADS"] = str(threads)  # read by llvmpipe at context creation
     from ..render.renderer import Renderer
@@ -171,10 +180,7 @@ def _worker_main(
     conn.send(("ready", renderer.info["GL_RENDERER"]))
     with renderer:
         while True:
-            try:
-                job = conn.recv()
-            except (EOFError, KeyboardInterrupt):
-                break
+            job = conn.recv()
             if job is None:
                 break
             outcome = run_job(renderer, job, options, name)
@@ -229,7 +235,8 @@ class _Pool:
             name=f"glsl-fixedfunc {name}",
             daemon=True,
         )
-        process.start()
+        with blocked():  # it leaves the terminal's process group before taking any signal
+            process.start()
         child.close()
         return _Worker(slot, name, process, parent)
 
@@ -261,16 +268,25 @@ class _Pool:
         self._await_ready(new)
         return new
 
-    def close(self) -> None:
+    def close(self, now: bool = False) -> None:
+        """Stop the workers: each finishes the scene it holds (given 5 s), or with
+        ``now`` is sent SIGTERM at once, on which it unwinds, removing the
+        temporary files of a write in progress; SIGKILL for one still there 5 s on."""
         for w in self.workers:
+            if now:
+                w.process.terminate()
+                continue
             try:
                 w.conn.send(None)
             except (OSError, ValueError):
                 pass
         for w in self.workers:
             w.process.join(timeout=5.0)
-            if w.process.is_alive():
+            if w.process.is_alive() and not now:
                 w.process.terminate()
+                w.process.join(timeout=5.0)
+            if w.process.is_alive():
+                w.process.kill()
                 w.process.join(timeout=5.0)
             w.conn.close()
 
@@ -280,10 +296,15 @@ def run_pool(
 ) -> Iterator[Outcome]:
     """The jobs' outcomes in order, run on ``size`` spawned worker processes."""
     pool = _Pool(options, size, devices)
+    now = True  # an exception (Ctrl-C from Python, a second signal): stop them at once
     try:
         yield from _schedule(pool, jobs, size)
+        now = False
+    except GeneratorExit:  # the caller stopped asking: the scenes in progress may finish
+        now = False
+        raise
     finally:
-        pool.close()
+        pool.close(now)
 
 
 def _schedule(pool: _Pool, jobs: Iterator[Job], size: int) -> Iterator[Outcome]:

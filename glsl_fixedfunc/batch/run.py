@@ -52,6 +52,7 @@ def run_batch(
     progress: Any = None,
     scheduler_timeout: float | None = None,
     notice: Callable[[str], None] | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> Iterator[tuple[Job, Outcome]]:
     """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
 
@@ -64,6 +65,9 @@ def run_batch(
     ``notice``: where fewer workers start than ``jobs`` asks for
     (:func:`~glsl_fixedfunc.batch.pool.plan_workers`), called once with what
     starts and why (``2 worker processes, one per scene``).
+    ``stop``: asked before each new scene is taken; once it returns True no new
+    scene starts, and the batch ends when those in progress are done and yielded
+    (the batch command's first Ctrl-C, SIGTERM or SIGHUP).
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
@@ -78,6 +82,8 @@ def run_batch(
     def numbered() -> Iterator[Job]:
         names = OutputNames()
         for job in make_jobs(scenes):
+            if stop is not None and stop():
+                return
             if options.out_dir is not None:
                 job = names.check(job)
             sent[job.index] = job

@@ -10,6 +10,8 @@ import threading
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 distributed = pytest.importorskip("distributed")
 
@@ -213,3 +215,18 @@ def test_workers_that_all_leave_in_the_middle_of_a_batch():
         f"the Dask scheduler {cluster.scheduler_address} has had no workers for 1 s "
         "(--scheduler-timeout): the batch stops"
     )
+
+
+@given(
+    st.text(alphabet=st.sampled_from(list("tcpls:/[]1278.:-ab h\t%@?#")), max_size=30)
+    | st.text(max_size=30)
+)
+@settings(max_examples=300, deadline=None)
+def test_any_address_text_parses_or_is_a_scheduler_error(text):
+    try:
+        scheme, host, port = parse_address(text)
+    except SchedulerError as e:
+        assert str(e).startswith(f"scheduler {text!r}: ") and str(e).endswith(EXPECTED)
+    else:
+        assert scheme in ("tcp", "tls") and host and 1 <= port <= 65535
+        assert "/" not in host and not any(c.isspace() for c in host)

@@ -34,6 +34,18 @@ NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
 FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
 TEXENV_IDS = {"none": 0, "modulate": 1, "replace": 2, "decal": 3, "blend": 4, "add": 5}
 """GL_TEXTURE_ENV_MODE as the shaders number it; "none": no texture."""
+COMPARE_IDS = {
+    "never": 0,
+    "less": 1,
+    "equal": 2,
+    "lequal": 3,
+    "greater": 4,
+    "notequal": 5,
+    "gequal": 6,
+    "always": 7,
+}
+"""glAlphaFunc's functions as the shaders number them (GL's own order: GL_NEVER + id);
+"always" leaves the alpha test out (section 4.1.4)."""
 NORMALIZE_RUNTIME = len(NORMALIZE_IDS)
 """The uber-shader's normalize mode: read from the uniform ``u_normalize``."""
 FOG_RUNTIME = len(FOG_IDS)
@@ -93,6 +105,7 @@ def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
         ("NORMALIZE", NORMALIZE_IDS),
         ("FOG", FOG_IDS),
         ("TEXENV", TEXENV_IDS),
+        ("COMPARE", COMPARE_IDS),
     ):
         lines += [f"#define {prefix}_{name.upper()} {i}" for name, i in ids.items()]
     lines += [

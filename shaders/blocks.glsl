@@ -57,6 +57,7 @@ layout(std140) uniform Transform {
     mat4 u_normal_matrix;  // upper-left 3x3: inverse transpose of the modelview's
     vec4 u_color;          // the current color: the color of unlit objects
     float u_normal_scale;  // GL_RESCALE_NORMAL's factor f
+    float u_alpha_ref;     // glAlphaFunc's reference, clamped to [0, 1] (section 4.1.4)
 };
 
 #ifdef UBER
@@ -67,4 +68,5 @@ uniform int u_normalize;        // NORMALIZE_*
 uniform int u_fog_mode;         // FOG_*
 uniform int u_color_material;   // CM_BIT_*: the properties that track the per-vertex color
 uniform int u_texenv_mode;      // TEXENV_*
+uniform int u_alpha_func;       // COMPARE_* (in programs that may discard)
 #endif

@@ -1,6 +1,6 @@
 // Fragment stage of every variant: picks the face's color (or lights the
 // fragment, for Phong shading), applies the texture, adds the secondary color,
-// applies fog.
+// applies fog, then the alpha test (ALPHA_FUNC, COMPARE_ALWAYS: none).
 
 out vec4 frag_color;
 
@@ -79,5 +79,30 @@ void main() {
         f = clamp(f, 0.0, 1.0);
         color.rgb = mix(u_fog_color.rgb, color.rgb, f);
     }
-    frag_color = clamp(color, 0.0, 1.0);
+    color = clamp(color, 0.0, 1.0);
+    if (ALPHA_FUNC != COMPARE_ALWAYS) {
+        // Alpha test (section 4.1.4) on the final alpha: the fragment's alpha and the
+        // reference are converted to the color buffer's 8 bits and compared as
+        // integers, rounded to nearest with ties to even as Mesa converts them.
+        float a = roundEven(color.a * 255.0);
+        float r = roundEven(u_alpha_ref * 255.0);
+        bool pass = ALPHA_FUNC == COMPARE_ALWAYS;  // the uber-shader may switch it off
+        if (ALPHA_FUNC == COMPARE_LESS) {
+            pass = a < r;
+        } else if (ALPHA_FUNC == COMPARE_EQUAL) {
+            pass = a == r;
+        } else if (ALPHA_FUNC == COMPARE_LEQUAL) {
+            pass = a <= r;
+        } else if (ALPHA_FUNC == COMPARE_GREATER) {
+            pass = a > r;
+        } else if (ALPHA_FUNC == COMPARE_NOTEQUAL) {
+            pass = a != r;
+        } else if (ALPHA_FUNC == COMPARE_GEQUAL) {
+            pass = a >= r;
+        }
+        if (!pass) {
+            discard;  // no color, no depth
+        }
+    }
+    frag_color = color;
 }

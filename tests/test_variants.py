@@ -134,7 +134,8 @@ def test_uber_shader_draws_the_same_images():
         for name, s in configurations(48):
             for o in s.objects:
                 colored = o.mesh is not None and o.mesh.endswith("colored_sphere.ply")
-                inputs.add((colored, o.texture is not None))
+                discards = o.alpha_test and o.alpha_func != "always"
+                inputs.add((colored, o.texture is not None, discards))
             for shading in ("flat", "gouraud", "phong"):
                 sc = s.with_shading(shading)
                 f = figures(special.render(sc), uber.render(sc))
@@ -142,7 +143,8 @@ def test_uber_shader_draws_the_same_images():
                 assert f.covered >= 0.25 * f.pixels, (name, shading, f)
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
         # one per shading mode and vertex input (a color per vertex or not,
-        # texture coordinates or not); the texture environment is a switch
+        # texture coordinates or not) and whether it may discard (an alpha test);
+        # the texture environment and the alpha function are switches
         assert len(uber.programs) == 3 * len(inputs)
         assert len(special.programs) > 40
 

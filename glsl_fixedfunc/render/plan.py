@@ -46,6 +46,8 @@ from ..shading import std140, uniforms
 from ..shading.shader_key import ShaderKey
 from ..shading.shaders import ATTRIBUTES, Attribute
 from .auto import resolve as resolve_auto
+from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
+from .fragment_ops import FragmentOps
 
 FRAME_BLOCKS = ("Lights", "LightModel", "FogParams")
 """The uniform blocks written once per frame."""
@@ -88,7 +90,9 @@ def vertex_data(mesh: VertexArrays) -> np.ndarray:
 @dataclass(frozen=True, eq=False)
 class ObjectPlan:
     """One object, ready to draw: ``blocks`` holds the bytes of the
-    :data:`OBJECT_BLOCKS`; ``switches`` the uber-shader's switch uniforms."""
+    :data:`OBJECT_BLOCKS`; ``switches`` the uber-shader's switch uniforms;
+    ``fragment`` its depth test, blending and color mask (the very
+    :data:`~glsl_fixedfunc.render.fragment_ops.DEFAULT` where GL's initial state)."""
 
     index: int
     object: Object
@@ -101,6 +105,7 @@ class ObjectPlan:
     front_face: str
     cull: str
     texture: TextureImage | None = None  # the texels of ``object.texture``
+    fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,6 +149,7 @@ class _Static:
     materials: bytes
     products: bytes
     texture: TextureImage | None = None
+    fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
 
 
 def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
@@ -274,6 +280,7 @@ class Planner:
                     obj.front_face,
                     obj.cull,
                     static.texture,
+                    static.fragment,
                 )
             )
         return ScenePlan(scene, view, projection, frame, tuple(objects))
@@ -311,7 +318,9 @@ class Planner:
         switches: dict[str, int] = {}
         if self.uber:
             switches = key.uber_uniforms()
-            key = ShaderKey.uber_key(shading, key.vertex_color, key.texture_env != "none")
+            key = ShaderKey.uber_key(
+                shading, key.vertex_color, key.texture_env != "none", key.alpha_func != "always"
+            )
         texture = None
         if obj.texture is not None:
             try:
@@ -327,6 +336,7 @@ class Planner:
             uniforms.materials_block(obj),
             uniforms.products_block(scene, obj),
             texture,
+            FragmentOps.of(obj),
         )
         self._statics.put(obj, static)
         return static

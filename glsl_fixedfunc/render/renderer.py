@@ -47,6 +47,8 @@ from .binder import (
     program_cache,
     vertex_format,
 )
+from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
+from .fragment_ops import FragmentState
 from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, vertex_data
 from .targets import MAX_TARGETS, check_output, target_cache
 from .texture_cache import TextureCache
@@ -162,6 +164,7 @@ class Renderer:
             self._textures = TextureCache(self._gl)
             self._post = PostFilter(self.ctx)
             self._resolver = Resolver(self.ctx)
+            self._fragment_state = FragmentState(self.ctx, self._gl.proc_address)
             self._frame_ubos = {
                 name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
                 for name in FRAME_BLOCKS
@@ -482,27 +485,38 @@ class Renderer:
         ctx.depth_func = "<"
         fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
 
-        for i, op in enumerate(plan.objects):
-            prog = self._program(op.key)
-            for name, value in op.switches.items():
-                if name in prog:
-                    prog[name].value = value
-            vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
-            buffers = self._object_buffers(i)
-            for buf, block in zip(buffers, OBJECT_BLOCKS):
-                self._write(buf, op.blocks[block])
-                buf.bind_to_uniform_block(std140.BINDING[block])
-            if op.texture is not None:
-                bind_texture(
-                    self._textures, scene, op.index, op.texture, prog, self._gl.max_texture_size
-                )
-            ctx.front_face = op.front_face
-            if op.cull == "none":
-                ctx.disable(moderngl.CULL_FACE)
-            else:
-                ctx.enable(moderngl.CULL_FACE)
-                ctx.cull_face = op.cull
-            vao.render(moderngl.TRIANGLES)
+        # per-fragment operations: GL's initial state here (just set above and put
+        # back below), an object's own where it has other (fragment_ops.py)
+        fragment = DEFAULT_FRAGMENT_OPS
+        try:
+            for i, op in enumerate(plan.objects):
+                prog = self._program(op.key)
+                for name, value in op.switches.items():
+                    if name in prog:
+                        prog[name].value = value
+                vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
+                buffers = self._object_buffers(i)
+                for buf, block in zip(buffers, OBJECT_BLOCKS):
+                    self._write(buf, op.blocks[block])
+                    buf.bind_to_uniform_block(std140.BINDING[block])
+                if op.texture is not None:
+                    bind_texture(
+                        self._textures, scene, op.index, op.texture, prog, self._gl.max_texture_size
+                    )
+                ctx.front_face = op.front_face
+                if op.cull == "none":
+                    ctx.disable(moderngl.CULL_FACE)
+                else:
+                    ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = op.cull
+                if op.fragment is not fragment:
+                    fragment = op.fragment
+                    self._fragment_state.apply(fbo, fragment)
+                vao.render(moderngl.TRIANGLES)
+        finally:
+            if fragment is not DEFAULT_FRAGMENT_OPS:
+                # nothing of the last object's reaches the passes or the next frame
+                self._fragment_state.apply(fbo, DEFAULT_FRAGMENT_OPS)
 
         read_from = depth_from = fbo
         if target.resolve is not None:

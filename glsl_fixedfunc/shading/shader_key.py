@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from .. import encoding
 from ..encoding import (
     COLOR_MATERIAL_BITS,
+    COMPARE_IDS,
     FEATURE_BITS,
     FOG_IDS,
     NORMALIZE_IDS,
@@ -57,19 +58,30 @@ class ShaderKey:
     vertex_color: bool = False  # the current color is a vertex attribute
     color_material: str = "none"  # the property it tracks (only with vertex_color)
     texture_env: str = "none"  # "none" (no texture) or the GL_TEXTURE_ENV_MODE
+    alpha_func: str = "always"  # glAlphaFunc where GL_ALPHA_TEST is on; "always": no test
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
 
     @classmethod
-    def uber_key(cls, shading: str, vertex_color: bool = False, texture: bool = False) -> ShaderKey:
+    def uber_key(
+        cls,
+        shading: str,
+        vertex_color: bool = False,
+        texture: bool = False,
+        alpha_test: bool = False,
+    ) -> ShaderKey:
         """The one program per shading mode with every feature as a runtime branch
         (and per vertex input: a color per vertex, texture coordinates; the texture
-        environment is a switch uniform)."""
+        environment is a switch uniform). ``alpha_test``: the program may discard
+        fragments (which costs the early depth test of programs that never do),
+        with the function a switch uniform (``u_alpha_func``); "never" stands for
+        any function here, as "modulate" stands for any texture environment."""
         return cls(
             shading=shading,
             lighting=True,
             uber=True,
             vertex_color=vertex_color,
             texture_env="modulate" if texture else "none",
+            alpha_func="never" if alpha_test else "always",
         )
 
     @classmethod
@@ -79,15 +91,23 @@ class ShaderKey:
         shading = obj.shading_mode(scene.shading)
         fog = scene.fog.mode if scene.fog is not None else "none"
         env = obj.texture.env if obj.texture is not None else "none"
+        alpha = obj.alpha_func if obj.alpha_test else "always"  # section 4.1.4
         if not obj.lighting:
             if vertex_colors:
                 # unlit vertex colors: flat takes the provoking vertex's, else interpolated
                 mode = "flat" if shading == "flat" else "gouraud"
                 return cls(
-                    shading=mode, lighting=False, fog=fog, vertex_color=True, texture_env=env
+                    shading=mode,
+                    lighting=False,
+                    fog=fog,
+                    vertex_color=True,
+                    texture_env=env,
+                    alpha_func=alpha,
                 )
             # unlit: the color is constant, so every shading mode is the same program
-            return cls(shading="gouraud", lighting=False, fog=fog, texture_env=env)
+            return cls(
+                shading="gouraud", lighting=False, fog=fog, texture_env=env, alpha_func=alpha
+            )
         model = scene.light_model
         faces = (obj.material, obj.back) if model.two_side else (obj.material,)
         tracked = obj.color_material if vertex_colors else "none"
@@ -116,6 +136,7 @@ class ShaderKey:
             vertex_color=vertex_colors,
             color_material=tracked,
             texture_env=env,
+            alpha_func=alpha,
         )
 
     def defines(self) -> str:
@@ -151,6 +172,8 @@ class ShaderKey:
                 "#define NORMALIZE_MODE u_normalize",
                 "#define FOG_MODE u_fog_mode",
                 "#define TEXENV_MODE u_texenv_mode",
+                "#define ALPHA_FUNC "
+                + ("COMPARE_ALWAYS" if self.alpha_func == "always" else "u_alpha_func"),
                 "#define FOR_EACH_LIGHT(X) for (int li = 0; li < MAX_LIGHTS; ++li) { "
                 "if ((u_light_mask & (1 << li)) != 0) { X(li, "
                 "LIGHT_POSITIONAL(u_light[li]), LIGHT_SPOT(u_light[li]), "
@@ -165,6 +188,7 @@ class ShaderKey:
             f"#define NORMALIZE_MODE {NORMALIZE_IDS[self.normalize]}",
             f"#define FOG_MODE {FOG_IDS[self.fog]}",
             f"#define TEXENV_MODE {TEXENV_IDS[self.texture_env]}",
+            f"#define ALPHA_FUNC {COMPARE_IDS[self.alpha_func]}",
             f"#define LIGHTING_ON {_b(self.lighting)}",
             f"#define HAS_LOCAL_VIEWER {_b(self.local_viewer)}",
             f"#define HAS_SEPARATE_SPECULAR {_b(self.separate_specular)}",
@@ -192,6 +216,7 @@ class ShaderKey:
             "u_normalize": NORMALIZE_IDS[self.normalize],
             "u_fog_mode": FOG_IDS[self.fog],
             "u_texenv_mode": TEXENV_IDS[self.texture_env],
+            "u_alpha_func": COMPARE_IDS[self.alpha_func],
             "u_color_material": sum(
                 bit
                 for name, bit in COLOR_MATERIAL_BITS.items()

@@ -224,6 +224,7 @@ TRANSFORM = BlockLayout(
         ("u_normal_matrix", "mat4"),
         ("u_color", "vec4"),
         ("u_normal_scale", "float"),
+        ("u_alpha_ref", "float"),
     ],
 )
 

@@ -210,13 +210,22 @@ def object_matrices(obj: Object, view: np.ndarray, projection: np.ndarray) -> Ob
 
 _TRANSFORM = {
     name: std140.TRANSFORM.offset(name) // 4
-    for name in ("u_mvp", "u_modelview", "u_normal_matrix", "u_color", "u_normal_scale")
+    for name in (
+        "u_mvp",
+        "u_modelview",
+        "u_normal_matrix",
+        "u_color",
+        "u_normal_scale",
+        "u_alpha_ref",
+    )
 }
 
 
 def transform_block(obj: Object, m: ObjectMatrices) -> bytes:
-    """The matrices column-major (std140 mat4s), the current color and the
-    GL_RESCALE_NORMAL factor; the normal matrix's 3x3 in a mat4 with 0 0 0 1."""
+    """The matrices column-major (std140 mat4s), the current color, the
+    GL_RESCALE_NORMAL factor and the alpha test's reference, clamped to [0, 1] as
+    glAlphaFunc clamps it (section 4.1.4); the normal matrix's 3x3 in a mat4 with
+    0 0 0 1."""
     buf = np.zeros(std140.TRANSFORM.size // 4, np.float32)
     t = _TRANSFORM
     buf[t["u_mvp"] : t["u_mvp"] + 16] = m.mvp.T.ravel()
@@ -226,4 +235,5 @@ def transform_block(obj: Object, m: ObjectMatrices) -> bytes:
     buf[t["u_normal_matrix"] : t["u_normal_matrix"] + 16] = n4.T.ravel()
     buf[t["u_color"] : t["u_color"] + 4] = obj.color
     buf[t["u_normal_scale"]] = m.normal_scale
+    buf[t["u_alpha_ref"]] = min(max(obj.alpha_ref, 0.0), 1.0)
     return buf.tobytes()

@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from glsl_fixedfunc.model.loader import load_scene
@@ -35,6 +36,46 @@ MATRIX_COVERS_EXCEPT = {
     "non-uniform normalize + spot + fog exp": 0.65,
     "rotated objects": 0.82,  # 0.829
 }
+# The per-fragment operations (feature_matrix.FRAGMENT_OPS, alone and combined).
+# Coverage is read from the depth buffer, so what writes no depth does not count:
+# the blended sphere (only the floor, 0.638; 0.642 with MSAA), the floor drawn
+# without the depth test or failing it (only the sphere, 0.257).
+MATRIX_COVERS_EXCEPT.update(
+    {n: 0.63 for n in CONFIGS if n.startswith("blend") and n != "blend, depth written"}
+)
+MATRIX_COVERS_EXCEPT.update(
+    {
+        "color mask + blend + separate specular": 0.63,
+        "depth mask off": 0.63,  # 0.638: the sphere writes no depth
+        **dict.fromkeys(
+            (
+                "alpha test never",  # 0.257: every texel of the floor fails
+                "alpha test less",
+                "depth func never",
+                "depth func equal",
+                "depth func greater",  # the floor only behind the sphere
+                "depth func gequal",
+                "depth func greater + spot + attenuation",
+                "depth test off",  # the floor is drawn, its depth is not
+                "depth test off + fog exp2",
+            ),
+            0.25,
+        ),
+        # 0.480: the floor's translucent texels pass; 0.510: its opaque ones
+        **dict.fromkeys(("alpha test equal", "alpha test lequal", "alpha test, unlit"), 0.47),
+        **dict.fromkeys(
+            (
+                "alpha test greater",
+                "alpha test notequal",
+                "alpha test, reference clamped",
+                "alpha test + msaa",  # 0.513
+            ),
+            0.50,
+        ),
+        "alpha test greater, linear filter": 0.55,  # 0.565
+        "alpha test + fog exp + spot": 0.55,
+    }
+)
 
 SCENE_COVERS = {
     "attenuation": 0.73,  # measured at 160x120: 0.742
@@ -76,11 +117,15 @@ def test_every_scene_has_a_coverage_floor():
 @pytest.mark.parametrize("name", list(CONFIGS))
 def test_feature_matrix_against_mesa(renderer, oracle, name, shading):
     scene = CONFIGS[name].with_shading(shading)
-    f = figures(renderer.render(scene), oracle.render(scene))
+    ours, mesa = renderer.render(scene), oracle.render(scene)
+    f = figures(ours, mesa)
     assert _covered_share(f) >= MATRIX_COVERS_EXCEPT.get(name, MATRIX_COVERS), f
     assert f.coverage_diff == 0
     assert f.share_over_1 <= 0.001, f
     assert f.max_lsb <= 2, f
+    # the whole frame too: a blended object that writes no depth is not "covered"
+    d = np.abs(ours.color.astype(int) - mesa.color.astype(int)).max(axis=2)
+    assert d.max() <= 2 and (d > 1).mean() <= 0.001, (int(d.max()), float((d > 1).mean()))
 
 
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])

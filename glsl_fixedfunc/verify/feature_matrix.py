@@ -12,6 +12,10 @@ from importlib import resources
 
 from ..model.materials import GOLD, JADE
 from ..model.scene import (
+    BLEND_DST_FACTORS,
+    BLEND_EQUATIONS,
+    BLEND_FACTORS,
+    COMPARE_FUNCS,
     Camera,
     Fog,
     Light,
@@ -111,6 +115,127 @@ def _color_material(mode: str) -> Callable[[Scene], Scene]:
         return _objects(s, lambda o: replace(o, color=(0.2, 0.6, 0.9, 0.8), color_material=mode))
 
     return make
+
+
+# ------------------------------------------------ per-fragment operations
+
+TRANSLUCENT_TEXEL = 160 / 255
+"""The alpha of checker.png's translucent texels (the others have 1)."""
+
+
+def _alpha_test(func: str, ref: float = TRANSLUCENT_TEXEL, **texture: object):
+    """The floor textured (nearest texels unless ``texture`` says otherwise), its
+    texels' alpha tested against ``ref`` after texturing (section 4.1.4): the
+    checker's translucent texels have alpha 160/255, the others 1. The sphere
+    is not tested, so that every function leaves something drawn."""
+    params = {"filter": "nearest", **texture}
+
+    def make(s: Scene) -> Scene:
+        s = _textured(**params)(s)
+        floor = replace(s.objects[1], alpha_test=True, alpha_func=func, alpha_ref=ref)
+        return replace(s, objects=(s.objects[0], floor, *s.objects[2:]))
+
+    return make
+
+
+def _over_floor(**ops: object) -> Callable[[Scene], Scene]:
+    """The sphere drawn after the floor, with diffuse alpha 0.6 and ``ops``, on a
+    background of alpha 0.3, so that source and destination alpha both show."""
+
+    def make(s: Scene) -> Scene:
+        sphere, floor = s.objects[0], s.objects[1]
+        m = sphere.material
+        sphere = replace(sphere, material=replace(m, diffuse=(*m.diffuse[:3], 0.6)), **ops)
+        return replace(
+            s,
+            objects=(floor, sphere, *s.objects[2:]),
+            output=replace(s.output, background=(0.1, 0.15, 0.2, 0.3)),
+        )
+
+    return make
+
+
+def _blend(**ops: object) -> Callable[[Scene], Scene]:
+    """:func:`_over_floor` blended (section 4.1.8), writing no depth, with a
+    constant color for the constant factors."""
+    params: dict[str, object] = {
+        "blend": True,
+        "depth_mask": False,
+        "blend_color": (0.3, 0.9, 0.5, 0.25),
+    }
+    params.update(ops)
+    return _over_floor(**params)
+
+
+def _floor_ops(**ops: object) -> Callable[[Scene], Scene]:
+    """The floor, drawn after the sphere, with ``ops`` (the depth state)."""
+
+    def make(s: Scene) -> Scene:
+        return replace(s, objects=(s.objects[0], replace(s.objects[1], **ops), *s.objects[2:]))
+
+    return make
+
+
+def _sphere_ops(**ops: object) -> Callable[[Scene], Scene]:
+    """The sphere, drawn before the floor, with ``ops``."""
+
+    def make(s: Scene) -> Scene:
+        return replace(s, objects=(replace(s.objects[0], **ops), *s.objects[1:]))
+
+    return make
+
+
+FRAGMENT_OPS: dict[str, Callable[[Scene], Scene]] = {
+    **{f"alpha test {f}": _alpha_test(f) for f in COMPARE_FUNCS},
+    "alpha test greater, linear filter": _alpha_test("greater", 0.8, filter="linear"),
+    "alpha test, reference clamped": _alpha_test("gequal", 1.5),
+    "alpha test, unlit": lambda s: _objects(
+        _alpha_test("lequal", 0.7)(s),
+        lambda o: replace(o, lighting=False, color=(0.3, 0.7, 0.2, 1)),
+    ),
+    "blend src_alpha, one_minus_src_alpha": _blend(
+        blend_src="src_alpha", blend_dst="one_minus_src_alpha"
+    ),
+    **{
+        f"blend source {f}": _blend(
+            blend_src_rgb=f, blend_src_alpha=f, blend_dst="one_minus_src_alpha"
+        )
+        for f in BLEND_FACTORS
+    },
+    **{
+        f"blend destination {f}": _blend(blend_src="src_alpha", blend_dst_rgb=f, blend_dst_alpha=f)
+        for f in BLEND_DST_FACTORS
+    },
+    **{
+        f"blend equation {e}": _blend(blend_src="src_alpha", blend_dst="one", blend_equation=e)
+        for e in BLEND_EQUATIONS
+    },
+    "blend separate factors and equations": _blend(
+        blend_src_rgb="src_alpha",
+        blend_dst_rgb="one_minus_src_alpha",
+        blend_src_alpha="one_minus_dst_alpha",
+        blend_dst_alpha="constant_alpha",
+        blend_equation_rgb="add",
+        blend_equation_alpha="reverse_subtract",
+    ),
+    "blend color clamped": _blend(
+        blend_src="constant_color",
+        blend_dst="one_minus_constant_color",
+        blend_color=(1.4, -0.3, 0.5, 2.0),
+    ),
+    "blend, depth written": _blend(
+        blend_src="src_alpha", blend_dst="one_minus_src_alpha", depth_mask=True
+    ),
+    **{f"depth func {f}": _floor_ops(depth_func=f) for f in COMPARE_FUNCS},
+    "depth test off": _floor_ops(depth_test=False),
+    "depth mask off": _sphere_ops(depth_mask=False),
+    "color mask red and blue": _over_floor(color_mask=(True, False, True, False)),
+    "color mask none (depth only)": _sphere_ops(color_mask=(False, False, False, False)),
+    "blend with color mask": _blend(
+        blend_src="src_alpha", blend_dst="one", color_mask=(False, True, True, True)
+    ),
+}
+"""The per-fragment operations (OpenGL 2.1 chapter 4), each alone on the base scene."""
 
 
 POINT = Light(position=(1.0, -1.0, 1.5, 1.0), specular=(1, 1, 1, 1))
@@ -262,6 +387,7 @@ SINGLE: dict[str, Callable[[Scene], Scene]] = {
     "texture, unlit": lambda s: _objects(
         _textured(env="decal")(s), lambda o: replace(o, lighting=False, color=(0.3, 0.7, 0.2, 1))
     ),
+    **FRAGMENT_OPS,
 }
 
 COMBINED: dict[str, tuple[str, ...]] = {
@@ -324,6 +450,38 @@ COMBINED: dict[str, tuple[str, ...]] = {
         "eight lights",
         "separate specular",
     ),
+    # the per-fragment operations with the lighting (each last: it may reorder objects)
+    "alpha test + two-sided + separate specular": (
+        "front face cw",
+        "separate specular",
+        "alpha test gequal",
+    ),
+    "alpha test + fog exp + spot": ("spot", "fog exp", "alpha test greater, linear filter"),
+    "alpha test + msaa": ("msaa 4", "alpha test notequal"),
+    "blend + point light + local viewer": (
+        "point light",
+        "local viewer",
+        "blend src_alpha, one_minus_src_alpha",
+    ),
+    "blend + eight lights + fog linear": (
+        "eight lights",
+        "fog linear",
+        "blend source constant_color",
+    ),
+    "blend + two-sided": ("two-sided", "blend destination one_minus_dst_alpha"),
+    "blend + texture + separate specular": (
+        "texture env modulate",
+        "separate specular",
+        "blend source src_alpha_saturate",
+    ),
+    "blend + vertex colors": (
+        "vertex colors, color material ambient_and_diffuse",
+        "blend equation reverse_subtract",
+    ),
+    "blend + msaa": ("msaa 4", "blend src_alpha, one_minus_src_alpha"),
+    "depth func greater + spot + attenuation": ("attenuation", "depth func greater"),
+    "depth test off + fog exp2": ("fog exp2", "depth test off"),
+    "color mask + blend + separate specular": ("separate specular", "blend with color mask"),
 }
 
 

@@ -39,7 +39,10 @@ from ..geometry.textures import texture_image
 from ..geometry.triangles import build_mesh
 from ..lru import LRU
 from ..model.gl_names import (
+    BLEND_EQUATIONS,
+    BLEND_FACTORS,
     COLOR_MATERIAL_MODES,
+    COMPARE_FUNCS,
     FOG_MODES,
     TEXTURE_ENV_MODES,
     TEXTURE_FILTERS,
@@ -276,10 +279,16 @@ class LegacyRenderer:
         target = self._target(width, height, scene.output.samples)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target.fbo)
         GL.glViewport(0, 0, width, height)
-        # Per-fragment operations (chapter 4): only the depth test, GL_LESS. Dithering
-        # is on by default in GL; the GLSL renderer does not dither, so neither does this.
+        # Per-fragment operations (chapter 4) as GL starts them, the depth test on
+        # (each object sets its own, _set_fragment_ops). Dithering is on by default in
+        # GL; the GLSL renderer does not dither, so neither does this.
         GL.glDisable(GL.GL_DITHER)
+        GL.glDisable(GL.GL_ALPHA_TEST)
+        GL.glAlphaFunc(GL.GL_ALWAYS, 0.0)
         GL.glDisable(GL.GL_BLEND)
+        GL.glBlendFuncSeparate(GL.GL_ONE, GL.GL_ZERO, GL.GL_ONE, GL.GL_ZERO)
+        GL.glBlendEquationSeparate(GL.GL_FUNC_ADD, GL.GL_FUNC_ADD)
+        GL.glBlendColor(0.0, 0.0, 0.0, 0.0)
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDepthMask(GL.GL_TRUE)
@@ -453,6 +462,8 @@ class LegacyRenderer:
             GL.glEnable(GL.GL_CULL_FACE)
             GL.glCullFace(GL.GL_BACK if obj.cull == "back" else GL.GL_FRONT)
 
+        self._set_fragment_ops(obj)
+
         # Section 2.8: client-side vertex arrays, no buffer objects bound.
         mesh = build_mesh(obj, shading)
         positions = np.ascontiguousarray(mesh.positions, dtype=np.float32)
@@ -485,6 +496,41 @@ class LegacyRenderer:
                 self._texture = None
         # the arrays are referenced up to here, so they outlive the draw
         del positions, normals, indices, colors, uv
+
+    @staticmethod
+    def _set_fragment_ops(obj: Object) -> None:
+        """The object's per-fragment operations, in the order chapter 4 applies
+        them: the alpha test (glAlphaFunc, section 4.1.4; GL clamps the reference),
+        the depth test (glDepthFunc, glDepthMask, 4.1.5), blending
+        (glBlendFuncSeparate, glBlendEquationSeparate, glBlendColor, 4.1.8) and the
+        color mask (glColorMask, 4.2.2). Every one is set for every object, so
+        nothing of one object's carries over to the next."""
+        (GL.glEnable if obj.alpha_test else GL.glDisable)(GL.GL_ALPHA_TEST)
+        GL.glAlphaFunc(_enum(COMPARE_FUNCS[obj.alpha_func]), obj.alpha_ref)
+        (GL.glEnable if obj.depth_test else GL.glDisable)(GL.GL_DEPTH_TEST)
+        GL.glDepthFunc(_enum(COMPARE_FUNCS[obj.depth_func]))
+        GL.glDepthMask(GL.GL_TRUE if obj.depth_mask else GL.GL_FALSE)
+        (GL.glEnable if obj.blend else GL.glDisable)(GL.GL_BLEND)
+        GL.glBlendFuncSeparate(
+            *(
+                _enum(BLEND_FACTORS[f])
+                for f in (
+                    obj.blend_src_rgb,
+                    obj.blend_dst_rgb,
+                    obj.blend_src_alpha,
+                    obj.blend_dst_alpha,
+                )
+            )
+        )
+        GL.glBlendEquationSeparate(
+            _enum(BLEND_EQUATIONS[obj.blend_equation_rgb]),
+            _enum(BLEND_EQUATIONS[obj.blend_equation_alpha]),
+        )
+        # GL 2.1 clamps GL_BLEND_COLOR to [0, 1] when it is given (section 4.1.8);
+        # Mesa's compatibility context keeps it unclamped and clamps it for the 8-bit
+        # buffer, which comes to the same
+        GL.glBlendColor(*obj.blend_color)
+        GL.glColorMask(*(GL.GL_TRUE if m else GL.GL_FALSE for m in obj.color_mask))
 
     _texture: int | None = None
 

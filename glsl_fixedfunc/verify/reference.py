@@ -49,6 +49,16 @@ The pipeline, per object in scene order:
    ``obj.color``. Then the color sum (section 3.9), fog (section 3.10,
    :func:`~glsl_fixedfunc.verify.spec.apply_fog`), the final clamp and
    :func:`~glsl_fixedfunc.verify.spec.to_unorm8`.
+8. Per-fragment operations (sections 4.1.4-4.1.8, 4.2.2). Where every object has
+   GL's initial state, steps 6 and 7 shade only the fragment that wins each pixel.
+   Where any object has an alpha test, blending, another depth function, a write
+   mask or the depth test off, every fragment of every object is shaded instead
+   and put through them one at a time in draw order (:func:`_draw_in_order`):
+   the alpha test (:func:`alpha_passes`, on 8-bit values as the specification
+   says), the depth test against the depth buffer as it stands and its write,
+   blending with the 8-bit color buffer as earlier fragments left it
+   (:func:`blend`, modelled on a fixed-point blending unit and exact against
+   llvmpipe), and the color mask.
 
 Multisampling is not simulated: every scene is rasterized with one sample per
 pixel at the pixel center, whatever ``output.samples`` says, so a comparison
@@ -63,7 +73,8 @@ is found with one sort.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Iterator
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -295,9 +306,13 @@ def _setup(
     )
 
 
-def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
-    """Sample every triangle at the pixel centers in its bounding box and keep, per
-    pixel, the nearest fragment (GL_LESS; of equal depths the first drawn)."""
+def _covered(
+    st: _Setup, width: int, height: int
+) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """Every sample a triangle covers, in chunks of at most about CHUNK_PAIRS
+    candidates: per covered sample its triangle ``t`` (an index into ``st``),
+    pixel ``px``, ``py``, flat pixel index ``pix``, snapped screen-space
+    barycentrics ``lam`` and window depth ``z``; triangles in draw order."""
     S = st.X.shape[0]
     if S == 0:
         return
@@ -346,10 +361,29 @@ def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
             continue
         t = t[inside]
         e = e[inside].astype(np.float64)
-        pix = py[inside] * width + px[inside]
+        px, py = px[inside], py[inside]
         # screen-space barycentrics: the edge opposite vertex k is edge (k + 1) % 3
         lam = np.roll(e, -1, axis=1) / area[t].astype(np.float64)[:, None]
         z = (lam * st.z[t]).sum(axis=1)
+        yield t, px, py, py * width + px, lam, z
+
+
+def _original_barycentrics(
+    st: _Setup, t: np.ndarray, px: np.ndarray, py: np.ndarray, lam: np.ndarray
+) -> np.ndarray:
+    """Perspective-correct weights of triangles ``t``'s vertices at the samples
+    (equation 3.6), from the unsnapped window coordinates, as barycentric weights
+    on the original (unclipped) triangle."""
+    m = _unsnapped_barycentrics(st, t, px, py, lam)
+    m /= st.w[t]
+    m /= m.sum(axis=1, keepdims=True)
+    return np.einsum("nk,nkj->nj", m, st.bary[t])
+
+
+def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
+    """Sample every triangle at the pixel centers in its bounding box and keep, per
+    pixel, the nearest fragment (GL_LESS; of equal depths the first drawn)."""
+    for t, px, py, pix, lam, z in _covered(st, width, height):
         key = st.key[t]
         # nearest per pixel, then the first drawn
         order = np.lexsort((key, z, pix))
@@ -362,15 +396,9 @@ def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
         sel = sel[win]
         p = p[win]
         ts = t[sel]
-        # perspective-correct weights of the triangle's vertices (equation 3.6),
-        # from the unsnapped window coordinates, then the barycentric weights on
-        # the original triangle
-        m = _unsnapped_barycentrics(st, ts, px[inside][sel], py[inside][sel], lam[sel])
-        m /= st.w[ts]
-        m /= m.sum(axis=1, keepdims=True)
         frags.depth[p] = z[sel]
         frags.tri[p] = st.key[ts]
-        frags.bary[p] = np.einsum("nk,nkj->nj", m, st.bary[ts])
+        frags.bary[p] = _original_barycentrics(st, ts, px[sel], py[sel], lam[sel])
         frags.front[p] = st.front[ts]
 
 
@@ -592,6 +620,182 @@ def texture_env(env: str, cf: np.ndarray, cs: np.ndarray, env_color: tuple) -> n
     return out
 
 
+# ------------------------------------------------- per-fragment operations
+# Written from OpenGL 2.1 sections 4.1.4-4.1.8 and 4.2.2, independently of the
+# renderer (which leaves them to GL but for the alpha test, in its GLSL).
+
+
+def unorm8(x: np.ndarray | float) -> np.ndarray:
+    """Section 2.14.9: a color component (clamped to [0, 1]) converted to an 8-bit
+    fixed-point value, r = f * 255 rounded to nearest, as the integer-valued float.
+    GL's fragment colors are float32, and so is this product; ties go to even.
+    Both are llvmpipe's choices, where the specification leaves them open: a
+    float32 0.3 (0.300000012) gives 76.5 there, and 76."""
+    f = np.clip(np.asarray(x, np.float64), 0.0, 1.0).astype(np.float32)
+    return np.rint(f * np.float32(255.0)).astype(np.float64)
+
+
+def alpha_passes(func: str, alpha: np.ndarray, ref: float) -> np.ndarray:
+    """Section 4.1.4: the alpha test, the reference clamped to [0, 1] and both it
+    and the fragment's alpha converted to the color buffer's 8 bits
+    (:func:`unorm8`), then compared."""
+    return compare(func, unorm8(alpha), unorm8(ref))
+
+
+def compare(func: str, a: np.ndarray, b: np.ndarray | float) -> np.ndarray:
+    """``a FUNC b`` for glAlphaFunc's and glDepthFunc's functions (4.1.4, 4.1.5)."""
+    a = np.asarray(a)
+    if func == "never":
+        return np.zeros(a.shape, bool)
+    if func == "always":
+        return np.ones(a.shape, bool)
+    ops = {
+        "less": np.less,
+        "equal": np.equal,
+        "lequal": np.less_equal,
+        "greater": np.greater,
+        "notequal": np.not_equal,
+        "gequal": np.greater_equal,
+    }
+    return ops[func](a, b)  # type: ignore[no-any-return]
+
+
+def _blend_factor(name: str, s: np.ndarray, d: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Table 4.2: the factor ``name`` for source ``s``, destination ``d`` (both
+    (n, 4)) and constant color ``c`` (4,), as (n, 4) weights (R, G, B, A)."""
+    n = s.shape[0]
+    ones = np.ones((n, 4))
+    if name == "zero":
+        return np.zeros((n, 4))
+    if name == "one":
+        return ones
+    if name == "src_alpha_saturate":
+        f = np.minimum(s[:, 3], 1.0 - d[:, 3])
+        return np.stack([f, f, f, np.ones(n)], axis=1)
+    base, minus = (
+        (name[len("one_minus_") :], True) if name.startswith("one_minus_") else (name, False)
+    )
+    value = {
+        "src_color": s,
+        "dst_color": d,
+        "src_alpha": s[:, 3:4] * ones,
+        "dst_alpha": d[:, 3:4] * ones,
+        "constant_color": c * ones,
+        "constant_alpha": c[3] * ones,
+    }[base]
+    return 1.0 - value if minus else value
+
+
+def _unorm_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a * b / 255 rounded to the nearest integer, for 8-bit values a and b."""
+    p = np.rint(a).astype(np.int64) * np.rint(b).astype(np.int64) + 128
+    return ((p + (p >> 8)) >> 8).astype(np.float64)
+
+
+def blend(obj: Object, s: np.ndarray, d: np.ndarray, *, fixed_point: bool = True) -> np.ndarray:
+    """Section 4.1.8: the source colors ``s`` blended with the destination colors
+    ``d`` (both (n, 4), the destination as the 8-bit buffer holds it) by
+    ``obj``'s factors, equations and constant color (glBlendColor clamps it to
+    [0, 1]); the RGB and alpha halves each have their own factors and equation,
+    GL_MIN and GL_MAX take none (table 4.1); the result clamped to [0, 1].
+
+    The source is converted to the buffer's 8 bits first ("source (fragment)
+    components are taken to be fixed-point values", :func:`unorm8`). With
+    ``fixed_point`` (the default) the rest is computed as a fixed-point blending
+    unit computes it, llvmpipe's: the constant color
+    converted to 8 bits too, each product of a value and a factor rounded to the
+    nearest 8-bit value, sums and differences saturated. Without, as the
+    specification words it: the constant color in floating point and the whole
+    computation "as if carried out in floating point", rounded once; the two
+    differ by up to 1 LSB a product (up to 2 LSB where the constant color
+    enters; see :mod:`.departures`)."""
+    c = np.clip(np.asarray(obj.blend_color, np.float64), 0.0, 1.0)
+    s = unorm8(s) / 255.0
+    if fixed_point:
+        c = unorm8(c) / 255.0
+    out = np.empty_like(s)
+    halves = (
+        (slice(0, 3), obj.blend_src_rgb, obj.blend_dst_rgb, obj.blend_equation_rgb),
+        (slice(3, 4), obj.blend_src_alpha, obj.blend_dst_alpha, obj.blend_equation_alpha),
+    )
+    for cols, src, dst, equation in halves:
+        sc, dc = s[:, cols], d[:, cols]
+        if equation in ("min", "max"):
+            out[:, cols] = np.minimum(sc, dc) if equation == "min" else np.maximum(sc, dc)
+            continue
+        sf = _blend_factor(src, s, d, c)[:, cols]
+        df = _blend_factor(dst, s, d, c)[:, cols]
+        if fixed_point:
+            a = _unorm_product(sc * 255.0, sf * 255.0) / 255.0
+            b = _unorm_product(dc * 255.0, df * 255.0) / 255.0
+        else:
+            a, b = sc * sf, dc * df
+        if equation == "add":
+            out[:, cols] = a + b
+        elif equation == "subtract":
+            out[:, cols] = a - b
+        else:  # reverse_subtract
+            out[:, cols] = b - a
+    return np.clip(out, 0.0, 1.0)
+
+
+def _draw_in_order(
+    scene: Scene,
+    view: np.ndarray,
+    projection: np.ndarray,
+    lights: list[spec.SpecLight],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every fragment of every object shaded and put through the per-fragment
+    operations one at a time, in draw order (objects in scene order, triangles in
+    index order): the alpha test, the depth test against the depth buffer and its
+    write, blending with the color buffer as it stands, the color mask. The color
+    buffer is 8-bit: blending reads back what an earlier fragment left there.
+    Returns the final float colors (before the last conversion), the buffer's
+    8-bit colors (:func:`unorm8`, the clear color's too) and the depth buffer."""
+    width, height = scene.output.size
+    clear = spec.clear_color(scene.output.background)
+    color = np.tile(clear, (width * height, 1))  # as last computed
+    stored = unorm8(color)  # as the buffer holds it
+    depth = np.ones(width * height)
+    for obj in scene.objects:
+        mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+        modelview = view @ model_matrix(obj)
+        positions = mesh.positions.astype(np.float64)
+        ph = np.hstack([positions, np.ones((positions.shape[0], 1))])
+        clip_v = ph @ (projection @ modelview).T
+        clip, bary, src = clip_triangles(clip_v[mesh.indices.astype(np.int64)], width, height)
+        st = _setup(clip, bary, obj, width, height, 0)
+        chunks = list(_covered(st, width, height))
+        if not chunks:
+            continue
+        t, px, py, pix, lam, z = (np.concatenate(part) for part in zip(*chunks))
+        weights = _original_barycentrics(st, t, px, py, lam)
+        rgba = _shade(scene, obj, mesh, modelview, lights, src[st.key[t]], weights, st.front[t])
+        if obj.alpha_test:
+            keep = alpha_passes(obj.alpha_func, rgba[:, 3], obj.alpha_ref)
+            t, pix, z, rgba = t[keep], pix[keep], z[keep], rgba[keep]
+        # per pixel in draw order: the k-th fragment of every pixel at once
+        order = np.lexsort((st.key[t], pix))
+        pix, z, rgba = pix[order], z[order], rgba[order]
+        starts = np.ones(pix.size, bool)
+        starts[1:] = pix[1:] != pix[:-1]
+        group = np.cumsum(starts) - 1
+        rank = np.arange(pix.size) - np.flatnonzero(starts)[group]
+        mask = np.asarray(obj.color_mask)
+        for k in range(int(rank.max()) + 1 if rank.size else 0):
+            sel = np.flatnonzero(rank == k)
+            p = pix[sel]
+            if obj.depth_test:  # off: no test and no depth write (section 4.1.5)
+                won = compare(obj.depth_func, z[sel], depth[p])
+                sel, p = sel[won], p[won]
+                if obj.depth_mask:
+                    depth[p] = z[sel]
+            out = blend(obj, rgba[sel], stored[p] / 255.0) if obj.blend else rgba[sel]
+            color[p] = np.where(mask, out, color[p])
+            stored[p] = np.where(mask, unorm8(out), stored[p])
+    return color, stored, depth
+
+
 # ------------------------------------------------------------------- renderer
 
 
@@ -611,6 +815,13 @@ class ReferenceRenderer:
         view = view_matrix(scene.camera)
         projection = projection_matrix(scene.camera, width, height)
         lights = spec.eye_lights(scene, view)
+        if not all(o.fragment_ops_default for o in scene.objects):
+            # alpha test, blending, depth state or masks: every fragment in order
+            color, stored, depth = _draw_in_order(scene, view, projection, lights)
+            self.last_notes = self._notes(scene)
+            image = spec.window_image(color, depth, width, height)
+            flip = stored.reshape(height, width, 4)[::-1]
+            return replace(image, color=np.ascontiguousarray(flip.astype(np.uint8)))
         frags = _Fragments.empty(width * height)
 
         draws = []
@@ -637,13 +848,17 @@ class ReferenceRenderer:
             color[sel] = _shade(
                 scene, obj, mesh, modelview, lights, tri, frags.bary[sel], frags.front[sel]
             )
+        self.last_notes = self._notes(scene)
+        return spec.window_image(color, frags.depth, width, height)
+
+    @staticmethod
+    def _notes(scene: Scene) -> tuple[str, ...]:
         notes = []
         if scene.output.samples:
             notes.append("the reference renderer samples once per pixel (no MSAA)")
         if any(o.texture is not None and o.texture.filter == "mipmap" for o in scene.objects):
             notes.append("the reference renderer samples mipmapped textures as GL_LINEAR, level 0")
-        self.last_notes = tuple(notes)
-        return spec.window_image(color, frags.depth, width, height)
+        return tuple(notes)
 
     def close(self) -> None:
         """Nothing to release."""

@@ -12,6 +12,7 @@ from .errors import (
 from .model.mesh import Mesh
 from .model.scene import (
     Camera,
+    ClipPlane,
     Fog,
     Light,
     LightModel,
@@ -26,6 +27,7 @@ from .version import __version__ as __version__
 
 __all__ = [
     "Camera",
+    "ClipPlane",
     "ContextError",
     "FixedFuncError",
     "Fog",

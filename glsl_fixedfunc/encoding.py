@@ -23,6 +23,10 @@ from collections.abc import Sequence
 MAX_LIGHTS = 8
 """GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
 
+MAX_CLIP_PLANES = 6
+"""GL_MAX_CLIP_PLANES as Mesa reports it: user clip planes GL_CLIP_PLANE0 .. 5
+(OpenGL 2.1 section 2.12), gl_ClipDistance[0 .. 5] in the programs."""
+
 FACES = ("front", "back")
 """The faces a material is given for (glMaterial's GL_FRONT and GL_BACK), by index."""
 
@@ -97,6 +101,7 @@ def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
     lines = [
         f"#define MAX_LIGHTS {max_lights}",
         f"#define PRODUCTS {len(FACES) * max_lights}",
+        f"#define MAX_CLIP_PLANES {MAX_CLIP_PLANES}",
         "#define PRODUCT_INDEX(face, light) ((face) * MAX_LIGHTS + (light))",
     ]
     lines += [f"#define FACE_{name.upper()} {i}" for i, name in enumerate(FACES)]

@@ -60,6 +60,14 @@ layout(std140) uniform Transform {
     float u_alpha_ref;     // glAlphaFunc's reference, clamped to [0, 1] (section 4.1.4)
 };
 
+// User clip planes in eye coordinates (OpenGL 2.1 section 2.12): each plane's
+// (p1 p2 p3 p4) times the inverse of the modelview current when it was given,
+// formed on the CPU; index i is GL_CLIP_PLANEi. A vertex is kept where
+// dot(u_clip_plane[i], eye position) >= 0.
+layout(std140) uniform ClipPlanes {
+    vec4 u_clip_plane[MAX_CLIP_PLANES];
+};
+
 #ifdef UBER
 // The uber-shader's switches: what a specialized program compiles in or out.
 uniform int u_features;         // FEATURE_* bits

@@ -15,7 +15,15 @@ uniform vec4 u_env_color;     // GL_TEXTURE_ENV_COLOR
 #define CURRENT_COLOR u_color
 #endif
 
+// Emulated user clip planes (CLIP_EMULATED, where the dialect has no
+// gl_ClipDistance): a fragment whose interpolated distance to enabled plane i is
+// < 0 is clipped, with no color and no depth (section 2.12).
+#define DISCARD_CLIPPED(i) if (CLIP_DISTANCE(i) < 0.0) { discard; }
+
 void main() {
+    if (CLIP_EMULATED) {
+        FOR_EACH_CLIP_PLANE(DISCARD_CLIPPED)
+    }
     vec4 primary = clamp(CURRENT_COLOR, 0.0, 1.0);
     vec4 secondary = vec4(0.0);
     if (LIGHTING_ON) {

@@ -21,10 +21,12 @@
 // the light model, the normalize mode, color material, fog, the texture
 // environment) is tested with a plain `if` on such a constant, never with the
 // preprocessor. The preprocessor decides only what a stage declares and reads:
-// the attributes, varyings and samplers a variant has (TEXTURE, VERTEX_COLOR),
-// the uber-shader's switch uniforms (UBER), and which stage lights (SHADING:
-// the vertex stage for flat and Gouraud, the fragment stage for Phong). This
-// file has no preprocessor conditional at all (tests/test_style.py checks both).
+// the attributes, varyings and samplers a variant has (TEXTURE, VERTEX_COLOR,
+// CLIP_DISTANCE_VARYING: clip distances as a varying where the dialect has no
+// gl_ClipDistance), the uber-shader's switch uniforms (UBER), and which stage
+// lights (SHADING: the vertex stage for flat and Gouraud, the fragment stage for
+// Phong). This file has no preprocessor conditional at all (tests/test_style.py
+// checks both).
 
 // (n . h)^Srm, where Srm = 0 gives 1 (GL's 0^0 = 1; GLSL's pow(0, 0) is undefined).
 float specular_power(float n_dot_h, float shininess) {

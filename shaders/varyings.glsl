@@ -29,6 +29,12 @@ SHADED vec4 v_color;
 
 VARYING_IO float v_fog_coord;
 
+#ifdef CLIP_DISTANCE_VARYING
+// user clip planes where the dialect has no gl_ClipDistance (GLSL ES 3.00): each
+// enabled plane's eye-space distance, interpolated and tested per fragment
+VARYING_IO float v_clip_distance[MAX_CLIP_PLANES];
+#endif
+
 #ifdef TEXTURE
 // texture coordinates are interpolated in every shading mode (GL_FLAT shades colors only)
 VARYING_IO vec2 v_uv;

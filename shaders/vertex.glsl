@@ -16,6 +16,10 @@ layout(location = IN_COLOR_LOCATION) in vec4 in_color;
 layout(location = IN_UV_LOCATION) in vec2 in_uv;
 #endif
 
+// User clip planes (OpenGL 2.1 section 2.12): the vertex's distance to enabled
+// plane i in eye coordinates; the primitive is clipped to where it is >= 0.
+#define WRITE_CLIP_DISTANCE(i) CLIP_DISTANCE(i) = dot(u_clip_plane[i], eye);
+
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;
@@ -26,6 +30,7 @@ void main() {
     v_color = in_color;  // read where the object is unlit or lit per fragment
 #endif
     vec4 eye = u_modelview * p;
+    FOR_EACH_CLIP_PLANE(WRITE_CLIP_DISTANCE)
     if (FOG_MODE != FOG_NONE) {
         v_fog_coord = abs(eye.z);  // Mesa's default fog coordinate, |z_eye|
     }

@@ -77,6 +77,23 @@ MATRIX_COVERS_EXCEPT.update(
     }
 )
 
+# User clip planes (feature_matrix.CLIP_PLANES, alone and combined): what the
+# planes leave of the frame, measured at 96x96.
+MATRIX_COVERS_EXCEPT.update(
+    {
+        "clip plane, world space": 0.66,  # 0.671: the sphere's top cut off
+        "clip plane + two-sided": 0.66,
+        "clip plane + texture + vertex colors": 0.66,
+        "clip plane, eye space": 0.41,  # 0.421: the frame's left part gone
+        "clip plane + spot + fog exp": 0.41,
+        "clip planes, six": 0.26,  # 0.272 (0.271 with MSAA): a box of the scene
+        "clip planes + point light + local viewer": 0.26,
+        "clip planes + msaa": 0.26,
+        "clip planes per object": 0.44,  # 0.447
+        "clip planes + eight lights + separate specular": 0.44,
+    }
+)
+
 SCENE_COVERS = {
     "attenuation": 0.73,  # measured at 160x120: 0.742
     "color_material": 0.25,  # 0.258

@@ -49,7 +49,6 @@ def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
             prog, [(vbo, *ff.vertex_format(scene, i))], index_buffer=ibo, index_element_size=4
         )
         ff.bind(scene, obj)
-        ff.apply_state(scene, i)  # the per-fragment operations (chapter 4)
         ctx.front_face = obj.front_face
         if obj.cull == "none":
             ctx.disable(moderngl.CULL_FACE)
@@ -59,7 +58,6 @@ def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
         vao.render(moderngl.TRIANGLES)
         for o in (vao, vbo, ibo):
             o.release()
-    ff.reset_state()
     color = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
     fbo.release()
     return color[::-1]
@@ -154,21 +152,20 @@ def test_programs_are_kept_in_a_bounded_cache(own_context, monkeypatch):
     from glsl_fixedfunc.render import binder
 
     monkeypatch.setattr(binder, "MAX_PROGRAMS", 2)
-    with own_context:  # the application's context current for FixedFunction's calls
-        ff = FixedFunction(own_context)
-        scenes = [load_scene(p) for p in SCENES]
-        programs, keys = [], []
-        for scene in scenes:
-            key = ff.object_plan(scene, 0).key
-            if key not in keys:
-                keys.append(key)
-                programs.append(ff.program(scene, 0))
-            if len(keys) == 3:
-                break
-        assert len(keys) == 3
-        assert type(programs[0].mglo).__name__ == "InvalidObject"  # released
-        assert type(programs[2].mglo).__name__ != "InvalidObject"
-        first = next(s for s in scenes if ff.object_plan(s, 0).key == keys[0])
-        again = ff.program(first, 0)
-        assert again is not programs[0] and type(again.mglo).__name__ != "InvalidObject"
-        ff.release()
+    ff = FixedFunction(own_context)
+    scenes = [load_scene(p) for p in SCENES]
+    programs, keys = [], []
+    for scene in scenes:
+        key = ff.object_plan(scene, 0).key
+        if key not in keys:
+            keys.append(key)
+            programs.append(ff.program(scene, 0))
+        if len(keys) == 3:
+            break
+    assert len(keys) == 3
+    assert type(programs[0].mglo).__name__ == "InvalidObject"  # released
+    assert type(programs[2].mglo).__name__ != "InvalidObject"
+    first = next(s for s in scenes if ff.object_plan(s, 0).key == keys[0])
+    again = ff.program(first, 0)
+    assert again is not programs[0] and type(again.mglo).__name__ != "InvalidObject"
+    ff.release()

@@ -495,7 +495,10 @@ def test_parse_scene_messages(tmp_path: Path) -> None:
 # Errors: exact messages
 # --------------------------------------------------------------------------
 
-TOP = "format, output, camera, light_model, fog, lights, materials, objects, shading, error_budget"
+TOP = (
+    "format, output, camera, light_model, fog, lights, clip_planes, materials, objects, "
+    "shading, error_budget"
+)
 LIGHT = (
     "enabled, space, position, ambient, diffuse, specular, spot_direction, spot_exponent, "
     "spot_cutoff, constant_attenuation, linear_attenuation, quadratic_attenuation"
@@ -506,7 +509,7 @@ OBJECT = (
     "color, color_material, vertex_colors, texture, front_face, cull, error_budget, "
     "alpha_test, alpha_func, alpha_ref, blend, blend_src_rgb, blend_dst_rgb, blend_src_alpha, "
     "blend_dst_alpha, blend_equation_rgb, blend_equation_alpha, blend_color, depth_test, "
-    "depth_func, depth_mask, color_mask, blend_src, blend_dst, blend_equation, "
+    "depth_func, depth_mask, color_mask, clip_planes, blend_src, blend_dst, blend_equation, "
     "transform, matrix"
 )
 KINDS = '"icosphere", "uv_sphere", "box", "torus", "cylinder", "plane"'

@@ -25,6 +25,7 @@ def _full_key() -> ShaderKey:
         separate_specular=True,
         normalize="rescale",
         fog="exp2",
+        clip_planes=(0, 1, 2, 3, 4, 5),
     )
 
 
@@ -65,7 +66,11 @@ def _gl_stride(program_id: int, name: str) -> int:
 
 
 def test_every_member_offset_matches_gl(renderer):
-    prog = renderer.program(_full_key())
+    with renderer.current():  # the GL queries below go to the renderer's context
+        _check_member_offsets(renderer.program(_full_key()))
+
+
+def _check_member_offsets(prog) -> None:
     checked = 0
     for block in std140.BLOCKS:
         names = _gl_names(block)
@@ -82,7 +87,11 @@ def test_every_member_offset_matches_gl(renderer):
 
 
 def test_block_sizes_match_gl(renderer):
-    prog = renderer.program(_full_key())
+    with renderer.current():
+        _check_block_sizes(renderer.program(_full_key()))
+
+
+def _check_block_sizes(prog) -> None:
     for block in std140.BLOCKS:
         index = raw.glGetUniformBlockIndex(prog.glo, block.name.encode())
         assert index != 0xFFFFFFFF, block.name
@@ -102,6 +111,9 @@ def test_layout_rules_by_hand():
     # Transform: 3 mat4, vec4, float
     assert std140.TRANSFORM.offset("u_color") == 192
     assert std140.TRANSFORM.offset("u_normal_scale") == 208
+    # ClipPlanes: one vec4 per plane GL has
+    assert std140.CLIP_PLANES.offset("u_clip_plane[5]") == 5 * 16
+    assert std140.CLIP_PLANES.size == 6 * 16
 
 
 def test_pack_stores_matrices_column_major():

@@ -35,6 +35,7 @@ LIGHTING_PROGRAM_FILES = (
 ALLOWED_CONDITIONS = {
     "#ifdef TEXTURE",  # the uv attribute and varying, the sampler
     "#ifdef VERTEX_COLOR",  # the color attribute and varying
+    "#ifdef CLIP_DISTANCE_VARYING",  # emulated clip distances' varying (GLSL ES 3.00)
     "#ifdef UBER",  # the uber-shader's switch uniforms
     "#if SHADING == SHADING_FLAT",  # which stage lights, and its varyings
     "#if SHADING == SHADING_PHONG",

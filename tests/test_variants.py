@@ -135,7 +135,8 @@ def test_uber_shader_draws_the_same_images():
             for o in s.objects:
                 colored = o.mesh is not None and o.mesh.endswith("colored_sphere.ply")
                 discards = o.alpha_test and o.alpha_func != "always"
-                inputs.add((colored, o.texture is not None, discards))
+                clipped = bool(s.object_clip_planes(o))
+                inputs.add((colored, o.texture is not None, discards, clipped))
             for shading in ("flat", "gouraud", "phong"):
                 sc = s.with_shading(shading)
                 f = figures(special.render(sc), uber.render(sc))
@@ -143,8 +144,9 @@ def test_uber_shader_draws_the_same_images():
                 assert f.covered >= 0.25 * f.pixels, (name, shading, f)
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
         # one per shading mode and vertex input (a color per vertex or not,
-        # texture coordinates or not) and whether it may discard (an alpha test);
-        # the texture environment and the alpha function are switches
+        # texture coordinates or not), whether it may discard (an alpha test) and
+        # whether it writes clip distances; the texture environment, the alpha
+        # function and which clip planes are on are switches (GL state for those)
         assert len(uber.programs) == 3 * len(inputs)
         assert len(special.programs) > 40
 

@@ -29,7 +29,6 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -216,9 +215,6 @@ class GLContext:
         return self._reset_gl
 
     def make_current(self) -> None:
-        """Make this context current and leave it so, for code that keeps track of
-        the current context itself (every operation of the package puts back what
-        was current before: :meth:`activate`, :meth:`restore`)."""
         self.activate()
 
     def release(self, token: Saved | None = None) -> None:
@@ -347,37 +343,26 @@ class SurfacelessEGL:
     api: str
     lib: ctypes.CDLL
     binding: EGLBinding
-    destroy: Callable[[], None]
+    destroy: object
 
     def proc(self, name: str) -> int:
         return self.lib.eglGetProcAddress(name.encode()) or 0
 
 
 def surfaceless_egl(api: str = "opengl") -> SurfacelessEGL:
-    """A context on EGL's surfaceless platform (Mesa's
+    """A current context on EGL's surfaceless platform (Mesa's
     EGL_MESA_platform_surfaceless), through ctypes: no device, no surface.
     ``api`` "opengl": OpenGL 3.3 core profile; "gles": OpenGL ES 3.0
-    (``eglBindAPI(EGL_OPENGL_ES_API)``). It is current until its ``destroy``,
-    which makes current again what was current before this call."""
+    (``eglBindAPI(EGL_OPENGL_ES_API)``)."""
     check_not_forked()
-    before = saved()
-    made = _surfaceless(api)
-    destroy_context = made.destroy
-
-    def destroy() -> None:
-        destroy_context()  # released first where it is current
-        made.binding.retire()
-        made.binding.restore(before)
-
-    made.destroy = destroy
-    return made
+    try:
+        return _surfaceless(api)
+    except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
+        raise ContextError(f"libEGL lacks a function: {e}") from None
 
 
 def _surfaceless(api: str) -> SurfacelessEGL:
-    try:
-        c = egl.create_context("gles" if api == "gles" else "core")
-    except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
-        raise ContextError(f"libEGL lacks a function: {e}") from None
+    c = egl.create_context("gles" if api == "gles" else "core")
     note_context_made()
     binding = EGLBinding(c.display, None, None, c.handle)
     try:
@@ -390,10 +375,8 @@ def _surfaceless(api: str) -> SurfacelessEGL:
 
 def create_surfaceless_context() -> GLContext:
     """An OpenGL 3.3 core context on EGL's surfaceless platform with moderngl
-    attached (the context of :func:`surfaceless_egl`), current (the fallback of
-    :func:`create_context`, which puts back what was current before)."""
-    check_not_forked()
-    egl_ = _surfaceless("opengl")
+    attached (:func:`surfaceless_egl`)."""
+    egl_ = surfaceless_egl("opengl")
     loader = _EGLLoader(egl_.lib)
     try:
         ctx = _attach(loader)

@@ -32,11 +32,13 @@ from ..errors import MeshError, SceneError, SceneFileError, shorten
 from .inputs import input_file_problem
 from .scene import (
     BLEND_SHORTHANDS,
+    MAX_CLIP_PLANES,
     MAX_LIGHTS,
     MAX_OBJECTS,
     MESH_IMAGE,
     PRIMITIVE_DEFAULTS,
     Camera,
+    ClipPlane,
     Fog,
     Light,
     LightModel,
@@ -70,6 +72,7 @@ TOP_KEYS = (
     "light_model",
     "fog",
     "lights",
+    "clip_planes",
     "materials",
     "objects",
     "shading",
@@ -225,6 +228,11 @@ def _scene(data: dict[str, Any], source: str | None, base_dir: str) -> Scene:
     if "lights" in data:
         tables = _list(data["lights"], "lights", "a list of tables ([[lights]])")
         kwargs["lights"] = tuple(_build(Light, t, f"lights[{i}]") for i, t in enumerate(tables))
+    if "clip_planes" in data:
+        tables = _list(data["clip_planes"], "clip_planes", "a list of tables ([[clip_planes]])")
+        kwargs["clip_planes"] = tuple(
+            _build(ClipPlane, t, f"clip_planes[{i}]") for i, t in enumerate(tables)
+        )
     materials = {
         name: _build(Material, t, _join("materials", name))
         for name, t in _table(data.get("materials", {}), "materials").items()
@@ -395,9 +403,15 @@ def _join(path: str, key: Any) -> str:
 
 
 def _check_counts(data: dict[str, Any]) -> None:
-    """The number of lights and objects, checked before any of them is built."""
+    """The number of lights, clip planes and objects, checked before any of them is
+    built."""
     for key, limit, what in (
         ("lights", MAX_LIGHTS, f"at most {MAX_LIGHTS} lights (GL_MAX_LIGHTS)"),
+        (
+            "clip_planes",
+            MAX_CLIP_PLANES,
+            f"at most {MAX_CLIP_PLANES} clip planes (GL_MAX_CLIP_PLANES)",
+        ),
         ("objects", MAX_OBJECTS, f"at most {MAX_OBJECTS:,} objects"),
     ):
         items = data.get(key)

@@ -16,7 +16,7 @@ import sys
 from dataclasses import InitVar, dataclass, field, fields, replace
 from typing import Any
 
-from ..encoding import MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
+from ..encoding import MAX_CLIP_PLANES, MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
 from ..errors import SceneError, keyword_errors, unknown_key
 from .camera import Camera
 from .checks import (
@@ -60,6 +60,9 @@ COLOR_MATERIAL_MODES = (
 FOG_MODES = ("linear", "exp", "exp2")
 COLOR_CONTROLS = ("single_color", "separate_specular_color")
 LIGHT_SPACES = ("world", "eye")
+CLIP_PLANE_SPACES = LIGHT_SPACES
+"""Under which modelview a clip plane is given, as for lights: the viewing matrix
+("world") or the identity ("eye")."""
 FRONT_FACES = ("ccw", "cw")
 CULL_MODES = ("none", "back", "front")
 VERTEX_COLOR_SOURCES = ("mesh", "none")
@@ -210,6 +213,31 @@ class Light:
             self.position[3],
             (self.constant_attenuation, self.linear_attenuation, self.quadratic_attenuation),
         )
+
+
+@keyword_errors
+@dataclass(frozen=True)
+class ClipPlane:
+    """One user clip plane, GL_CLIP_PLANEi (OpenGL 2.1 section 2.12).
+
+    ``equation`` is glClipPlane's (p1, p2, p3, p4): a point is kept where
+    (p1 p2 p3 p4) . (x_e y_e z_e w_e) >= 0 in eye coordinates, the equation being
+    transformed by the inverse of the modelview current when it is given.
+    ``space`` says which modelview that is, as for lights: ``"world"`` the camera's
+    viewing matrix (the plane stays put in the world), ``"eye"`` the identity (the
+    plane moves with the camera). GL's initial equation (0, 0, 0, 0) keeps every
+    point. ``enabled`` is glEnable(GL_CLIP_PLANEi); which objects a plane clips is
+    chosen per object (``Object.clip_planes``).
+    """
+
+    equation: Vec4 = (0.0, 0.0, 0.0, 0.0)
+    space: str = "world"
+    enabled: bool = True
+
+    def __post_init__(self) -> None:
+        set_checked(self, "equation", check_vector("equation", self.equation, 4))
+        set_checked(self, "space", check_choice("space", self.space, CLIP_PLANE_SPACES))
+        set_checked(self, "enabled", check_bool("enabled", self.enabled))
 
 
 @keyword_errors
@@ -457,6 +485,9 @@ class Object:
     see :mod:`glsl_fixedfunc.render.auto`). ``vertex_colors`` "mesh" makes a mesh's
     per-vertex colors the current color at each vertex (glColorPointer), "none"
     ignores them. ``texture`` is the object's one texture unit, or None.
+    ``clip_planes`` ``None`` means every enabled plane of ``Scene.clip_planes``
+    clips the object (GL enables them for every draw); a list chooses some, ``[]``
+    none.
 
     The per-fragment operations (OpenGL 2.1 chapter 4) are per object, with GL's
     defaults, set before the object's draw as an application sets them: the alpha
@@ -511,6 +542,8 @@ class Object:
     blend_src: InitVar[str | None] = None
     blend_dst: InitVar[str | None] = None
     blend_equation: InitVar[str | None] = None
+    # user clip planes (section 2.12): indices into Scene.clip_planes, None = all
+    clip_planes: tuple[int, ...] | None = None
 
     def __post_init__(
         self,
@@ -558,6 +591,18 @@ class Object:
         check_choice("cull", self.cull, CULL_MODES)
         set_checked(self, "matrix", check_matrix("matrix", self.matrix))
         self._check_fragment_ops(blend_src, blend_dst, blend_equation)
+        if self.clip_planes is not None:
+            planes = as_list(self.clip_planes)
+            if not isinstance(planes, (list, tuple)):
+                raise SceneError("clip_planes", "a list of clip plane indices", self.clip_planes)
+            set_checked(
+                self,
+                "clip_planes",
+                tuple(
+                    check_int(f"clip_planes[{i}]", v, 0, MAX_CLIP_PLANES - 1)
+                    for i, v in enumerate(planes)
+                ),
+            )
 
     def _check_fragment_ops(
         self, blend_src: str | None, blend_dst: str | None, blend_equation: str | None
@@ -648,6 +693,7 @@ class Scene:
     filled in with OpenGL's per-index defaults. As in OpenGL, no light is on
     unless one is given: a scene without lights shows emission and the global
     ambient term only. ``fog`` ``None`` means fog off.
+    ``clip_planes`` are GL_CLIP_PLANE0 .. 5 in order (none unless given, as in GL).
     ``shading`` is the default shading mode of objects that set none;
     ``error_budget`` (LSB) is what "auto" objects may lose against the exact
     surface.
@@ -662,6 +708,7 @@ class Scene:
     output: Output = field(default_factory=Output)
     shading: str = "gouraud"
     error_budget: float = 2.0
+    clip_planes: tuple[ClipPlane, ...] = ()
     source: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
@@ -674,6 +721,7 @@ class Scene:
             if not isinstance(light, Light):
                 raise SceneError(f"lights[{i}]", "a Light", light)
         set_checked(self, "lights", tuple(l.for_index(i) for i, l in enumerate(lights)))
+        self._check_clip_planes()
         objects = as_list(self.objects)
         if not isinstance(objects, (list, tuple)):
             raise SceneError("objects", "a list of objects", self.objects)
@@ -693,6 +741,17 @@ class Scene:
                             else "no light index: the scene has no lights",
                             li,
                         )
+            if obj.clip_planes is not None:
+                for j, pi in enumerate(obj.clip_planes):
+                    if pi >= len(self.clip_planes):
+                        raise SceneError(
+                            f"objects[{i}].clip_planes[{j}]",
+                            "the index of a plane in [clip_planes] "
+                            f"(0 to {len(self.clip_planes) - 1})"
+                            if self.clip_planes
+                            else "no clip plane index: the scene has no clip planes",
+                            pi,
+                        )
         set_checked(self, "objects", objects)
         check_instance("light_model", self.light_model, LightModel, "a LightModel")
         if self.fog is not None:
@@ -703,6 +762,31 @@ class Scene:
         set_checked(self, "error_budget", _check_budget(self.error_budget))
         if self.source is not None and not isinstance(self.source, str):
             set_checked(self, "source", os.fspath(self.source))
+
+    def _check_clip_planes(self) -> None:
+        planes = as_list(self.clip_planes)
+        if not isinstance(planes, (list, tuple)):
+            raise SceneError("clip_planes", "a list of clip planes", self.clip_planes)
+        if len(planes) > MAX_CLIP_PLANES:
+            raise SceneError(
+                "clip_planes",
+                f"at most {MAX_CLIP_PLANES} clip planes (GL_MAX_CLIP_PLANES)",
+                len(planes),
+            )
+        for i, plane in enumerate(planes):
+            if not isinstance(plane, ClipPlane):
+                raise SceneError(f"clip_planes[{i}]", "a ClipPlane", plane)
+        set_checked(self, "clip_planes", tuple(planes))
+
+    def object_clip_planes(self, obj: Object) -> tuple[int, ...]:
+        """Indices of the enabled clip planes that clip ``obj``, ascending
+        (glEnable(GL_CLIP_PLANEi) for its draw, section 2.12)."""
+        chosen = (
+            range(len(self.clip_planes))
+            if obj.clip_planes is None
+            else sorted(set(obj.clip_planes))
+        )
+        return tuple(i for i in chosen if self.clip_planes[i].enabled)
 
     def object_lights(self, obj: Object) -> tuple[int, ...]:
         """Indices of the enabled lights that light ``obj``, ascending."""

@@ -28,6 +28,25 @@ MAX_PLANS = 64
 MAX_PROGRAMS = 128
 """Compiled shader variants kept."""
 
+GL_CLIP_DISTANCE0 = 0x3000
+"""glEnable(GL_CLIP_DISTANCE0 + i): gl_ClipDistance[i] clips (OpenGL 3.3 section
+2.20; the value of fixed-function GL_CLIP_PLANE0)."""
+
+
+def set_clip_distances(
+    ctx: moderngl.Context, enabled: tuple[int, ...], wanted: tuple[int, ...]
+) -> tuple[int, ...]:
+    """Enable GL_CLIP_DISTANCEi for the planes in ``wanted``, disable those in
+    ``enabled`` that are not (moderngl wraps neither: ``enable_direct``); returns
+    ``wanted``, what is now enabled."""
+    for i in enabled:
+        if i not in wanted:
+            ctx.disable_direct(GL_CLIP_DISTANCE0 + i)
+    for i in wanted:
+        if i not in enabled:
+            ctx.enable_direct(GL_CLIP_DISTANCE0 + i)
+    return wanted
+
 
 def compile_program(ctx: moderngl.Context, key: ShaderKey) -> moderngl.Program:
     """``key``'s program in ``ctx``, its uniform blocks set to their bindings;

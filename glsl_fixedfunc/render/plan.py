@@ -13,7 +13,8 @@ no hashing of nested dataclasses:
 
 - per object, what the camera does not change: the shader key, the mesh, the
   Materials and Products blocks (valid while the object, the scene's lights,
-  light model, fog and default shading are the same, and its mesh unchanged);
+  light model, fog, clip planes and default shading are the same, and its mesh
+  unchanged);
 - per frame, the LightModel and FogParams blocks (while the light model and fog
   are the same objects) and the projection (by its parameters);
 - per scene, the finished plan (while the scene is the same object and its
@@ -21,8 +22,9 @@ no hashing of nested dataclasses:
 
 Scenes and objects are held weakly: an entry, and the vertex arrays it draws,
 goes when its scene or object does. A moving camera therefore recomputes the
-viewing matrix, the Lights block and each object's Transform block; a moving
-light the Lights block; a new material that object's Materials and Products.
+viewing matrix, the Lights and ClipPlanes blocks and each object's Transform
+block; a moving light the Lights block; a new material that object's Materials
+and Products.
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ from .auto import resolve as resolve_auto
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentOps
 
-FRAME_BLOCKS = ("Lights", "LightModel", "FogParams")
+FRAME_BLOCKS = ("Lights", "LightModel", "FogParams", "ClipPlanes")
 """The uniform blocks written once per frame."""
 
 OBJECT_BLOCKS = ("Transform", "Materials", "Products")
@@ -106,6 +108,7 @@ class ObjectPlan:
     cull: str
     texture: TextureImage | None = None  # the texels of ``object.texture``
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
+    clip_planes: tuple[int, ...] = ()  # GL_CLIP_DISTANCEi enabled for the draw (2.12)
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,6 +153,7 @@ class _Static:
     products: bytes
     texture: TextureImage | None = None
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
+    clip_planes: tuple[int, ...] = ()
 
 
 def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
@@ -257,6 +261,7 @@ class Planner:
                 "LightModel", scene.light_model, uniforms.light_model_block
             ),
             "FogParams": self._frame_block("FogParams", scene.fog, uniforms.fog_block),
+            "ClipPlanes": uniforms.clip_planes_block(scene, view),
         }
         objects = []
         for i, obj in enumerate(scene.objects):
@@ -281,6 +286,7 @@ class Planner:
                     obj.cull,
                     static.texture,
                     static.fragment,
+                    clip_planes=static.clip_planes,
                 )
             )
         return ScenePlan(scene, view, projection, frame, tuple(objects))
@@ -304,7 +310,8 @@ class Planner:
         return data
 
     def _static(self, scene: Scene, i: int, obj: Object) -> _Static:
-        depends = (*scene.lights, scene.light_model, scene.fog)
+        # the key holds which clip planes are enabled for the object
+        depends = (*scene.lights, scene.light_model, scene.fog, *scene.clip_planes)
         values = (scene.shading, mesh_files((obj,)))
         hit = self._statics.get(obj)
         if hit is not None and _same(hit.depends, depends) and hit.values == values:
@@ -316,10 +323,15 @@ class Planner:
             raise e.located(scene.source, f"objects[{i}]") from None
         key = ShaderKey.for_object(scene, obj, vertex_colors=mesh.colors is not None)
         switches: dict[str, int] = {}
+        clip_planes = key.clip_planes
         if self.uber:
             switches = key.uber_uniforms()
             key = ShaderKey.uber_key(
-                shading, key.vertex_color, key.texture_env != "none", key.alpha_func != "always"
+                shading,
+                key.vertex_color,
+                key.texture_env != "none",
+                key.alpha_func != "always",
+                clip_planes=bool(key.clip_planes),
             )
         texture = None
         if obj.texture is not None:
@@ -337,6 +349,7 @@ class Planner:
             uniforms.products_block(scene, obj),
             texture,
             FragmentOps.of(obj),
+            clip_planes=clip_planes,
         )
         self._statics.put(obj, static)
         return static

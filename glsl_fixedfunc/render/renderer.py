@@ -45,6 +45,7 @@ from .binder import (
     bind_texture,
     compile_program,
     program_cache,
+    set_clip_distances,
     vertex_format,
 )
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
@@ -488,6 +489,7 @@ class Renderer:
         # per-fragment operations: GL's initial state here (just set above and put
         # back below), an object's own where it has other (fragment_ops.py)
         fragment = DEFAULT_FRAGMENT_OPS
+        clip: tuple[int, ...] = ()  # the GL_CLIP_DISTANCEi enabled (none at the start)
         try:
             for i, op in enumerate(plan.objects):
                 prog = self._program(op.key)
@@ -512,8 +514,12 @@ class Renderer:
                 if op.fragment is not fragment:
                     fragment = op.fragment
                     self._fragment_state.apply(fbo, fragment)
+                if op.clip_planes != clip:
+                    clip = set_clip_distances(ctx, clip, op.clip_planes)
                 vao.render(moderngl.TRIANGLES)
         finally:
+            if clip:
+                set_clip_distances(ctx, clip, ())
             if fragment is not DEFAULT_FRAGMENT_OPS:
                 # nothing of the last object's reaches the passes or the next frame
                 self._fragment_state.apply(fbo, DEFAULT_FRAGMENT_OPS)

@@ -23,6 +23,7 @@ from ..encoding import (
     COMPARE_IDS,
     FEATURE_BITS,
     FOG_IDS,
+    MAX_CLIP_PLANES,
     NORMALIZE_IDS,
     SHADING_IDS,
     TEXENV_IDS,
@@ -60,6 +61,7 @@ class ShaderKey:
     texture_env: str = "none"  # "none" (no texture) or the GL_TEXTURE_ENV_MODE
     alpha_func: str = "always"  # glAlphaFunc where GL_ALPHA_TEST is on; "always": no test
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
+    clip_planes: tuple[int, ...] = ()  # the user clip planes enabled (section 2.12)
 
     @classmethod
     def uber_key(
@@ -68,13 +70,17 @@ class ShaderKey:
         vertex_color: bool = False,
         texture: bool = False,
         alpha_test: bool = False,
+        clip_planes: bool = False,
     ) -> ShaderKey:
         """The one program per shading mode with every feature as a runtime branch
         (and per vertex input: a color per vertex, texture coordinates; the texture
         environment is a switch uniform). ``alpha_test``: the program may discard
         fragments (which costs the early depth test of programs that never do),
         with the function a switch uniform (``u_alpha_func``); "never" stands for
-        any function here, as "modulate" stands for any texture environment."""
+        any function here, as "modulate" stands for any texture environment.
+        ``clip_planes``: the program writes the distance to every user clip plane
+        (which ones clip is GL state, glEnable(GL_CLIP_DISTANCEi), as for
+        fixed-function GL_CLIP_PLANEi)."""
         return cls(
             shading=shading,
             lighting=True,
@@ -82,6 +88,7 @@ class ShaderKey:
             vertex_color=vertex_color,
             texture_env="modulate" if texture else "none",
             alpha_func="never" if alpha_test else "always",
+            clip_planes=tuple(range(MAX_CLIP_PLANES)) if clip_planes else (),
         )
 
     @classmethod
@@ -92,6 +99,7 @@ class ShaderKey:
         fog = scene.fog.mode if scene.fog is not None else "none"
         env = obj.texture.env if obj.texture is not None else "none"
         alpha = obj.alpha_func if obj.alpha_test else "always"  # section 4.1.4
+        clip = scene.object_clip_planes(obj)  # section 2.12
         if not obj.lighting:
             if vertex_colors:
                 # unlit vertex colors: flat takes the provoking vertex's, else interpolated
@@ -103,10 +111,16 @@ class ShaderKey:
                     vertex_color=True,
                     texture_env=env,
                     alpha_func=alpha,
+                    clip_planes=clip,
                 )
             # unlit: the color is constant, so every shading mode is the same program
             return cls(
-                shading="gouraud", lighting=False, fog=fog, texture_env=env, alpha_func=alpha
+                shading="gouraud",
+                lighting=False,
+                fog=fog,
+                texture_env=env,
+                alpha_func=alpha,
+                clip_planes=clip,
             )
         model = scene.light_model
         faces = (obj.material, obj.back) if model.two_side else (obj.material,)
@@ -137,6 +151,7 @@ class ShaderKey:
             color_material=tracked,
             texture_env=env,
             alpha_func=alpha,
+            clip_planes=clip,
         )
 
     def defines(self) -> str:
@@ -157,6 +172,10 @@ class ShaderKey:
             lines.append("#define VERTEX_COLOR 1")
         if self.texture_env != "none":
             lines.append("#define TEXTURE 1")
+        # one X(i) per enabled user clip plane, in the uber-shader too (GL state says
+        # which distances clip): nothing at all where none is enabled
+        planes = " ".join(f"X({i})" for i in self.clip_planes)
+        lines.append(f"#define FOR_EACH_CLIP_PLANE(X) {planes}")
         if self.uber:
             # every switch reads a uniform (blocks.glsl)
             lines += [

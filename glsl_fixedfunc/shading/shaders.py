@@ -88,11 +88,25 @@ def numbered(name: str) -> str:
     return f"#line 1 {SOURCE_FILES.index(name) + 1}\n" + source(name)
 
 
-def assemble(key: ShaderKey) -> tuple[str, str]:
-    """The (vertex, fragment) source of the program for ``key``."""
+CLIP_DISTANCE_DEFINES = {
+    False: "#define CLIP_EMULATED false\n#define CLIP_DISTANCE(i) gl_ClipDistance[i]\n",
+    True: "#define CLIP_EMULATED true\n#define CLIP_DISTANCE_VARYING 1\n"
+    "#define CLIP_DISTANCE(i) v_clip_distance[i]\n",
+}
+"""Where the user clip planes' distances go: GLSL 3.30's ``gl_ClipDistance``, which
+the rasterizer clips by (GL_CLIP_DISTANCEi enabled), or, emulated for a dialect
+that has none (GLSL ES 3.00), a varying tested per fragment (``discard`` where
+the interpolated distance is < 0)."""
+
+
+def assemble(key: ShaderKey, emulate_clip_distance: bool = False) -> tuple[str, str]:
+    """The (vertex, fragment) source of the program for ``key``;
+    ``emulate_clip_distance``: the user clip planes as a varying and a per-fragment
+    test instead of ``gl_ClipDistance`` (:data:`CLIP_DISTANCE_DEFINES`)."""
     common = (
         GLSL_VERSION
         + key.defines()
+        + CLIP_DISTANCE_DEFINES[emulate_clip_distance]
         + attribute_defines()
         + numbered("blocks.glsl")
         + numbered("lighting.glsl")

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..encoding import FACES, MAX_LIGHTS
+from ..encoding import FACES, MAX_CLIP_PLANES, MAX_LIGHTS
 
 # (size in bytes, base alignment, component count) of the basic types used here
 _BASIC: dict[str, tuple[int, int, int]] = {
@@ -228,7 +228,17 @@ TRANSFORM = BlockLayout(
     ],
 )
 
-BLOCKS: tuple[BlockLayout, ...] = (LIGHTS, MATERIALS, PRODUCTS, LIGHT_MODEL, FOG, TRANSFORM)
+CLIP_PLANES = BlockLayout("ClipPlanes", [("u_clip_plane", Array("vec4", MAX_CLIP_PLANES))])
+
+BLOCKS: tuple[BlockLayout, ...] = (
+    LIGHTS,
+    MATERIALS,
+    PRODUCTS,
+    LIGHT_MODEL,
+    FOG,
+    TRANSFORM,
+    CLIP_PLANES,
+)
 """Every block of shaders/blocks.glsl, with the binding index its position gives."""
 
 BINDING = {b.name: i for i, b in enumerate(BLOCKS)}

@@ -4,6 +4,7 @@ Light positions and spot directions are transformed here, once per frame, by
 the modelview in force when they are given (OpenGL 2.1 section 2.14.1,
 "GL_POSITION ... transformed by the model-view matrix"): the camera's viewing
 matrix for lights in "world" space, the identity for lights in "eye" space.
+User clip planes likewise, by the inverse of that modelview (section 2.12).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..encoding import FACES, product_index, spot_cos
-from ..model.scene import Fog, Light, LightModel, Material, Object, Scene
+from ..model.scene import ClipPlane, Fog, Light, LightModel, Material, Object, Scene
 from ..model.transforms import model_matrix, mul_f32, normal_matrix, rescale_factor
 from . import std140
 
@@ -95,6 +96,37 @@ def lights_block(scene: Scene, view: np.ndarray) -> bytes:
         ]
         n = len(rows)
         buf[:n].reshape(n, len(_LIGHT_FIELDS), 4)[:] = rows
+    return buf.tobytes()
+
+
+NO_CLIP_PLANES = bytes(std140.CLIP_PLANES.size)
+"""The ClipPlanes block of a scene without user clip planes (GL's initial
+equations, all 0)."""
+
+
+def eye_plane(plane: ClipPlane, view: np.ndarray) -> np.ndarray:
+    """The plane's equation in eye coordinates, float64: (p1 p2 p3 p4) M^-1 with M
+    the modelview current at glClipPlane (section 2.12), the viewing matrix for a
+    plane in "world" space, the identity for one in "eye" space."""
+    p = np.asarray(plane.equation, dtype=np.float64)
+    if plane.space == "eye":
+        return p
+    try:
+        return p @ np.linalg.inv(np.asarray(view, dtype=np.float64))
+    except np.linalg.LinAlgError:
+        # a singular viewing matrix has no inverse (GL leaves the result undefined):
+        # the plane keeps every point, as GL's initial (0, 0, 0, 0) does
+        return np.zeros(4)
+
+
+def clip_planes_block(scene: Scene, view: np.ndarray) -> bytes:
+    """The ClipPlanes block: each plane of ``scene.clip_planes`` in eye coordinates
+    (:func:`eye_plane`, rounded to float32), at its index; zeros beyond them."""
+    if not scene.clip_planes:
+        return NO_CLIP_PLANES
+    buf = np.zeros((std140.CLIP_PLANES.size // 16, 4), np.float32)
+    for i, plane in enumerate(scene.clip_planes):
+        buf[i] = eye_plane(plane, view)
     return buf.tobytes()
 
 

@@ -17,6 +17,7 @@ from ..model.scene import (
     BLEND_FACTORS,
     COMPARE_FUNCS,
     Camera,
+    ClipPlane,
     Fog,
     Light,
     LightModel,
@@ -496,6 +497,73 @@ def _scaled(s: Scene, k: tuple[float, float, float], normalize: str) -> Scene:
         s,
         lambda o: replace(o, normalize=normalize, matrix=matrix_tuple(_arr(o.matrix) @ scale(*k))),
     )
+
+
+# ---------------------------------------------------- user clip planes (2.12)
+
+CUT_TOP = ClipPlane((0.3, -0.2, -1.0, 0.55))
+"""A world-space plane slanted through the sphere's upper half: its inside shows."""
+EYE_LEFT = ClipPlane((1.0, 0.0, 0.0, 0.15), space="eye")
+"""An eye-space plane: everything left of x_e = -0.15 goes, sphere and floor."""
+BOX_PLANES = (
+    ClipPlane((1.0, 0.0, 0.0, 1.2)),
+    ClipPlane((-1.0, 0.0, 0.0, 0.6)),
+    ClipPlane((0.0, 1.0, 0.0, 0.5)),
+    ClipPlane((0.0, -1.0, 0.0, 1.5)),
+    ClipPlane((0.0, 0.0, 1.0, 0.6)),
+    ClipPlane((0.2, 0.1, -1.0, 0.7)),
+)
+"""GL_MAX_CLIP_PLANES world-space planes around a box, the last one slanted."""
+
+
+def _clip(*planes: ClipPlane, **per_object: tuple[int, ...]) -> Callable[[Scene], Scene]:
+    """The scene's clip planes ``planes``; ``sphere`` and ``floor``: the planes that
+    clip each (every plane where not given)."""
+
+    def make(s: Scene) -> Scene:
+        objects = list(s.objects)
+        for name, index in (("sphere", 0), ("floor", 1)):
+            if name in per_object:
+                objects[index] = replace(objects[index], clip_planes=per_object[name])
+        return replace(s, clip_planes=planes, objects=tuple(objects))
+
+    return make
+
+
+CLIP_PLANES: dict[str, Callable[[Scene], Scene]] = {
+    "clip plane, world space": _clip(CUT_TOP),
+    "clip plane, eye space": _clip(EYE_LEFT),
+    "clip planes, six": _clip(*BOX_PLANES),
+    "clip planes per object": _clip(CUT_TOP, EYE_LEFT, sphere=(0,), floor=(1,)),
+    "clip plane disabled": _clip(replace(CUT_TOP, enabled=False)),
+    "clip plane (0, 0, 0, 0)": _clip(ClipPlane((0.0, 0.0, 0.0, 0.0))),
+}
+"""User clip planes (section 2.12), each alone on the base scene."""
+
+CLIP_COMBINED: dict[str, tuple[str, ...]] = {
+    "clip plane + two-sided": ("two-sided", "clip plane, world space"),
+    "clip plane + spot + fog exp": ("spot", "fog exp", "clip plane, eye space"),
+    "clip planes + point light + local viewer": (
+        "point light",
+        "local viewer",
+        "clip planes, six",
+    ),
+    "clip planes + msaa": ("msaa 4", "clip planes, six"),
+    "clip plane + texture + vertex colors": (
+        "vertex colors, color material ambient_and_diffuse",
+        "texture env modulate",
+        "clip plane, world space",
+    ),
+    "clip planes + eight lights + separate specular": (
+        "eight lights",
+        "separate specular",
+        "clip planes per object",
+    ),
+}
+"""User clip planes with the lighting."""
+
+SINGLE.update(CLIP_PLANES)
+COMBINED.update(CLIP_COMBINED)
 
 
 def configurations(size: int = 96) -> Iterator[tuple[str, Scene]]:

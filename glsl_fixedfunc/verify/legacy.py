@@ -48,7 +48,7 @@ from ..model.gl_names import (
     TEXTURE_FILTERS,
     TEXTURE_WRAP_MODES,
 )
-from ..model.scene import MAX_LIGHTS, Light, Material, Object, Scene
+from ..model.scene import MAX_CLIP_PLANES, MAX_LIGHTS, Light, Material, Object, Scene
 from ..model.transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 from ..output.image import Image
 from ..render.auto import resolve as resolve_auto
@@ -189,6 +189,8 @@ class LegacyRenderer:
             target = self._begin(scene)
             for i in range(MAX_LIGHTS):
                 GL.glDisable(GL.GL_LIGHT0 + i)
+            for i in range(MAX_CLIP_PLANES):
+                GL.glDisable(GL.GL_CLIP_PLANE0 + i)
             try:
                 execute(statements, scene)
             finally:
@@ -311,6 +313,7 @@ class LegacyRenderer:
         GL.glMatrixMode(GL.GL_MODELVIEW)
 
         self._set_lights(scene, view)
+        self._set_clip_planes(scene, view)
         self._set_light_model(scene)
         self._set_fog(scene)
 
@@ -380,6 +383,22 @@ class LegacyRenderer:
         GL.glLightf(gl_light, GL.GL_QUADRATIC_ATTENUATION, light.quadratic_attenuation)
 
     @staticmethod
+    def _set_clip_planes(scene: Scene, view: np.ndarray) -> None:
+        """glClipPlane for GL_CLIP_PLANE0 .. n-1 (section 2.12): GL transforms each
+        equation by the inverse of the modelview current when it is given, the
+        viewing matrix for "world" planes, the identity for "eye" planes. Which
+        planes are enabled is set per object."""
+        view32 = gl_float32(view)
+        for i in range(MAX_CLIP_PLANES):
+            GL.glDisable(GL.GL_CLIP_PLANE0 + i)
+        for i, plane in enumerate(scene.clip_planes):
+            if plane.space == "world":
+                GL.glLoadMatrixf(view32)
+            else:
+                GL.glLoadIdentity()
+            GL.glClipPlane(GL.GL_CLIP_PLANE0 + i, np.asarray(plane.equation, dtype=np.float64))
+
+    @staticmethod
     def _set_light_model(scene: Scene) -> None:
         """glLightModel (section 2.14.1, table 2.10)."""
         model = scene.light_model
@@ -429,6 +448,11 @@ class LegacyRenderer:
         chosen = set(scene.object_lights(obj)) if obj.lighting else set()
         for i in range(MAX_LIGHTS):
             (GL.glEnable if i in chosen else GL.glDisable)(GL.GL_LIGHT0 + i)
+
+        # Section 2.12: the user clip planes that clip this object.
+        planes = set(scene.object_clip_planes(obj))
+        for i in range(MAX_CLIP_PLANES):
+            (GL.glEnable if i in planes else GL.glDisable)(GL.GL_CLIP_PLANE0 + i)
 
         # Sections 2.14.2-2.14.3: materials first, with color material off, so
         # that glMaterial sets every parameter; then color tracking, then the

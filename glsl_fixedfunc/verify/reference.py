@@ -18,7 +18,9 @@ The pipeline, per object in scene order:
    attributes are the same blend (the spec's rule); the blend is carried as
    barycentric weights on the original triangle. An edge is always cut from its
    inside vertex towards its outside one, so two triangles sharing an edge get
-   bit-identical new vertices. Polygons are fanned back into triangles.
+   bit-identical new vertices. Polygons are fanned back into triangles. The user
+   clip planes enabled for the object are clipped against the same way, each
+   carried into clip space (:func:`user_clip_planes`).
 3. Perspective division and the viewport transform (section 2.11.1) to window
    coordinates, origin at the bottom-left, pixel (i, j)'s center at
    (i + 0.5, j + 0.5), depth ``(z_ndc + 1) / 2``.
@@ -177,10 +179,34 @@ def _clip_polygons(
     return out, valid.sum(axis=1)
 
 
+def user_clip_planes(
+    scene: Scene, obj: Object, view: np.ndarray, projection: np.ndarray
+) -> np.ndarray:
+    """The user clip planes enabled for ``obj`` as rows (a, b, c, d) in clip space,
+    float64: inside where (a b c d) . (x_c y_c z_c w_c) >= 0. Section 2.12 keeps a
+    point where p' . (x_e y_e z_e w_e) >= 0, p' = p M^-1 with M the modelview at
+    glClipPlane (the viewing matrix for "world" planes, the identity for "eye"
+    planes; the renderer forms the same product on its own, in
+    shading/uniforms.py); since clip = P eye, the plane in clip space is p' P^-1."""
+    chosen = scene.object_clip_planes(obj)
+    if not chosen:
+        return np.zeros((0, 4))
+    view_inv = np.linalg.inv(np.asarray(view, np.float64))
+    proj_inv = np.linalg.inv(np.asarray(projection, np.float64))
+    rows = []
+    for i in chosen:
+        plane = scene.clip_planes[i]
+        p = np.asarray(plane.equation, np.float64)
+        rows.append((p @ view_inv if plane.space == "world" else p) @ proj_inv)
+    return np.array(rows)
+
+
 def clip_triangles(
-    clip: np.ndarray, width: int, height: int
+    clip: np.ndarray, width: int, height: int, user_planes: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Clip triangles (F, 3, 4) in homogeneous clip space (section 2.12).
+    """Clip triangles (F, 3, 4) in homogeneous clip space (section 2.12), against
+    the view volume and ``user_planes`` (K, 4), user clip planes in clip space
+    (:func:`user_clip_planes`).
 
     Returns the triangles that remain, as (S, 3, 4) clip coordinates, (S, 3, 3)
     barycentric weights of each vertex on its original triangle, and (S,) the
@@ -188,6 +214,8 @@ def clip_triangles(
     order), a clipped triangle's fan in polygon order."""
     F = clip.shape[0]
     planes = _clip_planes(width, height)
+    if user_planes is not None and len(user_planes):
+        planes = np.vstack([planes, user_planes])
     d = clip @ planes.T  # (F, 3, P)
     inside = d >= 0.0
     outside_all = (~inside).all(axis=1).any(axis=1)
@@ -763,7 +791,12 @@ def _draw_in_order(
         positions = mesh.positions.astype(np.float64)
         ph = np.hstack([positions, np.ones((positions.shape[0], 1))])
         clip_v = ph @ (projection @ modelview).T
-        clip, bary, src = clip_triangles(clip_v[mesh.indices.astype(np.int64)], width, height)
+        clip, bary, src = clip_triangles(
+            clip_v[mesh.indices.astype(np.int64)],
+            width,
+            height,
+            user_clip_planes(scene, obj, view, projection),
+        )
         st = _setup(clip, bary, obj, width, height, 0)
         chunks = list(_covered(st, width, height))
         if not chunks:
@@ -833,7 +866,8 @@ class ReferenceRenderer:
             ph = np.hstack([positions, np.ones((positions.shape[0], 1))])
             clip_v = ph @ (projection @ modelview).T
             idx = mesh.indices.astype(np.int64)
-            clip, bary, src = clip_triangles(clip_v[idx], width, height)
+            user = user_clip_planes(scene, obj, view, projection)
+            clip, bary, src = clip_triangles(clip_v[idx], width, height, user)
             st = _setup(clip, bary, obj, width, height, key0)
             _rasterize(st, width, height, frags)
             draws.append((obj, mesh, modelview, key0, src))

@@ -312,3 +312,16 @@ def test_state_changed_in_renderer_current_does_not_change_its_images(what):
             got = r.render(s)
             assert np.array_equal(got.color, image.color), (what, s.source)
             assert np.array_equal(got.depth, image.depth), (what, s.source)
+
+
+@pytest.mark.parametrize("api", ["opengl", "gles"])
+def test_a_surfaceless_context_puts_the_applications_back_when_destroyed(app, api):
+    """The context the export's check draws in (verify.exported.draw_export)."""
+    from glsl_fixedfunc.gl.context import surfaceless_egl
+
+    app.draw()
+    state = app.state()
+    s = surfaceless_egl(api)
+    assert egl_current()[3] == s.binding.handle
+    s.destroy()
+    _check(app, state, f"surfaceless_egl({api!r}).destroy()")

@@ -152,20 +152,21 @@ def test_programs_are_kept_in_a_bounded_cache(own_context, monkeypatch):
     from glsl_fixedfunc.render import binder
 
     monkeypatch.setattr(binder, "MAX_PROGRAMS", 2)
-    ff = FixedFunction(own_context)
-    scenes = [load_scene(p) for p in SCENES]
-    programs, keys = [], []
-    for scene in scenes:
-        key = ff.object_plan(scene, 0).key
-        if key not in keys:
-            keys.append(key)
-            programs.append(ff.program(scene, 0))
-        if len(keys) == 3:
-            break
-    assert len(keys) == 3
-    assert type(programs[0].mglo).__name__ == "InvalidObject"  # released
-    assert type(programs[2].mglo).__name__ != "InvalidObject"
-    first = next(s for s in scenes if ff.object_plan(s, 0).key == keys[0])
-    again = ff.program(first, 0)
-    assert again is not programs[0] and type(again.mglo).__name__ != "InvalidObject"
-    ff.release()
+    with own_context:  # the application's context current for FixedFunction's calls
+        ff = FixedFunction(own_context)
+        scenes = [load_scene(p) for p in SCENES]
+        programs, keys = [], []
+        for scene in scenes:
+            key = ff.object_plan(scene, 0).key
+            if key not in keys:
+                keys.append(key)
+                programs.append(ff.program(scene, 0))
+            if len(keys) == 3:
+                break
+        assert len(keys) == 3
+        assert type(programs[0].mglo).__name__ == "InvalidObject"  # released
+        assert type(programs[2].mglo).__name__ != "InvalidObject"
+        first = next(s for s in scenes if ff.object_plan(s, 0).key == keys[0])
+        again = ff.program(first, 0)
+        assert again is not programs[0] and type(again.mglo).__name__ != "InvalidObject"
+        ff.release()

@@ -29,6 +29,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -215,6 +216,9 @@ class GLContext:
         return self._reset_gl
 
     def make_current(self) -> None:
+        """Make this context current and leave it so, for code that keeps track of
+        the current context itself (every operation of the package puts back what
+        was current before: :meth:`activate`, :meth:`restore`)."""
         self.activate()
 
     def release(self, token: Saved | None = None) -> None:
@@ -343,26 +347,37 @@ class SurfacelessEGL:
     api: str
     lib: ctypes.CDLL
     binding: EGLBinding
-    destroy: object
+    destroy: Callable[[], None]
 
     def proc(self, name: str) -> int:
         return self.lib.eglGetProcAddress(name.encode()) or 0
 
 
 def surfaceless_egl(api: str = "opengl") -> SurfacelessEGL:
-    """A current context on EGL's surfaceless platform (Mesa's
+    """A context on EGL's surfaceless platform (Mesa's
     EGL_MESA_platform_surfaceless), through ctypes: no device, no surface.
     ``api`` "opengl": OpenGL 3.3 core profile; "gles": OpenGL ES 3.0
-    (``eglBindAPI(EGL_OPENGL_ES_API)``)."""
+    (``eglBindAPI(EGL_OPENGL_ES_API)``). It is current until its ``destroy``,
+    which makes current again what was current before this call."""
     check_not_forked()
-    try:
-        return _surfaceless(api)
-    except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
-        raise ContextError(f"libEGL lacks a function: {e}") from None
+    before = saved()
+    made = _surfaceless(api)
+    destroy_context = made.destroy
+
+    def destroy() -> None:
+        destroy_context()  # released first where it is current
+        made.binding.retire()
+        made.binding.restore(before)
+
+    made.destroy = destroy
+    return made
 
 
 def _surfaceless(api: str) -> SurfacelessEGL:
-    c = egl.create_context("gles" if api == "gles" else "core")
+    try:
+        c = egl.create_context("gles" if api == "gles" else "core")
+    except AttributeError as e:  # a libEGL without the EGL 1.4 entry points
+        raise ContextError(f"libEGL lacks a function: {e}") from None
     note_context_made()
     binding = EGLBinding(c.display, None, None, c.handle)
     try:
@@ -375,8 +390,10 @@ def _surfaceless(api: str) -> SurfacelessEGL:
 
 def create_surfaceless_context() -> GLContext:
     """An OpenGL 3.3 core context on EGL's surfaceless platform with moderngl
-    attached (:func:`surfaceless_egl`)."""
-    egl_ = surfaceless_egl("opengl")
+    attached (the context of :func:`surfaceless_egl`), current (the fallback of
+    :func:`create_context`, which puts back what was current before)."""
+    check_not_forked()
+    egl_ = _surfaceless("opengl")
     loader = _EGLLoader(egl_.lib)
     try:
         ctx = _attach(loader)

@@ -49,6 +49,7 @@ def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
             prog, [(vbo, *ff.vertex_format(scene, i))], index_buffer=ibo, index_element_size=4
         )
         ff.bind(scene, obj)
+        ff.apply_state(scene, i)  # the per-fragment operations (chapter 4)
         ctx.front_face = obj.front_face
         if obj.cull == "none":
             ctx.disable(moderngl.CULL_FACE)
@@ -58,6 +59,7 @@ def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
         vao.render(moderngl.TRIANGLES)
         for o in (vao, vbo, ibo):
             o.release()
+    ff.reset_state()
     color = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
     fbo.release()
     return color[::-1]

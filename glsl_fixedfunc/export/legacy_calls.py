@@ -3,8 +3,8 @@
 ``glsl-fixedfunc export --legacy-calls SCENE`` prints the OpenGL 2.1
 fixed-function state of the scene (glLight, glLightModel, glMaterial,
 glColorMaterial, glShadeModel, glFog, GL_NORMALIZE / GL_RESCALE_NORMAL, the
-matrices, facing and culling, texture unit 0, the client arrays and the draw)
-in the order an application would issue it, each call commented with the
+matrices, facing and culling, the per-fragment operations, texture unit 0, the
+client arrays and the draw) in the order an application would issue it, each call commented with the
 exported uniform that replaces it. Values are printed as the scene holds them
 (shortest round-trip form); the renderer converts them to float32 as glLightfv
 and glMaterialfv do.
@@ -24,13 +24,16 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..model.gl_names import (
+    BLEND_EQUATIONS,
+    BLEND_FACTORS,
     COLOR_MATERIAL_MODES,
+    COMPARE_FUNCS,
     FOG_MODES,
     TEXTURE_ENV_MODES,
     TEXTURE_FILTERS,
     TEXTURE_WRAP_MODES,
 )
-from ..model.scene import Light, Material, Scene
+from ..model.scene import Light, Material, Object, Primitive, Scene
 from ..render.plan import ObjectPlan, ScenePlan
 from .escape import c_comment
 from .sources import variant_name
@@ -84,8 +87,9 @@ def legacy_calls(plan: ScenePlan) -> str:
     _lights(out, scene)
     _light_model(out, scene)
     _fog(out, scene)
+    state = FRAGMENT_INITIAL
     for op in plan.objects:
-        _object(out, scene, op)
+        state = _object(out, scene, op, state)
     return "\n".join(out.lines) + "\n"
 
 
@@ -218,7 +222,56 @@ def _material(out: _Out, face: str, prefix: str, m: Material) -> None:
     )
 
 
-def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
+FRAGMENT_INITIAL = Object(primitive=Primitive("box"))
+"""An object of GL's initial per-fragment state: what the listing starts from."""
+
+
+def _fragment_ops(out: _Out, i: int, obj: Object, before: Object) -> Object:
+    """The calls that change the per-fragment operations (chapter 4) from what the
+    previous object left (``before``) to ``obj``'s; nothing where they agree, so
+    a scene of GL's defaults prints none. Values as the scene holds them: GL 2.1
+    clamps the alpha reference and the blend color to [0, 1] when they are given."""
+    where = f"objects[{i}].per_fragment"
+    if obj.alpha_test != before.alpha_test:
+        verb = "glEnable" if obj.alpha_test else "glDisable"
+        out.call(f"{verb}(GL_ALPHA_TEST);", "the variant (alphafunc)")
+    if (obj.alpha_func, obj.alpha_ref) != (before.alpha_func, before.alpha_ref):
+        out.call(
+            f"glAlphaFunc({COMPARE_FUNCS[obj.alpha_func]}, {_num(obj.alpha_ref)});",
+            "the variant (alphafunc); the reference: Transform.u_alpha_ref",
+        )
+    if obj.depth_test != before.depth_test:
+        verb = "glEnable" if obj.depth_test else "glDisable"
+        out.call(f"{verb}(GL_DEPTH_TEST);", f"{where}.depth_test")
+    if obj.depth_func != before.depth_func:
+        out.call(f"glDepthFunc({COMPARE_FUNCS[obj.depth_func]});", f"{where}.depth_func")
+    if obj.depth_mask != before.depth_mask:
+        out.call(f"glDepthMask({_bool(obj.depth_mask)});", f"{where}.depth_mask")
+    if obj.blend != before.blend:
+        verb = "glEnable" if obj.blend else "glDisable"
+        out.call(f"{verb}(GL_BLEND);", f"{where}.blend")
+    factors = ("blend_src_rgb", "blend_dst_rgb", "blend_src_alpha", "blend_dst_alpha")
+    if any(getattr(obj, k) != getattr(before, k) for k in factors):
+        names = ", ".join(BLEND_FACTORS[getattr(obj, k)] for k in factors)
+        out.call(f"glBlendFuncSeparate({names});", f"{where}.blend_func")
+    equations = (obj.blend_equation_rgb, obj.blend_equation_alpha)
+    if equations != (before.blend_equation_rgb, before.blend_equation_alpha):
+        names = ", ".join(BLEND_EQUATIONS[e] for e in equations)
+        out.call(f"glBlendEquationSeparate({names});", f"{where}.blend_equation")
+    if obj.blend_color != before.blend_color:
+        out.call(
+            f"glBlendColor({', '.join(_num(c) for c in obj.blend_color)});",
+            f"{where}.blend_color",
+        )
+    if obj.color_mask != before.color_mask:
+        out.call(
+            f"glColorMask({', '.join(_bool(m) for m in obj.color_mask)});",
+            f"{where}.color_mask",
+        )
+    return obj
+
+
+def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
     i, obj, variant, index_count = op.index, op.object, variant_name(op.key), op.mesh.indices.size
     shading = obj.shading_mode(scene.shading)
     out.blank(f"objects[{i}]: variant {variant}")
@@ -268,6 +321,7 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
     else:
         face = "GL_BACK" if obj.cull == "back" else "GL_FRONT"
         out.call(f"glEnable(GL_CULL_FACE); glCullFace({face});", "cull")
+    state = _fragment_ops(out, i, obj, state)
     if op.texture is not None:
         _texture(out, scene, op)
     out.call(
@@ -293,6 +347,7 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan) -> None:
         out.call("glDisableClientState(GL_COLOR_ARRAY);")
     if op.texture is not None:
         out.call("glDisableClientState(GL_TEXTURE_COORD_ARRAY); glDisable(GL_TEXTURE_2D);")
+    return state
 
 
 def _texture(out: _Out, scene: Scene, op: ObjectPlan) -> None:

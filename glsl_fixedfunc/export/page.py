@@ -7,7 +7,8 @@ into an RGBA8 + DEPTH_COMPONENT24 framebuffer of the scene's output size
 (multisampled where the scene asks for samples), depth test LESS, the scene's
 clear color, each object with its variant, its blocks bound to their std140
 bindings, its texture on unit 0 with its wrap and filters (generateMipmap for
-mipmaps), its front face and culling; then blits the
+mipmaps), its front face and culling, its depth test, blending and color mask
+(the objects in the scene's order); then blits the
 result into the canvas. The canvas's context keeps its drawing buffer
 (``preserveDrawingBuffer``) and stores straight alpha (``premultipliedAlpha:
 false``), so ``toDataURL`` gives the framebuffer's bytes unchanged.
@@ -25,8 +26,11 @@ written into the element with id ``result`` once drawn (``chromium --headless
 from __future__ import annotations
 
 import base64
+from dataclasses import replace
 
-from ..render.plan import ScenePlan
+from ..errors import SceneError
+from ..render.fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
+from ..render.plan import ObjectPlan, ScenePlan
 from ..shading import std140, uniforms
 from . import values
 from .escape import html_text, script_json
@@ -149,8 +153,22 @@ _SCRIPT = r"""
         gl.enable(gl.CULL_FACE);
         gl.cullFace(obj.cull === "FRONT" ? gl.FRONT : gl.BACK);
       }
+      // per-fragment operations (OpenGL 2.1 chapter 4): the object's own
+      const f = obj.fragment;
+      if (f.depth_test) gl.enable(gl.DEPTH_TEST); else gl.disable(gl.DEPTH_TEST);
+      gl.depthFunc(gl[f.depth_func]);
+      gl.depthMask(f.depth_mask);
+      gl.colorMask(...f.color_mask);
+      if (f.blend) gl.enable(gl.BLEND); else gl.disable(gl.BLEND);
+      gl.blendFuncSeparate(gl[f.blend_func.src_rgb], gl[f.blend_func.dst_rgb],
+                           gl[f.blend_func.src_alpha], gl[f.blend_func.dst_alpha]);
+      gl.blendEquationSeparate(gl[f.blend_equation.rgb], gl[f.blend_equation.alpha]);
+      gl.blendColor(...f.blend_color);
       gl.drawElements(gl.TRIANGLES, obj.index_count, gl.UNSIGNED_INT, 0);
     }
+    gl.colorMask(true, true, true, true);
+    gl.depthMask(true);
+    gl.disable(gl.BLEND);
 
     // resolve (where multisampled) straight into the canvas
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, fbo);
@@ -166,6 +184,39 @@ _SCRIPT = r"""
   }
 })();
 """
+
+
+WEBGL_CONSTANT_COLOR = ("constant_color", "one_minus_constant_color")
+WEBGL_CONSTANT_ALPHA = ("constant_alpha", "one_minus_constant_alpha")
+
+
+def fragment_state(op: ObjectPlan) -> dict:
+    """The object's depth test, blending and color mask for the page. WebGL refuses
+    a constant color factor with a constant alpha factor as the RGB source and
+    destination of blendFuncSeparate (INVALID_OPERATION; the WebGL
+    specification's "Blending With Constant Color"): such an object is a
+    SceneError naming it. Where blending is off, its factors are GL's initial
+    ones (they change nothing, and WebGL checks them all the same)."""
+    ops = op.fragment
+    src, dst = ops.blend_func[0], ops.blend_func[1]
+    pair = {src, dst}
+    if ops.blend and pair & set(WEBGL_CONSTANT_COLOR) and pair & set(WEBGL_CONSTANT_ALPHA):
+        raise SceneError(
+            f"objects[{op.index}].blend_src_rgb",
+            "RGB blend factors WebGL accepts (not a constant color factor with a "
+            "constant alpha factor; export for glsl330 or es300)",
+            f"{src} with {dst}",
+        )
+    if not ops.blend:
+        ops = replace(
+            ops,
+            blend_func=DEFAULT_FRAGMENT_OPS.blend_func,
+            blend_equation=DEFAULT_FRAGMENT_OPS.blend_equation,
+            blend_color=DEFAULT_FRAGMENT_OPS.blend_color,
+        )
+    out = ops.describe()
+    del out["gl_enums"]  # the page reads them from its own gl object
+    return out
 
 
 def page_data(plan: ScenePlan, variants: dict) -> dict:
@@ -190,6 +241,7 @@ def page_data(plan: ScenePlan, variants: dict) -> dict:
                 "indices": base64.b64encode(indices).decode("ascii"),
                 "index_count": int(op.mesh.indices.size),
                 "attributes": values.attributes(op),
+                "fragment": fragment_state(op),
             }
         )
     return {

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from ..render.fragment_ops import GL_ENUMS as FRAGMENT_ENUMS
+from ..render.fragment_ops import GL_NAMES as FRAGMENT_NAMES
 from ..render.plan import ObjectPlan, ScenePlan, mesh_attributes, vertex_data
 from ..shading import std140, uniforms
 from ..version import __version__
@@ -143,6 +145,28 @@ def matrices(plan: ScenePlan, op: ObjectPlan) -> dict[str, Any]:
     }
 
 
+def per_fragment(op: ObjectPlan) -> dict[str, Any]:
+    """The object's per-fragment operations (OpenGL 2.1 chapter 4) as an application
+    sets them before its draw: the depth test, blending and the color mask
+    (glDepthFunc, glDepthMask, glBlendFuncSeparate, glBlendEquationSeparate,
+    glBlendColor, glColorMask; GL names without ``GL_``, their values in
+    ``gl_enums``). The alpha test is no state to set: it is compiled into the
+    variant (section 4.1.4), its reference in ``Transform.u_alpha_ref``."""
+    obj = op.object
+    func = op.key.alpha_func
+    out: dict[str, Any] = {
+        "alpha_test": {
+            "enabled": func != "always",
+            "func": FRAGMENT_NAMES[func],
+            "ref": min(max(obj.alpha_ref, 0.0), 1.0),
+            "in": "the variant's fragment shader; the reference: Transform.u_alpha_ref",
+            "gl_enums": {FRAGMENT_NAMES[func]: FRAGMENT_ENUMS[func]},
+        }
+    }
+    out.update(op.fragment.describe())
+    return out
+
+
 def state(plan: ScenePlan) -> dict[str, Any]:
     out = plan.scene.output
     return {
@@ -151,6 +175,7 @@ def state(plan: ScenePlan) -> dict[str, Any]:
         "clear_depth": 1.0,
         "depth_test": "LESS",
         "blend": False,
+        "per_object": "each object's per_fragment: set before its draw",
         "samples": out.samples,
         "color_buffer": "RGBA8, linear (no sRGB conversion)",
         "depth_buffer": "DEPTH_COMPONENT24",
@@ -178,6 +203,7 @@ def document(
             "attributes": attributes(op),
             "blocks": blocks(plan, op.index),
             "matrices": matrices(plan, op),
+            "per_fragment": per_fragment(op),
         }
         if op.texture is not None:
             entry["texture"] = texture(plan, op, (images or {})[op.index])

@@ -31,6 +31,14 @@ environment color. Textures are uploaded once per image (file, modification
 time, size); :meth:`texture` returns the moderngl texture bound, so that an
 application can bind it itself. Rebind your own unit 0 texture afterwards if
 you use that unit.
+
+An object's per-fragment operations (OpenGL 2.1 chapter 4) are GL state an
+application sets before the draw, as it sets its front face and culling:
+:meth:`fragment_ops` reports them (depth test and function, depth and color
+masks, blend factors, equations and color), :meth:`apply_state` sets them in
+the context for the framebuffer drawn into, :meth:`reset_state` puts back GL's
+initial state. The alpha test needs nothing: it is compiled into the object's
+program, with its reference in the Transform block :meth:`bind` binds.
 """
 
 from __future__ import annotations
@@ -47,6 +55,8 @@ from ..gl import egl
 from ..model.scene import Object, Scene
 from ..shading import std140
 from .binder import MAX_PLANS, bind_texture, compile_program, program_cache, vertex_format
+from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
+from .fragment_ops import FragmentOps, FragmentState
 from .plan import ObjectPlan, Planner, ScenePlan, vertex_data
 from .texture_cache import TextureCache
 
@@ -62,6 +72,7 @@ class FixedFunction:
             b.name: ctx.buffer(reserve=b.size) for b in std140.BLOCKS
         }  # one buffer per block
         self._textures = TextureCache(_ForeignGL(ctx))  # type: ignore[arg-type]
+        self._fragment_state = FragmentState(ctx, _ForeignGL(ctx).proc_address)
 
     def plan(self, scene: Scene) -> ScenePlan:
         """The scene's plan ("auto" shading resolved), kept for the MAX_PLANS most
@@ -115,6 +126,28 @@ class FixedFunction:
         prog = self.program(scene, op.index)
         max_size = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
         return bind_texture(self._textures, scene, op.index, op.texture, prog, max_size)
+
+    def fragment_ops(self, scene: Scene, obj: int | Object) -> FragmentOps:
+        """The object's depth test, blending and color mask (OpenGL 2.1 sections
+        4.1.5, 4.1.8, 4.2.2), as the renderer sets them before its draw."""
+        return self.object_plan(scene, obj).fragment
+
+    def apply_state(
+        self, scene: Scene, obj: int | Object, fbo: moderngl.Framebuffer | None = None
+    ) -> None:
+        """Set the object's :meth:`fragment_ops` in this context for draws into
+        ``fbo`` (default: the context's bound framebuffer, ``ctx.fbo``), which is
+        bound again: moderngl applies a framebuffer's write masks when it is bound.
+        What the next object needs, it sets again; :meth:`reset_state` puts back
+        GL's initial state."""
+        target = fbo if fbo is not None else self.ctx.fbo
+        self._fragment_state.apply(target, self.fragment_ops(scene, obj))
+
+    def reset_state(self, fbo: moderngl.Framebuffer | None = None) -> None:
+        """GL's initial per-fragment state: depth test GL_LESS writing depth, every
+        channel written, blending off (GL_ONE, GL_ZERO, GL_FUNC_ADD, color 0)."""
+        target = fbo if fbo is not None else self.ctx.fbo
+        self._fragment_state.apply(target, DEFAULT_FRAGMENT_OPS)
 
     def vertex_data(self, scene: Scene, obj: int | Object) -> bytes:
         """The vertices the renderer draws for the object, interleaved float32."""

@@ -130,6 +130,11 @@ _SIGNATURES: dict[str, tuple[object, tuple[object, ...]]] = {
     "glGetUniformLocation": (_i, (_u, ctypes.c_char_p)),
     "glUniform1i": (None, (_i, _i)),
     "glUniform4f": (None, (_i, _f, _f, _f, _f)),
+    "glDepthMask": (None, (ctypes.c_ubyte,)),
+    "glColorMask": (None, (ctypes.c_ubyte,) * 4),
+    "glBlendFuncSeparate": (None, (_u, _u, _u, _u)),
+    "glBlendEquationSeparate": (None, (_u, _u)),
+    "glBlendColor": (None, (_f, _f, _f, _f)),
     "glGetError": (_u, ()),
     "glGetString": (ctypes.c_char_p, (_u,)),
 }
@@ -218,6 +223,22 @@ def _texture(gl: _GL, folder: Path, prog: int, t: dict) -> None:
         gl.Uniform4f(loc, *env["value"])
 
 
+def _per_fragment(gl: _GL, f: dict) -> None:
+    """An object's depth test, blending and color mask as ``uniforms.json`` gives
+    them (OpenGL 2.1 sections 4.1.5, 4.1.8, 4.2.2; the values from its gl_enums)."""
+    enums = f["gl_enums"]
+    (gl.Enable if f["depth_test"] else gl.Disable)(GL_DEPTH_TEST)
+    gl.DepthFunc(enums[f["depth_func"]])
+    gl.DepthMask(int(f["depth_mask"]))
+    gl.ColorMask(*(int(m) for m in f["color_mask"]))
+    (gl.Enable if f["blend"] else gl.Disable)(GL_BLEND)
+    b = f["blend_func"]
+    gl.BlendFuncSeparate(*(enums[b[k]] for k in ("src_rgb", "dst_rgb", "src_alpha", "dst_alpha")))
+    e = f["blend_equation"]
+    gl.BlendEquationSeparate(enums[e["rgb"]], enums[e["alpha"]])
+    gl.BlendColor(*f["blend_color"])
+
+
 def draw_export(folder: str | os.PathLike, api: str | None = None) -> np.ndarray:
     """The (H, W, 4) uint8 image, row 0 at the top, that the export in
     ``folder`` draws; ``api`` "opengl" or "gles" (default: from the target)."""
@@ -284,7 +305,11 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
         else:
             gl.Enable(GL_CULL_FACE)
             gl.CullFace(GL_FRONT if obj["cull"] == "FRONT" else GL_BACK)
+        _per_fragment(gl, obj["per_fragment"])
         gl.DrawElements(GL_TRIANGLES, mesh["index_count"], GL_UNSIGNED_INT, None)
+    gl.ColorMask(1, 1, 1, 1)
+    gl.DepthMask(1)
+    gl.Disable(GL_BLEND)
     if resolve is not None:
         gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo)
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve)

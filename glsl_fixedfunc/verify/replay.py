@@ -382,6 +382,12 @@ _SIGNATURES: dict[str, str] = {
     "glGenerateMipmap": "e",
     "glTexEnvi": "eei",
     "glTexEnvfv": "eea",
+    "glAlphaFunc": "en",
+    "glDepthMask": "e",
+    "glBlendFuncSeparate": "eeee",
+    "glBlendEquationSeparate": "ee",
+    "glBlendColor": "nnnn",
+    "glColorMask": "eeee",
 }
 _KINDS = {
     "e": "a GL_ name",
@@ -617,6 +623,12 @@ def _handlers(r: _Replay) -> dict[str, Callable[[list[Any]], None]]:
         "glGenerateMipmap": ints(GL.glGenerateMipmap),
         "glTexEnvi": ints(GL.glTexEnvi),
         "glTexEnvfv": lambda a: r.vector(GL.glTexEnvfv, a),
+        "glAlphaFunc": enum_then_number(GL.glAlphaFunc),
+        "glDepthMask": ints(GL.glDepthMask),
+        "glBlendFuncSeparate": ints(GL.glBlendFuncSeparate),
+        "glBlendEquationSeparate": ints(GL.glBlendEquationSeparate),
+        "glBlendColor": floats(GL.glBlendColor),
+        "glColorMask": ints(GL.glColorMask),
     }
 
 

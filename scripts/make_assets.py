@@ -15,7 +15,10 @@ fixed seed), so the files can be rebuilt byte for byte:
 - ``scenes/meshes/colored_torus.ply``: a torus colored by position;
 - ``scenes/meshes/crate.obj`` + ``crate.mtl`` + ``crate.png``: a box with
   texture coordinates per face and an image of its own (``map_Kd``);
-- ``scenes/meshes/dark_tiles.png``: a dark texture for the separate-specular scene.
+- ``scenes/meshes/dark_tiles.png``: a dark texture for the separate-specular scene;
+- ``scenes/meshes/grille.png``: a 16 x 16 RGBA grille, opaque bars around
+  transparent holes (alpha 0), with half-transparent rivets (alpha 100), for the
+  alpha test scene.
 """
 
 from __future__ import annotations
@@ -176,6 +179,18 @@ def dark_tiles() -> bytes:
     return _png(px)
 
 
+def grille() -> bytes:
+    n = 16
+    y, x = np.mgrid[0:n, 0:n]
+    bar = ((x % 4) == 0) | ((y % 4) == 0)
+    px = np.zeros((n, n, 4), np.uint8)
+    px[bar] = (170, 175, 185, 255)
+    px[~bar] = (40, 40, 40, 0)
+    rivet = ((x % 8) == 0) & ((y % 8) == 0)
+    px[rivet] = (230, 120, 40, 100)
+    return _png(px)
+
+
 def files() -> dict[Path, bytes]:
     out = {
         DATA / "colored_sphere.ply": colored_sphere(),
@@ -183,6 +198,7 @@ def files() -> dict[Path, bytes]:
         DATA / "tiled_quad.obj": tiled_quad(),
         MESHES / "colored_torus.ply": colored_torus(),
         MESHES / "dark_tiles.png": dark_tiles(),
+        MESHES / "grille.png": grille(),
     }
     out.update({MESHES / name: data for name, data in crate().items()})
     return out

@@ -102,6 +102,7 @@ SCENE_COVERS = {
     "fog_exp2": 0.20,
     "fog_linear": 0.20,
     "gold_sphere": 0.42,  # 0.428
+    "grille_cutout": 0.24,  # 0.250: the torus and the grille's bars
     "light_eye": 0.34,  # 0.347
     "light_world": 0.34,
     "local_viewer": 0.79,  # 0.798
@@ -111,6 +112,7 @@ SCENE_COVERS = {
     "shading_modes": 0.40,  # 0.406
     "spot": 0.70,  # 0.709
     "textured_crate": 0.71,  # 0.724
+    "translucent_sphere": 0.57,  # 0.582: the blended sphere writes no depth
     "two_sided": 0.22,  # 0.229
     "vertex_colors": 0.47,  # 0.481
 }

@@ -9,13 +9,14 @@ filter with blending."""
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from glsl_fixedfunc.errors import SceneError, UnknownKeyError
 from glsl_fixedfunc.export.sources import standalone
-from glsl_fixedfunc.model.loader import parse_scene
+from glsl_fixedfunc.model.loader import load_scene, parse_scene
 from glsl_fixedfunc.model.scene import (
     BLEND_EQUATIONS,
     BLEND_FACTORS,
@@ -30,13 +31,14 @@ from glsl_fixedfunc.render.fragment_ops import DEFAULT
 from glsl_fixedfunc.render.plan import plan_scene
 from glsl_fixedfunc.render.renderer import Renderer
 from glsl_fixedfunc.shading import std140
+from glsl_fixedfunc.verify.departures import find_departures
 from glsl_fixedfunc.verify.feature_matrix import (
     COMBINED,
     FRAGMENT_OPS,
     base_scene,
     configurations,
 )
-from glsl_fixedfunc.verify.reference import ReferenceRenderer
+from glsl_fixedfunc.verify.reference import ReferenceRenderer, blend
 
 BOX = Primitive("box")
 
@@ -433,3 +435,67 @@ def test_msaa_blends_every_sample(renderer, oracle):
     assert d.max() <= 1
     single = renderer.render(scene).color.astype(int)
     assert (np.abs(ours.color.astype(int) - single).max(axis=2) > 8).sum() > 20
+
+
+# ------------------------------------------------- compare's notes on them
+
+
+def test_blending_is_noted_where_llvmpipe_rounds_in_fixed_point():
+    scene = load_scene(
+        Path(__file__).resolve().parent.parent / "scenes" / "translucent_sphere.toml"
+    )
+    (d,) = find_departures(scene)
+    assert d.name == "blending in 8-bit fixed point" and d.mesa_departs
+    assert d.keys == tuple(
+        f'objects[2].{k} = "{v}"'
+        for k, v in (
+            ("blend_src_rgb", "src_alpha"),
+            ("blend_dst_rgb", "one_minus_src_alpha"),
+            ("blend_src_alpha", "src_alpha"),
+            ("blend_dst_alpha", "one_minus_src_alpha"),
+        )
+    )
+    assert "constant color" not in d.what
+    constant = find_departures(CONFIGS["blend source constant_color"])[0]
+    assert "converts the constant color to 8 bits" in constant.what
+    # no product to round: GL_MIN and GL_MAX take no factors, zero and one are exact
+    for name in ("blend equation min", "blend equation max"):
+        assert find_departures(CONFIGS[name]) == ()
+    ones = CONFIGS["blend equation add"]
+    assert [k for d in find_departures(ones) for k in d.keys] == [
+        'objects[1].blend_src_rgb = "src_alpha"',
+        'objects[1].blend_src_alpha = "src_alpha"',
+    ]  # its destination factor is "one"
+
+
+def test_fixed_point_blending_within_the_noted_bounds():
+    """reference.blend as llvmpipe computes it against the specification's
+    floating point, on random 8-bit colors: at most 1 LSB apart, 2 where the
+    constant color enters (the numbers the note gives)."""
+    rng = np.random.default_rng(7)
+    s = rng.random((4000, 4))
+    d = np.rint(rng.random((4000, 4)) * 255.0) / 255.0
+    worst = {}
+    for factor in BLEND_FACTORS:
+        dst = "dst_color" if factor == "src_alpha_saturate" else "one_minus_src_alpha"
+        obj = Object(primitive=BOX, blend=True, blend_src=factor, blend_dst=dst,
+                     blend_color=(0.3, 0.71, 0.5, 0.25))  # fmt: skip
+        fixed = blend(obj, s, d) * 255.0
+        exact = blend(obj, s, d, fixed_point=False) * 255.0
+        worst[factor] = np.abs(np.rint(fixed) - np.rint(exact)).max()
+    constant = {f for f in BLEND_FACTORS if "constant" in f}
+    assert max(v for f, v in worst.items() if f not in constant) <= 1
+    assert max(worst[f] for f in constant) <= 2 and max(worst.values()) >= 1
+
+
+def test_an_alpha_halfway_between_two_8_bit_values_is_a_knife_edge():
+    def scene(alpha: float, func: str = "gequal") -> Scene:
+        obj = Object(primitive=BOX, lighting=False, color=(1, 1, 1, alpha), alpha_test=True,
+                     alpha_func=func, alpha_ref=0.5)  # fmt: skip
+        return Scene(objects=(obj,), output=Output(size=(8, 8)))
+
+    (d,) = find_departures(scene(0.5))
+    assert not d.mesa_departs
+    assert d.keys == ('objects[0].alpha_func = "gequal" with alpha 0.5 (127.5 of 255)',)
+    assert find_departures(scene(0.6)) == ()
+    assert find_departures(scene(0.5, "always")) == ()

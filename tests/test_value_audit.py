@@ -75,6 +75,7 @@ class Row:
     gl_probe: Callable[[], None] | None = None  # the GL call with the refused value
     gl_error: int | None = None  # GL_INVALID_VALUE, GL_INVALID_ENUM or None (accepted)
     at_render: bool = False  # refused when drawn (it depends on the context), not when read
+    other: Any = None  # clamped rows: a value in range whose image differs from the clamped one
 
 
 def _set(data: dict[str, Any], key: str, value: Any) -> None:
@@ -98,6 +99,8 @@ def scene_data(row: Row, value: Any) -> dict[str, Any]:
 
 
 def _clamp(value: Any) -> Any:
+    if not isinstance(value, list):
+        return min(max(float(value), 0.0), 1.0)
     return [min(max(float(x), 0.0), 1.0) for x in value]
 
 
@@ -174,6 +177,27 @@ ROWS = [
         "clamped",
         [1.8, -0.5, 0.5, 1.0],
         TEXTURED,
+    ),
+    # the per-fragment operations (chapter 4): the alpha test's reference, the sphere's
+    # alpha 1 is equal to 1.7 clamped and to no other value; the constant blend color
+    Row(
+        "objects[0].alpha_ref",
+        "glAlphaFunc",
+        "clamped",
+        1.7,
+        {"objects[0].alpha_test": True, "objects[0].alpha_func": "equal"},
+        other=0.3,
+    ),
+    Row(
+        "objects[0].blend_color",
+        "glBlendColor",
+        "clamped",
+        [1.6, -0.4, 0.7, 2.0],
+        {
+            "objects[0].blend": True,
+            "objects[0].blend_src": "constant_color",
+            "objects[0].blend_dst": "one_minus_constant_alpha",
+        },
     ),
     # ------------------------------------------ kept as given, clamped after lighting
     Row("lights[0].ambient", "glLightfv(GL_AMBIENT)", "unclamped", [0.6, -0.3, 1.5, 1.0]),
@@ -496,7 +520,8 @@ def test_rendered_values_match_mesa(renderer, oracle, reference, row):
     if row.treatment == "clamped":
         assert diff == 0, f"Mesa does not clamp {row.key}: {diff} LSB"
         # ... and the value matters: the clamped value differs from the default
-        default = oracle.render(parse_scene(scene_data(row, [0.3, 0.3, 0.3, 1.0])))
+        other = row.other if row.other is not None else [0.3, 0.3, 0.3, 1.0]
+        default = oracle.render(parse_scene(scene_data(row, other)))
         assert figures(clamped, default).max_lsb > 8
     else:
         assert diff > 8, f"Mesa clamps {row.key}: only {diff} LSB apart"

@@ -18,6 +18,21 @@ The cases, each seen in Mesa 22.3.6 (llvmpipe) and pinned down by the tests:
 - a singular modelview: Mesa inverts it for the normal matrix; here its normals
   are 0 (emission and ambient remain).
 
+And two of the per-fragment operations (chapter 4), where the renderer, drawn by
+the same llvmpipe, does as Mesa:
+
+- blending into the 8-bit buffer: llvmpipe converts the constant color to 8 bits
+  and rounds each product of a value and a factor to 8 bits, where section
+  4.1.8 takes the constant color as floating point and computes "as if carried
+  out in floating point"; up to 1 LSB a product, 2 where the constant color
+  enters (the float64 reference models the fixed-point unit:
+  ``reference.blend``, whose ``fixed_point=False`` is the specification's
+  arithmetic);
+- a knife edge, not a departure: the alpha test compares 8-bit values (section
+  4.1.4), so an alpha exactly halfway between two of them (0.5 is 127.5) is
+  rounded up or down as the last bit of its interpolation decides, in either
+  pipeline.
+
 For other lights Mesa 22.3 gives the factor 1 at shininess 0, also where
 n.h <= 0 < n.L (measured on a plane where that holds on every pixel), so that is
 not a departure. What does differ there is a knife edge of the specification:
@@ -144,6 +159,44 @@ def _with_shininess(obj: Object, shininess: float) -> Object:
     return replace(obj, material=fix(obj.material), back_material=fix(obj.back_material))
 
 
+_PRODUCTS_EXACT = ("zero", "one")
+"""Blend factors whose products need no rounding in 8-bit fixed point."""
+_CONSTANT = ("constant_color", "one_minus_constant_color", "constant_alpha",
+             "one_minus_constant_alpha")  # fmt: skip
+
+
+def _blend_keys(i: int, obj: Object) -> list[str]:
+    """The keys of ``obj`` (object ``i``) whose blending llvmpipe rounds in 8-bit
+    fixed point: a factor other than zero and one in an equation that takes
+    factors (GL_MIN and GL_MAX take none)."""
+    if not obj.blend:
+        return []
+    keys = []
+    for half in ("rgb", "alpha"):
+        if getattr(obj, f"blend_equation_{half}") in ("min", "max"):
+            continue
+        for side in ("src", "dst"):
+            name = f"blend_{side}_{half}"
+            factor = getattr(obj, name)
+            if factor not in _PRODUCTS_EXACT:
+                keys.append(f'objects[{i}].{name} = "{factor}"')
+    return keys
+
+
+def _halfway_alpha(obj: Object) -> float | None:
+    """The alpha of an alpha-tested object whose alpha is one value (lit: the
+    diffuse alpha in force; unlit: its color's; no texture, no vertex colors) when
+    that value is halfway between two 8-bit values in float32, else None."""
+    if not obj.alpha_test or obj.alpha_func in ("never", "always") or obj.texture is not None:
+        return None
+    if obj.vertex_colors == "mesh" and obj.mesh is not None:
+        return None  # a mesh's colors may vary per vertex
+    a = obj.in_force(obj.material).diffuse[3] if obj.lighting else obj.color[3]
+    a = min(max(a, 0.0), 1.0)
+    scaled = float(np.float32(np.float32(a) * np.float32(255.0)))
+    return a if scaled - np.floor(scaled) == 0.5 else None
+
+
 def find_departures(scene: Scene) -> tuple[Departure, ...]:
     """The cases of Mesa's departures that ``scene`` hits, in a fixed order."""
     scene = resolve_auto(scene)
@@ -196,6 +249,13 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
             if (d <= 1e-6 * scale).any():
                 at_vertex.append(f"lights[{j}].position at a vertex of objects[{i}]")
 
+    blended = [k for i, o in enumerate(scene.objects) for k in _blend_keys(i, o)]
+    halfway = [
+        f'objects[{i}].alpha_func = "{o.alpha_func}" with alpha {a:g} ({255 * a:g} of 255)'
+        for i, o in enumerate(scene.objects)
+        if (a := _halfway_alpha(o)) is not None
+    ]
+
     out: list[Departure] = []
     if zero_faces:
         objs = tuple(
@@ -229,6 +289,31 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
                 tuple(at_vertex),
                 "Mesa's distance there is 0 * rsq(0), a NaN, and the colors around the "
                 "vertex are undefined; the renderer takes the vertex-to-light vector as 0",
+            )
+        )
+    if blended:
+        constant = any(any(c in k for c in _CONSTANT) for k in blended)
+        out.append(
+            Departure(
+                "blending in 8-bit fixed point",
+                tuple(blended),
+                "Mesa's llvmpipe rounds each product of a value and a factor to 8 bits"
+                + (" and converts the constant color to 8 bits" if constant else "")
+                + ", where the specification blends as if in floating point (section "
+                "4.1.8): up to 1 LSB a product"
+                + (", 2 where the constant color enters" if constant else "")
+                + "; the renderer, drawn by the same llvmpipe, does as Mesa",
+            )
+        )
+    if halfway:
+        out.append(
+            Departure(
+                "an alpha test on an alpha halfway between two 8-bit values",
+                tuple(halfway),
+                "the alpha test compares 8-bit values (section 4.1.4), and this alpha "
+                "rounds up or down as the last bit of its interpolation decides, in "
+                "either pipeline",
+                mesa_departs=False,
             )
         )
     if singular:

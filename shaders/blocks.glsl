@@ -60,10 +60,11 @@ layout(std140) uniform Transform {
     float u_alpha_ref;     // glAlphaFunc's reference, clamped to [0, 1] (section 4.1.4)
 };
 
-// User clip planes in eye coordinates (OpenGL 2.1 section 2.12): each plane's
-// (p1 p2 p3 p4) times the inverse of the modelview current when it was given,
-// formed on the CPU; index i is GL_CLIP_PLANEi. A vertex is kept where
-// dot(u_clip_plane[i], eye position) >= 0.
+// User clip planes (OpenGL 2.1 section 2.12) in clip coordinates: each plane's
+// (p1 p2 p3 p4) times the inverse of the modelview current when it was given
+// (its eye-space equation) times the inverse projection, formed on the CPU as
+// Mesa forms it; index i is GL_CLIP_PLANEi. A vertex is kept where
+// dot(u_clip_plane[i], gl_Position) >= 0, its eye-space distance.
 layout(std140) uniform ClipPlanes {
     vec4 u_clip_plane[MAX_CLIP_PLANES];
 };

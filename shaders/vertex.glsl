@@ -17,8 +17,10 @@ layout(location = IN_UV_LOCATION) in vec2 in_uv;
 #endif
 
 // User clip planes (OpenGL 2.1 section 2.12): the vertex's distance to enabled
-// plane i in eye coordinates; the primitive is clipped to where it is >= 0.
-#define WRITE_CLIP_DISTANCE(i) CLIP_DISTANCE(i) = dot(u_clip_plane[i], eye);
+// plane i, from its clip coordinates and the plane carried into clip space
+// (blocks.glsl), as Mesa's fixed-function pipeline forms it; the primitive is
+// clipped to where it is >= 0.
+#define WRITE_CLIP_DISTANCE(i) CLIP_DISTANCE(i) = dot(u_clip_plane[i], gl_Position);
 
 void main() {
     vec4 p = vec4(in_position, 1.0);

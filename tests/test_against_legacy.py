@@ -96,6 +96,7 @@ MATRIX_COVERS_EXCEPT.update(
 
 SCENE_COVERS = {
     "attenuation": 0.73,  # measured at 160x120: 0.742
+    "clip_planes": 0.53,  # 0.538
     "color_material": 0.25,  # 0.258
     "eight_lights": 0.22,  # 0.228
     "fog_exp": 0.20,  # 0.208

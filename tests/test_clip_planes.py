@@ -9,10 +9,13 @@ feature matrix's rows against Mesa are in test_against_legacy.py."""
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 
+import moderngl
 import numpy as np
 import pytest
+from test_fixed_function import _draw
 
 from glsl_fixedfunc.encoding import MAX_CLIP_PLANES
 from glsl_fixedfunc.errors import SceneError
@@ -28,7 +31,7 @@ from glsl_fixedfunc.model.scene import (
     Primitive,
     Scene,
 )
-from glsl_fixedfunc.model.transforms import view_matrix
+from glsl_fixedfunc.model.transforms import projection_matrix, view_matrix
 from glsl_fixedfunc.render.plan import plan_scene
 from glsl_fixedfunc.render.renderer import Renderer
 from glsl_fixedfunc.shading import std140, uniforms
@@ -218,8 +221,8 @@ def test_nothing_is_compiled_in_without_planes():
         code = _code(text)
         assert "ClipDistance" not in code and "clip_distance" not in code
     vs, fs = (_code(t) for t in standalone(replace(plain, clip_planes=(0, 2)), "glsl330"))
-    assert "gl_ClipDistance[0] = dot(u_clip_plane[0], eye);" in vs
-    assert "gl_ClipDistance[2] = dot(u_clip_plane[2], eye);" in vs
+    assert "gl_ClipDistance[0] = dot(u_clip_plane[0], gl_Position);" in vs
+    assert "gl_ClipDistance[2] = dot(u_clip_plane[2], gl_Position);" in vs
     assert "gl_ClipDistance[1]" not in vs and "ClipDistance" not in fs
 
 
@@ -228,22 +231,28 @@ def _code(text: str) -> str:
     return "\n".join(line.split("//")[0] for line in text.splitlines())
 
 
-def test_eye_space_equations():
+def test_the_equations_in_eye_and_clip_space():
     """Section 2.12: p' = p M^-1, M the modelview at glClipPlane: the viewing matrix
     for "world" planes, the identity for "eye" planes. A world-space point on the
-    plane is on the eye-space plane after the viewing transform."""
+    plane is on the eye-space plane after the viewing transform; the block holds
+    p' P^-1, whose dot product with clip coordinates is the eye-space distance."""
     scene = _scene(CUT, EYE_CUT)
     view = view_matrix(scene.camera)
-    data = np.frombuffer(uniforms.clip_planes_block(scene, view), np.float32).reshape(-1, 4)
-    assert data.shape == (MAX_CLIP_PLANES, 4)
+    projection = projection_matrix(scene.camera, 96, 96)
+    eye = uniforms.eye_plane(CUT, view)
     world_point = np.array([-0.2, 0.0, 5.0, 1.0])  # 1 * -0.2 + 0.3 * 0 + 0.2 = 0
-    eye_point = view @ world_point
-    assert abs(float(data[0].astype(np.float64) @ eye_point)) < 1e-6
+    assert abs(float(eye @ (view @ world_point))) < 1e-12
     inside = view @ np.array([1.0, 0.0, 0.0, 1.0])
-    assert float(data[0] @ inside) == pytest.approx(1.2, abs=1e-6)
-    assert data[1].tolist() == [0.0, -1.0, np.float32(0.2), 0.5]
+    assert float(eye @ inside) == pytest.approx(1.2, abs=1e-12)
+    assert uniforms.eye_plane(EYE_CUT, view).tolist() == [0.0, -1.0, 0.2, 0.5]
+    block = uniforms.clip_planes_block(scene, view, projection)
+    data = np.frombuffer(block, np.float32).reshape(-1, 4).astype(np.float64)
+    assert data.shape == (MAX_CLIP_PLANES, 4)
+    assert float(data[0] @ (projection @ inside)) == pytest.approx(1.2, rel=1e-6)
+    eye_point = np.array([0.3, -0.4, -2.0, 1.0])
+    assert float(data[1] @ (projection @ eye_point)) == pytest.approx(0.5, rel=1e-6)
     assert not data[2:].any()
-    assert uniforms.clip_planes_block(Scene(), view) == bytes(std140.CLIP_PLANES.size)
+    assert uniforms.clip_planes_block(Scene(), view, projection) == bytes(std140.CLIP_PLANES.size)
 
 
 # --------------------------------------------------------------- drawing
@@ -334,3 +343,131 @@ def test_all_six_planes_and_the_uber_shader(renderer):
             assert uber.render(only).depth.tolist() == renderer.render(only).depth.tolist()
     keys = {op.key for op in plan_scene(_scene(*box), uber=True).objects}
     assert [k.clip_planes for k in keys] == [tuple(range(MAX_CLIP_PLANES))]
+
+
+# ------------------------------------------------------------- the export
+
+
+EXPORT_ROWS = ("clip planes per object", "clip planes, six", "clip plane + two-sided")
+
+
+@pytest.mark.parametrize("target", ["glsl330", "es300"])
+@pytest.mark.parametrize("name", EXPORT_ROWS)
+def test_the_exported_files_draw_the_renderers_pixels(renderer, oracle, tmp_path, name, target):
+    """GLSL 3.30 clips by gl_ClipDistance with GL_CLIP_DISTANCEi enabled as
+    uniforms.json lists them: the renderer's pixels. GLSL ES 3.00 has no clip
+    distances; the variant tests the interpolated distance per fragment and
+    enables nothing. Measured at 96x96: the same pixels as the renderer and as
+    Mesa (at 512x512 up to 4 pixels on the clipped edges flip, docs/EXPORT.md)."""
+    from glsl_fixedfunc.export import export_scene
+    from glsl_fixedfunc.verify.exported import draw_export
+
+    scene = CLIP_CONFIGS[name].with_shading("gouraud")
+    export_scene(scene, target, tmp_path)
+    doc = json.loads((tmp_path / "uniforms.json").read_text())
+    plan = plan_scene(scene)
+    for op, obj in zip(plan.objects, doc["objects"]):
+        entry = obj["clip_planes"]
+        assert entry["planes"] == list(op.clip_planes)
+        if target == "glsl330":
+            assert entry["enable"] == [f"CLIP_DISTANCE{i}" for i in op.clip_planes]
+            assert entry["gl_enums"] == {f"CLIP_DISTANCE{i}": 0x3000 + i for i in op.clip_planes}
+        else:
+            assert entry["enable"] == [] and "discard" in entry["in"]
+        clip_block = next(b for b in obj["blocks"] if b["name"] == "ClipPlanes")
+        assert clip_block["binding"] == std140.BINDING["ClipPlanes"]
+    for f in list(tmp_path.glob("*.vert")) + list(tmp_path.glob("*.frag")):
+        code = _code(f.read_text())
+        assert ("gl_ClipDistance" in code) == (target == "glsl330" and f.suffix == ".vert"), f
+        assert ("v_clip_distance" in code) == (target == "es300"), f
+    ours = renderer.render(scene).color.astype(int)
+    theirs = draw_export(tmp_path).astype(int)
+    assert np.abs(ours - theirs).max() == 0
+    assert np.abs(oracle.render(scene).color.astype(int) - theirs).max() <= 1
+
+
+def test_the_export_without_planes_enables_nothing(tmp_path):
+    from glsl_fixedfunc.export import export_scene
+
+    export_scene(_scene(), "glsl330", tmp_path)
+    doc = json.loads((tmp_path / "uniforms.json").read_text())
+    assert "clip_planes" not in doc["objects"][0]
+    block = next(b for b in doc["objects"][0]["blocks"] if b["name"] == "ClipPlanes")
+    assert set(block["std140"]) == {"0"}
+
+
+@pytest.fixture(scope="module")
+def own_context():
+    try:
+        ctx = moderngl.create_standalone_context(backend="egl", require=330)
+    except Exception as e:  # no EGL device: the renderer falls back, this test cannot
+        pytest.skip(f"no standalone EGL context: {e}")
+    yield ctx
+    ctx.release()
+
+
+def test_fixed_function_enables_the_clip_distances(renderer, own_context):
+    """FixedFunction.bind enables GL_CLIP_DISTANCEi for the object's planes and
+    disables the others: an application's draws give the renderer's pixels, and
+    an object without planes after a clipped one is drawn whole."""
+    from glsl_fixedfunc.render.fixed_function import FixedFunction
+
+    with own_context:
+        ff = FixedFunction(own_context)
+        try:
+            for name in ("clip planes per object", "clip planes, six"):
+                scene = CLIP_CONFIGS[name]
+                theirs = _draw(own_context, ff, scene)
+                assert np.array_equal(theirs, renderer.render(scene).color), name
+                assert ff.clip_planes(scene, 0) == scene.object_clip_planes(scene.objects[0])
+            whole = _scene()
+            theirs = _draw(own_context, ff, whole)
+            assert np.array_equal(theirs, renderer.render(whole).color)
+        finally:
+            ff.release()
+
+
+# --------------------------------------------------- the legacy calls, replayed
+
+
+def test_the_listing_sets_the_planes_under_the_modelview_gl_needs():
+    from glsl_fixedfunc.export import legacy_calls
+
+    scene = _scene(CUT, EYE_CUT, clip_planes=(1,))
+    text = legacy_calls(plan_scene(scene))
+    lines = [line.split("//")[0].strip() for line in text.splitlines()]
+    world = lines.index("glClipPlane(GL_CLIP_PLANE0, (GLdouble[]){1.0, 0.3, 0.0, 0.2});")
+    eye = lines.index("glClipPlane(GL_CLIP_PLANE1, (GLdouble[]){0.0, -1.0, 0.2, 0.5});")
+    assert lines.index("gluLookAt(0.5, 1.0, 3.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0);") < world
+    assert lines[eye - 1] == "glPushMatrix(); glLoadIdentity();" and lines[eye + 1] == (
+        "glPopMatrix();"
+    )
+    assert "glDisable(GL_CLIP_PLANE0);" in lines and "glEnable(GL_CLIP_PLANE1);" in lines
+    assert "CLIP_PLANE" not in legacy_calls(plan_scene(_scene()))
+
+
+@pytest.mark.parametrize("name", ["clip planes per object", "clip plane, eye space"])
+def test_the_listing_replayed_on_mesa(renderer, oracle, name):
+    """The printed glClipPlane and glEnable(GL_CLIP_PLANEi) replayed on Mesa: the
+    renderer's pixels within 1 LSB, and the same with the planes named
+    GL_CLIP_DISTANCEi, as a trace may name them (the same values)."""
+    from glsl_fixedfunc.export import legacy_calls
+
+    scene = CLIP_CONFIGS[name].with_shading("gouraud")
+    text = legacy_calls(plan_scene(scene))
+    ours = renderer.render(scene)
+    for listing in (text, text.replace("GL_CLIP_PLANE", "GL_CLIP_DISTANCE")):
+        f = figures(ours, oracle.replay(listing, scene))
+        assert f.coverage_diff == 0 and f.max_lsb <= 1, f
+    unclipped = oracle.replay(
+        text.replace("glEnable(GL_CLIP_PLANE", "glDisable(GL_CLIP_PLANE"), scene
+    )
+    assert figures(ours, unclipped).coverage_diff > 100
+
+
+def test_the_replay_refuses_a_float_plane():
+    from glsl_fixedfunc.verify.replay import ReplayError, check, parse
+
+    with pytest.raises(ReplayError, match=r"line 1: glClipPlane\(GL_CLIP_PLANE0, "):
+        check(parse("glClipPlane(GL_CLIP_PLANE0, (GLfloat[]){1.0f, 0.0f, 0.0f, 0.0f});"))
+    check(parse("glClipPlane(GL_CLIP_PLANE0, (GLdouble[]){1.0, 0.0, -0.5, 2.0});"))

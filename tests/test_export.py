@@ -116,7 +116,10 @@ def test_standalone_shaders_are_resolved_and_keep_the_comments(exported):
 def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, target):
     """Compiled from the files in a context of the target's API and drawn with
     the exported values, without the renderer: at most 1 LSB on 99.9% of pixels
-    (measured: identical, 0 LSB, in every scene, the textured ones included)."""
+    (measured: identical, 0 LSB, in every scene, the textured ones included, but
+    where GLSL ES emulates user clip planes: clip_planes.toml's es300 files flip 4
+    pixels of 262,144 on the clipped edges, each plane tested at the pixel center
+    where the renderer clips the triangles; docs/EXPORT.md)."""
     assert {"textured_crate", "separate_specular_texture"} <= {p.stem for p in ALL_SCENES}
     for path in ALL_SCENES:
         image = renderer.render(load_scene(path))
@@ -127,6 +130,10 @@ def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, t
         theirs = draw_export(exported[target, path.stem])
         d = np.abs(ours.astype(int) - theirs.astype(int)).max(axis=2)
         assert (d > 1).mean() <= 0.001, (path.stem, int(d.max()))
+        scene = load_scene(path)
+        if target == "es300" and any(scene.object_clip_planes(o) for o in scene.objects):
+            assert (d > 0).sum() <= 8, (path.stem, int((d > 0).sum()))
+            continue
         assert d.max() == 0, (path.stem, int(d.max()))
 
 

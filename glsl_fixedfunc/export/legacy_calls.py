@@ -3,7 +3,8 @@
 ``glsl-fixedfunc export --legacy-calls SCENE`` prints the OpenGL 2.1
 fixed-function state of the scene (glLight, glLightModel, glMaterial,
 glColorMaterial, glShadeModel, glFog, GL_NORMALIZE / GL_RESCALE_NORMAL, the
-matrices, facing and culling, the per-fragment operations, texture unit 0, the
+matrices, user clip planes (glClipPlane, GL_CLIP_PLANEi), facing and culling,
+the per-fragment operations, texture unit 0, the
 client arrays and the draw) in the order an application would issue it, each call commented with the
 exported uniform that replaces it. Values are printed as the scene holds them
 (shortest round-trip form); the renderer converts them to float32 as glLightfv
@@ -85,6 +86,7 @@ def legacy_calls(plan: ScenePlan) -> str:
     out.call("glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);")
     _camera(out, plan)
     _lights(out, scene)
+    _clip_planes(out, scene)
     _light_model(out, scene)
     _fog(out, scene)
     state = FRAGMENT_INITIAL
@@ -167,6 +169,29 @@ def _light(out: _Out, i: int, light: Light) -> None:
         out.call(f"glLightf({gl}, {name}, {_num(value)});", f"{u}.attenuation.{'xyz'[j]}")
     if light.space == "eye":
         out.call("glPopMatrix();")
+
+
+def _clip_planes(out: _Out, scene: Scene) -> None:
+    """glClipPlane for each plane (section 2.12), under the modelview GL transforms
+    it by (inverted): the view for world-space planes, the identity for eye-space
+    ones. GLdouble, as glClipPlane takes it; nothing for a scene without planes."""
+    if not scene.clip_planes:
+        return
+    out.blank(
+        "section 2.12: user clip planes; glClipPlane transforms the equation by the inverse "
+        "of the modelview in force (the view for world-space planes, the identity for "
+        "eye-space ones)"
+    )
+    for i, plane in enumerate(scene.clip_planes):
+        if plane.space == "eye":
+            out.call("glPushMatrix(); glLoadIdentity();", f"clip plane {i} is fixed to the eye")
+        values = ", ".join(repr(float(c)) for c in plane.equation)
+        out.call(
+            f"glClipPlane(GL_CLIP_PLANE{i}, (GLdouble[]){{{values}}});",
+            f"ClipPlanes.u_clip_plane[{i}] (times the inverse projection: clip space)",
+        )
+        if plane.space == "eye":
+            out.call("glPopMatrix();")
 
 
 def _light_model(out: _Out, scene: Scene) -> None:
@@ -287,6 +312,13 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
     for k in range(len(scene.lights)):
         verb = "glEnable" if k in chosen else "glDisable"
         out.call(f"{verb}(GL_LIGHT{k});", "the variant (which lights are compiled in)")
+    clipped = set(scene.object_clip_planes(obj))
+    for k in range(len(scene.clip_planes)):
+        verb = "glEnable" if k in clipped else "glDisable"
+        out.call(
+            f"{verb}(GL_CLIP_PLANE{k});",
+            f"the variant (clipplanes), GL_CLIP_DISTANCE{k}: objects[{i}].clip_planes",
+        )
     out.call(f"{'glEnable' if obj.lighting else 'glDisable'}(GL_LIGHTING);", "the variant")
     out.call("glDisable(GL_COLOR_MATERIAL);")
     if obj.back_material is None:

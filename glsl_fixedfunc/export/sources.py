@@ -4,14 +4,18 @@ preprocessed into one readable file per stage for a target GLSL dialect.
 The text is ``shaders.assemble(key)``, the very source the renderer compiles,
 run through :func:`~glsl_fixedfunc.export.preprocess.resolve`: no includes, no
 ``#define``s, the key's constants in place, ``shaders/*.glsl``'s comments
-kept. Only the ``#version`` line differs per target:
+kept. Per target:
 
 - ``glsl330``: ``#version 330 core`` (OpenGL 3.3 core profile);
 - ``es300`` and ``webgl2``: ``#version 300 es`` (OpenGL ES 3.0, WebGL 2) with
   ``highp`` default precision for float and int in both stages, so that the
   lighting runs in 32-bit floats as on the desktop (GLSL ES 3.00 section 4.5:
   the fragment stage has no default float precision; ``mediump`` would be
-  allowed 16 bits).
+  allowed 16 bits). GLSL ES 3.00 has no ``gl_ClipDistance``: a variant with user
+  clip planes passes each plane's distance as a varying and discards the
+  fragments where the interpolated distance is < 0
+  (``assemble(key, emulate_clip_distance=True)``; see docs/EXPORT.md for what
+  that changes at the clipped edges).
 """
 
 from __future__ import annotations
@@ -49,12 +53,19 @@ def version_header(target: str) -> str:
     return GLSL_VERSION if target == "glsl330" else ES_HEADER
 
 
+def emulates_clip_distance(target: str) -> bool:
+    """Whether ``target``'s dialect lacks ``gl_ClipDistance`` (GLSL ES 3.00), so
+    that user clip planes are tested per fragment."""
+    return version_header(target) != GLSL_VERSION
+
+
 def standalone(key: ShaderKey, target: str, name: str | None = None) -> tuple[str, str]:
     """The (vertex, fragment) source of ``key``'s program for ``target``."""
     header = version_header(target)
     about = describe(key)
     out = []
-    for stage, text in zip(("vertex", "fragment"), assemble(key)):
+    stages = assemble(key, emulate_clip_distance=emulates_clip_distance(target))
+    for stage, text in zip(("vertex", "fragment"), stages):
         if not text.startswith(GLSL_VERSION):
             raise ValueError("assembled shaders start with the #version line")
         body = fold_constant_branches(resolve(text[len(GLSL_VERSION) :]))
@@ -87,6 +98,8 @@ def describe(key: ShaderKey) -> str:
             continue
         value = getattr(key, f.name)
         if value != getattr(defaults, f.name):
+            if isinstance(value, tuple):  # indices: the clip planes
+                value = " ".join(str(v) for v in value)
             parts.append(f.name.replace("_", " ") + ("" if value is True else f" {value}"))
     return ", ".join(parts)
 
@@ -115,6 +128,8 @@ def variant_name(key: ShaderKey) -> str:
         value = getattr(key, f.name)
         if value != getattr(defaults, f.name):
             short = f.name.replace("_", "")
+            if isinstance(value, tuple):  # indices: clipplanes-0-2
+                value = "-".join(str(v) for v in value)
             parts.append(short if value is True else f"{short}-{value}")
     return "_".join(parts)
 

@@ -20,7 +20,7 @@ from ..render.fragment_ops import GL_NAMES as FRAGMENT_NAMES
 from ..render.plan import ObjectPlan, ScenePlan, mesh_attributes, vertex_data
 from ..shading import std140, uniforms
 from ..version import __version__
-from .sources import Variant, describe
+from .sources import Variant, describe, emulates_clip_distance
 
 FORMAT = 1
 
@@ -131,6 +131,29 @@ def texture(plan: ScenePlan, op: ObjectPlan, image: str) -> dict[str, Any] | Non
     }
 
 
+GL_CLIP_DISTANCE0 = 0x3000
+"""glEnable(GL_CLIP_DISTANCE0 + i) (the value of fixed-function GL_CLIP_PLANE0)."""
+
+
+def clip_planes(op: ObjectPlan, target: str) -> dict[str, Any]:
+    """The user clip planes that clip the object (OpenGL 2.1 section 2.12): their
+    indices (``u_clip_plane[i]`` in the ClipPlanes block, eye space) and what the
+    application enables for its draw. GLSL 3.30 clips by ``gl_ClipDistance[i]``:
+    glEnable(GL_CLIP_DISTANCEi) for each of them (and the others disabled). GLSL
+    ES 3.00 has no clip distances: the variant tests them per fragment, nothing
+    is enabled."""
+    indices = list(op.clip_planes)
+    out: dict[str, Any] = {"planes": indices, "block": "ClipPlanes.u_clip_plane[i]"}
+    if emulates_clip_distance(target):
+        out["enable"] = []
+        out["in"] = "the variant's fragment shader: discard where the interpolated distance < 0"
+    else:
+        names = [f"CLIP_DISTANCE{i}" for i in indices]
+        out["enable"] = names
+        out["gl_enums"] = {n: GL_CLIP_DISTANCE0 + i for n, i in zip(names, indices)}
+    return out
+
+
 def matrices(plan: ScenePlan, op: ObjectPlan) -> dict[str, Any]:
     m = op.matrices
     return {
@@ -207,6 +230,8 @@ def document(
         }
         if op.texture is not None:
             entry["texture"] = texture(plan, op, (images or {})[op.index])
+        if op.clip_planes:
+            entry["clip_planes"] = clip_planes(op, target)
         objects.append(entry)
     return {
         "format": FORMAT,

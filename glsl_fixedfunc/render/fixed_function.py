@@ -17,10 +17,15 @@ depth testing, culling and the vertex arrays stay yours::
 Vertex attributes (``glsl_fixedfunc.shading.shaders.ATTRIBUTES``), float32:
 ``in_position`` vec3 at location 0, ``in_normal`` vec3 at 1, ``in_color``
 vec4 at 2 (objects with per-vertex colors). The uniform blocks use the
-bindings of ``glsl_fixedfunc.shading.std140.BINDING`` (0 to 5); :meth:`bind` binds
+bindings of ``glsl_fixedfunc.shading.std140.BINDING`` (0 to 6); :meth:`bind` binds
 its own buffers there, so rebind yours afterwards if you share those
 bindings. An object is given by its index in ``scene.objects`` or as the
 object itself.
+
+User clip planes (OpenGL 2.1 section 2.12) clip where the program's
+``gl_ClipDistance[i]`` is enabled: :meth:`bind` enables GL_CLIP_DISTANCEi for
+the object's planes (:meth:`clip_planes`) and disables the other five or six,
+as glEnable(GL_CLIP_PLANEi) would for a fixed-function draw.
 
 A textured object (OpenGL 2.1 sections 3.8.1, 3.8.4, 3.8.7-3.8.10, 3.8.13)
 also reads ``in_uv`` (vec2 at location 3, in :meth:`vertex_data`), and
@@ -51,10 +56,18 @@ from collections.abc import Callable
 import moderngl
 import numpy as np
 
+from ..encoding import MAX_CLIP_PLANES
 from ..gl import egl
 from ..model.scene import Object, Scene
 from ..shading import std140
-from .binder import MAX_PLANS, bind_texture, compile_program, program_cache, vertex_format
+from .binder import (
+    GL_CLIP_DISTANCE0,
+    MAX_PLANS,
+    bind_texture,
+    compile_program,
+    program_cache,
+    vertex_format,
+)
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentOps, FragmentState
 from .plan import ObjectPlan, Planner, ScenePlan, vertex_data
@@ -102,9 +115,10 @@ class FixedFunction:
         return prog
 
     def bind(self, scene: Scene, obj: int | Object) -> None:
-        """Pack the object's uniform blocks (the scene's lights, light model and
-        fog, the object's transform, materials and products) into this
-        instance's buffers and bind each at its binding."""
+        """Pack the object's uniform blocks (the scene's lights, light model, fog
+        and clip planes, the object's transform, materials and products) into this
+        instance's buffers and bind each at its binding; enable GL_CLIP_DISTANCEi
+        for the object's clip planes, disable the others."""
         op = self.object_plan(scene, obj)
         for name, data in self.plan(scene).blocks(op.index).items():
             buf = self._buffers[name]
@@ -112,6 +126,16 @@ class FixedFunction:
             buf.bind_to_uniform_block(std140.BINDING[name])
         if op.texture is not None:
             self._bind_texture(scene, op)
+        for i in range(MAX_CLIP_PLANES):
+            if i in op.clip_planes:
+                self.ctx.enable_direct(GL_CLIP_DISTANCE0 + i)
+            else:
+                self.ctx.disable_direct(GL_CLIP_DISTANCE0 + i)
+
+    def clip_planes(self, scene: Scene, obj: int | Object) -> tuple[int, ...]:
+        """The user clip planes that clip the object (section 2.12), ascending: the
+        GL_CLIP_DISTANCEi :meth:`bind` enables."""
+        return self.object_plan(scene, obj).clip_planes
 
     def texture(self, scene: Scene, obj: int | Object) -> moderngl.Texture | None:
         """The object's texture, uploaded where it is not yet, bound to unit 0

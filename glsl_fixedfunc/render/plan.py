@@ -261,7 +261,7 @@ class Planner:
                 "LightModel", scene.light_model, uniforms.light_model_block
             ),
             "FogParams": self._frame_block("FogParams", scene.fog, uniforms.fog_block),
-            "ClipPlanes": uniforms.clip_planes_block(scene, view),
+            "ClipPlanes": uniforms.clip_planes_block(scene, view, projection),
         }
         objects = []
         for i, obj in enumerate(scene.objects):

@@ -4,7 +4,9 @@ Light positions and spot directions are transformed here, once per frame, by
 the modelview in force when they are given (OpenGL 2.1 section 2.14.1,
 "GL_POSITION ... transformed by the model-view matrix"): the camera's viewing
 matrix for lights in "world" space, the identity for lights in "eye" space.
-User clip planes likewise, by the inverse of that modelview (section 2.12).
+User clip planes likewise, by the inverse of that modelview (section 2.12),
+and then carried into clip coordinates, where Mesa's fixed-function pipeline
+clips by them.
 """
 
 from __future__ import annotations
@@ -104,29 +106,38 @@ NO_CLIP_PLANES = bytes(std140.CLIP_PLANES.size)
 equations, all 0)."""
 
 
+def _inverse(m: np.ndarray) -> np.ndarray:
+    """``m``'s inverse in float64; the identity where ``m`` is singular, as Mesa
+    keeps it for a matrix it cannot invert (GL leaves the result undefined)."""
+    try:
+        return np.linalg.inv(np.asarray(m, dtype=np.float64))
+    except np.linalg.LinAlgError:
+        return np.eye(4)
+
+
 def eye_plane(plane: ClipPlane, view: np.ndarray) -> np.ndarray:
     """The plane's equation in eye coordinates, float64: (p1 p2 p3 p4) M^-1 with M
     the modelview current at glClipPlane (section 2.12), the viewing matrix for a
-    plane in "world" space, the identity for one in "eye" space."""
+    plane in "world" space, the identity for one in "eye" space. A point is kept
+    where this dotted with its eye coordinates is >= 0."""
     p = np.asarray(plane.equation, dtype=np.float64)
-    if plane.space == "eye":
-        return p
-    try:
-        return p @ np.linalg.inv(np.asarray(view, dtype=np.float64))
-    except np.linalg.LinAlgError:
-        # a singular viewing matrix has no inverse (GL leaves the result undefined):
-        # the plane keeps every point, as GL's initial (0, 0, 0, 0) does
-        return np.zeros(4)
+    return p if plane.space == "eye" else p @ _inverse(view)
 
 
-def clip_planes_block(scene: Scene, view: np.ndarray) -> bytes:
-    """The ClipPlanes block: each plane of ``scene.clip_planes`` in eye coordinates
-    (:func:`eye_plane`, rounded to float32), at its index; zeros beyond them."""
+def clip_planes_block(scene: Scene, view: np.ndarray, projection: np.ndarray) -> bytes:
+    """The ClipPlanes block: each plane of ``scene.clip_planes`` in clip coordinates,
+    :func:`eye_plane` times P^-1 in float64 and rounded to float32, at its index;
+    zeros beyond them. Since clip = P eye, its dot product with a vertex's clip
+    coordinates is the eye-space distance of section 2.12; it is taken with the
+    clip coordinates because Mesa's fixed-function pipeline clips so (the plane
+    carried by the inverse projection on the CPU, the distance formed from the
+    clipped position), and so do the vertices the clipper makes of it."""
     if not scene.clip_planes:
         return NO_CLIP_PLANES
     buf = np.zeros((std140.CLIP_PLANES.size // 16, 4), np.float32)
+    inverse_projection = _inverse(projection)
     for i, plane in enumerate(scene.clip_planes):
-        buf[i] = eye_plane(plane, view)
+        buf[i] = eye_plane(plane, view) @ inverse_projection
     return buf.tobytes()
 
 

@@ -305,8 +305,15 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
         else:
             gl.Enable(GL_CULL_FACE)
             gl.CullFace(GL_FRONT if obj["cull"] == "FRONT" else GL_BACK)
+        # user clip planes (section 2.12): GL_CLIP_DISTANCEi where the dialect clips
+        # by gl_ClipDistance; GLSL ES variants test them themselves and list none
+        clip = obj.get("clip_planes", {}).get("gl_enums", {})
+        for cap in clip.values():
+            gl.Enable(cap)
         _per_fragment(gl, obj["per_fragment"])
         gl.DrawElements(GL_TRIANGLES, mesh["index_count"], GL_UNSIGNED_INT, None)
+        for cap in clip.values():
+            gl.Disable(cap)
     gl.ColorMask(1, 1, 1, 1)
     gl.DepthMask(1)
     gl.Disable(GL_BLEND)

@@ -4,7 +4,8 @@
 prints: statements ``name(args);`` (several to a line), ``//`` and ``/* */``
 comments; arguments that are numbers (with or without an ``f`` suffix), GL_*
 names (resolved with PyOpenGL's ``OpenGL.GL``; unknown names are refused),
-``A | B`` of names, ``(GLfloat[]){...}`` array literals, a division of two
+``A | B`` of names, ``(GLfloat[]){...}`` and ``(GLdouble[]){...}`` array
+literals (glClipPlane's), a division of two
 numbers (``512.0 / 384.0``) and the names of the vertex data (``positions``,
 ``normals``, ``colors``, ``texcoords``, ``indices``, ``texels``, ``texture``).
 It tokenizes and parses; nothing is evaluated as Python.
@@ -73,9 +74,11 @@ class Number:
 
 @dataclass(frozen=True)
 class Array:
-    """A ``(GLfloat[]){...}`` literal: its values rounded to float32, as C does."""
+    """A ``(GLfloat[]){...}`` literal: its values rounded to float32, as C does; a
+    ``(GLdouble[]){...}`` one (``double``): its values as written."""
 
     values: tuple[float, ...]
+    double: bool = False
 
 
 @dataclass(frozen=True)
@@ -245,13 +248,17 @@ class _Parser:
         return tok.text
 
     def array(self) -> Array:
-        for part in ("(", "GLfloat", "[", "]", ")", "{"):
+        self.expect("(")
+        double = self.at("GLdouble")
+        for part in ("GLdouble" if double else "GLfloat", "[", "]", ")", "{"):
             self.expect(part)
         values = [self.number().value]
         while self.at(","):
             self.i += 1
             values.append(self.number().value)
         self.expect("}")
+        if double:
+            return Array(tuple(values), double=True)
         return Array(tuple(float(v) for v in np.asarray(values, dtype=np.float32)))
 
     # --- tokens
@@ -388,12 +395,14 @@ _SIGNATURES: dict[str, str] = {
     "glBlendEquationSeparate": "ee",
     "glBlendColor": "nnnn",
     "glColorMask": "eeee",
+    "glClipPlane": "eD",
 }
 _KINDS = {
     "e": "a GL_ name",
     "i": "an integer",
     "n": "a number",
     "a": "a (GLfloat[]){...} array",
+    "D": "a (GLdouble[]){...} array",
     "d": f"one of {', '.join(DATA)}",
 }
 
@@ -406,7 +415,9 @@ def _fits(kind: str, arg: Arg) -> bool:
     if kind == "n":
         return isinstance(arg, Number)
     if kind == "a":
-        return isinstance(arg, Array)
+        return isinstance(arg, Array) and not arg.double
+    if kind == "D":
+        return isinstance(arg, Array) and arg.double
     return isinstance(arg, Data)
 
 
@@ -416,7 +427,7 @@ def _value(arg: Arg) -> Any:
     if isinstance(arg, Number):
         return arg.value
     if isinstance(arg, Array):
-        return np.asarray(arg.values, dtype=np.float32)
+        return np.asarray(arg.values, dtype=np.float64 if arg.double else np.float32)
     return arg.name
 
 
@@ -537,6 +548,14 @@ class _Replay:
             raise _Refused(f"expected {want} values, got {values.size}")
         fn(*[int(v) for v in head], values)
 
+    def clip_plane(self, args: list[Any]) -> None:
+        """glClipPlane (section 2.12): four GLdouble values; the plane may be named
+        GL_CLIP_PLANEi or GL_CLIP_DISTANCEi, as a trace may show it (one value)."""
+        plane, values = args
+        if values.size != 4:
+            raise _Refused(f"expected 4 values, got {values.size}")
+        GL.glClipPlane(int(plane), values)
+
     def finish(self) -> None:
         if self.drawn != len(self.scene.objects):
             raise ReplayError(
@@ -629,6 +648,7 @@ def _handlers(r: _Replay) -> dict[str, Callable[[list[Any]], None]]:
         "glBlendEquationSeparate": ints(GL.glBlendEquationSeparate),
         "glBlendColor": floats(GL.glBlendColor),
         "glColorMask": ints(GL.glColorMask),
+        "glClipPlane": r.clip_plane,
     }
 
 

@@ -20,6 +20,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
 MAX_LIGHTS = 8
 """GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
 
@@ -69,6 +71,32 @@ UNATTENUATED = (1.0, 0.0, 0.0)
 """The constant, linear and quadratic attenuation that leave a light unattenuated."""
 
 
+# Points and lines (OpenGL 2.1 sections 3.3 and 3.4): the sizes drawn exactly.
+
+SUBPIXEL_STEPS = 256
+"""Steps per pixel to which the rasterizer snaps window x and y (llvmpipe's 8
+fractional bits), the grid on which a point's square is placed."""
+MAX_LINE_WIDTH = 255.0
+"""The widest line drawn: the top of GL_ALIASED_LINE_WIDTH_RANGE and
+GL_SMOOTH_LINE_WIDTH_RANGE as Mesa's llvmpipe reports them."""
+MAX_POINT_SIZE = 254.0
+"""The largest point drawn. Mesa's GL_POINT_SIZE_RANGE ends at 255; a point is
+drawn as a sprite one pixel larger than its square (the square kept by the
+fragment stage), so one pixel is kept in hand."""
+
+
+def drawn_point_size(size: float) -> int:
+    """The side in pixels of the square a point of glPointSize ``size`` covers.
+
+    OpenGL 2.1 section 3.3.1 rounds the size of a point that is not antialiased to
+    an integer, at least 1. Mesa (llvmpipe, ``lp_setup_point.c``) rounds the
+    float32 size to 1/256 pixel (to nearest, ties to even) and then to a whole
+    pixel with halves rounded down: 1.5 draws 1 pixel, 2.5 draws 2, 2.502 draws 3
+    (measured against Mesa's fixed-function pipeline, tests/test_lines_points.py)."""
+    fixed = int(round(float(np.float32(size)) * SUBPIXEL_STEPS))  # round(): ties to even
+    return max(1, (fixed + SUBPIXEL_STEPS // 2 - 1) // SUBPIXEL_STEPS)
+
+
 def product_index(face: int, light: int) -> int:
     """Where the products of ``light`` with material ``face`` stand in the Products block."""
     return face * MAX_LIGHTS + light
@@ -116,6 +144,7 @@ def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
     lines += [
         f"#define NORMALIZE_RUNTIME {NORMALIZE_RUNTIME}",
         f"#define FOG_RUNTIME {FOG_RUNTIME}",
+        f"#define SUBPIXEL_STEPS {float(SUBPIXEL_STEPS)!r}",
     ]
     lines += [f"#define FEATURE_{name.upper()} {bit}" for name, bit in FEATURE_BITS.items()]
     lines += [f"#define CM_BIT_{name.upper()} {bit}" for name, bit in COLOR_MATERIAL_BITS.items()]

@@ -21,6 +21,15 @@ uniform vec4 u_env_color;     // GL_TEXTURE_ENV_COLOR
 #define DISCARD_CLIPPED(i) if (CLIP_DISTANCE(i) < 0.0) { discard; }
 
 void main() {
+    if (DRAW_POINTS) {
+        // a point: the pixels of its square alone (vertex.glsl, point_square). The
+        // square's pixel centers and gl_FragCoord's are both on half pixels; the
+        // quarter pixel of slack absorbs the rounding of the varying's interpolation.
+        if (any(lessThan(gl_FragCoord.xy, v_point_square.xy - 0.25))
+            || any(greaterThan(gl_FragCoord.xy, v_point_square.zw + 0.25))) {
+            discard;
+        }
+    }
     if (CLIP_EMULATED) {
         FOR_EACH_CLIP_PLANE(DISCARD_CLIPPED)
     }

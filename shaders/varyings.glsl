@@ -29,6 +29,12 @@ SHADED vec4 v_color;
 
 VARYING_IO float v_fog_coord;
 
+// a point's square of pixels (vertex.glsl's point_square), where DRAW_POINTS:
+// interpolated, not flat, so that each point of a polygon drawn in point mode has
+// its own vertex's square (flat shading gives every point the provoking vertex's
+// flat varyings)
+VARYING_IO vec4 v_point_square;
+
 #ifdef CLIP_DISTANCE_VARYING
 // user clip planes where the dialect has no gl_ClipDistance (GLSL ES 3.00): each
 // enabled plane's eye-space distance, interpolated and tested per fragment

@@ -16,6 +16,33 @@ layout(location = IN_COLOR_LOCATION) in vec4 in_color;
 layout(location = IN_UV_LOCATION) in vec2 in_uv;
 #endif
 
+// Points (DRAW_POINTS: GL_POINTS, or polygons in point mode; section 3.3.1).
+uniform float u_point_size;    // gl_PointSize: the sprite's side in pixels
+uniform float u_point_square;  // the square's side, a whole number; 0: the sprite alone
+uniform vec4 u_viewport;       // glViewport's x, y, width and height
+
+// The pixels of a point that is not a sprite (GL 2.1 section 3.3.1), placed as
+// Mesa places them (llvmpipe's lp_setup_point.c): the window position snapped to
+// the rasterizer's grid, then a square of u_point_square pixels around the pixel
+// that holds it (odd sizes) or around the pixel corner nearest to it (even
+// sizes). The centers of its first and last pixel, in window coordinates (x0, y0,
+// x1, y1). A sprite one pixel larger (gl_PointSize) covers the square wherever the
+// snapping puts it; the fragment stage keeps the square's pixels alone, so that
+// which points are clipped stays decided by the vertex, as GL decides it. Where
+// u_point_square is 0 (a multisampled framebuffer: Mesa draws a point there as a
+// square of its exact size centered on it, which a sprite is) nothing is cut.
+vec4 point_square(vec4 clip) {
+    if (u_point_square == 0.0) {
+        return vec4(-1.0e30, -1.0e30, 1.0e30, 1.0e30);
+    }
+    vec2 half_size = 0.5 * u_viewport.zw;
+    vec2 window = clip.xy / clip.w * half_size + (u_viewport.xy + half_size);
+    vec2 snapped = roundEven(window * SUBPIXEL_STEPS) / SUBPIXEL_STEPS;
+    float n = u_point_square;
+    vec2 first = floor(mod(n, 2.0) == 1.0 ? snapped : snapped + 0.5) - floor(0.5 * n);
+    return vec4(first + 0.5, first + (n - 0.5));
+}
+
 // User clip planes (OpenGL 2.1 section 2.12): the vertex's distance to enabled
 // plane i, from its clip coordinates and the plane carried into clip space
 // (blocks.glsl), as Mesa's fixed-function pipeline forms it; the primitive is
@@ -25,6 +52,10 @@ layout(location = IN_UV_LOCATION) in vec2 in_uv;
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;
+    if (DRAW_POINTS) {
+        gl_PointSize = u_point_size;
+        v_point_square = point_square(gl_Position);
+    }
 #ifdef TEXTURE
     v_uv = in_uv;
 #endif

@@ -30,9 +30,10 @@ CASES = {
         "(vertex 1 is NaN or infinite)",
     ),
     "no-triangles": (
-        {"empty.obj": "v 0 0 0\n"},
+        {"empty.obj": "# no vertices\n"},
         '[[objects]]\nmesh = "empty.obj"\n',
-        "objects[0].mesh: expected a mesh with at least one triangle, got '{dir}/empty.obj'",
+        "objects[0].mesh: expected a mesh with at least one triangle, line or point, "
+        "got '{dir}/empty.obj'",
     ),
     "not-a-ply": (
         {"bad.ply": "v 0 0 0\n"},

@@ -22,6 +22,7 @@ from ..model.checks import FLOAT32_EXPECTED, fits_float32
 from ..model.inputs import input_file_problem
 from ..model.mesh import Mesh
 from ..model.scene import Object, Primitive
+from .line_files import has_lines_or_points, read_line_data
 
 # trimesh logs a traceback when scipy is missing and it falls back to a slower
 # normal computation; the fallback is fine, the noise is not.
@@ -33,17 +34,26 @@ class VertexArrays:
     """Vertex arrays ready to draw: float32 positions and normals (N, 3) and
     uint32 triangle indices (F, 3), counter-clockwise as stored; where the object
     uses them, float32 RGBA colors (N, 4), the current color of each vertex as
-    glColorPointer gives it, and float32 texture coordinates (N, 2)."""
+    glColorPointer gives it, and float32 texture coordinates (N, 2).
+
+    ``mode`` is what the indices draw (``Object.draw``'s choices): "triangles", or
+    "points", "lines", "line_strip", "line_loop", whose indices are 1-D (N,) as
+    glDrawElements reads them. ``current_normal``: the mesh has no normals, so every
+    normal is the object's current normal (glNormal3f), which the legacy pipeline
+    is given as such."""
 
     positions: np.ndarray
     normals: np.ndarray
     indices: np.ndarray
     colors: np.ndarray | None = None
     uv: np.ndarray | None = None
+    mode: str = "triangles"
+    current_normal: bool = False
 
     @property
     def triangle_count(self) -> int:
-        return int(self.indices.shape[0])
+        """The number of triangles drawn (0 for points and lines)."""
+        return int(self.indices.shape[0]) if self.mode == "triangles" else 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,7 +62,11 @@ class Triangles:
     the stored vertex normals where the source had them, and the source's visual:
     per-vertex RGBA colors (float64 (V, 4), the 8-bit values / 255), texture
     coordinates (float64 (V, 2), origin at the image's bottom-left) and the
-    material's own image (a PIL image), each ``None`` where the source has none."""
+    material's own image (a PIL image), each ``None`` where the source has none.
+    ``lines`` and ``points`` are the source's line and point indices (1-D int64,
+    :class:`~glsl_fixedfunc.model.mesh.Mesh`'s ``lines`` and ``points``, a file's
+    :mod:`.line_files`), ``edge_flags`` a Mesh's (V,) booleans; ``faces`` is (0, 3)
+    for a source of lines or points alone."""
 
     vertices: np.ndarray
     faces: np.ndarray
@@ -62,6 +76,9 @@ class Triangles:
     colors: np.ndarray | None = None
     uv: np.ndarray | None = None
     image: object = None
+    lines: np.ndarray | None = None
+    points: np.ndarray | None = None
+    edge_flags: np.ndarray | None = None
 
     def stored_normals(self) -> np.ndarray:
         """The normals as stored in the mesh (trimesh's vertex normals where the
@@ -298,7 +315,35 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
             path,
             detail=f"{resolver.refused[0]}: not a regular file",
         )
+    if len(getattr(m, "faces", ())) == 0 and has_lines_or_points(path):
+        # no faces: the file's own lines and points (trimesh keeps neither)
+        lines = file_lines(path)
+        if lines is None:
+            raise MeshError("mesh", "a mesh with at least one triangle, line or point", path)
+        return lines, tuple(resolver.stamps)
     return triangles_from_trimesh(m, path, path), tuple(resolver.stamps)
+
+
+def file_lines(path: str) -> Triangles | None:
+    """The lines and points of the mesh file ``path`` over its own vertex list
+    (:mod:`.line_files`), as Triangles without faces; None where the file has no
+    vertices or is of a kind that holds no lines."""
+    data = read_line_data(path)
+    if data is None or len(data.vertices) == 0:
+        return None
+    check_numbers(data.vertices, path, "vertex coordinates", "vertex")
+    if data.normals is not None:
+        check_numbers(data.normals, path, "vertex normals", "normal")
+    return Triangles(
+        data.vertices,
+        np.zeros((0, 3), np.int64),
+        data.normals,
+        None,
+        path,
+        data.colors,
+        lines=data.lines,
+        points=data.points,
+    )
 
 
 def _check_binary_stl(path: str, size: int) -> None:
@@ -472,7 +517,7 @@ def memory_triangles(mesh: object) -> Triangles:
     if isinstance(mesh, Mesh):
         tri = mesh.__dict__.get("_triangles")
         if tri is None:
-            tri = triangles_from_trimesh(mesh.to_trimesh(), None)  # type: ignore[arg-type]
+            tri = _mesh_triangles(mesh)
             object.__setattr__(mesh, "_triangles", tri)
         return tri
     key = id(mesh)
@@ -486,27 +531,157 @@ def memory_triangles(mesh: object) -> Triangles:
     return tri
 
 
+def _mesh_triangles(mesh: Mesh) -> Triangles:
+    """A Mesh's triangles through its Trimesh, with its lines, points and edge
+    flags; a Mesh without faces directly from its arrays (colors / 255 as a
+    trimesh's vertex colors give them, texture coordinates and image as given)."""
+    extra = {"lines": mesh.lines, "points": mesh.points, "edge_flags": mesh.edge_flags}
+    if len(mesh.faces):
+        return replace(triangles_from_trimesh(mesh.to_trimesh(), None), **extra)
+    colors = None if mesh.colors is None else mesh.colors.astype(np.float64) / 255.0
+    return Triangles(
+        np.asarray(mesh.vertices, np.float64),
+        np.zeros((0, 3), np.int64),
+        mesh.normals,
+        None,
+        None,
+        colors,
+        mesh.uv,
+        mesh.texture,
+        **extra,
+    )
+
+
+LINE_MODES = ("lines", "line_strip", "line_loop")
+"""The draw modes that read a mesh's line indices."""
+
+_file_lines: weakref.WeakKeyDictionary[Triangles, Triangles | None] = weakref.WeakKeyDictionary()
+"""The lines and points of a mesh file that has faces too, by its Triangles (so
+read again when the file changes and its Triangles are loaded anew)."""
+
+
+def draw_mode(obj: Object, tri: Triangles) -> str:
+    """What ``obj`` draws of ``tri``: its ``draw``, else triangles where the mesh
+    has faces, lines where it has lines, points otherwise."""
+    if obj.draw is not None:
+        return obj.draw
+    if len(tri.faces):
+        return "triangles"
+    return "lines" if tri.lines is not None else "points"
+
+
+def _mesh_name(obj: Object) -> object:
+    kind = obj.primitive.kind if obj.primitive is not None else ""
+    return obj.mesh if obj.mesh is not None else f'primitive "{kind}"'
+
+
+def object_geometry(obj: Object) -> tuple[Triangles, str]:
+    """The geometry ``obj`` draws and its mode: for lines, a mesh file's own lines
+    where trimesh read its faces (:func:`file_lines`). A MeshError naming
+    ``draw`` where the mesh has nothing of the kind asked for."""
+    tri = object_triangles(obj)
+    mode = draw_mode(obj, tri)
+    if mode in LINE_MODES and tri.lines is None and isinstance(obj.mesh, str) and len(tri.faces):
+        if tri not in _file_lines:
+            _file_lines[tri] = file_lines(obj.mesh)
+        lines = _file_lines[tri]
+        if lines is not None and lines.lines is not None:
+            tri = lines
+    if mode == "triangles" and not len(tri.faces):
+        raise MeshError(
+            "draw",
+            'a mesh with faces for draw = "triangles"',
+            _mesh_name(obj),
+            detail="the mesh has lines or points only",
+        )
+    if mode in LINE_MODES and tri.lines is None:
+        raise MeshError(
+            "draw",
+            f'a mesh with lines for draw = "{mode}" (Mesh(lines=...), OBJ l elements, PLY edges)',
+            _mesh_name(obj),
+            detail="the mesh has none",
+        )
+    return tri, mode
+
+
 def build_mesh(obj: Object, shading: str) -> VertexArrays:
     """The vertex arrays an object is drawn with, for its effective shading mode:
     with the mesh's vertex colors unless ``vertex_colors = "none"``, and with its
     texture coordinates where the object has a texture."""
-    tri = object_triangles(obj)
+    tri, mode = object_geometry(obj)
     colors = obj.vertex_colors == "mesh" and tri.colors is not None
     textured = obj.texture is not None
     if textured and tri.uv is None:
-        kind = obj.primitive.kind if obj.primitive is not None else ""
-        what = obj.mesh if obj.mesh is not None else f'primitive "{kind}"'
         raise MeshError(
             "texture",
             "texture coordinates for a textured object (OBJ vt, PLY s/t or u/v, glTF "
             'TEXCOORD_0; of the primitives only "plane" has them)',
-            what,
+            _mesh_name(obj),
             detail="the mesh has none",
         )
+    if mode != "triangles":
+        return _build_lines_points(tri, mode, obj, colors, textured)
     return _build(tri, obj.normal_source(shading), colors, textured)
 
 
-_mesh_cache: weakref.WeakKeyDictionary[Triangles, dict[tuple[str, bool, bool], VertexArrays]] = (
+def _build_lines_points(
+    tri: Triangles, mode: str, obj: Object, with_colors: bool, with_uv: bool
+) -> VertexArrays:
+    """The vertex arrays of ``tri``'s points or lines: every vertex, indexed by the
+    line indices (or the point indices, or every vertex in order, for points).
+
+    A vertex's normal (section 2.7): the mesh's own where it has them
+    (``normals`` "mesh" or unset), else the smooth vertex normals of its faces
+    (``normals`` "smooth", or unset for a mesh with faces), else the object's
+    current normal ``normal`` for every vertex. Faceted normals belong to
+    triangles and are refused."""
+    if obj.normals == "faceted":
+        raise MeshError(
+            "normals",
+            f'"smooth" or "mesh" for an object drawn as {mode} (faceted normals are per triangle)',
+            "faceted",
+        )
+    normal = tuple(obj.normal)
+    built = _mesh_cache.setdefault(tri, {})
+    key = (mode, obj.normals, with_colors, with_uv, normal)
+    hit = built.get(key)
+    if hit is not None:
+        return hit
+    vertices, faces = tri.vertices, tri.faces
+    stored = tri.vertex_normals
+    if stored is None and len(faces) and obj.normals == "mesh":
+        stored = tri.stored_normals()
+    current = False
+    if stored is not None and obj.normals != "smooth":
+        normals = stored
+        check_numbers(normals, tri.path, "vertex normals", "normal")
+    elif len(faces):
+        normals = smooth_normals(vertices, faces)
+    else:
+        normals = np.tile(np.asarray(normal, np.float64), (len(vertices), 1))
+        current = True
+    if mode in LINE_MODES:
+        indices = tri.lines
+    elif tri.points is not None:
+        indices = tri.points
+    else:
+        indices = np.arange(len(vertices))
+    colors = tri.colors if with_colors else None
+    uv = tri.uv if with_uv else None
+    mesh = VertexArrays(
+        np.ascontiguousarray(vertices, dtype=np.float32),
+        np.ascontiguousarray(normals, dtype=np.float32),
+        np.ascontiguousarray(indices, dtype=np.uint32),
+        None if colors is None else np.ascontiguousarray(colors, dtype=np.float32),
+        None if uv is None else np.ascontiguousarray(uv, dtype=np.float32),
+        mode=mode,
+        current_normal=current,
+    )
+    built[key] = mesh
+    return mesh
+
+
+_mesh_cache: weakref.WeakKeyDictionary[Triangles, dict[tuple[object, ...], VertexArrays]] = (
     weakref.WeakKeyDictionary()
 )
 """The vertex arrays built from each Triangles, kept as long as the Triangles live."""

@@ -79,3 +79,24 @@ BLEND_EQUATIONS = {
     "max": "GL_MAX",
 }
 """glBlendEquationSeparate's modes (section 4.1.8, table 4.1)."""
+
+# Primitives and their rasterization (OpenGL 2.1 sections 2.6.1, 3.3-3.5)
+
+DRAW_MODES = {
+    "triangles": "GL_TRIANGLES",
+    "points": "GL_POINTS",
+    "lines": "GL_LINES",
+    "line_strip": "GL_LINE_STRIP",
+    "line_loop": "GL_LINE_LOOP",
+}
+"""glDrawElements' modes (section 2.6.1)."""
+
+POLYGON_MODES = {"fill": "GL_FILL", "line": "GL_LINE", "point": "GL_POINT"}
+"""glPolygonMode's modes (section 3.5.4)."""
+
+POLYGON_OFFSET_ENABLES = {
+    "fill": "GL_POLYGON_OFFSET_FILL",
+    "line": "GL_POLYGON_OFFSET_LINE",
+    "point": "GL_POLYGON_OFFSET_POINT",
+}
+"""The enable of glPolygonOffset for the polygons of each mode (section 3.5.5)."""

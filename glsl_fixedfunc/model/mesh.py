@@ -49,6 +49,35 @@ def _array(key: str, value: Any, columns: tuple[int, ...], rows: int | None, wha
     return a
 
 
+def _index_list(key: str, value: Any, columns: tuple[int, ...], what: str, least: int) -> Any:
+    """A 1-D index array, or a 2-D one of ``columns`` columns read row by row, as
+    one 1-D array of at least ``least`` indices (not yet checked as indices)."""
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError):
+        raise MeshError(key, what, value) from None
+    a = _array(key, a.reshape(-1, 1) if a.ndim == 1 else a, columns, None, what).reshape(-1)
+    if len(a) < least:
+        raise MeshError(key, what, detail=f"got {len(a)} {'index' if len(a) == 1 else 'indices'}")
+    return a
+
+
+def _indices(key: str, a: np.ndarray, count: int) -> np.ndarray:
+    """``a`` as int64 vertex indices, refused (naming ``key``) unless every one is
+    an integer in [0, count - 1]."""
+    if not np.issubdtype(a.dtype, np.integer):
+        if not (np.isfinite(a).all() and (a == np.round(a)).all()):
+            raise MeshError(key, "integer vertex indices", detail=f"got {_shape_text(a)}")
+    a = a.astype(np.int64)
+    if a.min() < 0 or a.max() >= count:
+        raise MeshError(
+            key,
+            f"vertex indices in [0, {count - 1}]",
+            detail=f"got indices from {int(a.min())} to {int(a.max())}",
+        )
+    return a
+
+
 def _finite(key: str, a: np.ndarray) -> np.ndarray:
     """``a`` as float64, refused (MeshError naming ``key`` and the row) where a value
     is NaN or infinite or beyond float32, in which every array is drawn (as
@@ -70,10 +99,21 @@ def _finite(key: str, a: np.ndarray) -> np.ndarray:
 @keyword_errors
 @dataclass(frozen=True, eq=False)
 class Mesh:
-    """Triangles as numpy arrays, for :class:`~glsl_fixedfunc.Object` ``(mesh=...)``.
+    """Triangles, lines and points as numpy arrays, for :class:`~glsl_fixedfunc.Object`
+    ``(mesh=...)``.
 
     - ``vertices``: (V, 3) positions, any real dtype (kept as float64);
-    - ``faces``: (F, 3) vertex indices, counter-clockwise front faces, F >= 1;
+    - ``faces``: (F, 3) vertex indices, counter-clockwise front faces, F >= 1, or
+      ``None`` for a mesh of lines or points only;
+    - ``lines``: vertex indices as glDrawElements reads them for lines, an (L, 2)
+      array of segments or a 1-D array (kept 1-D): the object draws them as
+      independent segments, one strip or one loop (``Object.draw``);
+    - ``points``: a 1-D array of the vertex indices drawn as points (where not
+      given, an object that draws points draws every vertex);
+    - ``edge_flags``: (V,) booleans, glEdgeFlagPointer's flag per vertex: false
+      keeps the edge from the vertex to the next vertex of its triangle (and the
+      vertex itself, in point mode) from being drawn where a polygon mode draws
+      the triangle as lines or points (OpenGL 2.1 section 2.6.2); needs ``faces``;
     - ``normals``: (V, 3) vertex normals, used where the object asks for
       ``normals = "mesh"`` (without them "mesh" takes trimesh's vertex normals,
       as for a mesh file that stores none);
@@ -87,36 +127,56 @@ class Mesh:
       reading as texels is refused).
 
     A mesh has one visual, as a trimesh does: colors or texture coordinates, not
-    both. Equality is identity: GPU buffers are kept per Mesh object, for as long
+    both. A mesh without faces needs vertices, and is drawn as its lines or
+    points. Equality is identity: GPU buffers are kept per Mesh object, for as long
     as it lives.
     """
 
     vertices: Any
-    faces: Any
+    faces: Any = None
     normals: Any = None
     colors: Any = None
     uv: Any = None
     texture: Any = None
+    lines: Any = None
+    points: Any = None
+    edge_flags: Any = None
 
     def __post_init__(self) -> None:
         v = _array("vertices", self.vertices, (3,), None, "an array of shape (V, 3)")
         v = _finite("vertices", v)
-        f = _array("faces", self.faces, (3,), None, "an array of shape (F, 3), F >= 1")
-        if len(f) == 0:
-            raise MeshError("faces", "an array of shape (F, 3), F >= 1", detail="got no faces")
-        if not np.issubdtype(f.dtype, np.integer):
-            if not (np.isfinite(f).all() and (f == np.round(f)).all()):
-                raise MeshError("faces", "integer vertex indices", detail=f"got {_shape_text(f)}")
-        f = f.astype(np.int64)
-        if f.min() < 0 or f.max() >= len(v):
-            raise MeshError(
-                "faces",
-                f"vertex indices in [0, {len(v) - 1}]",
-                detail=f"got indices from {int(f.min())} to {int(f.max())}",
-            )
+        if self.faces is None:
+            if len(v) == 0:
+                raise MeshError(
+                    "vertices", "at least one vertex for a mesh without faces", detail="got none"
+                )
+            f = np.zeros((0, 3), np.int64)
+        else:
+            f = _array("faces", self.faces, (3,), None, "an array of shape (F, 3), F >= 1")
+            if len(f) == 0:
+                raise MeshError("faces", "an array of shape (F, 3), F >= 1", detail="got no faces")
+            f = _indices("faces", f, len(v))
         object.__setattr__(self, "vertices", _frozen(v))
         object.__setattr__(self, "faces", _frozen(f))
         n = len(v)
+        if self.lines is not None:
+            what = "an array of shape (L, 2) or (N,), N >= 2"
+            lines = _index_list("lines", self.lines, (1, 2), what, 2)
+            object.__setattr__(self, "lines", _frozen(_indices("lines", lines, n)))
+        if self.points is not None:
+            points = _index_list("points", self.points, (1,), "an array of shape (P,), P >= 1", 1)
+            object.__setattr__(self, "points", _frozen(_indices("points", points, n)))
+        if self.edge_flags is not None:
+            if len(f) == 0:
+                raise MeshError("edge_flags", "faces with them (edge flags belong to polygons)")
+            ef = np.asarray(self.edge_flags)
+            if ef.shape != (n,) or ef.dtype != np.bool_:
+                raise MeshError(
+                    "edge_flags",
+                    f"an array of shape ({n},) of booleans, one per vertex",
+                    detail=f"got {_shape_text(ef)}",
+                )
+            object.__setattr__(self, "edge_flags", _frozen(ef))
         if self.normals is not None:
             nv = _array("normals", self.normals, (3,), n, f"an array of shape ({n}, 3)")
             object.__setattr__(self, "normals", _frozen(_finite("normals", nv)))
@@ -169,11 +229,21 @@ class Mesh:
     def __reduce__(self) -> tuple[Any, ...]:
         # pickled (for worker processes) as its arrays: made, checked and frozen again
         # on the other side, without the caches
-        return (Mesh, (self.vertices, self.faces, self.normals, self.colors, self.uv, self.texture))
+        faces = self.faces if len(self.faces) else None
+        arrays = (self.normals, self.colors, self.uv, self.texture)
+        return (Mesh, (self.vertices, faces, *arrays, self.lines, self.points, self.edge_flags))
 
     def __repr__(self) -> str:
         parts = [f"{len(self.vertices)} vertices", f"{len(self.faces)} faces"]
-        parts += [k for k in ("normals", "colors", "uv", "texture") if getattr(self, k) is not None]
+        if self.lines is not None:
+            parts.append(f"{len(self.lines)} line indices")
+        if self.points is not None:
+            parts.append(f"{len(self.points)} points")
+        parts += [
+            k
+            for k in ("normals", "colors", "uv", "texture", "edge_flags")
+            if getattr(self, k) is not None
+        ]
         return f"Mesh({', '.join(parts)})"
 
 

@@ -16,6 +16,7 @@ import sys
 from dataclasses import InitVar, dataclass, field, fields, replace
 from typing import Any
 
+from .. import encoding
 from ..encoding import MAX_CLIP_PLANES, MAX_LIGHTS, NO_SPOT_CUTOFF, is_attenuated, is_spot
 from ..errors import SceneError, keyword_errors, unknown_key
 from .camera import Camera
@@ -35,6 +36,7 @@ from .checks import (
     check_matrix,
     check_range,
     check_vector,
+    num_text,
     set_checked,
 )
 from .mesh import Mesh
@@ -104,6 +106,21 @@ BLEND_EQUATIONS = ("add", "subtract", "reverse_subtract", "min", "max")
 """glBlendEquation(Separate)'s modes (section 4.1.8, table 4.1): GL_FUNC_ADD,
 GL_FUNC_SUBTRACT, GL_FUNC_REVERSE_SUBTRACT, GL_MIN, GL_MAX."""
 BLEND_SHORTHANDS = ("blend_src", "blend_dst", "blend_equation")
+
+# Primitives and their rasterization (OpenGL 2.1 sections 2.6.1, 3.3-3.5).
+DRAW_MODES = ("triangles", "points", "lines", "line_strip", "line_loop")
+"""What an object draws (glDrawElements' mode): its mesh's triangles, its points
+(the mesh's points, or every vertex), or its lines as independent segments, one
+strip or one loop (section 2.6.1)."""
+POLYGON_MODES = ("fill", "line", "point")
+"""glPolygonMode's modes (section 3.5.4), per face."""
+UNREPRODUCED_RASTER = {
+    "line_stipple": "GL_LINE_STIPPLE is not drawn: the core-profile pipeline has no line "
+    "stipple, and no emulation of Mesa's stipple counter is exact",
+    "point_smooth": "GL_POINT_SMOOTH is not drawn: the core-profile pipeline has no smooth "
+    "points, and no emulation of Mesa's antialiased point coverage is exact",
+}
+"""Rasterization states that are refused when on, and why."""
 """Object arguments (and scene file keys) that set the RGB and alpha halves of a
 blend key at once, as glBlendFunc and glBlendEquation do."""
 
@@ -503,6 +520,24 @@ class Object:
     of ``Scene.objects``. The arguments ``blend_src``, ``blend_dst`` (glBlendFunc)
     and ``blend_equation`` (glBlendEquation) set both halves at once; they are not
     fields, and giving one with a different RGB or alpha value is an error.
+
+    What is drawn (section 2.6.1) is ``draw``: "triangles" (the mesh's faces),
+    "points" (the mesh's points, or every vertex where it names none), "lines",
+    "line_strip" or "line_loop" (the mesh's line indices read as independent
+    segments, one strip or one loop); ``None`` takes triangles where the mesh has
+    faces, else lines where it has lines, else points. A vertex without a normal
+    of its own (a mesh of lines or points that gives none) is lit with ``normal``,
+    GL's current normal (glNormal3f, (0, 0, 1) initially; section 2.7). Lines are
+    ``line_width`` wide (glLineWidth, section 3.4.2) and antialiased where
+    ``line_smooth`` (GL_LINE_SMOOTH, 3.4.2); points ``point_size`` (glPointSize,
+    3.3; drawn as squares of the size rounded as Mesa rounds it,
+    :func:`~glsl_fixedfunc.encoding.drawn_point_size`). glPolygonMode's
+    ``polygon_mode_front`` and ``polygon_mode_back`` draw a face's triangles
+    filled, as their edges or as their vertices, after facing and culling are
+    decided (3.5.4); glPolygonOffset's ``polygon_offset_factor`` and
+    ``polygon_offset_units`` move the depth of the polygons drawn in each mode
+    whose enable is on (``polygon_offset_fill``, ``_line``, ``_point``; 3.5.5).
+    ``line_stipple`` and ``point_smooth`` are refused when true.
     """
 
     mesh: str | Mesh | Any | None = None
@@ -522,6 +557,21 @@ class Object:
     cull: str = "none"
     matrix: Matrix4 = IDENTITY
     error_budget: float | None = None
+    # primitives and their rasterization (sections 2.6.1, 2.7, 3.3-3.5), GL's defaults
+    draw: str | None = None
+    normal: Vec3 = (0.0, 0.0, 1.0)
+    line_width: float = 1.0
+    line_smooth: bool = False
+    line_stipple: bool = False
+    point_size: float = 1.0
+    point_smooth: bool = False
+    polygon_mode_front: str = "fill"
+    polygon_mode_back: str = "fill"
+    polygon_offset_factor: float = 0.0
+    polygon_offset_units: float = 0.0
+    polygon_offset_fill: bool = False
+    polygon_offset_line: bool = False
+    polygon_offset_point: bool = False
     # per-fragment operations (chapter 4), GL's defaults
     alpha_test: bool = False
     alpha_func: str = "always"
@@ -591,6 +641,7 @@ class Object:
         check_choice("cull", self.cull, CULL_MODES)
         set_checked(self, "matrix", check_matrix("matrix", self.matrix))
         self._check_fragment_ops(blend_src, blend_dst, blend_equation)
+        self._check_raster()
         if self.clip_planes is not None:
             planes = as_list(self.clip_planes)
             if not isinstance(planes, (list, tuple)):
@@ -603,6 +654,53 @@ class Object:
                     for i, v in enumerate(planes)
                 ),
             )
+
+    def _check_raster(self) -> None:
+        """The primitive and rasterization keys (sections 2.7, 3.3-3.5): widths and
+        sizes within what is drawn as Mesa draws it; line stipple and smooth points,
+        which are not reproduced, refused."""
+        if self.draw is not None:
+            check_choice("draw", self.draw, DRAW_MODES)
+        set_checked(self, "normal", check_vector("normal", self.normal, 3))
+        for name in (
+            "line_smooth",
+            "line_stipple",
+            "point_smooth",
+            "polygon_offset_fill",
+            "polygon_offset_line",
+            "polygon_offset_point",
+        ):
+            set_checked(self, name, check_bool(name, getattr(self, name)))
+        for name, top, what in (
+            ("line_width", encoding.MAX_LINE_WIDTH, "Mesa's widest line"),
+            ("point_size", encoding.MAX_POINT_SIZE, "the largest point drawn exactly"),
+        ):
+            v = check_float(name, getattr(self, name))
+            if not 0.0 < v <= top:
+                raise SceneError(
+                    name, f"a number > 0 and at most {num_text(top)} ({what})", getattr(self, name)
+                )
+            set_checked(self, name, v)
+        for name, why in UNREPRODUCED_RASTER.items():
+            if getattr(self, name):
+                raise SceneError(name, "false", True, detail=why)
+        for face in ("front", "back"):
+            key = f"polygon_mode_{face}"
+            check_choice(key, getattr(self, key), POLYGON_MODES)
+        for name in ("polygon_offset_factor", "polygon_offset_units"):
+            set_checked(self, name, check_float(name, getattr(self, name)))
+
+    @property
+    def raster_default(self) -> bool:
+        """Whether the object is drawn as filled triangles with GL's initial
+        rasterization state (no polygon offset enabled, both faces filled)."""
+        offsets = (self.polygon_offset_fill, self.polygon_offset_line, self.polygon_offset_point)
+        return (
+            self.draw in (None, "triangles")
+            and self.polygon_mode_front == "fill"
+            and self.polygon_mode_back == "fill"
+            and not any(offsets)
+        )
 
     def _check_fragment_ops(
         self, blend_src: str | None, blend_dst: str | None, blend_equation: str | None

@@ -50,6 +50,8 @@ from ..shading.shaders import ATTRIBUTES, Attribute
 from .auto import resolve as resolve_auto
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentOps
+from .raster import DEFAULT as DEFAULT_RASTER
+from .raster import Pass, RasterOps
 
 FRAME_BLOCKS = ("Lights", "LightModel", "FogParams", "ClipPlanes")
 """The uniform blocks written once per frame."""
@@ -108,7 +110,15 @@ class ObjectPlan:
     cull: str
     texture: TextureImage | None = None  # the texels of ``object.texture``
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
+    raster: RasterOps = DEFAULT_RASTER  # what it draws and how it is rasterized
+    point_key: ShaderKey | None = None  # the program of its point passes, if any
     clip_planes: tuple[int, ...] = ()  # GL_CLIP_DISTANCEi enabled for the draw (2.12)
+
+
+def pass_key(op: ObjectPlan, draw: Pass) -> ShaderKey:
+    """The program of one of ``op``'s draws (:meth:`RasterOps.passes`): the point
+    program for a pass that rasterizes points, else the object's own."""
+    return op.point_key if draw.points and op.point_key is not None else op.key
 
 
 @dataclass(frozen=True, eq=False)
@@ -153,6 +163,8 @@ class _Static:
     products: bytes
     texture: TextureImage | None = None
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
+    raster: RasterOps = DEFAULT_RASTER
+    point_key: ShaderKey | None = None
     clip_planes: tuple[int, ...] = ()
 
 
@@ -286,6 +298,8 @@ class Planner:
                     obj.cull,
                     static.texture,
                     static.fragment,
+                    raster=static.raster,
+                    point_key=static.point_key,
                     clip_planes=static.clip_planes,
                 )
             )
@@ -333,6 +347,16 @@ class Planner:
                 key.alpha_func != "always",
                 clip_planes=bool(key.clip_planes),
             )
+        # what it draws and how (raster.py): the programs of passes that rasterize
+        # points place them; the object's own key is that of a pass it draws
+        try:
+            raster = RasterOps.of(obj, mesh.mode)
+        except SceneError as e:
+            raise e.located(scene.source, f"objects[{i}]") from None
+        points = {draw.points for draw in raster.passes(obj.cull)}
+        if points == {True}:
+            key = replace(key, points=True)
+        point_key = replace(key, points=True) if True in points else None
         texture = None
         if obj.texture is not None:
             try:
@@ -349,6 +373,8 @@ class Planner:
             uniforms.products_block(scene, obj),
             texture,
             FragmentOps.of(obj),
+            raster=raster,
+            point_key=point_key,
             clip_planes=clip_planes,
         )
         self._statics.put(obj, static)

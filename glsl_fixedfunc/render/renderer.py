@@ -50,7 +50,9 @@ from .binder import (
 )
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentState
-from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, Planner, vertex_data
+from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, ObjectPlan, Planner, pass_key, vertex_data
+from .raster import DEFAULT as DEFAULT_RASTER
+from .raster import MODERNGL_MODES, LineSmoothing, RasterState, point_uniforms
 from .targets import MAX_TARGETS, check_output, target_cache
 from .texture_cache import TextureCache
 
@@ -166,6 +168,8 @@ class Renderer:
             self._post = PostFilter(self.ctx)
             self._resolver = Resolver(self.ctx)
             self._fragment_state = FragmentState(self.ctx, self._gl.proc_address)
+            self._raster_state = RasterState(self.ctx, self._gl.proc_address)
+            self._line_smoothing = LineSmoothing(self.ctx)
             self._frame_ubos = {
                 name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
                 for name in FRAME_BLOCKS
@@ -298,6 +302,7 @@ class Renderer:
             self._programs.clear()
             self._post.release()
             self._resolver.release()
+            self._line_smoothing.release()
             self._textures.release()
             for b in self._frame_ubos.values():
                 b.release()
@@ -467,6 +472,39 @@ class Renderer:
             buf.write(data)
             self._contents[buf.glo] = data
 
+    def _draw_passes(self, scene: Scene, op: ObjectPlan) -> None:
+        """Draw an object that is not filled triangles in GL's initial
+        rasterization state: each of its passes (raster.py) with its program, its
+        polygon mode and the face it culls, its primitive, line width, point size and
+        polygon offset (its blocks are bound, its per-fragment state set)."""
+        ctx = self.ctx
+        gm = self._gpu_mesh(op.mesh)
+        width, height = scene.output.size
+        mode = MODERNGL_MODES[op.raster.mode]
+        samples = scene.output.samples
+        self._line_smoothing.before_lines(samples)
+        if op.raster.line_smooth:
+            self._line_smoothing.note(samples)
+        for draw in op.raster.passes(op.cull):
+            key = pass_key(op, draw)
+            prog = self._program(key)
+            for name, value in op.switches.items():
+                if name in prog:
+                    prog[name].value = value
+            if op.texture is not None:
+                bind_texture(
+                    self._textures, scene, op.index, op.texture, prog, self._gl.max_texture_size
+                )
+            if draw.points:
+                point_uniforms(prog, op.raster, (0, 0, width, height), samples)
+            if draw.cull is None:
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = draw.cull
+            self._raster_state.apply(op.raster, draw)
+            self._vao(gm, key, prog).render(mode)
+
     def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
         ctx = self.ctx
         width, height = scene.output.size
@@ -489,6 +527,7 @@ class Renderer:
         # per-fragment operations: GL's initial state here (just set above and put
         # back below), an object's own where it has other (fragment_ops.py)
         fragment = DEFAULT_FRAGMENT_OPS
+        rasterized = False  # whether an object set other rasterization state (raster.py)
         clip: tuple[int, ...] = ()  # the GL_CLIP_DISTANCEi enabled (none at the start)
         try:
             for i, op in enumerate(plan.objects):
@@ -516,8 +555,14 @@ class Renderer:
                     self._fragment_state.apply(fbo, fragment)
                 if op.clip_planes != clip:
                     clip = set_clip_distances(ctx, clip, op.clip_planes)
-                vao.render(moderngl.TRIANGLES)
+                if op.raster is DEFAULT_RASTER:
+                    vao.render(moderngl.TRIANGLES)
+                else:
+                    rasterized = True
+                    self._draw_passes(scene, op)
         finally:
+            if rasterized:
+                self._raster_state.reset()
             if clip:
                 set_clip_distances(ctx, clip, ())
             if fragment is not DEFAULT_FRAGMENT_OPS:

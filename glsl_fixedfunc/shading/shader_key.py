@@ -59,6 +59,7 @@ class ShaderKey:
     vertex_color: bool = False  # the current color is a vertex attribute
     color_material: str = "none"  # the property it tracks (only with vertex_color)
     texture_env: str = "none"  # "none" (no texture) or the GL_TEXTURE_ENV_MODE
+    points: bool = False  # rasterizes points: GL_POINTS, or polygons in point mode
     alpha_func: str = "always"  # glAlphaFunc where GL_ALPHA_TEST is on; "always": no test
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
     clip_planes: tuple[int, ...] = ()  # the user clip planes enabled (section 2.12)
@@ -94,7 +95,9 @@ class ShaderKey:
     @classmethod
     def for_object(cls, scene: Scene, obj: Object, vertex_colors: bool = False) -> ShaderKey:
         """The key of ``obj`` in ``scene``; ``vertex_colors``: its vertex arrays
-        carry a color per vertex (the geometry decides, see geometry.build_mesh)."""
+        carry a color per vertex (the geometry decides, see geometry.build_mesh).
+        Whether a draw rasterizes points (``points``) is the geometry's and the
+        polygon mode's: the plan sets it (render/plan.py)."""
         shading = obj.shading_mode(scene.shading)
         fog = scene.fog.mode if scene.fog is not None else "none"
         env = obj.texture.env if obj.texture is not None else "none"
@@ -167,6 +170,7 @@ class ShaderKey:
         lines = [
             encoding.glsl_defines().rstrip("\n"),
             f"#define SHADING {SHADING_IDS[self.shading]}",
+            f"#define DRAW_POINTS {_b(self.points)}",
         ]
         if self.vertex_color:
             lines.append("#define VERTEX_COLOR 1")

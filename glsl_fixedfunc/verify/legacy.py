@@ -43,7 +43,10 @@ from ..model.gl_names import (
     BLEND_FACTORS,
     COLOR_MATERIAL_MODES,
     COMPARE_FUNCS,
+    DRAW_MODES,
     FOG_MODES,
+    POLYGON_MODES,
+    POLYGON_OFFSET_ENABLES,
     TEXTURE_ENV_MODES,
     TEXTURE_FILTERS,
     TEXTURE_WRAP_MODES,
@@ -274,10 +277,38 @@ class LegacyRenderer:
         self._targets.put(key, t)
         return t
 
+    def _forget_line_smooth(self) -> None:
+        """Make Mesa forget smooth lines drawn single-sampled before a multisampled
+        frame. Mesa 22.3 keeps drawing lines antialiased into a multisampled
+        framebuffer after a single-sampled frame drew smooth lines, GL_LINE_SMOOTH
+        on or off (in a context's first frame it draws them as GL 2.1 section 3.2.1
+        says: multisample rasterization, no line antialiasing), until it draws a line
+        without smoothing into a single-sampled framebuffer: one line into a 1x1
+        framebuffer of the oracle's own, so that no image depends on what the
+        oracle drew before (measured: tests/test_lines_points.py)."""
+        target = self._target(1, 1, 0)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target.fbo)
+        GL.glViewport(0, 0, 1, 1)
+        GL.glDisable(GL.GL_LINE_SMOOTH)
+        GL.glMatrixMode(GL.GL_PROJECTION)
+        GL.glLoadIdentity()
+        GL.glMatrixMode(GL.GL_MODELVIEW)
+        GL.glLoadIdentity()
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
+        line = np.zeros((2, 3), np.float32)
+        line[1, 0] = 1.0
+        GL.glEnableClientState(GL.GL_VERTEX_ARRAY)
+        GL.glVertexPointer(3, GL.GL_FLOAT, 0, line)
+        GL.glDrawArrays(GL.GL_LINES, 0, 2)
+        GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
+        del line
+
     def _begin(self, scene: Scene) -> _Target:
         """Bind the scene's framebuffer and set what :meth:`render` and
         :meth:`replay` share: the viewport and the per-fragment operations."""
         width, height = scene.output.size
+        if scene.output.samples > 0:
+            self._forget_line_smooth()
         target = self._target(width, height, scene.output.samples)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target.fbo)
         GL.glViewport(0, 0, width, height)
@@ -296,6 +327,15 @@ class LegacyRenderer:
         GL.glDepthMask(GL.GL_TRUE)
         GL.glColorMask(GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE)
         GL.glClearDepth(1.0)
+        # Rasterization (chapter 3) as GL starts it: each object sets its own
+        GL.glLineWidth(1.0)
+        GL.glDisable(GL.GL_LINE_SMOOTH)
+        GL.glPointSize(1.0)
+        GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+        GL.glPolygonOffset(0.0, 0.0)
+        for cap in POLYGON_OFFSET_ENABLES.values():
+            GL.glDisable(_enum(cap))
+        GL.glNormal3f(0.0, 0.0, 1.0)
         return target
 
     def _draw(self, scene: Scene) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
@@ -487,6 +527,7 @@ class LegacyRenderer:
             GL.glCullFace(GL.GL_BACK if obj.cull == "back" else GL.GL_FRONT)
 
         self._set_fragment_ops(obj)
+        self._set_raster(obj)
 
         # Section 2.8: client-side vertex arrays, no buffer objects bound.
         mesh = build_mesh(obj, shading)
@@ -497,9 +538,15 @@ class LegacyRenderer:
         GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, 0)
         GL.glDisableClientState(GL.GL_COLOR_ARRAY)
         GL.glEnableClientState(GL.GL_VERTEX_ARRAY)
-        GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
         GL.glVertexPointer(3, GL.GL_FLOAT, 0, positions)
-        GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
+        if mesh.current_normal:
+            # no normals of the mesh's own: GL lights every vertex with the current
+            # normal (section 2.7), the normal array off
+            GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
+            GL.glNormal3f(*obj.normal)
+        else:
+            GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
+            GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
         uv = self._set_texture(obj, mesh)
         colors = None
         if mesh.colors is not None:
@@ -508,7 +555,8 @@ class LegacyRenderer:
             GL.glEnableClientState(GL.GL_COLOR_ARRAY)
             GL.glColorPointer(4, GL.GL_FLOAT, 0, colors)
         try:
-            GL.glDrawElements(GL.GL_TRIANGLES, int(indices.size), GL.GL_UNSIGNED_INT, indices)
+            mode = _enum(DRAW_MODES[mesh.mode])
+            GL.glDrawElements(mode, int(indices.size), GL.GL_UNSIGNED_INT, indices)
         finally:
             GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
             GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
@@ -555,6 +603,22 @@ class LegacyRenderer:
         # buffer, which comes to the same
         GL.glBlendColor(*obj.blend_color)
         GL.glColorMask(*(GL.GL_TRUE if m else GL.GL_FALSE for m in obj.color_mask))
+
+    @staticmethod
+    def _set_raster(obj: Object) -> None:
+        """The object's rasterization state, set for every object as GL has it:
+        glLineWidth and GL_LINE_SMOOTH (section 3.4), glPointSize (3.3; the
+        pipeline rounds the size itself), glPolygonMode for each face apart (3.5.4),
+        glPolygonOffset and its three enables (3.5.5)."""
+        GL.glLineWidth(obj.line_width)
+        (GL.glEnable if obj.line_smooth else GL.glDisable)(GL.GL_LINE_SMOOTH)
+        GL.glPointSize(obj.point_size)
+        GL.glPolygonMode(GL.GL_FRONT, _enum(POLYGON_MODES[obj.polygon_mode_front]))
+        GL.glPolygonMode(GL.GL_BACK, _enum(POLYGON_MODES[obj.polygon_mode_back]))
+        GL.glPolygonOffset(obj.polygon_offset_factor, obj.polygon_offset_units)
+        for mode, cap in POLYGON_OFFSET_ENABLES.items():
+            on = getattr(obj, f"polygon_offset_{mode}")
+            (GL.glEnable if on else GL.glDisable)(_enum(cap))
 
     _texture: int | None = None
 

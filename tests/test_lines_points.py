@@ -1,0 +1,444 @@
+"""Points and lines (OpenGL 2.1 sections 2.6.1, 3.3, 3.4), polygon modes and
+polygon offset (3.5.4, 3.5.5): the scene model and its exact messages, and the
+renderer against Mesa's own fixed-function pipeline (the legacy oracle) pixel by
+pixel and depth by depth, lit and unlit, flat and smooth, wide lines and large
+points, at the pixel ties where the placement rules show, multisampled, with
+each face's polygon mode and every offset enable."""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from glsl_fixedfunc import Camera, Light, LightModel, Material, Mesh, Object, Output, Scene
+from glsl_fixedfunc.encoding import drawn_point_size
+from glsl_fixedfunc.errors import MeshError, SceneError
+from glsl_fixedfunc.model.scene import Primitive
+
+MATERIAL = Material(diffuse=(0.8, 0.6, 0.3, 1.0), specular=(0.5, 0.5, 0.5, 1.0), shininess=20.0)
+BACK = Material(diffuse=(0.2, 0.6, 0.9, 1.0))
+LIGHTS = (
+    Light(position=(1.0, 2.0, 3.0, 0.0)),
+    Light(position=(-1.0, 0.5, 2.0, 1.0), diffuse=(0.5, 0.8, 0.3, 1.0), specular=(1, 1, 1, 1)),
+)
+CAMERA = Camera(eye=(0.3, 0.2, 3.5))
+W, H = 40, 32
+PIXELS = Camera(
+    projection="ortho", ortho=(0, W, 0, H), near=-1, far=1, eye=(0, 0, 0), target=(0, 0, -1)
+)
+"""An orthographic camera on which a vertex (x, y, 0) falls on window position (x, y)."""
+
+
+def _random_mesh(seed: int = 0, *, colors: bool = False, normals: bool = False) -> Mesh:
+    rng = np.random.default_rng(seed)
+    v = rng.uniform(-1.0, 1.0, (30, 3))
+    return Mesh(
+        v,
+        lines=np.arange(30),
+        colors=rng.uniform(0.0, 1.0, (30, 3)) if colors else None,
+        normals=rng.normal(size=(30, 3)) if normals else None,
+    )
+
+
+def _same_as_mesa(renderer, oracle, scene: Scene, lsb: int = 0, depth_steps: int = 0) -> int:
+    """Assert the renderer draws ``scene`` as Mesa does: colors within ``lsb``, the
+    same pixels covered and the same depth buffer (within ``depth_steps`` steps of
+    its 24 bits); returns the pixels covered."""
+    ours, mesa = renderer.render(scene), oracle.render(scene)
+    diff = np.abs(ours.color.astype(int) - mesa.color.astype(int)).max(axis=-1)
+    background = np.round(np.asarray(scene.output.background) * 255).astype(int)
+    covered = np.any(mesa.color.astype(int) != background, axis=-1)
+    assert np.array_equal(np.any(ours.color.astype(int) != background, axis=-1), covered)
+    assert int(diff.max()) <= lsb, f"{int(diff.max())} LSB at {int((diff > lsb).sum())} pixels"
+    steps = np.abs(ours.depth.astype(np.float64) - mesa.depth) * 2**24
+    assert steps.max() <= depth_steps, f"depth {steps.max()} steps apart"
+    return int(covered.sum())
+
+
+# --------------------------------------------------------------------- the model
+
+
+def test_defaults_are_gls():
+    """Tables 6.11-6.15: width 1, size 1, no smoothing or stipple, both faces
+    filled, no offset; the current normal (0, 0, 1) (table 6.5)."""
+    o = Object(mesh=Mesh(np.zeros((1, 3))))
+    assert o.draw is None and o.normal == (0.0, 0.0, 1.0)
+    assert (o.line_width, o.line_smooth, o.line_stipple) == (1.0, False, False)
+    assert (o.point_size, o.point_smooth) == (1.0, False)
+    assert (o.polygon_mode_front, o.polygon_mode_back) == ("fill", "fill")
+    assert (o.polygon_offset_factor, o.polygon_offset_units) == (0.0, 0.0)
+    assert not (o.polygon_offset_fill or o.polygon_offset_line or o.polygon_offset_point)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        (
+            {"draw": "quads"},
+            'draw: expected one of "triangles", "points", "lines", '
+            '"line_strip", "line_loop", got \'quads\'',
+        ),
+        (
+            {"line_width": 0},
+            "line_width: expected a number > 0 and at most 255 (Mesa's widest line), got 0",
+        ),
+        (
+            {"line_width": 255.5},
+            "line_width: expected a number > 0 and at most 255 (Mesa's widest line), got 255.5",
+        ),
+        (
+            {"point_size": -1.0},
+            "point_size: expected a number > 0 and at most 254 (the "
+            "largest point drawn exactly), got -1.0",
+        ),
+        (
+            {"point_size": 254.5},
+            "point_size: expected a number > 0 and at most 254 (the "
+            "largest point drawn exactly), got 254.5",
+        ),
+        (
+            {"line_stipple": True},
+            "line_stipple: expected false, got true (GL_LINE_STIPPLE "
+            "is not drawn: the core-profile pipeline has no line stipple, and no emulation "
+            "of Mesa's stipple counter is exact)",
+        ),
+        (
+            {"point_smooth": True},
+            "point_smooth: expected false, got true (GL_POINT_SMOOTH "
+            "is not drawn: the core-profile pipeline has no smooth points, and no emulation "
+            "of Mesa's antialiased point coverage is exact)",
+        ),
+        (
+            {"polygon_mode_back": "wire"},
+            'polygon_mode_back: expected one of "fill", "line", "point", got \'wire\'',
+        ),
+        ({"polygon_offset_line": 1}, "polygon_offset_line: expected true or false, got 1"),
+        ({"normal": (0, 1)}, "normal: expected a list of 3 numbers, got [0, 1]"),
+    ],
+)
+def test_the_keys_are_checked(kwargs, message):
+    with pytest.raises(SceneError) as e:
+        Object(primitive=Primitive("box"), **kwargs)
+    assert str(e.value) == message
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        (
+            {"lines": [[0, 1, 2]]},
+            "lines: expected an array of shape (L, 2) or (N,), N >= 2 "
+            "(got an array of shape (1, 3) (int64))",
+        ),
+        ({"lines": [1]}, "lines: expected an array of shape (L, 2) or (N,), N >= 2 (got 1 index)"),
+        ({"lines": [0, 3]}, "lines: expected vertex indices in [0, 2] (got indices from 0 to 3)"),
+        ({"points": []}, "points: expected an array of shape (P,), P >= 1 (got 0 indices)"),
+        (
+            {"points": [0.5]},
+            "points: expected integer vertex indices (got an array of shape (1,) (float64))",
+        ),
+        (
+            {"edge_flags": [True, False, True]},
+            "edge_flags: expected faces with them (edge flags belong to polygons)",
+        ),
+    ],
+)
+def test_mesh_lines_and_points_are_checked(kwargs, message):
+    with pytest.raises(MeshError) as e:
+        Mesh(np.zeros((3, 3)), **kwargs)
+    assert str(e.value) == message
+
+
+def test_what_a_mesh_draws_without_draw(renderer):
+    """Triangles where the mesh has faces, else its lines, else its points; a
+    mesh of vertices alone is drawn as points, every vertex once."""
+    from glsl_fixedfunc.geometry.triangles import build_mesh
+
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float)
+    both = Mesh(v, faces=[[0, 1, 2]], lines=[0, 3], points=[3])
+    assert build_mesh(Object(mesh=both), "gouraud").mode == "triangles"
+    assert build_mesh(Object(mesh=both, draw="line_loop"), "gouraud").indices.tolist() == [0, 3]
+    assert build_mesh(Object(mesh=both, draw="points"), "gouraud").indices.tolist() == [3]
+    assert build_mesh(Object(mesh=Mesh(v, lines=[[0, 1], [2, 3]])), "flat").mode == "lines"
+    cloud = build_mesh(Object(mesh=Mesh(v)), "flat")
+    assert (cloud.mode, cloud.indices.tolist(), cloud.current_normal) == (
+        "points",
+        [0, 1, 2, 3],
+        True,
+    )
+    with pytest.raises(SceneError) as e:
+        renderer.render(Scene(objects=(Object(mesh=Mesh(v), draw="lines"),)))
+    assert str(e.value) == (
+        'objects[0].draw: expected a mesh with lines for draw = "lines" (Mesh(lines=...), '
+        "OBJ l elements, PLY edges), got Mesh(4 vertices, 0 faces) (the mesh has none)"
+    )
+    with pytest.raises(SceneError) as e:
+        Scene(objects=(Object(mesh=Mesh(v, lines=[0, 1]), draw="triangles"),))
+        renderer.render(Scene(objects=(Object(mesh=Mesh(v, lines=[0, 1]), draw="triangles"),)))
+    assert 'expected a mesh with faces for draw = "triangles"' in str(e.value)
+    with pytest.raises(SceneError) as e:
+        renderer.render(Scene(objects=(Object(mesh=Mesh(v), normals="faceted"),)))
+    assert str(e.value) == (
+        'objects[0].normals: expected "smooth" or "mesh" for an object drawn as points '
+        "(faceted normals are per triangle), got 'faceted'"
+    )
+
+
+# ------------------------------------------------------------ against Mesa
+
+
+def test_drawn_point_size_is_mesas_rounding(oracle):
+    """A single point's square in Mesa's pipeline is drawn_point_size(size) pixels
+    a side: to 1/256 pixel, then halves rounded down (1.5 draws 1, 3.502 draws 4)."""
+    sizes = (0.1, 0.5, 1.0, 1.49, 1.5, 1.51, 2.5, 2.502, 3.5, 3.501, 3.502, 3.503, 4.5, 6.5, 9.0)
+    for size in sizes:
+        scene = Scene(
+            objects=(
+                Object(mesh=Mesh(np.array([[20.3, 16.7, 0.0]])), lighting=False, point_size=size),
+            ),
+            camera=PIXELS,
+            output=Output(size=(W, H)),
+        )
+        ys, xs = np.nonzero(oracle.render(scene).color[..., 0])
+        side = drawn_point_size(size)
+        assert (xs.max() - xs.min() + 1, ys.max() - ys.min() + 1) == (side, side), size
+    assert [drawn_point_size(s) for s in (1.5, 2.5, 2.502, 3.5, 3.502)] == [1, 2, 3, 3, 4]
+
+
+@pytest.mark.parametrize("draw", ["lines", "line_strip", "line_loop", "points"])
+def test_lines_and_points_against_mesa(renderer, oracle, draw):
+    """Lit (two lights, one positional with a specular term) and unlit, flat and
+    Gouraud, widths and sizes 1 to 4.55, the mesh's normals or the current normal,
+    vertex colors tracked by glColorMaterial: Mesa's very pixels and depths."""
+    covered = 0
+    for lit, shading, width, normals, colors in itertools.product(
+        (False, True), ("flat", "gouraud"), (1.0, 2.0, 3.5), (False, True), (False, True)
+    ):
+        obj = Object(
+            mesh=_random_mesh(colors=colors, normals=normals),
+            draw=draw,
+            lighting=lit,
+            shading=shading,
+            line_width=width,
+            point_size=width * 1.3,
+            material=MATERIAL,
+            color_material="ambient_and_diffuse" if colors else "none",
+            normal=(0.3, 0.4, 0.866),
+        )
+        scene = Scene(objects=(obj,), lights=LIGHTS, camera=CAMERA, output=Output(size=(80, 60)))
+        covered += _same_as_mesa(renderer, oracle, scene)
+    assert covered > 24 * 60  # every image has something drawn
+
+
+@pytest.mark.parametrize("samples", [0, 4])
+def test_points_on_pixel_ties_against_mesa(renderer, oracle, samples):
+    """Points every quarter pixel (on pixel centers, edges and between): GL 2.1's
+    placement of points that are not sprites single-sampled (section 3.3.1, Mesa
+    snapping to 1/256 pixel first), squares of the exact size multisampled."""
+    g = np.stack(np.meshgrid(np.arange(2, 38, 0.25), np.arange(2, 30, 3.0)), -1).reshape(-1, 2)
+    mesh = Mesh(np.c_[g, np.zeros(len(g))])
+    for size in (1.0, 2.0, 3.0, 4.0, 5.0, 1.5, 2.5):
+        scene = Scene(
+            objects=(Object(mesh=mesh, lighting=False, point_size=size, color=(1, 0.5, 0.2, 1)),),
+            camera=PIXELS,
+            output=Output(size=(W, H), samples=samples),
+        )
+        _same_as_mesa(renderer, oracle, scene)
+
+
+@pytest.mark.parametrize("samples", [0, 4])
+def test_lines_on_pixel_ties_against_mesa(renderer, oracle, samples):
+    """Lines between pixel centers and corners, widths 1 to 3, smooth (blended by
+    their coverage) and not."""
+    rng = np.random.default_rng(3)
+    for width, smooth in itertools.product((1.0, 1.5, 2.0, 3.0), (False, True)):
+        pts = np.round(rng.uniform(0, W, (40, 2)) * 2) / 2
+        mesh = Mesh(
+            np.c_[pts, np.zeros(40)], lines=np.arange(40), colors=rng.uniform(0, 1, (40, 3))
+        )
+        obj = Object(
+            mesh=mesh,
+            lighting=False,
+            line_width=width,
+            line_smooth=smooth,
+            blend=smooth,
+            blend_src="src_alpha",
+            blend_dst="one_minus_src_alpha",
+        )
+        _same_as_mesa(
+            renderer,
+            oracle,
+            Scene(objects=(obj,), camera=PIXELS, output=Output(size=(W, H), samples=samples)),
+        )
+
+
+def test_a_multisampled_frame_does_not_depend_on_the_frames_before(renderer, oracle):
+    """After a single-sampled frame of smooth lines Mesa 22.3 antialiases lines
+    into multisampled framebuffers, GL_LINE_SMOOTH on or off, until it draws an
+    unsmoothed line single-sampled; both renderers make it forget, so a
+    multisampled frame is what a fresh context draws (GL 2.1 section 3.2.1)."""
+    from glsl_fixedfunc import Renderer
+    from glsl_fixedfunc.verify.legacy import LegacyRenderer
+
+    rng = np.random.default_rng(3)
+    pts = np.round(rng.uniform(0, W, (40, 2)) * 2) / 2
+    mesh = Mesh(np.c_[pts, np.zeros(40)], lines=np.arange(40))
+
+    def scene(samples: int, smooth: bool) -> Scene:
+        obj = Object(mesh=mesh, lighting=False, line_smooth=smooth)
+        return Scene(objects=(obj,), camera=PIXELS, output=Output(size=(W, H), samples=samples))
+
+    with Renderer() as fresh_renderer, LegacyRenderer() as fresh_oracle:
+        first = fresh_renderer.render(scene(4, False)).color
+        assert np.array_equal(fresh_oracle.render(scene(4, False)).color, first)
+        for drawer in (renderer, oracle):
+            drawer.render(scene(0, True))
+            assert np.array_equal(drawer.render(scene(4, False)).color, first)
+            assert np.array_equal(drawer.render(scene(4, True)).color, first)
+
+
+def test_the_current_normal_lights_a_mesh_without_normals(renderer, oracle):
+    """A mesh of lines without normals is lit with Object.normal, which Mesa is
+    given as glNormal3f with the normal array off (section 2.7)."""
+    for normal in ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.6, -0.8, 0.0)):
+        obj = Object(mesh=_random_mesh(), line_width=2.0, material=MATERIAL, normal=normal)
+        scene = Scene(objects=(obj,), lights=LIGHTS, camera=CAMERA, output=Output(size=(80, 60)))
+        _same_as_mesa(renderer, oracle, scene)
+    lit = [
+        renderer.render(replace(scene, objects=(replace(obj, normal=n),))).color
+        for n in ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0))
+    ]
+    assert not np.array_equal(*lit)
+
+
+def test_phong_lines_light_each_fragment(renderer, oracle):
+    """Phong shading interpolates the normal along a line and lights each
+    fragment; where the lighting is the same along a line (one normal, a
+    directional light, an infinite viewer) that is Mesa's Gouraud line."""
+    obj = Object(
+        mesh=_random_mesh(),
+        line_width=3.0,
+        material=MATERIAL,
+        shading="phong",
+        normal=(0.3, 0.4, 0.866),
+    )
+    scene = Scene(objects=(obj,), lights=LIGHTS[:1], camera=CAMERA, output=Output(size=(80, 60)))
+    _same_as_mesa(renderer, oracle, scene, lsb=1)
+    # with normals that differ per vertex, per fragment lighting is not per vertex
+    varied = replace(scene, objects=(replace(obj, mesh=_random_mesh(normals=True)),))
+    gouraud = renderer.render(varied.with_shading("gouraud")).color.astype(int)
+    assert np.abs(renderer.render(varied).color.astype(int) - gouraud).max() > 8
+
+
+PRIMITIVES = (
+    Primitive.make("icosphere", subdivisions=1),
+    Primitive.make("torus", major_segments=8, minor_segments=6),
+)
+OFFSETS = (None, (1.0, 1.0, (True, True, True)), (-2.0, -3.0, (False, True, True)))
+
+
+@pytest.mark.parametrize("primitive", PRIMITIVES, ids=lambda p: p.kind)
+@pytest.mark.parametrize("shading", ["flat", "gouraud"])
+def test_polygon_modes_and_offset_against_mesa(renderer, oracle, primitive, shading):
+    """Every front and back polygon mode (section 3.5.4), culling either face or
+    none, one- and two-sided lighting, polygon offset off, on for every mode, and
+    on for lines and points only (3.5.5), over a filled box: Mesa's pixels within
+    1 LSB (two-sided Gouraud back faces, as filled objects have them), coverage
+    identical, depth identical but for the offset filled faces of an object whose
+    other faces are drawn as lines or points (one step of the 24-bit buffer at
+    some of their pixels: Mesa offsets them in its draw module with the other
+    face, the renderer's pass of filled faces in its rasterizer). The objects
+    whose offset would depend on Mesa's first polygon are refused
+    (test_an_offset_mesa_decides_by_its_first_polygon)."""
+    box = Object(
+        primitive=Primitive("box"),
+        material=MATERIAL,
+        matrix=((1, 0, 0, 0), (0, 1, 0, 0), (0, 0, 1, -0.5), (0, 0, 0, 1)),
+    )
+    drawn = refused = 0
+    for front, back, cull, two_side, offset in itertools.product(
+        ("fill", "line", "point"),
+        ("fill", "line", "point"),
+        ("none", "back", "front"),
+        (False, True),
+        OFFSETS,
+    ):
+        kw: dict = {}
+        if offset is not None:
+            kw = dict(
+                polygon_offset_factor=offset[0],
+                polygon_offset_units=offset[1],
+                polygon_offset_fill=offset[2][0],
+                polygon_offset_line=offset[2][1],
+                polygon_offset_point=offset[2][2],
+            )
+        obj = Object(
+            primitive=primitive,
+            polygon_mode_front=front,
+            polygon_mode_back=back,
+            cull=cull,
+            shading=shading,
+            material=MATERIAL,
+            back_material=BACK,
+            line_width=2.0,
+            point_size=3.0,
+            **kw,
+        )
+        scene = Scene(
+            objects=(box, obj),
+            lights=LIGHTS,
+            camera=Camera(eye=(0.5, 0.8, 3.2)),
+            light_model=LightModel(two_side=two_side),
+            output=Output(size=(72, 64)),
+        )
+        try:
+            renderer.prepare(scene)
+        except SceneError:
+            refused += 1
+            continue
+        mixed = front != back and cull == "none" and "fill" in (front, back)
+        _same_as_mesa(renderer, oracle, scene, lsb=1, depth_steps=int(mixed and bool(kw)))
+        drawn += 1
+    assert (drawn, refused) == (3 * 3 * 3 * 2 * 3 - 8, 8)
+
+
+def test_an_offset_mesa_decides_by_its_first_polygon(renderer, oracle):
+    """Mesa offsets the polygons of a draw whose faces have different modes by the
+    enable of the first polygon's mode, for every polygon of the draw (its
+    draw module's offset stage decides once), where section 3.5.5 offsets each
+    polygon by its own: the same object is offset or not as the camera turns it.
+    Such objects are refused; with the enables of both modes alike, or a face
+    culled, they are drawn as Mesa draws them."""
+    obj = Object(
+        primitive=Primitive("box"),
+        polygon_mode_front="fill",
+        polygon_mode_back="line",
+        polygon_offset_units=-1000.0,
+        polygon_offset_line=True,
+    )
+    scenes = [
+        Scene(
+            objects=(replace(obj, polygon_offset_line=False, polygon_offset_fill=False),),
+            camera=Camera(eye=eye),
+        )
+        for eye in ((-3.2, 0.7, 0.9), (3.2, 0.7, 0.9))
+    ]
+    # Mesa: the first of the box's triangles (its -x face) decides, which faces the
+    # first camera and turns its back to the second
+    first = [oracle.render(replace(s, objects=(obj,))).depth for s in scenes]
+    plain = [oracle.render(s).depth for s in scenes]
+    offset = [bool((f < p).any()) for f, p in zip(first, plain)]
+    assert offset[0] != offset[1]
+    with pytest.raises(SceneError) as e:
+        renderer.render(replace(scenes[0], objects=(obj,)))
+    assert str(e.value).startswith(
+        "objects[0].polygon_offset_fill: expected the value of polygon_offset_line where "
+        'polygon_mode_front is "fill", polygon_mode_back "line" and no face is culled, '
+        "got false (Mesa offsets every polygon of such a draw or none"
+    )
+    for fixed in (replace(obj, polygon_offset_fill=True), replace(obj, cull="back")):
+        for s in scenes:
+            _same_as_mesa(renderer, oracle, replace(s, objects=(fixed,)))

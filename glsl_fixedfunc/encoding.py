@@ -26,8 +26,11 @@ MAX_LIGHTS = 8
 """GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
 
 MAX_CLIP_PLANES = 6
-"""GL_MAX_CLIP_PLANES as Mesa reports it: user clip planes GL_CLIP_PLANE0 .. 5
-(OpenGL 2.1 section 2.12), gl_ClipDistance[0 .. 5] in the programs."""
+"""The user clip planes a scene may have, GL_CLIP_PLANE0 .. 5 (OpenGL 2.1 section
+2.12), gl_ClipDistance[0 .. 5] in the programs: the GL_MAX_CLIP_PLANES every
+OpenGL 2.1 implementation has (its minimum, section 6.2), so that a scene's
+legacy calls run on any of them. Mesa's llvmpipe has 8 (GL_MAX_CLIP_PLANES and
+GL_MAX_CLIP_DISTANCES); the block layout and the shaders follow this number."""
 
 FACES = ("front", "back")
 """The faces a material is given for (glMaterial's GL_FRONT and GL_BACK), by index."""

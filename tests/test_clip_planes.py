@@ -471,3 +471,15 @@ def test_the_replay_refuses_a_float_plane():
     with pytest.raises(ReplayError, match=r"line 1: glClipPlane\(GL_CLIP_PLANE0, "):
         check(parse("glClipPlane(GL_CLIP_PLANE0, (GLfloat[]){1.0f, 0.0f, 0.0f, 0.0f});"))
     check(parse("glClipPlane(GL_CLIP_PLANE0, (GLdouble[]){1.0, 0.0, -0.5, 2.0});"))
+
+
+def test_the_export_readme_says_what_to_enable():
+    from glsl_fixedfunc.export import export_files
+
+    scene = CLIP_CONFIGS["clip planes per object"]
+    native = export_files(scene, "glsl330")["README.md"].decode()
+    assert "- object 0: `GL_CLIP_DISTANCE0`\n- object 1: `GL_CLIP_DISTANCE1`\n" in native
+    for target in ("es300", "webgl2"):
+        text = export_files(scene, target)["README.md"].decode()
+        assert "nothing is enabled" in text and "GL_CLIP_DISTANCE" not in text
+    assert "## User clip planes" not in export_files(_scene(), "glsl330")["README.md"].decode()

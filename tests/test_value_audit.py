@@ -254,6 +254,14 @@ ROWS = [
             [0.0, 0.0, -1.0, 0.0],
         ],
     ),
+    # user clip planes (section 2.12): any equation, transformed by the inverse modelview
+    Row(
+        "clip_planes[0].equation",
+        "glClipPlane",
+        "any finite",
+        [0.4, -1.0, 0.3, 0.35],
+        {"clip_planes": [{}]},
+    ),
     # ------------------------------------------------------- GL errors
     Row(
         "materials.m.shininess",
@@ -361,6 +369,17 @@ ROWS = [
         gl_error=0x0500,
     ),
     # -------------------------------------- accepted by GL, refused here
+    # a seventh clip plane: Mesa's llvmpipe has 8 (GL_MAX_CLIP_PLANES), OpenGL 2.1
+    # guarantees 6, the most the format allows
+    Row(
+        "clip_planes",
+        "glClipPlane(GL_CLIP_PLANE6)",
+        "refused here",
+        [{}] * 7,
+        message="audit.toml: clip_planes: expected at most 6 clip planes (GL_MAX_CLIP_PLANES), "
+        "got 7",
+        gl_probe=lambda: GL.glClipPlane(GL.GL_CLIP_PLANE0 + 6, np.zeros(4)),
+    ),
     Row(
         "lights[0].constant_attenuation",
         "glLightf(GL_CONSTANT_ATTENUATION), all three 0, positional",

@@ -46,6 +46,32 @@ def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
     for b in std140.BLOCKS:
         lines.append(f"| `{b.name}` | {std140.BINDING[b.name]} | {b.size} |")
     lines += ["", _STATE.format(width=width, height=height)]
+    clipped = [op for op in plan.objects if op.clip_planes]
+    if clipped:
+        lines += ["", "## User clip planes", ""]
+        if target == "glsl330":
+            lines += [
+                f"- object {op.index}: "
+                + ", ".join(f"`GL_CLIP_DISTANCE{i}`" for i in op.clip_planes)
+                for op in clipped
+            ]
+            lines += [
+                "",
+                "Enable those (glEnable) before the object's draw and disable the other",
+                "GL_CLIP_DISTANCEi (`objects[i].clip_planes` in `uniforms.json`): the vertex",
+                "shader writes `gl_ClipDistance[i]`.",
+            ]
+        else:
+            lines += [
+                "GLSL ES 3.00 has no clip distances: the variants of the clipped objects",
+                "discard the fragments outside their planes and nothing is enabled",
+                "(`objects[i].clip_planes` in `uniforms.json`); with multisampling their",
+                "clipped edges are not antialiased.",
+            ]
+        lines += [
+            "The planes are in the `ClipPlanes` block, in clip coordinates (the",
+            "eye-space equation times the inverse projection).",
+        ]
     textured = [op.index for op in plan.objects if op.texture is not None]
     if textured and target != "webgl2":
         lines += [

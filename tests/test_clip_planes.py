@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -41,6 +42,7 @@ from glsl_fixedfunc.verify.compare import figures
 from glsl_fixedfunc.verify.feature_matrix import CLIP_COMBINED, CLIP_PLANES, configurations
 from glsl_fixedfunc.verify.reference import ReferenceRenderer
 
+ROOT = Path(__file__).resolve().parent.parent
 SPHERE = Primitive.make("icosphere", subdivisions=3)
 CLIP_CONFIGS = {
     name: scene for name, scene in configurations() if name in CLIP_PLANES or name in CLIP_COMBINED
@@ -483,3 +485,22 @@ def test_the_export_readme_says_what_to_enable():
         text = export_files(scene, target)["README.md"].decode()
         assert "nothing is enabled" in text and "GL_CLIP_DISTANCE" not in text
     assert "## User clip planes" not in export_files(_scene(), "glsl330")["README.md"].decode()
+
+
+def test_the_analytic_renderer_clips_its_exact_surfaces(renderer):
+    """The ray-cast exact surfaces drop the hits outside the planes and show what
+    lies behind them (the sphere's inside): against the renderer's tessellated
+    sphere in Phong shading, measured at 160x120 on clip_planes.toml: 1 pixel of
+    coverage and 0.16 % of the covered pixels more than 2 LSB apart (the
+    tessellation); the same surfaces unclipped differ in 718 pixels."""
+    from glsl_fixedfunc.model.loader import load_scene
+    from glsl_fixedfunc.verify.analytic import AnalyticRenderer
+
+    scene = load_scene(ROOT / "scenes" / "clip_planes.toml").with_size(160, 120)
+    ours = renderer.render(scene)
+    f = figures(ours, AnalyticRenderer().render(scene))
+    assert f.coverage_diff <= 4 and f.share_over_2 <= 0.005, f
+    unclipped = replace(
+        scene, clip_planes=(), objects=tuple(replace(o, clip_planes=None) for o in scene.objects)
+    )
+    assert figures(ours, AnalyticRenderer().render(unclipped)).coverage_diff > 500

@@ -39,6 +39,12 @@ flipped ortho boxes swap facing exactly as they swap a mesh's winding. Two-sided
 lighting lights back-facing points with the back material and ``-n``; culling
 removes the points of the culled facing.
 
+User clip planes (section 2.12) remove the hits outside them: a point is kept
+where the plane's eye-space equation p M^-1 (M the viewing matrix for a
+"world" plane, the identity for an "eye" plane), carried into the object's
+space by its modelview, is >= 0 there; the ray then meets the next surviving
+hit, the surface's inside where a plane cuts it open.
+
 Objects without an exact surface (the box, mesh files) raise
 :class:`~glsl_fixedfunc.errors.SceneError`. Sampling is one ray per pixel,
 whatever ``output.samples`` says.
@@ -300,15 +306,20 @@ def _nearest_hits(
     length: np.ndarray,
     best: _Best,
     part: slice,
+    planes: np.ndarray | None = None,
 ) -> None:
     """Depth-test object ``index``'s nearest surviving hit along rays ``o + t d``
-    (0 <= t <= length) against ``best[part]`` (GL_LESS) and keep the winners."""
+    (0 <= t <= length) against ``best[part]`` (GL_LESS) and keep the winners;
+    ``planes`` (K, 4): the user clip planes in object space, a hit survives where
+    each is >= 0."""
     hits = surface_hits(obj, o, d)
     t = hits.t
     with np.errstate(invalid="ignore"):
         valid = (t >= 0.0) & (t <= length[:, None])
     t = np.where(valid, t, 0.0)
     p = o[:, None, :] + t[..., None] * d[:, None, :]
+    for plane in planes if planes is not None else ():
+        valid &= p @ plane[:3] + plane[3] >= 0.0
     n = hits.normal(p)
     ccw = _front_facing(mvp, p, n)
     front = ccw if obj.front_face == "ccw" else ~ccw
@@ -330,6 +341,24 @@ def _nearest_hits(
     best.point[dst] = p[win, k[win]]
     best.normal[dst] = n[win, k[win]]
     best.front[dst] = front[win, k[win]]
+
+
+def _object_planes(
+    scene: Scene, obj: Object, view: np.ndarray, modelview: np.ndarray
+) -> np.ndarray:
+    """The user clip planes enabled for ``obj`` (section 2.12) in its object space,
+    rows (a, b, c, d), float64: the eye-space equation p M^-1 (M the viewing
+    matrix for "world" planes, the identity for "eye" planes; written here from
+    the specification, apart from the renderer's shading/uniforms.py) times the
+    modelview, since eye = MV x."""
+    rows = []
+    for i in scene.object_clip_planes(obj):
+        plane = scene.clip_planes[i]
+        p = np.asarray(plane.equation, np.float64)
+        if plane.space == "world":
+            p = p @ np.linalg.inv(np.asarray(view, np.float64))
+        rows.append(p @ modelview)
+    return np.array(rows).reshape(-1, 4)
 
 
 class AnalyticRenderer:
@@ -367,9 +396,10 @@ class AnalyticRenderer:
             except np.linalg.LinAlgError:
                 continue  # a singular transform flattens the object: nothing is drawn
             o, d, length = _rays(inverse, width, height)
+            planes = _object_planes(scene, obj, view, modelview)
             for start in range(0, n_pix, CHUNK_RAYS):
                 part = slice(start, min(start + CHUNK_RAYS, n_pix))
-                _nearest_hits(obj, i, mvp, o[part], d[part], length[part], best, part)
+                _nearest_hits(obj, i, mvp, o[part], d[part], length[part], best, part, planes)
 
         color = np.tile(spec.clear_color(scene.output.background), (n_pix, 1))
         for i, obj in enumerate(scene.objects):

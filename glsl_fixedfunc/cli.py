@@ -106,17 +106,27 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     )
     r.add_argument(
         "--depth",
-        metavar="OUT.npy",
+        metavar="OUT.npy|OUT.png",
         nargs="?",
         const=True,
-        help="also write the float32 depth (.npy); with --out-dir no file name: <stem>.depth.npy",
+        help="also write the depth: float32 .npy, or a 16-bit PNG of millimetres; with "
+        "--out-dir no file name (<stem>.depth.npy) or png (<stem>.depth.png)",
     )
     r.add_argument(
         "--depth-kind",
         choices=DEPTH_KINDS,
-        default="window",
-        help="what --depth holds: window depth in [0, 1] (default) or eye: the distance "
-        "along the view axis in scene units, 0 where nothing was drawn",
+        help="what --depth holds: window depth in [0, 1] (the default for .npy), eye: the "
+        "distance along the view axis (the default for .png), distance: along each "
+        "pixel's ray; eye and distance in scene units (.npy) or millimetres (.png), 0 "
+        "where nothing was drawn",
+    )
+    r.add_argument(
+        "--depth-scale",
+        type=_millimetres,
+        default=1.0,
+        metavar="MM",
+        help="millimetres per unit of a depth PNG (default 1; 0.1: tenths of a mm); "
+        "deeper pixels than 65535 units are clipped, with a warning",
     )
     r.add_argument(
         "--float",
@@ -249,6 +259,32 @@ def _count(low: int):  # noqa: ANN202 - an argparse type
     return parse
 
 
+def _millimetres(text: str) -> float:
+    try:
+        mm = float(text)
+    except ValueError:
+        mm = 0.0
+    if not 0 < mm < float("inf"):
+        raise argparse.ArgumentTypeError(f"expected millimetres per unit > 0, got {text!r}")
+    return mm
+
+
+def depth_kind_for(path: object, kind: str | None, flag: str = "--depth") -> str:
+    """The kind of depth a ``--depth`` file holds: ``kind``, or the file's default
+    (eye for a PNG, window for .npy); window depth refused for a PNG."""
+    from .output.image import default_depth_kind
+
+    png = isinstance(path, str) and path.lower().endswith(".png")
+    if kind is None:
+        return default_depth_kind(path if png else None)
+    if png and kind == "window":
+        raise UsageError(
+            f"--depth-kind window: a 16-bit depth PNG ({flag} {path}) holds eye or distance "
+            "in millimetres; write window depth to .npy"
+        )
+    return kind
+
+
 def _seconds(text: str) -> float:
     try:
         seconds = float(text)
@@ -306,6 +342,8 @@ def _render_one(args: argparse.Namespace) -> int:
     if args.orbit is not None:
         return _render_orbit(args, scene)
     image_format(args.output)
+    if args.depth:
+        args.depth_kind = depth_kind_for(args.depth, args.depth_kind)
     named = [("-o", args.output), ("--depth", args.depth), ("--float", args.float_out)]
     targets = [Output(path, flag) for flag, path in named if path]
     check_separate(targets, scene_inputs(scene))  # no output is an input or another output
@@ -315,11 +353,26 @@ def _render_one(args: argparse.Namespace) -> int:
     check_separate(targets, scene_inputs(scene))  # with the files trimesh resolved drawing
     outputs = [(args.output, image_writer(args.output, image.color))]
     if args.depth:
-        outputs.append((args.depth, npy_writer(image.depth_of(args.depth_kind))))
+        outputs.append((args.depth, _depth_writer(image, args)))
     if args.float_out:
         outputs.append((args.float_out, npy_writer(image.float_color)))
     write_all(outputs)  # all written first, then all renamed
     return EXIT_OK
+
+
+def _depth_writer(image: object, args: argparse.Namespace):  # noqa: ANN202 - a Writer
+    """The writer of ``--depth``: a 16-bit PNG (one warning on stderr where pixels
+    were clipped) or float32 .npy."""
+    from .output.files import npy_writer, png16_writer
+    from .output.image import depth_clip_message
+
+    if args.depth.lower().endswith(".png"):
+        values, clipped = image.depth_png(args.depth_kind, args.depth_scale)  # type: ignore[attr-defined]
+        if clipped:
+            message = depth_clip_message(args.depth, clipped, args.depth_scale)
+            print(f"glsl-fixedfunc: warning: {message}", file=sys.stderr)
+        return png16_writer(values)
+    return npy_writer(image.depth_of(args.depth_kind))  # type: ignore[attr-defined]
 
 
 def _render_orbit(args: argparse.Namespace, scene: object) -> int:

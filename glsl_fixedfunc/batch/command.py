@@ -23,19 +23,28 @@ EXIT_FAILED = 2
 
 
 def options_from(args: argparse.Namespace) -> BatchOptions:
-    for flag, value in (("--depth", args.depth), ("--float", args.float_out)):
-        if value not in (None, True):
-            raise UsageError(
-                f"{flag} takes no file name with --out-dir: the outputs are named "
-                f"DIR/<stem>{'.depth.npy' if flag == '--depth' else '.float.npy'}"
-            )
+    if args.depth not in (None, True, "npy", "png"):
+        raise UsageError(
+            "--depth takes no file name with --out-dir: the outputs are named "
+            "DIR/<stem>.depth.npy, or with --depth png DIR/<stem>.depth.png"
+        )
+    if args.float_out not in (None, True):
+        raise UsageError(
+            "--float takes no file name with --out-dir: the outputs are named DIR/<stem>.float.npy"
+        )
+    if args.depth == "png" and args.depth_kind == "window":
+        raise UsageError(
+            "--depth-kind window: a 16-bit depth PNG (--depth png) holds eye or distance "
+            "in millimetres; write window depth to .npy"
+        )
     return BatchOptions(
         out_dir=args.out_dir,
         size=args.size,
         shading=args.shading,
         error_budget=args.error_budget,
-        depth=bool(args.depth),
+        depth="png" if args.depth == "png" else bool(args.depth),
         depth_kind=args.depth_kind,
+        depth_scale=args.depth_scale,
         float_color=bool(args.float_out),
         skip_existing=args.skip_existing,
         backend=args.backend,

@@ -17,10 +17,13 @@ from __future__ import annotations
 
 import os
 import time
+import warnings
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from ..errors import FixedFuncError, OutputError, SceneFileError
 from ..model.scene import Scene
@@ -42,8 +45,10 @@ class BatchOptions:
     """What applies to every scene of a batch (the CLI's options).
 
     ``size``, ``shading`` and ``error_budget`` override the scene's own values;
-    ``depth`` (of ``depth_kind``: "window" or "eye") and ``float_color`` add
-    those outputs; ``out_dir`` writes files
+    ``depth`` (True or "npy": float32 ``<stem>.depth.npy``; "png": a 16-bit
+    ``<stem>.depth.png`` in units of ``depth_scale`` millimetres) of
+    ``depth_kind`` ("window", "eye" or "distance"; None: window for .npy, eye
+    for PNG) and ``float_color`` add those outputs; ``out_dir`` writes files
     instead of returning images; ``skip_existing`` leaves a scene alone whose
     outputs are all newer than its scene file and the mesh and texture files
     it names (scenes without a file are always rendered).
@@ -53,11 +58,41 @@ class BatchOptions:
     size: tuple[int, int] | None = None
     shading: str | None = None
     error_budget: float | None = None
-    depth: bool = False
-    depth_kind: str = "window"
+    depth: bool | str = False
+    depth_kind: str | None = None
+    depth_scale: float = 1.0
     float_color: bool = False
     skip_existing: bool = False
     backend: str = "egl"
+
+    def __post_init__(self) -> None:
+        from ..output.image import DEPTH_KINDS, depth_png_values
+
+        if self.depth not in (False, True, "npy", "png"):
+            raise OutputError(f'depth: expected True, "npy" or "png", got {self.depth!r}')
+        if self.depth_kind is not None and self.depth_kind not in DEPTH_KINDS:
+            kinds = ", ".join(DEPTH_KINDS)
+            raise OutputError(f"depth_kind: expected one of {kinds}, got {self.depth_kind!r}")
+        if self.depth == "png" and self.depth_kind == "window":
+            raise OutputError(
+                'depth_kind: a 16-bit depth PNG holds "eye" or "distance", got "window"'
+            )
+        try:
+            depth_png_values(np.zeros(0), self.depth_scale)
+        except ValueError as e:
+            raise OutputError(f"depth_scale: {str(e).split(': ', 1)[1]}") from None
+
+    @property
+    def depth_format(self) -> str | None:
+        """Where depth is written its format, "png" or "npy"; None where it is not."""
+        return None if not self.depth else ("png" if self.depth == "png" else "npy")
+
+    @property
+    def resolved_depth_kind(self) -> str:
+        """The depth kind written: ``depth_kind``, or eye for PNG and window for .npy."""
+        if self.depth_kind is not None:
+            return self.depth_kind
+        return "eye" if self.depth_format == "png" else "window"
 
 
 @dataclass(frozen=True)
@@ -156,7 +191,10 @@ def output_paths(job: Job, options: BatchOptions) -> dict[str, str]:
         kinds.append("depth")
     if options.float_color:
         kinds.append("float")
-    return {k: os.path.join(options.out_dir, job.stem + OUTPUT_SUFFIXES[k]) for k in kinds}
+    suffixes = dict(OUTPUT_SUFFIXES)
+    if options.depth_format == "png":
+        suffixes["depth"] = ".depth.png"
+    return {k: os.path.join(options.out_dir, job.stem + suffixes[k]) for k in kinds}
 
 
 def scene_inputs(scene: Scene) -> list[str]:
@@ -248,7 +286,7 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
         if not outputs:
             return done("rendered", image=image)
         check_scene_outputs(outputs, scene.source or job.stem, scene)  # no output is an input
-        write_outputs(image, outputs, options.depth_kind)
+        write_outputs(image, outputs, options.resolved_depth_kind, options.depth_scale)
         return done("rendered", outputs=tuple(outputs.values()))
     except FixedFuncError as e:
         return done("failed", error=str(e), exception=e)
@@ -257,18 +295,29 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
         return done("failed", error=text, exception=BatchItemError(text))
 
 
-def write_outputs(image: Image, outputs: dict[str, str], depth_kind: str = "window") -> None:
+def write_outputs(
+    image: Image, outputs: dict[str, str], depth_kind: str = "window", depth_scale: float = 1.0
+) -> None:
     """Write a scene's outputs as one (output.write_all): all to temporary files
-    first, then all renamed, so a failure leaves every existing file as it was."""
-    from ..output.files import npy_writer, png_writer, write_all
+    first, then all renamed, so a failure leaves every existing file as it was.
+    A depth output named ``.png`` is a 16-bit PNG (a UserWarning where pixels
+    were clipped)."""
+    from ..output.files import npy_writer, png16_writer, png_writer, write_all
+    from ..output.image import depth_clip_message
 
-    arrays = {"color": image.color, "float": image.float_color}
-    if "depth" in outputs:
-        arrays["depth"] = image.depth_of(depth_kind)
-    writers = [
-        (path, png_writer(arrays[kind]) if kind == "color" else npy_writer(arrays[kind]))
-        for kind, path in outputs.items()
-    ]
+    writers = []
+    for kind, path in outputs.items():
+        if kind == "color":
+            writers.append((path, png_writer(image.color)))
+        elif kind == "depth" and path.lower().endswith(".png"):
+            values, clipped = image.depth_png(depth_kind, depth_scale)
+            if clipped:
+                warnings.warn(depth_clip_message(path, clipped, depth_scale), UserWarning, 2)
+            writers.append((path, png16_writer(values)))
+        elif kind == "depth":
+            writers.append((path, npy_writer(image.depth_of(depth_kind))))
+        else:
+            writers.append((path, npy_writer(image.float_color)))
     write_all(writers)
 
 

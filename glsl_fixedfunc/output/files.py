@@ -251,6 +251,17 @@ def png_writer(rgba: np.ndarray) -> Writer:
     return lambda f: img.save(f, format="PNG")
 
 
+def png16_writer(values: np.ndarray) -> Writer:
+    """A writer of an (H, W) uint16 array as a 16-bit grayscale PNG (Pillow's mode
+    ``I;16``), row 0 at the top: a depth map as datasets store it."""
+    from PIL import Image as PILImage
+
+    arr = np.ascontiguousarray(values, dtype="<u2")  # little-endian: Pillow's I;16
+    img = PILImage.fromarray(arr)
+    assert img.mode == "I;16"
+    return lambda f: img.save(f, format="PNG")
+
+
 def npy_writer(array: np.ndarray) -> Writer:
     return lambda f: np.save(f, array)
 
@@ -269,7 +280,7 @@ def image_format(path: str | os.PathLike) -> str:
     name without a suffix. A suffix Pillow cannot write is an OutputError, before
     any work is done: never PNG bytes under another format's name."""
     suffix = Path(path).suffix.lower()
-    if not suffix:
+    if not suffix or suffix == ".png":  # without registered_extensions(): it loads every plugin
         return "PNG"
     from PIL import Image as PILImage
 

@@ -16,9 +16,43 @@ from typing import Any
 
 import numpy as np
 
-from .files import save_image, save_npy
+from .files import png16_writer, save_image, save_npy, write_atomic
 
-DEPTH_KINDS = ("window", "eye")
+DEPTH_KINDS = ("window", "eye", "distance")
+"""What a depth output holds: window depth in [0, 1], eye depth (along the view
+axis) or the distance from the eye along each pixel's ray, both in scene units."""
+
+DEPTH_PNG_MAX = 65535
+"""The largest value a 16-bit depth PNG holds; deeper pixels are clipped to it."""
+
+
+def depth_png_values(depth: np.ndarray, scale: float = 1.0) -> tuple[np.ndarray, int]:
+    """Metric depth (scene units taken as metres, 0 where nothing was drawn) as a
+    dataset's 16-bit depth PNG stores it: ``round(depth * 1000 / scale)`` as
+    uint16, so that a stored value times ``scale`` is millimetres (BOP's
+    ``depth_scale``; ``scale=0.1`` stores tenths of a millimetre). Values above
+    :data:`DEPTH_PNG_MAX` are clipped to it; the second result counts them.
+    """
+    if not (isinstance(scale, (int, float)) and np.isfinite(scale) and scale > 0):
+        raise ValueError(f"depth scale: expected a number of millimetres > 0, got {scale!r}")
+    values = np.rint(np.asarray(depth, np.float64) * (1000.0 / float(scale)))
+    clipped = int(np.count_nonzero(values > DEPTH_PNG_MAX))
+    return np.clip(values, 0, DEPTH_PNG_MAX).astype(np.uint16), clipped
+
+
+def depth_clip_message(path: object, clipped: int, scale: float) -> str:
+    """The one warning for a depth PNG some of whose pixels were clipped."""
+    deepest = DEPTH_PNG_MAX * float(scale) / 1000.0
+    return (
+        f"{path}: {clipped} pixels deeper than {deepest:g} scene units (65535 x "
+        f"{float(scale):g} mm) clipped to 65535; a larger --depth-scale keeps them"
+    )
+
+
+def default_depth_kind(path: str | os.PathLike | None) -> str:
+    """The depth kind a file gets where none is asked for: eye depth for a 16-bit
+    PNG, window depth for ``.npy``."""
+    return "eye" if path is not None and str(path).lower().endswith(".png") else "window"
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,11 +109,51 @@ class Image:
         drawn = self.depth < 1.0
         return np.where(drawn, distance, 0.0).astype(np.float32)
 
+    @cached_property
+    def ray_distance(self) -> np.ndarray:
+        """(H, W) float32: each pixel's distance from the eye along its ray through
+        the pixel center in scene units, 0 where nothing was drawn.
+
+        The ray's direction is taken through the inverse projection (the pixel
+        center at the near and the far plane, in float64), and the distance is
+        :attr:`eye_depth` divided by the cosine between the ray and the view axis:
+        the distance from the eye for a perspective camera, from the plane z = 0
+        of eye coordinates for an orthographic one.
+        """
+        if self.projection is None:
+            raise ValueError("this image carries no camera: its ray distance is unknown")
+        h, w = self.depth.shape
+        inv = np.linalg.inv(np.asarray(self.projection, np.float64))
+        x = np.broadcast_to((2.0 * (np.arange(w) + 0.5) / w - 1.0)[None, :], (h, w))
+        y = np.broadcast_to((1.0 - 2.0 * (np.arange(h) + 0.5) / h)[:, None], (h, w))
+        ends = []
+        for z in (-1.0, 1.0):
+            ndc = np.stack([x, y, np.full((h, w), z), np.ones((h, w))], axis=-1)
+            e = ndc @ inv.T
+            ends.append(e[..., :3] / e[..., 3:4])
+        d = ends[1] - ends[0]
+        secant = np.linalg.norm(d, axis=-1) / np.abs(d[..., 2])
+        drawn = self.depth < 1.0
+        return np.where(drawn, self.eye_depth.astype(np.float64) * secant, 0.0).astype(np.float32)
+
     def depth_of(self, kind: str) -> np.ndarray:
-        """``depth`` ("window") or ``eye_depth`` ("eye")."""
+        """``depth`` ("window"), ``eye_depth`` ("eye") or ``ray_distance`` ("distance")."""
         if kind not in DEPTH_KINDS:
             raise ValueError(f"depth kind: expected one of {', '.join(DEPTH_KINDS)}, got {kind!r}")
-        return self.depth if kind == "window" else self.eye_depth
+        if kind == "window":
+            return self.depth
+        return self.eye_depth if kind == "eye" else self.ray_distance
+
+    def depth_png(self, kind: str = "eye", scale: float = 1.0) -> tuple[np.ndarray, int]:
+        """The (H, W) uint16 values of a 16-bit depth PNG of ``kind`` ("eye" or
+        "distance"), in units of ``scale`` millimetres, and how many were clipped
+        (:func:`depth_png_values`)."""
+        if kind not in ("eye", "distance"):
+            raise ValueError(
+                f"depth kind: a 16-bit depth PNG holds eye or distance, got {kind!r} "
+                "(window depth goes to .npy)"
+            )
+        return depth_png_values(self.depth_of(kind), scale)
 
     def to_pil(self) -> Any:
         """The color as a PIL image (RGBA)."""
@@ -102,9 +176,24 @@ class Image:
         (PNG, JPEG, ...: see :func:`glsl_fixedfunc.output.files.image_format`)."""
         save_image(path, self.color)
 
-    def save_depth(self, path: str | os.PathLike, kind: str = "window") -> None:
-        """Write the window depth (or with ``kind="eye"`` the eye depth) as .npy."""
-        save_npy(path, self.depth_of(kind))
+    def save_depth(
+        self, path: str | os.PathLike, kind: str | None = None, scale: float = 1.0
+    ) -> None:
+        """Write the depth atomically: a ``.png`` name gets a 16-bit grayscale PNG
+        of eye depth (or ``kind="distance"``) in units of ``scale`` millimetres
+        (:meth:`depth_png`; a UserWarning says how many pixels were clipped), any
+        other name float32 ``.npy`` of window depth (or ``kind="eye"`` or
+        ``"distance"``, in scene units)."""
+        kind = default_depth_kind(path) if kind is None else kind
+        if str(path).lower().endswith(".png"):
+            values, clipped = self.depth_png(kind, scale)
+            write_atomic(path, png16_writer(values))
+            if clipped:
+                import warnings
+
+                warnings.warn(depth_clip_message(path, clipped, scale), UserWarning, stacklevel=2)
+        else:
+            save_npy(path, self.depth_of(kind))
 
     def save_float(self, path: str | os.PathLike) -> None:
         """Write :attr:`float_color` (RGBA float32, before quantization) to ``path``

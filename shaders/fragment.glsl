@@ -30,6 +30,20 @@ void main() {
             discard;
         }
     }
+#ifdef EDGE_FLAGS
+    {
+        // Edge flags (section 3.5.4). Drawn as lines, a fragment lies on the edge
+        // whose opposite corner weighs exactly 0 (edge i runs from corner i to
+        // corner i + 1, opposite corner i + 2); drawn as points, it is the point of
+        // the corner that weighs anything. It is kept where that edge's (that
+        // corner's) flag is on.
+        vec3 on = DRAW_POINTS ? vec3(notEqual(v_edge_corner, vec3(0.0)))
+                              : vec3(equal(v_edge_corner.zxy, vec3(0.0)));
+        if (dot(on, v_edge_flags) == 0.0) {
+            discard;
+        }
+    }
+#endif
     if (CLIP_EMULATED) {
         FOR_EACH_CLIP_PLANE(DISCARD_CLIPPED)
     }

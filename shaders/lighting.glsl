@@ -23,7 +23,8 @@
 // preprocessor. The preprocessor decides only what a stage declares and reads:
 // the attributes, varyings and samplers a variant has (TEXTURE, VERTEX_COLOR,
 // CLIP_DISTANCE_VARYING: clip distances as a varying where the dialect has no
-// gl_ClipDistance), the uber-shader's switch uniforms (UBER), and which stage
+// gl_ClipDistance; EDGE_FLAGS: the edge flags of polygons drawn as outlines),
+// the uber-shader's switch uniforms (UBER), and which stage
 // lights (SHADING: the vertex stage for flat and Gouraud, the fragment stage for
 // Phong). This file has no preprocessor conditional at all (tests/test_style.py
 // checks both).

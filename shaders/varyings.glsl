@@ -35,6 +35,14 @@ VARYING_IO float v_fog_coord;
 // flat varyings)
 VARYING_IO vec4 v_point_square;
 
+#ifdef EDGE_FLAGS
+// a polygon drawn as lines or points with edge flags: the corner weights
+// (interpolated: exactly 0 along the edge opposite a corner) and the flags of its
+// three corners
+VARYING_IO vec3 v_edge_corner;
+flat VARYING_IO vec3 v_edge_flags;
+#endif
+
 #ifdef CLIP_DISTANCE_VARYING
 // user clip planes where the dialect has no gl_ClipDistance (GLSL ES 3.00): each
 // enabled plane's eye-space distance, interpolated and tested per fragment

@@ -15,6 +15,12 @@ layout(location = IN_COLOR_LOCATION) in vec4 in_color;
 // glTexCoordPointer; the texture matrix is the identity
 layout(location = IN_UV_LOCATION) in vec2 in_uv;
 #endif
+#ifdef EDGE_FLAGS
+// glEdgeFlagPointer (section 2.6.2): which corner of its triangle the vertex is,
+// and the edge flags of the triangle's three corners (geometry.VertexArrays)
+layout(location = IN_EDGE_CORNER_LOCATION) in vec3 in_edge_corner;
+layout(location = IN_EDGE_FLAGS_LOCATION) in vec3 in_edge_flags;
+#endif
 
 // Points (DRAW_POINTS: GL_POINTS, or polygons in point mode; section 3.3.1).
 uniform float u_point_size;    // gl_PointSize: the sprite's side in pixels
@@ -56,6 +62,10 @@ void main() {
         gl_PointSize = u_point_size;
         v_point_square = point_square(gl_Position);
     }
+#ifdef EDGE_FLAGS
+    v_edge_corner = in_edge_corner;
+    v_edge_flags = in_edge_flags;
+#endif
 #ifdef TEXTURE
     v_uv = in_uv;
 #endif

@@ -442,3 +442,177 @@ def test_an_offset_mesa_decides_by_its_first_polygon(renderer, oracle):
     for fixed in (replace(obj, polygon_offset_fill=True), replace(obj, cull="back")):
         for s in scenes:
             _same_as_mesa(renderer, oracle, replace(s, objects=(fixed,)))
+
+
+def _icosphere_mesh(flags: np.ndarray | None) -> Mesh:
+    import trimesh
+
+    t = trimesh.creation.icosphere(subdivisions=1)
+    return Mesh(t.vertices, t.faces, edge_flags=flags)
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud"])
+def test_edge_flags_against_mesa(renderer, oracle, shading):
+    """glEdgeFlagPointer (section 2.6.2): in line mode an edge whose first vertex's
+    flag is false is not drawn, in point mode such a vertex; fill ignores them.
+    Mesa's pixels within 1 LSB, its coverage and depth, and the flags change the
+    image wherever a face is outlined."""
+    rng = np.random.default_rng(5)
+    for front, back, cull, two_side in itertools.product(
+        ("fill", "line", "point"), ("fill", "line", "point"), ("none", "back"), (False, True)
+    ):
+        flags = rng.uniform(size=42) < 0.6
+        obj = Object(
+            mesh=_icosphere_mesh(flags),
+            polygon_mode_front=front,
+            polygon_mode_back=back,
+            cull=cull,
+            shading=shading,
+            material=MATERIAL,
+            back_material=BACK,
+            line_width=2.0,
+            point_size=3.0,
+        )
+        scene = Scene(
+            objects=(obj,),
+            lights=LIGHTS,
+            camera=Camera(eye=(0.5, 0.8, 3.2)),
+            light_model=LightModel(two_side=two_side),
+            output=Output(size=(72, 64)),
+        )
+        _same_as_mesa(renderer, oracle, scene, lsb=1)
+        unflagged = replace(scene, objects=(replace(obj, mesh=_icosphere_mesh(None)),))
+        changed = not np.array_equal(renderer.render(scene).color, renderer.render(unflagged).color)
+        assert changed == (front != "fill" or (back != "fill" and cull == "none"))
+
+
+# ------------------------------------------------------------- mesh files
+
+SQUARE = np.array([[-0.8, -0.6, 0.0], [0.7, -0.7, 0.2], [0.6, 0.8, -0.1], [-0.7, 0.5, 0.1]])
+SQUARE_COLORS = np.array([[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 0]], np.uint8)
+
+
+def _obj_text(faces: bool) -> str:
+    rows = [
+        "v " + " ".join(repr(float(c)) for c in (*v, *(col / 255.0)))
+        for v, col in zip(SQUARE, SQUARE_COLORS)
+    ]
+    if faces:
+        rows.append("f 1 2 3")
+    rows += ["l 1 2 3/1 4", "l -1 1", "p 2 3"]
+    return "\n".join(rows) + "\n"
+
+
+def _ply_text(binary: bool) -> bytes:
+    import struct
+
+    header = [
+        "ply",
+        "format binary_little_endian 1.0" if binary else "format ascii 1.0",
+        "element vertex 4",
+        *(f"property float {k}" for k in "xyz"),
+        *(f"property uchar {k}" for k in ("red", "green", "blue")),
+        "element edge 4",
+        "property int vertex1",
+        "property int vertex2",
+        "end_header",
+    ]
+    edges = [(0, 1), (1, 2), (2, 3), (3, 0)]
+    if not binary:
+        rows = [
+            " ".join([*(repr(float(np.float32(c))) for c in v), *(str(int(c)) for c in col)])
+            for v, col in zip(SQUARE, SQUARE_COLORS)
+        ]
+        rows += [f"{a} {b}" for a, b in edges]
+        return ("\n".join(header + rows) + "\n").encode()
+    body = b"".join(struct.pack("<fffBBB", *v, *col) for v, col in zip(SQUARE, SQUARE_COLORS))
+    body += b"".join(struct.pack("<ii", a, b) for a, b in edges)
+    return ("\n".join(header) + "\n").encode() + body
+
+
+def _square_mesh() -> Mesh:
+    return Mesh(
+        SQUARE,
+        lines=[[0, 1], [1, 2], [2, 3], [3, 0]],
+        points=[1, 2],
+        colors=SQUARE_COLORS,
+    )
+
+
+@pytest.mark.parametrize("name", ["lines.obj", "mixed.obj", "ascii.ply", "binary.ply"])
+def test_lines_of_mesh_files(renderer, oracle, tmp_path, name):
+    """OBJ l and p elements (polylines as segments, a/t and negative indices), PLY
+    edge elements in ASCII and binary, with their vertex colors: drawn as the
+    same Mesh in memory is, and as Mesa draws them; a file with faces draws them
+    unless the object asks for lines."""
+    path = tmp_path / name
+    if name.endswith(".obj"):
+        path.write_text(_obj_text(faces=name == "mixed.obj"))
+    else:
+        path.write_bytes(_ply_text(binary=name == "binary.ply"))
+    draws = ["lines", "line_loop", None] + (["points"] if name == "lines.obj" else [])
+    for draw in draws:
+        kw = dict(draw=draw, lighting=False, line_width=3.0, point_size=5.0)
+        from_file = Scene(objects=(Object(mesh=str(path), **kw),), output=Output(size=(64, 48)))
+        in_memory = replace(from_file, objects=(Object(mesh=_square_mesh(), **kw),))
+        if name == "mixed.obj" and draw is None:
+            triangle = Mesh(SQUARE[:3], [[0, 1, 2]], colors=SQUARE_COLORS[:3])
+            in_memory = replace(from_file, objects=(Object(mesh=triangle, **kw),))
+        image = renderer.render(from_file).color
+        assert np.array_equal(image, renderer.render(in_memory).color), draw
+        assert (image[..., :3] > 0).any()
+        _same_as_mesa(renderer, oracle, from_file)
+
+
+def test_point_clouds_of_mesh_files(renderer, oracle, tmp_path):
+    """An OBJ or PLY file of vertices alone is a point cloud, drawn as points."""
+    ply = tmp_path / "cloud.ply"
+    ply.write_bytes(_ply_text(binary=False).split(b"element edge")[0] + b"end_header\n"
+                    + b"\n".join(_ply_text(binary=False).split(b"end_header\n")[1].split(b"\n")[:4])
+                    + b"\n")  # fmt: skip
+    obj = tmp_path / "cloud.obj"
+    obj.write_text("".join(f"v {x} {y} {z}\n" for x, y, z in SQUARE))
+    for path in (ply, obj):
+        scene = Scene(objects=(Object(mesh=str(path), lighting=False, point_size=4.0),),
+                      output=Output(size=(64, 48)))  # fmt: skip
+        image = renderer.render(scene).color
+        assert (image[..., :3].max(axis=-1) > 0).sum() == 4 * 16
+        _same_as_mesa(renderer, oracle, scene)
+
+
+def test_mesh_file_line_errors(renderer, tmp_path):
+    path = tmp_path / "bad.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nl 1 3\n")
+    with pytest.raises(SceneError) as e:
+        renderer.render(Scene(objects=(Object(mesh=str(path)),)))
+    assert str(e.value) == (
+        f"objects[0].mesh: expected a mesh file whose lines and points can be read, got "
+        f"'{path}' (lines name a vertex beyond the 2 the file has)"
+    )
+    path.write_text("v 0 0 0\nv 1 0 0\nl 1 x\n")
+    with pytest.raises(SceneError) as e:
+        renderer.render(Scene(objects=(Object(mesh=str(path)),)))
+    assert str(e.value).endswith("(line 3: 'x' is no vertex index)")
+
+
+def test_scene_files_draw_lines(renderer, tmp_path):
+    """The keys in a scene file, with the file and key path in every message."""
+    from glsl_fixedfunc.model.loader import load_scene
+
+    (tmp_path / "square.ply").write_bytes(_ply_text(binary=False))
+    scene_file = tmp_path / "lines.toml"
+    scene_file.write_text(
+        '[output]\nsize = [64, 48]\n[[objects]]\nmesh = "square.ply"\ndraw = "line_loop"\n'
+        "line_width = 3.0\nlighting = false\n"
+    )
+    scene = load_scene(scene_file)
+    assert scene.objects[0].draw == "line_loop" and scene.objects[0].line_width == 3.0
+    memory = replace(scene, objects=(replace(scene.objects[0], mesh=_square_mesh()),))
+    assert np.array_equal(renderer.render(scene).color, renderer.render(memory).color)
+    scene_file.write_text('[[objects]]\nprimitive = { kind = "box" }\npoint_size = 300\n')
+    with pytest.raises(SceneError) as e:
+        load_scene(scene_file)
+    assert str(e.value) == (
+        f"{scene_file}: objects[0].point_size: expected a number > 0 and at most 254 (the "
+        "largest point drawn exactly), got 300"
+    )

@@ -36,6 +36,7 @@ ALLOWED_CONDITIONS = {
     "#ifdef TEXTURE",  # the uv attribute and varying, the sampler
     "#ifdef VERTEX_COLOR",  # the color attribute and varying
     "#ifdef CLIP_DISTANCE_VARYING",  # emulated clip distances' varying (GLSL ES 3.00)
+    "#ifdef EDGE_FLAGS",  # the edge-flag attributes and varyings (polygons as outlines)
     "#ifdef UBER",  # the uber-shader's switch uniforms
     "#if SHADING == SHADING_FLAT",  # which stage lights, and its varyings
     "#if SHADING == SHADING_PHONG",

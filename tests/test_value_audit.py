@@ -477,6 +477,25 @@ ROWS = [
         at_render=True,
     ),
     Row(
+        "objects[0].line_width",
+        "glLineWidth, 0",
+        "GL error",
+        0.0,
+        message="audit.toml: objects[0].line_width: expected a number > 0 and at most 255 "
+        "(Mesa's widest line), got 0.0",
+        gl_probe=lambda: GL.glLineWidth(0.0),
+        gl_error=0x0501,
+    ),
+    Row(
+        "objects[0].point_size",
+        "glPointSize, 300",
+        "refused here",
+        300.0,
+        message="audit.toml: objects[0].point_size: expected a number > 0 and at most 254 "
+        "(the largest point drawn exactly), got 300.0",
+        gl_probe=lambda: GL.glPointSize(300.0),
+    ),
+    Row(
         "output.samples",
         "glRenderbufferStorageMultisample, more than the maximum",
         "GL error",

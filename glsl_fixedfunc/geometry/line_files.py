@@ -33,14 +33,16 @@ from ..errors import MeshError
 class LineData:
     """The vertices (float64 (V, 3)) of a file in its order, its line indices (a
     1-D array read as segments, two per line) and point indices (1-D), each
-    ``None`` where the file has none, and the per-vertex normals and RGBA colors
-    (float64, the 8-bit values / 255) where it gives them."""
+    ``None`` where the file has none, the per-vertex normals and RGBA colors
+    (float64, the 8-bit values / 255) where it gives them, and the number of faces
+    the file has (which trimesh reads)."""
 
     vertices: np.ndarray
     lines: np.ndarray | None = None
     points: np.ndarray | None = None
     normals: np.ndarray | None = None
     colors: np.ndarray | None = None
+    faces: int = 0  # how many faces the file has (read by trimesh, not here)
 
 
 def has_lines_or_points(path: str) -> bool:
@@ -90,6 +92,7 @@ def _read_obj(path: str) -> LineData:
     normals: list[list[float]] = []
     lines: list[int] = []
     points: list[int] = []
+    faces = 0
     with open(path, encoding="utf-8", errors="replace") as f:
         for number, raw in enumerate(f, start=1):
             parts = raw.split("#", 1)[0].split()
@@ -114,10 +117,12 @@ def _read_obj(path: str) -> LineData:
                     lines += [a, b]
             elif tag == "p":
                 points += [_obj_index(t, len(vertices), path, number) for t in args]
+            elif tag == "f":
+                faces += 1
     v = np.asarray(vertices, np.float64).reshape(-1, 3)
     c = _colors8(np.asarray(colors, np.float64)) if colors and len(colors) == len(v) else None
     n = np.asarray(normals, np.float64) if normals and len(normals) == len(v) else None
-    return _checked(path, v, lines, points, n, c)
+    return _checked(path, v, lines, points, n, c, faces)
 
 
 def _read_ply(path: str) -> LineData:
@@ -131,7 +136,9 @@ def _read_ply(path: str) -> LineData:
         raise _bad(path, f"{type(e).__name__}: {e}") from None
 
     def column(element: str, name: str) -> np.ndarray | None:
-        data = elements.get(element, {}).get("data")
+        data = elements.get(element, {}).get("data")  # a dict (ASCII), a record array
+        if isinstance(data, np.ndarray) and data.dtype.names and name in data.dtype.names:
+            return np.asarray(data[name]).reshape(-1)
         if not isinstance(data, dict) or name not in data:
             return None
         return np.asarray(data[name]).reshape(-1)
@@ -152,7 +159,8 @@ def _read_ply(path: str) -> LineData:
     ends = (column("edge", "vertex1"), column("edge", "vertex2"))
     if ends[0] is not None and ends[1] is not None:
         lines = np.stack(ends, axis=1).reshape(-1).astype(np.int64).tolist()
-    return _checked(path, v, lines, [], n, c)
+    faces = int(elements.get("face", {}).get("length", 0) or 0)
+    return _checked(path, v, lines, [], n, c, faces)
 
 
 def _checked(
@@ -162,16 +170,17 @@ def _checked(
     points: list[int],
     normals: np.ndarray | None,
     colors: np.ndarray | None,
+    faces: int,
 ) -> LineData:
     """The data, its indices checked against the vertex count."""
     for name, idx in (("lines", lines), ("points", points)):
-        bad = [i for i in idx if not 0 <= i < len(v)]
-        if bad:
-            raise _bad(path, f"{name} name vertex {bad[0] + 1} of {len(v)}")
+        if any(not 0 <= i < len(v) for i in idx):
+            raise _bad(path, f"{name} name a vertex beyond the {len(v)} the file has")
     return LineData(
         v,
         np.asarray(lines, np.int64) if lines else None,
         np.asarray(points, np.int64) if points else None,
         normals,
         colors,
+        faces,
     )

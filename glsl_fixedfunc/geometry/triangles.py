@@ -40,7 +40,14 @@ class VertexArrays:
     "points", "lines", "line_strip", "line_loop", whose indices are 1-D (N,) as
     glDrawElements reads them. ``current_normal``: the mesh has no normals, so every
     normal is the object's current normal (glNormal3f), which the legacy pipeline
-    is given as such."""
+    is given as such.
+
+    Edge flags (a mesh's ``edge_flags``, for an object with a polygon mode other
+    than "fill"): every triangle has three vertices of its own, and each carries
+    ``edge_corner``, which corner of its triangle it is ((1, 0, 0), (0, 1, 0) or
+    (0, 0, 1)), and ``edge_flags``, the flags of its triangle's three corners in
+    order, 1.0 or 0.0 (float32 (N, 3) both); the flag of corner i is that of the
+    edge from corner i to corner i + 1 (OpenGL 2.1 section 2.6.2)."""
 
     positions: np.ndarray
     normals: np.ndarray
@@ -49,6 +56,16 @@ class VertexArrays:
     uv: np.ndarray | None = None
     mode: str = "triangles"
     current_normal: bool = False
+    edge_corner: np.ndarray | None = None
+    edge_flags: np.ndarray | None = None
+
+    @property
+    def vertex_edge_flags(self) -> np.ndarray | None:
+        """Each vertex's own edge flag (glEdgeFlagPointer's array), where there are
+        edge flags."""
+        if self.edge_corner is None or self.edge_flags is None:
+            return None
+        return (self.edge_corner * self.edge_flags).sum(axis=1) > 0.5
 
     @property
     def triangle_count(self) -> int:
@@ -300,11 +317,17 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
     except _NotRegular:
         pass  # reported below
     except ImportError:  # trimesh guessing the text encoding of what is no text
+        lines = _lines_instead(path)  # or a PLY of edges, which trimesh reads with scipy
+        if lines is not None:
+            return lines, tuple(resolver.stamps)
         kind = os.path.splitext(path)[1].lstrip(".").upper() or "mesh"
         raise MeshError(
             "mesh", "a mesh file trimesh can read", path, detail=f"not a valid {kind} file"
         ) from None
     except Exception as e:  # trimesh raises many kinds of errors for bad files
+        lines = _lines_instead(path)
+        if lines is not None:
+            return lines, tuple(resolver.stamps)
         raise MeshError(
             "mesh", "a mesh file trimesh can read", path, detail=f"{type(e).__name__}: {e}"
         ) from None
@@ -322,6 +345,21 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
             raise MeshError("mesh", "a mesh with at least one triangle, line or point", path)
         return lines, tuple(resolver.stamps)
     return triangles_from_trimesh(m, path, path), tuple(resolver.stamps)
+
+
+def _lines_instead(path: str) -> Triangles | None:
+    """Where trimesh fails on an OBJ or PLY file: its lines and points, if it has
+    some and no faces (which only trimesh reads); None otherwise, and then the
+    failure is trimesh's."""
+    if not has_lines_or_points(path):
+        return None
+    try:
+        data = read_line_data(path)
+    except MeshError:
+        return None
+    if data is None or data.faces or (data.lines is None and data.points is None):
+        return None
+    return file_lines(path)
 
 
 def file_lines(path: str) -> Triangles | None:
@@ -621,7 +659,40 @@ def build_mesh(obj: Object, shading: str) -> VertexArrays:
         )
     if mode != "triangles":
         return _build_lines_points(tri, mode, obj, colors, textured)
-    return _build(tri, obj.normal_source(shading), colors, textured)
+    built = _build(tri, obj.normal_source(shading), colors, textured)
+    outlined = obj.polygon_mode_front != "fill" or obj.polygon_mode_back != "fill"
+    if tri.edge_flags is not None and outlined:
+        return _with_edge_flags(tri, built)
+    return built
+
+
+def _with_edge_flags(tri: Triangles, built: VertexArrays) -> VertexArrays:
+    """``built`` with three vertices of its own per triangle, each with its corner
+    and its triangle's edge flags (see :class:`VertexArrays`)."""
+    cache = _mesh_cache.setdefault(tri, {})
+    key = ("edge_flags", id(built))
+    hit = cache.get(key)
+    if hit is not None and hit.positions.shape[0] == built.indices.size:
+        return hit
+    corners = built.indices.reshape(-1)
+    count = len(built.indices)
+
+    def expand(a: np.ndarray | None) -> np.ndarray | None:
+        return None if a is None else np.ascontiguousarray(a[corners])
+
+    assert tri.edge_flags is not None
+    flags = tri.edge_flags[tri.faces].astype(np.float32)  # (F, 3): the corners' flags
+    mesh = VertexArrays(
+        expand(built.positions),  # type: ignore[arg-type]
+        expand(built.normals),  # type: ignore[arg-type]
+        np.arange(3 * count, dtype=np.uint32).reshape(-1, 3),
+        expand(built.colors),
+        expand(built.uv),
+        edge_corner=np.tile(np.eye(3, dtype=np.float32), (count, 1)),
+        edge_flags=np.ascontiguousarray(np.repeat(flags, 3, axis=0)),
+    )
+    cache[key] = mesh
+    return mesh
 
 
 def _build_lines_points(

@@ -111,14 +111,20 @@ class ObjectPlan:
     texture: TextureImage | None = None  # the texels of ``object.texture``
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
     raster: RasterOps = DEFAULT_RASTER  # what it draws and how it is rasterized
-    point_key: ShaderKey | None = None  # the program of its point passes, if any
+    draws: tuple[tuple[Pass, ShaderKey], ...] = ()  # its passes and their programs
     clip_planes: tuple[int, ...] = ()  # GL_CLIP_DISTANCEi enabled for the draw (2.12)
 
 
-def pass_key(op: ObjectPlan, draw: Pass) -> ShaderKey:
-    """The program of one of ``op``'s draws (:meth:`RasterOps.passes`): the point
-    program for a pass that rasterizes points, else the object's own."""
-    return op.point_key if draw.points and op.point_key is not None else op.key
+def object_draws(raster: RasterOps, key: ShaderKey, cull: str, edge_flags: bool) -> tuple:
+    """The passes of an object that is not filled triangles in GL's initial state
+    (:meth:`RasterOps.passes`), each with its program: ``key`` placing points in a
+    pass that rasterizes points, testing the edge flags in a pass that draws
+    polygons as lines or points (``edge_flags``: the geometry has them)."""
+    out = []
+    for draw in raster.passes(cull):
+        outline = edge_flags and raster.mode == "triangles" and draw.polygon_mode != "fill"
+        out.append((draw, replace(key, points=draw.points, edge_flags=outline)))
+    return tuple(out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,7 +170,7 @@ class _Static:
     texture: TextureImage | None = None
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
     raster: RasterOps = DEFAULT_RASTER
-    point_key: ShaderKey | None = None
+    draws: tuple[tuple[Pass, ShaderKey], ...] = ()
     clip_planes: tuple[int, ...] = ()
 
 
@@ -299,7 +305,7 @@ class Planner:
                     static.texture,
                     static.fragment,
                     raster=static.raster,
-                    point_key=static.point_key,
+                    draws=static.draws,
                     clip_planes=static.clip_planes,
                 )
             )
@@ -347,16 +353,16 @@ class Planner:
                 key.alpha_func != "always",
                 clip_planes=bool(key.clip_planes),
             )
-        # what it draws and how (raster.py): the programs of passes that rasterize
-        # points place them; the object's own key is that of a pass it draws
+        # what it draws and how (raster.py): its passes' programs (which place
+        # points, test edge flags), the object's own key that of its first pass
         try:
             raster = RasterOps.of(obj, mesh.mode)
         except SceneError as e:
             raise e.located(scene.source, f"objects[{i}]") from None
-        points = {draw.points for draw in raster.passes(obj.cull)}
-        if points == {True}:
-            key = replace(key, points=True)
-        point_key = replace(key, points=True) if True in points else None
+        draws: tuple = ()
+        if raster is not DEFAULT_RASTER:
+            draws = object_draws(raster, key, obj.cull, mesh.edge_corner is not None)
+            key = draws[0][1] if draws else key
         texture = None
         if obj.texture is not None:
             try:
@@ -374,7 +380,7 @@ class Planner:
             texture,
             FragmentOps.of(obj),
             raster=raster,
-            point_key=point_key,
+            draws=draws,
             clip_planes=clip_planes,
         )
         self._statics.put(obj, static)

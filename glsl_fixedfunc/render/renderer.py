@@ -50,7 +50,7 @@ from .binder import (
 )
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentState
-from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, ObjectPlan, Planner, pass_key, vertex_data
+from .plan import FRAME_BLOCKS, OBJECT_BLOCKS, ObjectPlan, Planner, vertex_data
 from .raster import DEFAULT as DEFAULT_RASTER
 from .raster import MODERNGL_MODES, LineSmoothing, RasterState, point_uniforms
 from .targets import MAX_TARGETS, check_output, target_cache
@@ -485,8 +485,7 @@ class Renderer:
         self._line_smoothing.before_lines(samples)
         if op.raster.line_smooth:
             self._line_smoothing.note(samples)
-        for draw in op.raster.passes(op.cull):
-            key = pass_key(op, draw)
+        for draw, key in op.draws:
             prog = self._program(key)
             for name, value in op.switches.items():
                 if name in prog:

@@ -60,6 +60,7 @@ class ShaderKey:
     color_material: str = "none"  # the property it tracks (only with vertex_color)
     texture_env: str = "none"  # "none" (no texture) or the GL_TEXTURE_ENV_MODE
     points: bool = False  # rasterizes points: GL_POINTS, or polygons in point mode
+    edge_flags: bool = False  # draws polygons' edges or vertices where their edge flag is on
     alpha_func: str = "always"  # glAlphaFunc where GL_ALPHA_TEST is on; "always": no test
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
     clip_planes: tuple[int, ...] = ()  # the user clip planes enabled (section 2.12)
@@ -176,6 +177,8 @@ class ShaderKey:
             lines.append("#define VERTEX_COLOR 1")
         if self.texture_env != "none":
             lines.append("#define TEXTURE 1")
+        if self.edge_flags:
+            lines.append("#define EDGE_FLAGS 1")
         # one X(i) per enabled user clip plane, in the uber-shader too (GL state says
         # which distances clip): nothing at all where none is enabled
         planes = " ".join(f"X({i})" for i in self.clip_planes)

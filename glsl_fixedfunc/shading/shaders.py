@@ -41,6 +41,8 @@ ATTRIBUTES = (
     Attribute("in_normal", 1, 3, "normals"),
     Attribute("in_color", 2, 4, "colors"),
     Attribute("in_uv", 3, 2, "uv"),
+    Attribute("in_edge_corner", 4, 3, "edge_corner"),
+    Attribute("in_edge_flags", 5, 3, "edge_flags"),
 )
 """Every vertex attribute a program may read, with its fixed location. A mesh's
 buffer interleaves, as float32 and in this order, those it has."""

@@ -554,6 +554,12 @@ class LegacyRenderer:
             colors = np.ascontiguousarray(mesh.colors, dtype=np.float32)
             GL.glEnableClientState(GL.GL_COLOR_ARRAY)
             GL.glColorPointer(4, GL.GL_FLOAT, 0, colors)
+        edges = None
+        if mesh.vertex_edge_flags is not None:
+            # glEdgeFlagPointer (section 2.6.2): the boundary edges polygon modes draw
+            edges = np.ascontiguousarray(mesh.vertex_edge_flags, dtype=np.uint8)
+            GL.glEnableClientState(GL.GL_EDGE_FLAG_ARRAY)
+            GL.glEdgeFlagPointer(0, edges)
         try:
             mode = _enum(DRAW_MODES[mesh.mode])
             GL.glDrawElements(mode, int(indices.size), GL.GL_UNSIGNED_INT, indices)
@@ -562,12 +568,13 @@ class LegacyRenderer:
             GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
             GL.glDisableClientState(GL.GL_COLOR_ARRAY)
             GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+            GL.glDisableClientState(GL.GL_EDGE_FLAG_ARRAY)
             GL.glDisable(GL.GL_TEXTURE_2D)
             if self._texture is not None:
                 GL.glDeleteTextures(1, [self._texture])
                 self._texture = None
         # the arrays are referenced up to here, so they outlive the draw
-        del positions, normals, indices, colors, uv
+        del positions, normals, indices, colors, uv, edges
 
     @staticmethod
     def _set_fragment_ops(obj: Object) -> None:

@@ -50,6 +50,7 @@ __all__ = [
     "SceneFileError",
     "Texture",
     "fit",
+    "grid",
     "load_scene",
     "orbit",
     "render_many",
@@ -70,6 +71,10 @@ def __getattr__(name: str):
         from .geometry.framing import orbit
 
         return orbit
+    if name == "grid":
+        from .output.grid import grid
+
+        return grid
     if name == "fit":
         from .geometry.framing import fit
 

@@ -95,8 +95,11 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     r.add_argument("--size", type=parse_size, help="override output.size, as WIDTHxHEIGHT")
     r.add_argument(
         "--shading",
-        choices=("flat", "gouraud", "phong", "auto"),
-        help="shading for every object; auto: the cheapest within --error-budget",
+        type=_shadings,
+        metavar="MODE[,MODE...]",
+        help="shading for every object: flat, gouraud, phong or auto (the cheapest within "
+        "--error-budget); several separated by commas (flat,gouraud,phong): one labelled "
+        "cell per mode side by side in -o",
     )
     r.add_argument(
         "--error-budget",
@@ -259,6 +262,20 @@ def _count(low: int):  # noqa: ANN202 - an argparse type
     return parse
 
 
+SHADINGS = ("flat", "gouraud", "phong", "auto")
+"""What ``render --shading`` takes, alone or in a comma-separated list."""
+
+
+def _shadings(text: str) -> str:
+    modes = text.split(",")
+    if not all(m in SHADINGS for m in modes) or len(set(modes)) != len(modes):
+        raise argparse.ArgumentTypeError(
+            "expected flat, gouraud, phong or auto, or several of them once each separated "
+            f"by commas (flat,gouraud,phong), got {text!r}"
+        )
+    return text
+
+
 def _millimetres(text: str) -> float:
     try:
         mm = float(text)
@@ -335,12 +352,14 @@ def _render_one(args: argparse.Namespace) -> int:
     scene = load_scene(path)
     if args.size:
         scene = scene.with_size(*args.size)
-    if args.shading:
+    if args.shading and "," not in args.shading:
         scene = scene.with_shading(args.shading)
     if args.error_budget is not None:
         scene = replace(scene, error_budget=args.error_budget)
     if args.orbit is not None:
         return _render_orbit(args, scene)
+    if args.shading and "," in args.shading:
+        return _render_shading_grid(args, scene)
     image_format(args.output)
     if args.depth:
         args.depth_kind = depth_kind_for(args.depth, args.depth_kind)
@@ -357,6 +376,31 @@ def _render_one(args: argparse.Namespace) -> int:
     if args.float_out:
         outputs.append((args.float_out, npy_writer(image.float_color)))
     write_all(outputs)  # all written first, then all renamed
+    return EXIT_OK
+
+
+def _render_shading_grid(args: argparse.Namespace, scene: object) -> int:
+    """``render --shading flat,gouraud,phong -o OUT``: the scene in each mode, one
+    labelled cell per mode side by side (output/grid.py), written to ``-o``."""
+    from .output.collisions import Output, check_separate, scene_inputs
+    from .output.files import check_outputs, image_format, image_writer, write_all
+    from .output.grid import grid
+    from .render.renderer import Renderer
+
+    if args.depth or args.float_out:
+        raise UsageError(
+            "--depth and --float write one image: they do not go with several --shading modes"
+        )
+    modes = args.shading.split(",")
+    image_format(args.output)
+    targets = [Output(args.output, "-o")]
+    check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
+    check_outputs([args.output])
+    with Renderer(args.backend, device=args.device) as r:
+        images = [r.render(scene.with_shading(m)) for m in modes]  # type: ignore[attr-defined]
+    check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
+    picture = grid(images, labels=modes)
+    write_all([(args.output, image_writer(args.output, picture.color))])
     return EXIT_OK
 
 
@@ -395,6 +439,8 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     out = args.output
     if args.depth or args.float_out:
         raise OutputError("--depth and --float write one frame: they do not go with --orbit")
+    if args.shading and "," in args.shading:
+        raise UsageError("--orbit renders one shading: give --shading one mode")
     if args.fps <= 0:
         raise OutputError(f"--fps: expected a number > 0, got {args.fps}")
     names: list[str] = []

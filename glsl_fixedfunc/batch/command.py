@@ -65,6 +65,10 @@ def render_batch(args: argparse.Namespace) -> int:
     timeout = getattr(args, "scheduler_timeout", None)
     if timeout is not None and args.scheduler is None:
         raise UsageError("--scheduler-timeout applies to --scheduler")
+    if args.shading and "," in args.shading:
+        raise UsageError(
+            "--shading with several modes draws one scene side by side: give it -o, not --out-dir"
+        )
     options = options_from(args)
     scenes = expand_scene_args(args.scene)
     outputs = (output_paths(job, options) for job in make_jobs(scenes))

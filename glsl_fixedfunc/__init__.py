@@ -54,6 +54,7 @@ __all__ = [
     "load_scene",
     "orbit",
     "render_many",
+    "save_animation",
 ]
 
 
@@ -71,6 +72,10 @@ def __getattr__(name: str):
         from .geometry.framing import orbit
 
         return orbit
+    if name == "save_animation":
+        from .output.animation import save_animation
+
+        return save_animation
     if name == "grid":
         from .output.grid import grid
 

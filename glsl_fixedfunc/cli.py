@@ -85,7 +85,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "-o",
         "--output",
         help="image file to write (one scene), in the format its suffix names (.png, .jpg, "
-        "...); with --orbit an animated .gif or a numbered pattern such as frames/%%03d.png",
+        "...); with --orbit an animated .gif, an .mp4 (where an ffmpeg is installed) or a "
+        "numbered pattern such as frames/%%03d.png",
     )
     r.add_argument(
         "--out-dir",
@@ -157,7 +158,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "--fps",
         type=float,
         default=12.0,
-        help="frames per second of an animated GIF (default 12)",
+        help="frames per second of an animated GIF or MP4 (default 12)",
     )
     r.add_argument("--backend", choices=BACKENDS, default="egl", help=BACKEND_HELP)
     r.add_argument(
@@ -425,15 +426,9 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     from pathlib import Path
 
     from .geometry.framing import orbit
+    from .output.animation import ANIMATION_SUFFIXES, check_animation, save_animation
     from .output.collisions import Output, check_separate, scene_inputs
-    from .output.files import (
-        check_outputs,
-        image_format,
-        image_writer,
-        make_folder,
-        save_gif,
-        write_all,
-    )
+    from .output.files import check_outputs, image_format, image_writer, make_folder, write_all
     from .render.renderer import Renderer
 
     out = args.output
@@ -458,14 +453,15 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
         check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
         make_folder(Path(names[0]).parent if str(Path(names[0]).parent) else ".")
         check_outputs(names)
-    elif image_format(out) == "GIF":
+    elif out.lower().endswith(ANIMATION_SUFFIXES):
+        check_animation(out)  # an MP4 needs an ffmpeg: said before rendering
         targets = [Output(out, "-o")]
         check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
         check_outputs([out])
     else:
         raise OutputError(
             f"{out}: with --orbit, expected an animated .gif or a numbered pattern such as "
-            "frames/%03d.png"
+            "frames/%03d.png, or an .mp4"
         )
     with Renderer(args.backend, device=args.device) as r:
         frames = [r.render(view).color for view in orbit(scene, args.orbit, args.orbit_axis)]  # type: ignore[arg-type]
@@ -473,7 +469,7 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     if names:
         write_all([(n, image_writer(n, c)) for n, c in zip(names, frames, strict=True)])
     else:
-        save_gif(out, frames, 1000.0 / args.fps)
+        save_animation(out, frames, args.fps)
     return EXIT_OK
 
 

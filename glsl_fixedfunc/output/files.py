@@ -18,10 +18,10 @@ power cut) can leave one behind.
 
 from __future__ import annotations
 
+import errno
 import io
 import os
 import stat
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -123,6 +123,21 @@ def _kind(mode: int) -> str:
     return "not a regular file"
 
 
+def _mkstemp(folder: Path, prefix: str, suffix: str) -> tuple[int, str]:
+    """``tempfile.mkstemp(suffix, prefix, folder)``: a new file, mode 0600, opened
+    exclusively, named PREFIX + 8 random letters + SUFFIX (without importing
+    tempfile and random: they cost a hundredth of a second of every start)."""
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+    flags |= getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        path = os.path.join(folder, f"{prefix}{os.urandom(5).hex()[:8]}{suffix}")
+        try:
+            return os.open(path, flags, 0o600), os.path.abspath(path)
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no unused temporary file name", str(folder))
+
+
 def _temporary(p: Path, shown: object) -> tuple[int, str]:
     """A new temporary file beside ``p``: (descriptor, path)."""
     folder = p.parent if str(p.parent) else Path(".")
@@ -131,7 +146,7 @@ def _temporary(p: Path, shown: object) -> tuple[int, str]:
     while len(os.fsencode(name)) > room:
         name = name[:-1]
     try:
-        return tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
+        return _mkstemp(folder, f".{name}.", ".tmp")
     except OSError as e:
         raise OutputError(
             f"{shown}: cannot create a temporary file in {folder}: {e.strerror or e}"
@@ -313,25 +328,6 @@ def image_writer(path: str | os.PathLike, rgba: np.ndarray) -> Writer:
 def save_image(path: str | os.PathLike, rgba: np.ndarray) -> None:
     """:func:`image_writer`'s file, written atomically."""
     write_atomic(path, image_writer(path, rgba))
-
-
-def save_gif(path: str | os.PathLike, frames: list[np.ndarray], duration_ms: float) -> None:
-    """(H, W, 4) uint8 frames as an animated GIF that loops, written atomically (alpha
-    dropped; Pillow picks each frame's palette)."""
-    from PIL import Image as PILImage
-
-    images = [PILImage.fromarray(np.ascontiguousarray(f[..., :3]), "RGB") for f in frames]
-    write_atomic(
-        path,
-        lambda f: images[0].save(
-            f,
-            format="GIF",
-            save_all=True,
-            append_images=images[1:],
-            duration=max(int(round(duration_ms)), 10),
-            loop=0,
-        ),
-    )
 
 
 def save_npy(path: str | os.PathLike, array: np.ndarray) -> None:

@@ -18,10 +18,10 @@ power cut) can leave one behind.
 
 from __future__ import annotations
 
-import errno
 import io
 import os
 import stat
+import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -123,21 +123,6 @@ def _kind(mode: int) -> str:
     return "not a regular file"
 
 
-def _mkstemp(folder: Path, prefix: str, suffix: str) -> tuple[int, str]:
-    """``tempfile.mkstemp(suffix, prefix, folder)``: a new file, mode 0600, opened
-    exclusively, named PREFIX + 8 random letters + SUFFIX (without importing
-    tempfile and random: they cost a hundredth of a second of every start)."""
-    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
-    flags |= getattr(os, "O_CLOEXEC", 0)
-    for _ in range(100):
-        path = os.path.join(folder, f"{prefix}{os.urandom(5).hex()[:8]}{suffix}")
-        try:
-            return os.open(path, flags, 0o600), os.path.abspath(path)
-        except FileExistsError:
-            continue
-    raise FileExistsError(errno.EEXIST, "no unused temporary file name", str(folder))
-
-
 def _temporary(p: Path, shown: object) -> tuple[int, str]:
     """A new temporary file beside ``p``: (descriptor, path)."""
     folder = p.parent if str(p.parent) else Path(".")
@@ -146,7 +131,7 @@ def _temporary(p: Path, shown: object) -> tuple[int, str]:
     while len(os.fsencode(name)) > room:
         name = name[:-1]
     try:
-        return _mkstemp(folder, f".{name}.", ".tmp")
+        return tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
     except OSError as e:
         raise OutputError(
             f"{shown}: cannot create a temporary file in {folder}: {e.strerror or e}"

@@ -53,6 +53,7 @@ __all__ = [
     "grid",
     "load_scene",
     "orbit",
+    "orbit_light",
     "render_many",
     "save_animation",
 ]
@@ -80,6 +81,10 @@ def __getattr__(name: str):
         from .output.grid import grid
 
         return grid
+    if name == "orbit_light":
+        from .geometry.framing import orbit_light
+
+        return orbit_light
     if name == "fit":
         from .geometry.framing import fit
 

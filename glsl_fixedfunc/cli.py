@@ -141,6 +141,12 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         help="also write RGBA float32 color; with --out-dir no file name: <stem>.float.npy",
     )
     r.add_argument(
+        "--show-lights",
+        action="store_true",
+        help="draw an unlit marker at each positional light and an arrow for each "
+        "directional one (output.show_lights)",
+    )
+    r.add_argument(
         "--orbit",
         type=_frames,
         metavar="FRAMES",
@@ -357,6 +363,8 @@ def _render_one(args: argparse.Namespace) -> int:
         scene = scene.with_shading(args.shading)
     if args.error_budget is not None:
         scene = replace(scene, error_budget=args.error_budget)
+    if args.show_lights:
+        scene = replace(scene, output=replace(scene.output, show_lights=True))
     if args.orbit is not None:
         return _render_orbit(args, scene)
     if args.shading and "," in args.shading:

@@ -559,7 +559,8 @@ ERRORS = [
     case(
         "unknown-output",
         "[output]\nwidth = 30",
-        "output.width: expected a key of output: size, background, samples, antialias, got 'width'",
+        "output.width: expected a key of output: size, background, samples, antialias, "
+        "show_lights, got 'width'",
         error=UnknownKeyError,
     ),
     case(

@@ -122,7 +122,8 @@ TYPOS: list[tuple[Callable[[], object], str]] = [
     ),
     (
         lambda: Output(width=3),
-        "width: expected a key of Output: size, background, samples, antialias, got 'width'",
+        "width: expected a key of Output: size, background, samples, antialias, show_lights, "
+        "got 'width'",
     ),
 ]
 

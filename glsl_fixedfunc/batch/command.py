@@ -47,6 +47,7 @@ def options_from(args: argparse.Namespace) -> BatchOptions:
         depth_scale=args.depth_scale,
         float_color=bool(args.float_out),
         skip_existing=args.skip_existing,
+        show_lights=args.show_lights,
         backend=args.backend,
     )
 

@@ -48,7 +48,8 @@ class BatchOptions:
     ``depth`` (True or "npy": float32 ``<stem>.depth.npy``; "png": a 16-bit
     ``<stem>.depth.png`` in units of ``depth_scale`` millimetres) of
     ``depth_kind`` ("window", "eye" or "distance"; None: window for .npy, eye
-    for PNG) and ``float_color`` add those outputs; ``out_dir`` writes files
+    for PNG) and ``float_color`` add those outputs; ``show_lights`` draws the
+    lights' markers (``output.show_lights``); ``out_dir`` writes files
     instead of returning images; ``skip_existing`` leaves a scene alone whose
     outputs are all newer than its scene file and the mesh and texture files
     it names (scenes without a file are always rendered).
@@ -64,6 +65,7 @@ class BatchOptions:
     float_color: bool = False
     skip_existing: bool = False
     backend: str = "egl"
+    show_lights: bool = False
 
     def __post_init__(self) -> None:
         from ..output.image import DEPTH_KINDS, depth_png_values
@@ -263,6 +265,8 @@ def _overridden(scene: Scene, options: BatchOptions) -> Scene:
         scene = scene.with_shading(options.shading)
     if options.error_budget is not None:
         scene = replace(scene, error_budget=options.error_budget)
+    if options.show_lights:
+        scene = replace(scene, output=replace(scene.output, show_lights=True))
     return scene
 
 

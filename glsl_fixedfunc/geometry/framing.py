@@ -1,4 +1,5 @@
-"""Cameras from the scene's geometry: bounds to frame (:func:`fit`) and orbits.
+"""Cameras from the scene's geometry: bounds to frame (:func:`fit`) and orbits
+(:func:`orbit` turns the camera, :func:`orbit_light` a light).
 
 Everything here builds a :class:`~glsl_fixedfunc.model.camera.Camera` (a view
 matrix where the description is not gluLookAt's), so the renderer and the
@@ -154,3 +155,47 @@ def orbit(
             target = c + r3 @ (np.asarray(cam.target) - c)
             camera = replace(cam, eye=tuple(eye), target=tuple(target), up=tuple(r3 @ cam.up))
         yield replace(scene, camera=camera)
+
+
+def orbit_light(
+    scene: Scene,
+    frames: int = 36,
+    light: int = 0,
+    axis: Iterable[float] = (0.0, 1.0, 0.0),
+    *,
+    center: Iterable[float] | None = None,
+    degrees: float = 360.0,
+) -> Iterator[Scene]:
+    """``frames`` copies of ``scene`` with light ``light`` turned about ``axis``
+    through ``center`` by ``degrees * k / frames`` for k = 0 .. frames - 1,
+    counter-clockwise seen from the tip of the axis, as :func:`orbit` turns the
+    camera: a positional light's position goes round ``center`` (default the
+    origin of the light's space, world or eye coordinates); a directional
+    light's direction and a spotlight's direction turn with it. The axis and
+    the center are in the light's space. Everything else stays.
+    """
+    n = check_int("frames", frames, 1)
+    index = check_int("light", light, 0)
+    if index >= len(scene.lights):
+        raise SceneError("light", f"an index of the scene's {len(scene.lights)} lights", light)
+    a = np.asarray(list(axis), np.float64)
+    if a.shape != (3,) or not np.isfinite(a).all() or not a.any():
+        raise SceneError("axis", "a non-zero vector of 3 numbers", list(a.ravel()))
+    total = check_float("degrees", degrees)
+    c = np.zeros(3) if center is None else np.asarray(list(center), np.float64)
+    lamp = scene.lights[index]
+    p = np.asarray(lamp.position, np.float64)
+    for k in range(n):
+        r3 = rotate(total * k / n, *a)[:3, :3]
+        if p[3] != 0:
+            xyz = c + r3 @ (p[:3] / p[3] - c)
+            position = (*(xyz * p[3]), p[3])
+        else:
+            position = (*(r3 @ p[:3]), 0.0)
+        turned = replace(
+            lamp,
+            position=tuple(float(x) for x in position),
+            spot_direction=tuple(float(x) for x in r3 @ np.asarray(lamp.spot_direction)),
+        )
+        lights = scene.lights[:index] + (turned,) + scene.lights[index + 1 :]
+        yield replace(scene, lights=lights)

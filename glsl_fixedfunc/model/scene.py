@@ -325,12 +325,15 @@ class Fog:
 class Output:
     """Image size (width, height), clear color, MSAA samples (0 = off) and the
     anti-aliasing filter applied after drawing (``"none"``, or ``"post"``: edges
-    smoothed in screen space, single-sampled; no fixed-function equivalent)."""
+    smoothed in screen space, single-sampled; no fixed-function equivalent).
+    ``show_lights``: an unlit marker drawn for each enabled light
+    (:func:`glsl_fixedfunc.geometry.markers.with_light_markers`)."""
 
     size: tuple[int, int] = (512, 512)
     background: Color = (0.0, 0.0, 0.0, 1.0)
     samples: int = 0
     antialias: str = "none"
+    show_lights: bool = False
 
     def __post_init__(self) -> None:
         size = as_list(self.size)
@@ -346,6 +349,7 @@ class Output:
         if samples & (samples - 1):
             raise SceneError("samples", "0 or a power of two up to 64", self.samples)
         set_checked(self, "samples", samples)
+        set_checked(self, "show_lights", check_bool("show_lights", self.show_lights))
         antialias = check_choice("antialias", self.antialias, ANTIALIAS_MODES)
         if antialias != "none" and samples:
             raise SceneError(

@@ -243,6 +243,10 @@ class Renderer:
         with :func:`~glsl_fixedfunc.load_scene` first."""
         if not isinstance(scene, Scene):
             scene = _as_scene(scene)
+        if scene.output.show_lights:
+            from ..geometry.markers import with_light_markers
+
+            scene = with_light_markers(scene)
         token = self._enter()  # not the context manager: this is the per-frame path
         try:
             check_output(scene, self._gl.max_size, self._gl.max_samples)

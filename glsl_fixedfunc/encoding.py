@@ -20,8 +20,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import numpy as np
-
 MAX_LIGHTS = 8
 """GL_MAX_LIGHTS as every OpenGL implementation of this model reports it."""
 
@@ -96,6 +94,8 @@ def drawn_point_size(size: float) -> int:
     float32 size to 1/256 pixel (to nearest, ties to even) and then to a whole
     pixel with halves rounded down: 1.5 draws 1 pixel, 2.5 draws 2, 2.502 draws 3
     (measured against Mesa's fixed-function pipeline, tests/test_lines_points.py)."""
+    import numpy as np  # here: the package's import does not import numpy
+
     fixed = int(round(float(np.float32(size)) * SUBPIXEL_STEPS))  # round(): ties to even
     return max(1, (fixed + SUBPIXEL_STEPS // 2 - 1) // SUBPIXEL_STEPS)
 

@@ -7,9 +7,7 @@ was found.
 
 from __future__ import annotations
 
-import difflib
 import functools
-import inspect
 from dataclasses import fields
 from typing import Any
 
@@ -124,6 +122,8 @@ def unknown_key(
 ) -> UnknownKeyError:
     """The error for a key ``name`` (at key path ``key``) that is not one of
     ``allowed``, suggesting the closest allowed key where one is close (difflib)."""
+    import difflib  # only for a message: its import is kept off the package's
+
     close = (
         difflib.get_close_matches(name, allowed, n=1)
         if isinstance(name, str) and len(name) <= SHOWN_CHARS
@@ -140,7 +140,13 @@ def keyword_errors(cls: type) -> type:
     init = cls.__init__
     # the fields, then the init-only arguments (dataclasses.InitVar) after them
     names = tuple(f.name for f in fields(cls))
-    names += tuple(p for p in inspect.signature(init).parameters if p not in names + ("self",))
+    # (read from the code object: inspect's import costs more than the whole module)
+    inner = init
+    while hasattr(inner, "__wrapped__"):  # as inspect.signature follows functools.wraps
+        inner = inner.__wrapped__
+    code = inner.__code__
+    params = code.co_varnames[: code.co_argcount + code.co_kwonlyargcount]
+    names += tuple(p for p in params if p not in names + ("self",))
 
     @functools.wraps(init)
     def __init__(self: Any, *args: Any, **kwargs: Any) -> None:

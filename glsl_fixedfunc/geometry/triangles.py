@@ -190,30 +190,60 @@ def plane(size: float, subdivisions: int) -> Triangles:
     return Triangles(vertices, faces, normals, uv=uv)
 
 
+class _CreationNormals:
+    """trimesh.creation's mesh of a primitive, made on first use of its vertex
+    normals (``normals = "mesh"`` on a primitive): the only use of trimesh for a
+    primitive, whose triangles :mod:`.primitives` builds without it."""
+
+    def __init__(self, primitive: Primitive) -> None:
+        self.primitive = primitive
+
+    @property
+    def vertex_normals(self) -> np.ndarray:
+        import trimesh.creation as creation
+
+        p = dict(self.primitive.params)
+        kind = self.primitive.kind
+        if kind == "icosphere":
+            m = creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
+        elif kind == "uv_sphere":
+            m = creation.uv_sphere(radius=p["radius"], count=[p["rings"], p["segments"]])
+        elif kind == "box":
+            m = creation.box(extents=list(p["extents"]))
+        elif kind == "torus":
+            m = creation.torus(
+                p["major_radius"], p["minor_radius"], p["major_segments"], p["minor_segments"]
+            )
+        else:
+            m = creation.cylinder(radius=p["radius"], height=p["height"], sections=p["segments"])
+        return np.asarray(m.vertex_normals, np.float64)
+
+
 @lru_cache(maxsize=64)
 def primitive_triangles(primitive: Primitive) -> Triangles:
-    """The triangles of a primitive, exactly as trimesh.creation builds them."""
-    import trimesh.creation as creation
+    """The triangles of a primitive, exactly as trimesh.creation builds them
+    (:mod:`.primitives`, without importing trimesh)."""
+    from . import primitives
 
     p = dict(primitive.params)
     kind = primitive.kind
     if kind == "plane":
         return plane(p["size"], p["subdivisions"])
     if kind == "icosphere":
-        m = creation.icosphere(subdivisions=p["subdivisions"], radius=p["radius"])
+        v, f = primitives.icosphere(p["subdivisions"], p["radius"])
     elif kind == "uv_sphere":
-        m = creation.uv_sphere(radius=p["radius"], count=[p["rings"], p["segments"]])
+        v, f = primitives.uv_sphere(p["radius"], (p["rings"], p["segments"]))
     elif kind == "box":
-        m = creation.box(extents=list(p["extents"]))
+        v, f = primitives.box(tuple(p["extents"]))
     elif kind == "torus":
-        m = creation.torus(
+        v, f = primitives.torus(
             p["major_radius"], p["minor_radius"], p["major_segments"], p["minor_segments"]
         )
     elif kind == "cylinder":
-        m = creation.cylinder(radius=p["radius"], height=p["height"], sections=p["segments"])
+        v, f = primitives.cylinder(p["radius"], p["height"], p["segments"])
     else:  # pragma: no cover - Primitive validates the kind
         raise MeshError("primitive.kind", "a known primitive kind", kind)
-    return Triangles(np.asarray(m.vertices, np.float64), np.asarray(m.faces, np.int64), None, m)
+    return Triangles(v, f, None, _CreationNormals(primitive))
 
 
 FileStamp = tuple[str, int, int]

@@ -27,7 +27,6 @@ gets a :class:`~glsl_fixedfunc.errors.RenderError` naming the ``spawn`` and
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -290,12 +289,21 @@ def _create_egl(device: int | None = None) -> GLContext:
     return GLContext(ctx, "egl", EGLBinding(dpy, draw, read, handle))
 
 
+def _libraries() -> dict[str, str]:
+    """libGL and libEGL for moderngl's EGL backend, named so that glcontext does not
+    look them up with ``find_library`` (a subprocess each); the environment's
+    GLCONTEXT_LINUX_LIBGL / GLCONTEXT_LINUX_LIBEGL still take precedence."""
+    return {"libgl": egl.soname("GL"), "libegl": egl.soname("EGL")}
+
+
 def _create_egl_on_device(device: int) -> moderngl.Context:
     """EGL device ``device`` itself: no fallback to another device or platform."""
     if isinstance(device, bool) or not isinstance(device, int) or device < 0:
         raise ContextError(f"EGL device: expected a device number >= 0, got {device!r}")
     try:
-        return moderngl.create_standalone_context(backend="egl", require=330, device_index=device)
+        return moderngl.create_standalone_context(
+            backend="egl", require=330, device_index=device, **_libraries()
+        )
     except Exception as e:
         text = egl.name_codes(str(e)) or type(e).__name__
         raise ContextError(
@@ -306,7 +314,7 @@ def _create_egl_on_device(device: int) -> moderngl.Context:
 
 def _create_egl_default() -> moderngl.Context | GLContext:
     try:
-        return moderngl.create_standalone_context(backend="egl", require=330)
+        return moderngl.create_standalone_context(backend="egl", require=330, **_libraries())
     except Exception as e:  # glcontext raises plain Exceptions with EGL codes in them
         text = egl.name_codes(str(e)) or type(e).__name__
         try:
@@ -435,7 +443,9 @@ _GL_UNSIGNED_BYTE = 0x1401
 
 
 def _load_osmesa() -> ctypes.CDLL:
-    candidates = [ctypes.util.find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so"]
+    from ctypes.util import find_library  # here: it imports tempfile and subprocess
+
+    candidates = [find_library("OSMesa"), "libOSMesa.so.8", "libOSMesa.so"]
     for name in candidates:
         if not name:
             continue

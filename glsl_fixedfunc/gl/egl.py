@@ -18,7 +18,6 @@ application's context and the legacy oracle all use them.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -151,6 +150,29 @@ _SIGNATURES: dict[str, tuple[object, list[object]]] = {
 }
 
 
+_SONAMES: dict[str, str] = {}
+
+
+def soname(name: str) -> str:
+    """The library ``lib<name>``'s file name to load, ``lib<name>.so.1`` where that
+    loads: ``ctypes.util.find_library`` runs ``ldconfig -p`` in a subprocess
+    (about 10 ms a call, twice per context made through moderngl otherwise), so
+    it is asked only where the usual name does not load."""
+    hit = _SONAMES.get(name)
+    if hit is not None:
+        return hit
+    usual = f"lib{name}.so.1"
+    try:
+        ctypes.CDLL(usual)
+        found = usual
+    except OSError:
+        from ctypes.util import find_library  # here: it imports tempfile and subprocess
+
+        found = find_library(name) or usual
+    _SONAMES[name] = found
+    return found
+
+
 def library() -> ctypes.CDLL:
     """libEGL, loaded once per process, with the entry points the package calls
     set up (:data:`_SIGNATURES`). ContextError where it cannot be loaded or lacks
@@ -160,7 +182,7 @@ def library() -> ctypes.CDLL:
         return _lib
     if _missing:
         raise ContextError("libEGL.so.1 cannot be loaded")
-    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
+    name = soname("EGL")
     try:
         lib = ctypes.CDLL(name)
     except OSError:

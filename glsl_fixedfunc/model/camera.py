@@ -12,8 +12,6 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from ..errors import SceneError, keyword_errors
 from .checks import (
     Matrix4,
@@ -27,12 +25,13 @@ from .checks import (
     num_text,
     set_checked,
 )
+from .lazynp import np
 
 PROJECTIONS = ("perspective", "ortho")
 
 CONVENTIONS = ("opencv", "opengl")
 
-_CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
+_CV_TO_GL = (1.0, -1.0, -1.0, 1.0)  # the diagonal of the matrix
 """OpenCV's camera axes (x right, y down, z forward) to OpenGL's (x right, y up, z back)."""
 
 
@@ -190,7 +189,7 @@ class Camera:
             world_to_camera = np.linalg.inv(pose_m)
         except np.linalg.LinAlgError:
             raise SceneError("pose", "an invertible 4x4 matrix", detail="it is singular") from None
-        view = _CV_TO_GL @ world_to_camera if convention == "opencv" else world_to_camera
+        view = np.diag(_CV_TO_GL) @ world_to_camera if convention == "opencv" else world_to_camera
         projection = intrinsics_projection(
             values["fx"], values["fy"], cx_, cy_, values["width"], values["height"], near_, far_
         )

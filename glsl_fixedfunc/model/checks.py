@@ -13,9 +13,8 @@ import math
 import numbers
 from typing import Any
 
-import numpy as np
-
 from ..errors import SceneError
+from .lazynp import np
 
 Color = tuple[float, float, float, float]
 Vec3 = tuple[float, float, float]
@@ -40,7 +39,7 @@ def as_list(v: Any) -> Any:
     return v
 
 
-FLOAT32_MAX = float(np.finfo(np.float32).max)
+FLOAT32_MAX = 3.4028234663852886e38  # float(np.finfo(np.float32).max), without importing numpy
 """The largest float32: every number is drawn in float32, a larger one would be
 infinite there (a blank image), so it is refused."""
 FLOAT32_OVERFLOW = 2.0**128 - 2.0**103

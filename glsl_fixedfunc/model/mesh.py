@@ -15,10 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
 from ..errors import MeshError, keyword_errors
 from .checks import FLOAT32_EXPECTED, fits_float32
+from .lazynp import np
 from .texels import TexelError, image_rgba8
 
 

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
+from .lazynp import np
 
 EIGHT_BIT_MODES = (
     "1", "L", "P", "PA", "LA", "La", "RGB", "RGBA", "RGBa", "RGBX", "CMYK", "YCbCr", "HSV",

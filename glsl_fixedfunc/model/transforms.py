@@ -3,9 +3,12 @@
 All matrices are numpy float64 arrays in row-major mathematical layout
 (``M @ v`` transforms the column vector ``v``); :func:`gl_float32` gives the
 column-major float32 bytes OpenGL's uniform and ``glLoadMatrixf`` take. The
-GL and GLU builders come from pyrr, whose matrices (for row vectors) are the
-transposes of OpenGL's, except gluLookAt: a moving camera builds it every
-frame, and written out in floats it costs a tenth of pyrr's (same values).
+GL and GLU builders are pyrr's, whose matrices (for row vectors) are the
+transposes of OpenGL's: glRotate calls it (imported then); gluLookAt,
+gluPerspective and glOrtho are written out here with pyrr's operations in
+pyrr's order (the same values, tested against pyrr): a moving camera builds
+gluLookAt every frame, where pyrr's costs ten times as much, and importing
+pyrr costs a twentieth of a second of every command's start.
 """
 
 from __future__ import annotations
@@ -14,7 +17,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-import pyrr
 
 
 def unit(v: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -57,6 +59,8 @@ def rotate(angle_deg: float, x: float, y: float, z: float) -> np.ndarray:
     n = float(np.linalg.norm(axis))
     if n == 0.0:
         raise ValueError("rotation axis must not be zero")
+    import pyrr
+
     # pyrr builds matrices for row vectors: its matrix is the transpose of GL's
     return pyrr.matrix44.create_from_axis_rotation(axis / n, math.radians(angle_deg)).T
 
@@ -90,19 +94,36 @@ def _normalized(x: float, y: float, z: float) -> tuple[float, float, float]:
 
 
 def perspective(fovy_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
-    """gluPerspective."""
-    return pyrr.matrix44.create_perspective_projection(
-        fovy_deg, aspect, near, far, dtype=np.float64
-    ).T
+    """gluPerspective (pyrr's ``create_perspective_projection``, transposed)."""
+    ymax = near * np.tan(fovy_deg * np.pi / 360.0)
+    xmax = ymax * aspect
+    left, right, bottom, top = -xmax, xmax, -ymax, ymax
+    a = (right + left) / (right - left)
+    b = (top + bottom) / (top - bottom)
+    c = -(far + near) / (far - near)
+    d = -2.0 * far * near / (far - near)
+    e = 2.0 * near / (right - left)
+    f = 2.0 * near / (top - bottom)
+    return np.array(
+        ((e, 0.0, a, 0.0), (0.0, f, b, 0.0), (0.0, 0.0, c, d), (0.0, 0.0, -1.0, 0.0)),
+        dtype=np.float64,
+    )
 
 
 def ortho(
     left: float, right: float, bottom: float, top: float, near: float, far: float
 ) -> np.ndarray:
-    """glOrtho."""
-    return pyrr.matrix44.create_orthogonal_projection(
-        left, right, bottom, top, near, far, dtype=np.float64
-    ).T
+    """glOrtho (pyrr's ``create_orthogonal_projection``, transposed)."""
+    rml, tmb, fmn = right - left, top - bottom, far - near
+    return np.array(
+        (
+            (2.0 / rml, 0.0, 0.0, -(right + left) / rml),
+            (0.0, 2.0 / tmb, 0.0, -(top + bottom) / tmb),
+            (0.0, 0.0, -2.0 / fmn, -(far + near) / fmn),
+            (0.0, 0.0, 0.0, 1.0),
+        ),
+        dtype=np.float64,
+    )
 
 
 def gl_float32(m: np.ndarray) -> np.ndarray:

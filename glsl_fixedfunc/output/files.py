@@ -18,10 +18,10 @@ power cut) can leave one behind.
 
 from __future__ import annotations
 
+import errno
 import io
 import os
 import stat
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -123,6 +123,21 @@ def _kind(mode: int) -> str:
     return "not a regular file"
 
 
+def _mkstemp(folder: Path, prefix: str, suffix: str) -> tuple[int, str]:
+    """``tempfile.mkstemp(suffix, prefix, folder)``: a new file, mode 0600, opened
+    exclusively, named PREFIX + 8 random letters + SUFFIX (without importing
+    tempfile and random: they cost a hundredth of a second of every start)."""
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+    flags |= getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        path = os.path.join(folder, f"{prefix}{os.urandom(5).hex()[:8]}{suffix}")
+        try:
+            return os.open(path, flags, 0o600), os.path.abspath(path)
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no unused temporary file name", str(folder))
+
+
 def _temporary(p: Path, shown: object) -> tuple[int, str]:
     """A new temporary file beside ``p``: (descriptor, path)."""
     folder = p.parent if str(p.parent) else Path(".")
@@ -131,7 +146,7 @@ def _temporary(p: Path, shown: object) -> tuple[int, str]:
     while len(os.fsencode(name)) > room:
         name = name[:-1]
     try:
-        return tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
+        return _mkstemp(folder, f".{name}.", ".tmp")
     except OSError as e:
         raise OutputError(
             f"{shown}: cannot create a temporary file in {folder}: {e.strerror or e}"
@@ -242,13 +257,33 @@ def _remove(path: str) -> None:
 
 
 def png_writer(rgba: np.ndarray) -> Writer:
-    """A writer of an (H, W, 4) or (H, W, 3) uint8 array as a PNG, row 0 at the top."""
-    from PIL import Image as PILImage
+    """A writer of an (H, W, 4) or (H, W, 3) uint8 array as a PNG, row 0 at the top:
+    8-bit RGBA or RGB, rows unfiltered, deflated by zlib at level 6 (PNG 1.2's
+    IHDR, IDAT and IEND chunks alone). Written here rather than by Pillow: a
+    rendered image is mostly flat, where unfiltered rows compress as small as
+    Pillow's adaptive filters at a third of the time, and the command's start
+    does not import Pillow."""
+    import zlib
 
-    arr = np.ascontiguousarray(rgba)
-    mode = "RGBA" if arr.shape[2] == 4 else "RGB"
-    img = PILImage.fromarray(arr, mode)
-    return lambda f: img.save(f, format="PNG")
+    arr = np.ascontiguousarray(rgba, dtype=np.uint8)
+    if arr.ndim != 3 or arr.shape[2] not in (3, 4):
+        raise ValueError(f"expected an (H, W, 4) or (H, W, 3) array, got shape {arr.shape}")
+    h, w, c = arr.shape
+    rows = np.zeros((h, w * c + 1), np.uint8)  # filter type 0 (None) before each row
+    rows[:, 1:] = arr.reshape(h, w * c)
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        body = kind + data
+        return len(data).to_bytes(4, "big") + body + zlib.crc32(body).to_bytes(4, "big")
+
+    header = w.to_bytes(4, "big") + h.to_bytes(4, "big") + bytes((8, 6 if c == 4 else 2, 0, 0, 0))
+    data = (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", header)
+        + chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
+        + chunk(b"IEND", b"")
+    )
+    return lambda f: f.write(data)
 
 
 def png16_writer(values: np.ndarray) -> Writer:

@@ -167,6 +167,13 @@ def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's sub
         "resolve, the image cost of culling back faces); writes llvmpipe.md",
     )
     p.add_argument(
+        "--startup",
+        action="store_true",
+        help="instead: the render command's first image from outside (process start to "
+        "exit) against a minimal Mesa program, with python -X importtime (writes startup.md)",
+    )
+    p.add_argument("--runs", type=int, default=10, help="with --startup: runs of each program")
+    p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_bench)
@@ -177,6 +184,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         from .batch import cmd_batch_bench
 
         return cmd_batch_bench(args)
+    if getattr(args, "startup", False):
+        from . import startup
+
+        print(startup.run(args.out, runs=args.runs).read_text(encoding="utf-8"))
+        return 0
     # a cold shader compile for first_ms: Mesa reads this when a context is made
     os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
     if getattr(args, "llvmpipe", False):

@@ -52,7 +52,9 @@ class BatchOptions:
     lights' markers (``output.show_lights``); ``out_dir`` writes files
     instead of returning images; ``skip_existing`` leaves a scene alone whose
     outputs are all newer than its scene file and the mesh and texture files
-    it names (scenes without a file are always rendered).
+    it names (a Scene whose ``source`` names no file: whose outputs all exist
+    and are newer than its mesh and texture files; a Scene without a source is
+    always rendered).
     """
 
     out_dir: str | None = None
@@ -244,6 +246,20 @@ def up_to_date(outputs: Iterable[str], inputs: Iterable[str]) -> bool:
     return oldest > newest
 
 
+def _done_before(job: Job, scene: Scene, outputs: Iterable[str]) -> bool:
+    """Whether ``--skip-existing`` leaves the job alone. A scene file: its outputs
+    exist and are newer than it and its meshes and textures. A Scene given with a
+    ``source`` that is no file (a name for its outputs, ``Scene(source="view_0042")``):
+    its outputs exist and are newer than the mesh and texture files it names, if
+    any. A Scene without a source is always rendered."""
+    inputs = scene_inputs(scene)
+    if isinstance(job.scene, Scene) and scene.source and not os.path.isfile(scene.source):
+        inputs = inputs[1:]  # the name of the outputs, not a file to compare with
+        if not inputs:
+            return all(os.path.isfile(p) for p in outputs)
+    return up_to_date(outputs, inputs)
+
+
 # --------------------------------------------------------------------------
 # One job, on whichever worker
 # --------------------------------------------------------------------------
@@ -284,7 +300,7 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
             raise OutputError(job.refusal)
         outputs = output_paths(job, options) if options.out_dir is not None else {}
         scene = prepare(job.scene)
-        if options.skip_existing and outputs and up_to_date(outputs.values(), scene_inputs(scene)):
+        if options.skip_existing and outputs and _done_before(job, scene, outputs.values()):
             return done("skipped", outputs=tuple(outputs.values()))
         image = renderer.render(_overridden(scene, options), float_color=options.float_color)
         if not outputs:

@@ -130,6 +130,9 @@ class Camera:
                     detail="both given",
                 )
 
+    def __repr__(self) -> str:
+        return camera_repr(self)
+
     def _check_look_at(self) -> None:
         if self.eye == self.target:
             raise SceneError("target", "a point other than eye", list(self.target))
@@ -209,3 +212,52 @@ def _check_invertible(key: str, v: Any) -> Matrix4:
     if inverse is None or not np.isfinite(inverse).all():
         raise SceneError(key, "an invertible 4x4 matrix", detail="it is singular")
     return m
+
+
+def _g(values: Any) -> str:
+    """Numbers as short text: ``(0, 0.5, 3)``; one number alone: ``45``."""
+    if isinstance(values, (int, float)):
+        return f"{float(values):.4g}"
+    return "(" + ", ".join(f"{float(v) + 0.0:.4g}" for v in values) + ")"
+
+
+def camera_repr(camera: Camera) -> str:
+    """What a camera is, in its own terms, short: gluLookAt's eye/target/up and
+    gluPerspective's or glOrtho's values as given; for a view matrix the eye
+    position, viewing direction and up it amounts to; for a projection matrix
+    the perspective (vertical field of view, aspect, near, far, off-center
+    shift) or orthographic box it amounts to, where it is one."""
+    import numpy as np
+
+    if camera.view is None:
+        parts = [f"eye={_g(camera.eye)}", f"target={_g(camera.target)}", f"up={_g(camera.up)}"]
+    else:
+        inv = np.linalg.inv(np.array(camera.view, np.float64))
+        eye = inv[:3, 3] / inv[3, 3] if inv[3, 3] else inv[:3, 3]
+        look = inv[:3, :3] @ (0.0, 0.0, -1.0)
+        up = inv[:3, :3] @ (0.0, 1.0, 0.0)
+        look, up = look / np.linalg.norm(look), up / np.linalg.norm(up)
+        parts = [f"view: eye={_g(eye)}", f"looking={_g(look)}", f"up={_g(up)}"]
+    if camera.projection_matrix is None:
+        if camera.projection == "perspective":
+            parts.append(f"fovy={_g(camera.fovy)}")
+        else:
+            parts.append(f"ortho={_g(camera.ortho)}")
+        parts += [f"near={_g(camera.near)}", f"far={_g(camera.far)}"]
+        return "Camera(" + ", ".join(parts) + ")"
+    p = np.array(camera.projection_matrix, np.float64)
+    if np.allclose(p[3], (0.0, 0.0, -1.0, 0.0)) and p[0, 0] and p[1, 1]:
+        near, far = p[2, 3] / (p[2, 2] - 1.0), p[2, 3] / (p[2, 2] + 1.0)
+        fovy = math.degrees(2.0 * math.atan(1.0 / p[1, 1]))
+        parts += [f"projection matrix: fovy={_g(fovy)}", f"aspect={_g(p[1, 1] / p[0, 0])}"]
+        parts += [f"near={_g(near)}", f"far={_g(far)}"]
+        if p[0, 2] or p[1, 2]:
+            parts.append(f"shift={_g((p[0, 2], p[1, 2]))}")
+    elif np.allclose(p[3], (0.0, 0.0, 0.0, 1.0)) and p[0, 0] and p[1, 1] and p[2, 2]:
+        box = [(-1 - p[0, 3]) / p[0, 0], (1 - p[0, 3]) / p[0, 0]]
+        box += [(-1 - p[1, 3]) / p[1, 1], (1 - p[1, 3]) / p[1, 1]]
+        near, far = (1 + p[2, 3]) / p[2, 2], (p[2, 3] - 1) / p[2, 2]
+        parts += [f"projection matrix: ortho={_g(box)}", f"near={_g(near)}", f"far={_g(far)}"]
+    else:
+        parts.append("projection matrix: given")
+    return "Camera(" + ", ".join(parts) + ")"

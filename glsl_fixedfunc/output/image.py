@@ -49,6 +49,14 @@ def depth_clip_message(path: object, clipped: int, scale: float) -> str:
     )
 
 
+def shadings_of(scene: Any) -> str:
+    """The shading modes a scene's objects are drawn in, each once in the order
+    of the objects (an object's own ``shading``, else the scene's): ``"phong"``,
+    or ``"flat,gouraud,phong"``."""
+    modes = [getattr(o, "shading", None) or scene.shading for o in scene.objects]
+    return ",".join(dict.fromkeys(modes)) or scene.shading
+
+
 def default_depth_kind(path: str | os.PathLike | None) -> str:
     """The depth kind a file gets where none is asked for: eye depth for a 16-bit
     PNG, window depth for ``.npy``."""
@@ -60,7 +68,8 @@ class Image:
     """A rendered image: ``color`` (H, W, 4) uint8 RGBA and ``depth`` (H, W) float32
     window depth in [0, 1], row 0 at the top; ``float_color`` (H, W, 4) float32
     where a float render target was asked for; ``camera`` the camera it was drawn
-    with, whose :attr:`projection` gives :attr:`eye_depth`.
+    with, whose :attr:`projection` gives :attr:`eye_depth`; ``shading`` the
+    shading modes its objects were drawn in (:func:`shadings_of`).
 
     ``np.asarray(image)`` is the color array; a notebook shows the image
     (``_repr_png_``); :meth:`to_pil` gives a PIL image.
@@ -70,6 +79,20 @@ class Image:
     depth: np.ndarray
     float_color: np.ndarray | None = None
     camera: Any = field(default=None, kw_only=True, repr=False)
+    shading: str | None = field(default=None, kw_only=True, repr=False)
+
+    def __repr__(self) -> str:
+        """Short: ``Image(512x512, shading='phong')``, with ``float_color`` where it
+        has one; never the arrays."""
+        w, h = self.size
+        parts = [f"{w}x{h}"]
+        if self.shading is not None:
+            parts.append(f"shading={self.shading!r}")
+        if self.float_color is not None:
+            parts.append("float_color")
+        if self.camera is None:
+            parts.append("no camera")
+        return f"{type(self).__name__}({', '.join(parts)})"
 
     @property
     def size(self) -> tuple[int, int]:

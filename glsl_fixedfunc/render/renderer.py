@@ -34,7 +34,7 @@ from ..geometry.triangles import VertexArrays
 from ..gl.context import FORK_MESSAGE, GLContext, create_context
 from ..lru import LRU
 from ..model.scene import Scene
-from ..output.image import Image
+from ..output.image import Image, shadings_of
 from ..passes.postfilter import PostFilter, prepare_attachments
 from ..passes.resolve import Resolver
 from ..shading import std140, uniforms
@@ -243,6 +243,7 @@ class Renderer:
         with :func:`~glsl_fixedfunc.load_scene` first."""
         if not isinstance(scene, Scene):
             scene = _as_scene(scene)
+        shading = shadings_of(scene)
         if scene.output.show_lights:
             from ..geometry.markers import with_light_markers
 
@@ -256,7 +257,7 @@ class Renderer:
                 float_img, _ = self._draw(scene, "f4")
         finally:
             self._gl.restore(token)
-        return Image(color, depth, float_img, camera=scene.camera)
+        return Image(color, depth, float_img, camera=scene.camera, shading=shading)
 
     def prepare(self, scene: Scene) -> None:
         """Do the CPU side of drawing ``scene`` now (its plan: variant keys, meshes,

@@ -36,6 +36,18 @@ MATRIX_COVERS_EXCEPT = {
     "non-uniform normalize + spot + fog exp": 0.65,
     "rotated objects": 0.82,  # 0.829
 }
+# Points and lines (feature_matrix.RASTER): the sphere's points or lines leave
+# the floor between them (measured at 96x96).
+MATRIX_COVERS_EXCEPT.update(
+    {
+        "sphere as points, size 1.5": 0.66,  # 0.662
+        "sphere polygon mode point": 0.70,  # 0.711
+        "points + spot + fog exp": 0.70,
+        "points + msaa": 0.68,  # 0.692
+        "lit line strip": 0.67,  # 0.680: a spiral of lines instead of the sphere
+        "line strip + eight lights + separate specular": 0.67,
+    }
+)
 # The per-fragment operations (feature_matrix.FRAGMENT_OPS, alone and combined).
 # Coverage is read from the depth buffer, so what writes no depth does not count:
 # the blended sphere (only the floor, 0.638; 0.642 with MSAA), the floor drawn
@@ -106,6 +118,7 @@ SCENE_COVERS = {
     "grille_cutout": 0.24,  # 0.250: the torus and the grille's bars
     "light_eye": 0.34,  # 0.347
     "light_world": 0.34,
+    "lit_points": 0.34,  # 0.348: points
     "local_viewer": 0.79,  # 0.798
     "normalize_rescale": 0.31,  # 0.323
     "separate_specular": 0.42,  # 0.428
@@ -116,6 +129,7 @@ SCENE_COVERS = {
     "translucent_sphere": 0.57,  # 0.582: the blended sphere writes no depth
     "two_sided": 0.22,  # 0.229
     "vertex_colors": 0.47,  # 0.481
+    "wireframe": 0.52,  # 0.525
 }
 """The least share of the frame each scene in scenes/ covers at 160x120."""
 

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from glsl_fixedfunc.cli import main
+from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.export import export_files, export_scene, scene_variants
 from glsl_fixedfunc.export.preprocess import PreprocessError, fold_constant_branches, resolve
 from glsl_fixedfunc.model.loader import load_scene
@@ -77,15 +78,42 @@ def test_preprocessor_refuses_an_undefined_name_in_if():
 
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
-    """Every scene exported for glsl330 and es300."""
+    """Every scene exported for glsl330 and es300 (but those es300 refuses:
+    NOT_ES)."""
     base = tmp_path_factory.mktemp("export")
     out = {}
     for target in ("glsl330", "es300"):
         for path in ALL_SCENES:
+            if target == "es300" and path.stem in NOT_ES:
+                continue
             folder = base / target / path.stem
             export_scene(load_scene(path), target, folder)
             out[target, path.stem] = folder
     return out
+
+
+NOT_ES = {"wireframe": "objects[1].polygon_mode_front"}
+"""The scenes OpenGL ES 3.0 and WebGL 2 cannot draw (they have no glPolygonMode),
+and the key the export names."""
+
+
+@pytest.mark.parametrize("target", ["es300", "webgl2"])
+def test_scenes_with_polygon_modes_are_refused_for_es_and_webgl(tmp_path, target):
+    for path in ALL_SCENES:
+        scene = load_scene(path)
+        if path.stem not in NOT_ES:
+            assert all(
+                (o.polygon_mode_front, o.polygon_mode_back) == ("fill", "fill")
+                for o in scene.objects
+            ), path.stem
+            continue
+        with pytest.raises(SceneError) as e:
+            export_scene(scene, target, tmp_path / path.stem)
+        assert str(e.value) == (
+            f'{path}: {NOT_ES[path.stem]}: expected "fill" for export --target {target} '
+            "(OpenGL ES 3.0 and WebGL 2 have no glPolygonMode; export for glsl330), got 'line'"
+        )
+        assert not (tmp_path / path.stem).exists()
 
 
 def test_standalone_shaders_are_resolved_and_keep_the_comments(exported):
@@ -122,6 +150,8 @@ def test_every_exported_variant_draws_the_renderers_pixels(renderer, exported, t
     where the renderer clips the triangles; docs/EXPORT.md)."""
     assert {"textured_crate", "separate_specular_texture"} <= {p.stem for p in ALL_SCENES}
     for path in ALL_SCENES:
+        if (target, path.stem) not in exported:
+            continue  # NOT_ES
         image = renderer.render(load_scene(path))
         # two frames of background alone would agree: every scene covers at least
         # 0.196 of its frame (normalize_rescale)
@@ -318,7 +348,8 @@ def browser_rows(tmp_path_factory):
         pytest.skip(
             "no headless Chromium (scripts/system-deps.sh installs chromium-headless-shell)"
         )
-    return measure_browser(SCENES, tmp_path_factory.mktemp("webgl"))
+    pages = [p for p in SCENES if p.stem not in NOT_ES]
+    return measure_browser(pages, tmp_path_factory.mktemp("webgl"))
 
 
 def test_the_webgl2_page_draws_every_scene_as_the_renderer_does(browser_rows):
@@ -328,7 +359,7 @@ def test_the_webgl2_page_draws_every_scene_as_the_renderer_does(browser_rows):
     falls to the other side in a rasterizer with 4 subpixel bits); every
     difference over 2 LSB lies on an edge but for at most 4 pixels a scene; each
     scene covers at least 0.196 of its frame (normalize_rescale)."""
-    assert len(browser_rows) == len(SCENES)
+    assert len(browser_rows) == len(SCENES) - len(NOT_ES)
     for name, f in browser_rows:
         assert f["covered"] >= 0.19 * f["pixels"], (name, f)
         assert f["over_2"] <= 0.0022, (name, f)

@@ -51,12 +51,15 @@ def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
         ff.bind(scene, obj)
         ff.apply_state(scene, i)  # the per-fragment operations (chapter 4)
         ctx.front_face = obj.front_face
-        if obj.cull == "none":
-            ctx.disable(moderngl.CULL_FACE)
+        if ff.object_plan(scene, i).draws:  # points, lines, polygon modes: its passes
+            ff.draw(scene, i, vbo, ibo)
         else:
-            ctx.enable(moderngl.CULL_FACE)
-            ctx.cull_face = obj.cull
-        vao.render(moderngl.TRIANGLES)
+            if obj.cull == "none":
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = obj.cull
+            vao.render(moderngl.TRIANGLES)
         for o in (vao, vbo, ibo):
             o.release()
     ff.reset_state()

@@ -616,3 +616,368 @@ def test_scene_files_draw_lines(renderer, tmp_path):
         f"{scene_file}: objects[0].point_size: expected a number > 0 and at most 254 (the "
         "largest point drawn exactly), got 300"
     )
+
+
+def test_nothing_of_an_objects_rasterization_reaches_the_next(renderer, oracle):
+    """A filled box offset back (GL_POLYGON_OFFSET_FILL), then the same box unlit in
+    GL's initial state, which wins the depth test wherever it is drawn; and lines,
+    points and outlines before filled objects."""
+    offset = Object(primitive=Primitive("box"), material=MATERIAL, polygon_offset_fill=True,
+                    polygon_offset_factor=1.0, polygon_offset_units=1.0)  # fmt: skip
+    plain = Object(primitive=Primitive("box"), lighting=False, color=(1.0, 1.0, 0.0, 1.0))
+    scene = Scene(objects=(offset, plain), lights=LIGHTS, camera=Camera(eye=(1.5, 1.2, 2.5)),
+                  output=Output(size=(80, 60)))  # fmt: skip
+    covered = _same_as_mesa(renderer, oracle, scene)
+    yellow = np.all(renderer.render(scene).color == (255, 255, 0, 255), axis=-1)
+    assert yellow.sum() == covered
+    before = (
+        Object(mesh=_random_mesh(), line_width=5.0, line_smooth=True, lighting=False),
+        Object(mesh=_random_mesh(), draw="points", point_size=7.0, lighting=False),
+        Object(primitive=Primitive("box"), polygon_mode_front="line", polygon_mode_back="point"),
+    )
+    for first in before:
+        _same_as_mesa(renderer, oracle, replace(scene, objects=(first, plain)))
+
+
+# ------------------------------------------------ export, replay, FixedFunction
+
+
+def _raster_scenes() -> dict[str, Scene]:
+    """Points, lines, polygon modes, edge flags and offset, lit, for the export."""
+    import trimesh
+
+    t = trimesh.creation.icosphere(subdivisions=1)
+    offset_box = Object(primitive=Primitive("box"), material=MATERIAL, polygon_offset_fill=True,
+                        polygon_offset_factor=1.0, polygon_offset_units=1.0)  # fmt: skip
+    box_cam = Camera(eye=(1.5, 1.2, 2.5))
+    return {
+        "strip": Scene(
+            objects=(
+                Object(
+                    mesh=_random_mesh(colors=True),
+                    draw="line_strip",
+                    line_width=3.0,
+                    material=MATERIAL,
+                    color_material="diffuse",
+                ),
+            ),  # fmt: skip
+            lights=LIGHTS,
+            camera=CAMERA,
+            output=Output(size=(80, 60)),
+        ),  # fmt: skip
+        "points": Scene(
+            objects=(
+                Object(
+                    mesh=_random_mesh(normals=True),
+                    draw="points",
+                    point_size=4.0,
+                    material=MATERIAL,
+                ),
+            ),  # fmt: skip
+            lights=LIGHTS,
+            camera=CAMERA,
+            output=Output(size=(80, 60)),
+        ),  # fmt: skip
+        "points_msaa": Scene(
+            objects=(
+                Object(
+                    mesh=_random_mesh(normals=True),
+                    draw="points",
+                    point_size=3.5,
+                    material=MATERIAL,
+                ),
+            ),  # fmt: skip
+            lights=LIGHTS,
+            camera=CAMERA,
+            output=Output(size=(80, 60), samples=4),
+        ),  # fmt: skip
+        "offset": Scene(
+            objects=(
+                offset_box,
+                Object(primitive=Primitive("box"), lighting=False, color=(1, 1, 0, 1)),
+            ),  # fmt: skip
+            lights=LIGHTS,
+            camera=box_cam,
+            output=Output(size=(80, 60)),
+        ),  # fmt: skip
+        "wire": Scene(
+            objects=(
+                offset_box,
+                Object(
+                    primitive=Primitive("box"),
+                    polygon_mode_front="line",
+                    polygon_mode_back="line",
+                    lighting=False,
+                    color=(0, 0, 0, 1),
+                    line_width=2.0,
+                ),
+            ),  # fmt: skip
+            lights=LIGHTS,
+            camera=box_cam,
+            output=Output(size=(80, 60)),
+        ),  # fmt: skip
+        "flags": Scene(
+            objects=(
+                Object(
+                    mesh=Mesh(t.vertices, t.faces, edge_flags=np.arange(42) % 3 > 0),
+                    polygon_mode_front="line",
+                    polygon_mode_back="point",
+                    point_size=3.0,
+                    material=MATERIAL,
+                    back_material=BACK,
+                ),
+            ),  # fmt: skip
+            lights=LIGHTS,
+            light_model=LightModel(two_side=True),
+            camera=CAMERA,
+            output=Output(size=(80, 60)),
+        ),  # fmt: skip
+    }
+
+
+NOT_ES = {"wire", "flags"}
+"""The scenes of _raster_scenes with polygon modes: OpenGL ES and WebGL 2 have none."""
+
+
+def test_legacy_calls_replay_as_mesa_draws(renderer, oracle):
+    """export --legacy-calls prints glLineWidth, glPointSize, glPolygonMode (per face
+    where they differ), glPolygonOffset and its enables, GL_LINE_SMOOTH,
+    glNormal3f, glEdgeFlagPointer and the primitive; replayed on Mesa's pipeline
+    they draw Mesa's image, which is the renderer's."""
+    from glsl_fixedfunc.export import legacy_calls
+    from glsl_fixedfunc.render.plan import plan_scene
+
+    scenes = _raster_scenes()
+    for name, scene in scenes.items():
+        text = legacy_calls(plan_scene(scene))
+        replayed = oracle.replay(text, scene)
+        assert np.array_equal(replayed.color, oracle.render(scene).color), name
+        assert np.array_equal(replayed.color, renderer.render(scene).color), name
+    text = legacy_calls(plan_scene(scenes["flags"]))
+    for call in (
+        "glPolygonMode(GL_FRONT, GL_LINE);",
+        "glPolygonMode(GL_BACK, GL_POINT);",
+        "glPointSize(3.0f);",
+        "glEnableClientState(GL_EDGE_FLAG_ARRAY); glEdgeFlagPointer(0, edgeflags);",
+    ):
+        assert call in text, call
+    text = legacy_calls(plan_scene(scenes["wire"]))
+    assert "glPolygonOffset(1.0f, 1.0f);" in text and "glEnable(GL_POLYGON_OFFSET_FILL);" in text
+    assert "glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);" in text
+    text = legacy_calls(plan_scene(Scene(objects=(Object(mesh=_random_mesh()),))))
+    assert "glNormal3f(0.0f, 0.0f, 1.0f);" in text and "glDrawElements(GL_LINES, 30," in text
+
+
+@pytest.mark.parametrize("target", ["glsl330", "es300"])
+def test_exported_files_draw_the_renderers_pixels(renderer, tmp_path, target):
+    """From the files alone (verify/exported.py, ctypes), each pass of uniforms.json's
+    raster entry: the renderer's pixels exactly, wide lines in OpenGL ES too."""
+    from glsl_fixedfunc.export import export_scene
+    from glsl_fixedfunc.verify.exported import draw_export
+
+    for name, scene in _raster_scenes().items():
+        if target == "es300" and name in NOT_ES:
+            continue
+        export_scene(scene, target, tmp_path / name)
+        assert np.array_equal(draw_export(tmp_path / name), renderer.render(scene).color), name
+
+
+def test_uniforms_json_describes_the_passes(tmp_path):
+    import json
+
+    from glsl_fixedfunc.export import export_scene
+
+    scenes = _raster_scenes()
+    export_scene(scenes["flags"], "glsl330", tmp_path / "flags")
+    doc = json.loads((tmp_path / "flags" / "uniforms.json").read_text())
+    raster = doc["objects"][0]["raster"]
+    assert raster["mode"] == "TRIANGLES" and raster["line_width"] == 1.0
+    (front, back) = raster["passes"]
+    assert (front["polygon_mode"], front["cull"]) == ("LINE", "BACK")
+    assert (back["polygon_mode"], back["cull"]) == ("POINT", "FRONT")
+    assert back["uniforms"] == {
+        "u_point_size": 4.0,
+        "u_point_square": 3.0,
+        "u_viewport": [0.0, 0.0, 80.0, 60.0],
+    }
+    assert back["enable"] == ["PROGRAM_POINT_SIZE"]
+    assert set(doc["variants"]) == {front["variant"], back["variant"]}
+    assert raster["gl_enums"]["PROGRAM_POINT_SIZE"] == 0x8642
+    names = {a["name"]: a["location"] for a in doc["objects"][0]["attributes"]}
+    assert names["in_edge_corner"] == 4 and names["in_edge_flags"] == 5
+    export_scene(scenes["points_msaa"], "es300", tmp_path / "msaa")
+    doc = json.loads((tmp_path / "msaa" / "uniforms.json").read_text())
+    (only,) = doc["objects"][0]["raster"]["passes"]
+    assert only["uniforms"]["u_point_square"] == 0.0 and only["uniforms"]["u_point_size"] == 3.5
+    assert only["enable"] == []  # OpenGL ES takes gl_PointSize always
+    export_scene(Scene(objects=(Object(primitive=Primitive("box")),)), "glsl330", tmp_path / "b")
+    doc = json.loads((tmp_path / "b" / "uniforms.json").read_text())
+    assert "raster" not in doc["objects"][0]  # filled triangles in GL's initial state
+
+
+@pytest.mark.parametrize(
+    ("change", "target", "message"),
+    [
+        ({"polygon_mode_back": "line"}, "es300", 'objects[0].polygon_mode_back: expected "fill" '
+         "for export --target es300 (OpenGL ES 3.0 and WebGL 2 have no glPolygonMode; export "
+         "for glsl330), got 'line'"),
+        ({"draw": "lines", "line_smooth": True}, "webgl2", "objects[0].line_smooth: expected "
+         "false for export --target webgl2 (OpenGL ES 3.0 and WebGL 2 have no GL_LINE_SMOOTH; "
+         "export for glsl330), got true"),
+        ({"draw": "line_loop", "line_width": 2.0}, "webgl2", "objects[0].line_width: expected 1 "
+         "for export --target webgl2 (WebGL 2 draws lines 1 pixel wide: Chromium's "
+         "ALIASED_LINE_WIDTH_RANGE is [1, 1]; export for glsl330 or es300), got 2.0"),
+    ],
+)  # fmt: skip
+def test_what_es_and_webgl_cannot_draw_is_refused(change, target, message):
+    from glsl_fixedfunc.export import export_files
+
+    scene = Scene(objects=(replace(Object(mesh=_random_mesh()), **change),))
+    if "polygon_mode_back" in change:
+        scene = Scene(objects=(Object(primitive=Primitive("box"), **change),))
+    with pytest.raises(SceneError) as e:
+        export_files(scene, target)
+    assert str(e.value) == message
+    export_files(scene, "glsl330")  # what OpenGL 3.3 draws
+
+
+def test_fixed_function_draws_the_passes(renderer):
+    """FixedFunction.draw in an application's own context: each pass as the
+    renderer draws it, bit for bit."""
+    import moderngl
+
+    from glsl_fixedfunc.render.fixed_function import FixedFunction
+    from glsl_fixedfunc.shading.uniforms import clamped_color
+
+    ctx = moderngl.create_standalone_context(backend="egl", require=330)
+    try:
+        with ctx:
+            ff = FixedFunction(ctx)
+            for name, scene in _raster_scenes().items():
+                if scene.output.samples:
+                    continue
+                width, height = scene.output.size
+                fbo = ctx.framebuffer([ctx.renderbuffer((width, height))],
+                                      ctx.depth_renderbuffer((width, height)))  # fmt: skip
+                fbo.use()
+                ctx.enable_only(moderngl.DEPTH_TEST)
+                fbo.clear(*clamped_color(scene.output.background), depth=1.0)
+                for i, obj in enumerate(scene.objects):
+                    vbo = ctx.buffer(ff.vertex_data(scene, i))
+                    ibo = ctx.buffer(ff.index_data(scene, i))
+                    ff.bind(scene, i)
+                    ctx.front_face = obj.front_face
+                    ff.draw(scene, i, vbo, ibo)
+                    vbo.release()
+                    ibo.release()
+                image = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
+                assert np.array_equal(image[::-1], renderer.render(scene).color), name
+                fbo.release()
+            ff.release()
+    finally:
+        ctx.release()
+
+
+def test_the_webgl2_page_draws_points_and_lines(renderer, tmp_path):
+    """In headless Chromium (SwiftShader's WebGL 2): points, single-sampled, on
+    pixel ties and lit, are the renderer's pixels exactly (the square placed by
+    the program); lines are SwiftShader's, not Mesa's rasterization: measured,
+    11 of 443 covered pixels differ in coverage and 41 by more than 2 LSB on the
+    lit strip; multisampled points 12 of 470 (its sample positions); the offset
+    box 2 edge pixels."""
+    from glsl_fixedfunc.export import export_scene
+    from glsl_fixedfunc.verify.exported import browser_images, find_browser
+
+    if find_browser() is None:
+        pytest.skip("no headless Chromium (scripts/system-deps.sh installs it)")
+    g = np.stack(np.meshgrid(np.arange(2, 38, 0.25), np.arange(2, 30, 3.0)), -1).reshape(-1, 2)
+    scenes = {name: s for name, s in _raster_scenes().items() if name not in NOT_ES}
+    scenes["strip"] = replace(
+        scenes["strip"], objects=(replace(scenes["strip"].objects[0], line_width=1.0),)
+    )
+    scenes["ties"] = Scene(
+        objects=(Object(mesh=Mesh(np.c_[g, np.zeros(len(g))]), lighting=False, point_size=3.0),),
+        camera=PIXELS,
+        output=Output(size=(W, H)),
+    )
+    pages = []
+    for name, scene in scenes.items():
+        export_scene(scene, "webgl2", tmp_path / name)
+        pages.append(tmp_path / name / "index.html")
+    bounds = {"points": 0, "ties": 0, "strip": 15, "points_msaa": 16, "offset": 3}
+    for (name, scene), image in zip(scenes.items(), browser_images(pages)):
+        ours = renderer.render(scene).color
+        covered = ours[..., :3].max(axis=-1) > 0
+        differs = covered != (image[..., :3].max(axis=-1) > 0)
+        assert covered.sum() > 400, name
+        assert differs.sum() <= bounds[name], (name, int(differs.sum()))
+        if bounds[name] == 0:
+            assert np.array_equal(image, ours), name
+
+
+@pytest.mark.parametrize("name", ["sphere as points", "points + point light + local viewer",
+                                  "sphere polygon mode point", "points + msaa"])  # fmt: skip
+def test_phong_points_of_the_feature_matrix_against_mesa(renderer, oracle, name):
+    """The feature matrix's point rows with the sphere in Phong shading (the floor
+    in Gouraud, which Mesa has): a point is lit at its vertex, so Phong points are
+    Mesa's within 1 LSB, coverage identical. (Flat and Gouraud: every row of
+    feature_matrix.RASTER in test_against_legacy.py; Phong lines and outlines have
+    no oracle, Mesa drawing them Gouraud and the float64 reference drawing no
+    lines: their coverage is Mesa's, test_phong_lines_cover_what_mesa_covers.)"""
+    from glsl_fixedfunc.verify.feature_matrix import configurations
+
+    scene = dict(configurations())[name].with_shading("gouraud")
+    sphere = replace(scene.objects[0], shading="phong")
+    _same_as_mesa(renderer, oracle, replace(scene, objects=(sphere, *scene.objects[1:])), lsb=1,
+                  depth_steps=0)  # fmt: skip
+
+
+def test_phong_lines_cover_what_mesa_covers(renderer, oracle):
+    from glsl_fixedfunc.verify.feature_matrix import RASTER, RASTER_COMBINED, configurations
+
+    for name, scene in configurations():
+        if name in RASTER or name in RASTER_COMBINED:
+            s = scene.with_shading("phong")
+            ours, mesa = renderer.render(s), oracle.render(s)
+            assert np.array_equal(ours.depth, mesa.depth), name
+
+
+def test_the_float64_reference_refuses_points_lines_and_offset():
+    from glsl_fixedfunc.errors import RenderError
+    from glsl_fixedfunc.verify.reference import ReferenceRenderer
+
+    message = (
+        "objects[0]: the float64 reference draws filled triangles only, without polygon "
+        "offset; compare points, lines, polygon modes and polygon offset against legacy"
+    )
+    for obj in (
+        Object(mesh=_random_mesh()),
+        Object(primitive=Primitive("box"), draw="points"),
+        Object(primitive=Primitive("box"), polygon_mode_back="line"),
+        Object(primitive=Primitive("box"), polygon_offset_point=True),
+    ):
+        with pytest.raises(RenderError) as e:
+            ReferenceRenderer().render(Scene(objects=(obj,), output=Output(size=(8, 8))))
+        assert str(e.value) == message
+
+
+def test_the_fill_offset_departure_is_noted(renderer, oracle):
+    """Filled polygons offset by GL_POLYGON_OFFSET_LINE (against section 3.5.5): Mesa
+    offsets them, the renderer too, and compare's notes say so."""
+    from glsl_fixedfunc.verify.departures import find_departures
+
+    offset = Object(primitive=Primitive("box"), material=MATERIAL, polygon_offset_line=True,
+                    polygon_offset_factor=1.0, polygon_offset_units=1.0)  # fmt: skip
+    plain = Object(primitive=Primitive("box"), lighting=False, color=(1.0, 1.0, 0.0, 1.0))
+    scene = Scene(objects=(offset, plain), lights=LIGHTS, camera=Camera(eye=(1.5, 1.2, 2.5)),
+                  output=Output(size=(80, 60)))  # fmt: skip
+    covered = _same_as_mesa(renderer, oracle, scene)
+    assert np.all(renderer.render(scene).color == (255, 255, 0, 255), axis=-1).sum() == covered
+    (note,) = find_departures(scene)
+    assert note.keys == ("objects[0].polygon_offset_line = true",)
+    assert note.note().startswith(
+        "Mesa 22.3 departs from the specification (filled polygons offset by the line or "
+        "point enable): objects[0].polygon_offset_line = true; Mesa offsets filled polygons"
+    )
+    assert find_departures(replace(scene, objects=(replace(offset, cull="back",
+                           polygon_mode_front="line"), plain))) == ()  # fmt: skip

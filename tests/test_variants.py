@@ -126,17 +126,21 @@ def test_programs_are_cached_by_key():
 def test_uber_shader_draws_the_same_images():
     """The uber-shader (every feature a runtime branch) and the specialized
     programs agree on every configuration of the feature matrix, in every mode."""
+    from glsl_fixedfunc.render.plan import plan_scene
     from glsl_fixedfunc.verify.compare import figures
     from glsl_fixedfunc.verify.feature_matrix import configurations
 
     inputs = set()  # (color per vertex, textured) of every object drawn
     with Renderer() as special, Renderer(uber=True) as uber:
         for name, s in configurations(48):
-            for o in s.objects:
-                colored = o.mesh is not None and o.mesh.endswith("colored_sphere.ply")
+            for o, op in zip(s.objects, plan_scene(s).objects):
+                colored = op.mesh.colors is not None
                 discards = o.alpha_test and o.alpha_func != "always"
                 clipped = bool(s.object_clip_planes(o))
-                inputs.add((colored, o.texture is not None, discards, clipped))
+                # each pass's program: whether it places points, tests edge flags
+                drawn = {(k.points, k.edge_flags) for _, k in op.draws} or {(False, False)}
+                for points, edges in drawn:
+                    inputs.add((colored, o.texture is not None, discards, clipped, points, edges))
             for shading in ("flat", "gouraud", "phong"):
                 sc = s.with_shading(shading)
                 f = figures(special.render(sc), uber.render(sc))
@@ -144,8 +148,9 @@ def test_uber_shader_draws_the_same_images():
                 assert f.covered >= 0.25 * f.pixels, (name, shading, f)
                 assert f.max_lsb <= 1 and f.coverage_diff == 0, (name, shading, f)
         # one per shading mode and vertex input (a color per vertex or not,
-        # texture coordinates or not), whether it may discard (an alpha test) and
-        # whether it writes clip distances; the texture environment, the alpha
+        # texture coordinates or not), whether it may discard (an alpha test),
+        # whether it writes clip distances, places points or tests edge flags
+        # (points, lines and polygon modes: a program per pass); the texture environment, the alpha
         # function and which clip planes are on are switches (GL state for those)
         assert len(uber.programs) == 3 * len(inputs)
         assert len(special.programs) > 40

@@ -29,6 +29,7 @@ import argparse
 import os
 from pathlib import Path
 
+from ..errors import SceneError
 from ..model.scene import Scene
 from ..output.collisions import Output, check_separate, scene_inputs
 from ..output.files import make_folder, write_all
@@ -43,12 +44,23 @@ __all__ = ["TARGETS", "export_files", "export_scene", "legacy_calls", "scene_var
 
 
 def scene_variants(plan: ScenePlan, target: str) -> dict:
-    """The scene's distinct variants, by key, in the order objects use them."""
-    return variants([op.key for op in plan.objects], target)
+    """The scene's distinct variants, by key, in the order objects use them (the
+    programs of every pass of an object drawn in several)."""
+    keys = [k for op in plan.objects for k in (op.key, *(key for _, key in op.draws))]
+    return variants(keys, target)
 
 
 def export_files(scene: Scene, target: str) -> dict[str, bytes]:
-    """The files of an export, by name, in memory."""
+    """The files of an export, by name, in memory. A SceneError, with the scene's
+    file, where ``target`` cannot draw the scene (render/raster.py's passes in OpenGL
+    ES and WebGL 2: export/values.check_raster)."""
+    try:
+        return _export_files(scene, target)
+    except SceneError as e:
+        raise e.located(scene.source) from None
+
+
+def _export_files(scene: Scene, target: str) -> dict[str, bytes]:
     if target not in TARGETS:
         raise ValueError(f"unknown target {target!r}: expected one of {', '.join(TARGETS)}")
     plan = plan_scene(scene)

@@ -29,7 +29,10 @@ from ..model.gl_names import (
     BLEND_FACTORS,
     COLOR_MATERIAL_MODES,
     COMPARE_FUNCS,
+    DRAW_MODES,
     FOG_MODES,
+    POLYGON_MODES,
+    POLYGON_OFFSET_ENABLES,
     TEXTURE_ENV_MODES,
     TEXTURE_FILTERS,
     TEXTURE_WRAP_MODES,
@@ -296,6 +299,48 @@ def _fragment_ops(out: _Out, i: int, obj: Object, before: Object) -> Object:
     return obj
 
 
+def _raster(out: _Out, i: int, obj: Object, before: Object) -> None:
+    """The calls that change the rasterization state (sections 3.3-3.5) from what
+    the previous object left (``before``) to ``obj``'s: glLineWidth, GL_LINE_SMOOTH,
+    glPointSize, glPolygonMode per face, glPolygonOffset and its enables; nothing
+    where they agree, so a scene of GL's defaults prints none."""
+    where = f"objects[{i}].raster"
+    if obj.line_width != before.line_width:
+        out.call(f"glLineWidth({_num(obj.line_width)});", f"{where}.line_width")
+    if obj.line_smooth != before.line_smooth:
+        verb = "glEnable" if obj.line_smooth else "glDisable"
+        out.call(f"{verb}(GL_LINE_SMOOTH);", f"{where}.line_smooth")
+    if obj.point_size != before.point_size:
+        out.call(
+            f"glPointSize({_num(obj.point_size)});",
+            f"{where}.passes[].uniforms: u_point_size, u_point_square",
+        )
+    modes = (obj.polygon_mode_front, obj.polygon_mode_back)
+    if modes != (before.polygon_mode_front, before.polygon_mode_back):
+        if modes[0] == modes[1]:
+            out.call(
+                f"glPolygonMode(GL_FRONT_AND_BACK, {POLYGON_MODES[modes[0]]});",
+                f"{where}.passes[].polygon_mode",
+            )
+        else:
+            for face, mode in zip(("GL_FRONT", "GL_BACK"), modes):
+                out.call(
+                    f"glPolygonMode({face}, {POLYGON_MODES[mode]});",
+                    f"{where}.passes[].polygon_mode: one pass per face",
+                )
+    offset = (obj.polygon_offset_factor, obj.polygon_offset_units)
+    if offset != (before.polygon_offset_factor, before.polygon_offset_units):
+        out.call(
+            f"glPolygonOffset({_num(offset[0])}, {_num(offset[1])});",
+            f"{where}.polygon_offset",
+        )
+    for mode, cap in POLYGON_OFFSET_ENABLES.items():
+        on = getattr(obj, f"polygon_offset_{mode}")
+        if on != getattr(before, f"polygon_offset_{mode}"):
+            verb = "glEnable" if on else "glDisable"
+            out.call(f"{verb}({cap});", f"{where}.passes[].polygon_offset")
+
+
 def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
     i, obj, variant, index_count = op.index, op.object, variant_name(op.key), op.mesh.indices.size
     shading = obj.shading_mode(scene.shading)
@@ -353,6 +398,7 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
     else:
         face = "GL_BACK" if obj.cull == "back" else "GL_FRONT"
         out.call(f"glEnable(GL_CULL_FACE); glCullFace({face});", "cull")
+    _raster(out, i, obj, state)
     state = _fragment_ops(out, i, obj, state)
     if op.texture is not None:
         _texture(out, scene, op)
@@ -360,23 +406,37 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
         "glEnableClientState(GL_VERTEX_ARRAY); glVertexPointer(3, GL_FLOAT, 0, positions);",
         f"in_position (object{i}.vertices.f32)",
     )
-    out.call(
-        "glEnableClientState(GL_NORMAL_ARRAY); glNormalPointer(GL_FLOAT, 0, normals);",
-        f"in_normal (object{i}.vertices.f32)",
-    )
+    if op.mesh.current_normal:
+        x, y, z = (_num(c) for c in obj.normal)
+        out.call(
+            f"glNormal3f({x}, {y}, {z});",
+            f"in_normal (object{i}.vertices.f32: the mesh has no normals, each vertex this one)",
+        )
+    else:
+        out.call(
+            "glEnableClientState(GL_NORMAL_ARRAY); glNormalPointer(GL_FLOAT, 0, normals);",
+            f"in_normal (object{i}.vertices.f32)",
+        )
+    if op.mesh.vertex_edge_flags is not None:
+        out.call(
+            "glEnableClientState(GL_EDGE_FLAG_ARRAY); glEdgeFlagPointer(0, edgeflags);",
+            "in_edge_corner, in_edge_flags: each vertex's own flag (GLboolean)",
+        )
     out.call("glPushMatrix();")
     out.call(
         f"glMultMatrixf((GLfloat[]){_matrix(op.model)});",
         "Transform.u_modelview, u_mvp, u_normal_matrix",
     )
     out.call(
-        f"glDrawElements(GL_TRIANGLES, {index_count}, GL_UNSIGNED_INT, indices);",
+        f"glDrawElements({DRAW_MODES[op.mesh.mode]}, {index_count}, GL_UNSIGNED_INT, indices);",
         f"mesh: object{i}.vertices.f32 / object{i}.indices.u32",
     )
     out.call("glPopMatrix();")
     out.call("glDisableClientState(GL_VERTEX_ARRAY); glDisableClientState(GL_NORMAL_ARRAY);")
     if op.mesh.colors is not None:
         out.call("glDisableClientState(GL_COLOR_ARRAY);")
+    if op.mesh.vertex_edge_flags is not None:
+        out.call("glDisableClientState(GL_EDGE_FLAG_ARRAY);")
     if op.texture is not None:
         out.call("glDisableClientState(GL_TEXTURE_COORD_ARRAY); glDisable(GL_TEXTURE_2D);")
     return state

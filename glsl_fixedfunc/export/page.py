@@ -8,7 +8,10 @@ into an RGBA8 + DEPTH_COMPONENT24 framebuffer of the scene's output size
 clear color, each object with its variant, its blocks bound to their std140
 bindings, its texture on unit 0 with its wrap and filters (generateMipmap for
 mipmaps), its front face and culling, its depth test, blending and color mask
-(the objects in the scene's order); then blits the
+(the objects in the scene's order), points and lines in their passes
+(:func:`~glsl_fixedfunc.export.values.raster`; WebGL 2 has no polygon modes,
+no smooth lines and lines 1 pixel wide only: such objects are refused); then
+blits the
 result into the canvas. The canvas's context keeps its drawing buffer
 (``preserveDrawingBuffer``) and stores straight alpha (``premultipliedAlpha:
 false``), so ``toDataURL`` gives the framebuffer's bytes unchanged.
@@ -164,7 +167,40 @@ _SCRIPT = r"""
                            gl[f.blend_func.src_alpha], gl[f.blend_func.dst_alpha]);
       gl.blendEquationSeparate(gl[f.blend_equation.rgb], gl[f.blend_equation.alpha]);
       gl.blendColor(...f.blend_color);
-      gl.drawElements(gl.TRIANGLES, obj.index_count, gl.UNSIGNED_INT, 0);
+      const r = obj.raster;
+      if (!r) {
+        gl.drawElements(gl.TRIANGLES, obj.index_count, gl.UNSIGNED_INT, 0);
+        continue;
+      }
+      // points, lines and polygon offset (render/raster.py): each pass with its
+      // variant, its uniforms, its culling and its offset (polygon modes and wide
+      // or smooth lines are refused for WebGL 2 when the page is made)
+      gl.polygonOffset(...r.polygon_offset);
+      for (const p of r.passes) {
+        const prog = programs[p.variant];
+        gl.useProgram(prog);
+        if (obj.texture) {
+          gl.uniform1i(gl.getUniformLocation(prog, obj.texture.sampler), obj.texture.unit);
+          const env = gl.getUniformLocation(prog, obj.texture.env_color.uniform);
+          if (env !== null) gl.uniform4fv(env, obj.texture.env_color.value);
+        }
+        for (const [name, value] of Object.entries(p.uniforms || {})) {
+          const loc = gl.getUniformLocation(prog, name);
+          if (loc === null) continue;
+          if (Array.isArray(value)) gl.uniform4fv(loc, value); else gl.uniform1f(loc, value);
+        }
+        if (p.cull === "NONE") {
+          gl.disable(gl.CULL_FACE);
+        } else {
+          gl.enable(gl.CULL_FACE);
+          gl.cullFace(gl[p.cull]);
+        }
+        if (p.polygon_offset) gl.enable(gl.POLYGON_OFFSET_FILL);
+        else gl.disable(gl.POLYGON_OFFSET_FILL);
+        gl.drawElements(gl[r.mode], obj.index_count, gl.UNSIGNED_INT, 0);
+      }
+      gl.disable(gl.POLYGON_OFFSET_FILL);
+      gl.polygonOffset(0.0, 0.0);
     }
     gl.colorMask(true, true, true, true);
     gl.depthMask(true);
@@ -242,6 +278,7 @@ def page_data(plan: ScenePlan, variants: dict) -> dict:
                 "index_count": int(op.mesh.indices.size),
                 "attributes": values.attributes(op),
                 "fragment": fragment_state(op),
+                "raster": values.raster(plan, op, "webgl2", variants),
             }
         )
     return {

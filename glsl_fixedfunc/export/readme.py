@@ -72,6 +72,19 @@ def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
             "The planes are in the `ClipPlanes` block, in clip coordinates (the",
             "eye-space equation times the inverse projection).",
         ]
+    passes = [op.index for op in plan.objects if op.draws]
+    if passes and target != "webgl2":
+        lines += [
+            "",
+            "## Points, lines, polygon modes",
+            "",
+            *[f"- object {i}: `objects[{i}].raster` in `uniforms.json`" for i in passes],
+            "",
+            "Draw such an object in its `passes`, in order: each with its variant, its",
+            "glPolygonMode (OpenGL only), its culling, its polygon offset enable and its",
+            "uniforms, with glDrawElements(`mode`, ...), glLineWidth and glPolygonOffset",
+            "as the entry gives them.",
+        ]
     textured = [op.index for op in plan.objects if op.texture is not None]
     if textured and target != "webgl2":
         lines += [

@@ -15,9 +15,12 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import SceneError
 from ..render.fragment_ops import GL_ENUMS as FRAGMENT_ENUMS
 from ..render.fragment_ops import GL_NAMES as FRAGMENT_NAMES
 from ..render.plan import ObjectPlan, ScenePlan, mesh_attributes, vertex_data
+from ..render.raster import GL_ENUMS as RASTER_GL_ENUMS
+from ..render.raster import point_values
 from ..shading import std140, uniforms
 from ..version import __version__
 from .sources import Variant, describe, emulates_clip_distance
@@ -154,6 +157,103 @@ def clip_planes(op: ObjectPlan, target: str) -> dict[str, Any]:
     return out
 
 
+RASTER_ENUMS = {
+    **{mode.upper(): value for mode, value in RASTER_GL_ENUMS.items()},
+    "FRONT": 0x0404,
+    "BACK": 0x0405,
+    "FRONT_AND_BACK": 0x0408,
+    "LINE_SMOOTH": 0x0B20,
+    "PROGRAM_POINT_SIZE": 0x8642,
+    "POLYGON_OFFSET_FILL": 0x8037,
+    "POLYGON_OFFSET_LINE": 0x2A02,
+    "POLYGON_OFFSET_POINT": 0x2A01,
+}
+"""The values of the names in an object's ``raster`` entry."""
+
+
+def check_raster(op: ObjectPlan, target: str) -> None:
+    """Refuse, naming the key, what ``target`` cannot draw: OpenGL ES 3.0 and WebGL 2
+    have neither glPolygonMode nor GL_LINE_SMOOTH, and WebGL 2 draws lines one
+    pixel wide (ALIASED_LINE_WIDTH_RANGE is [1, 1] in Chromium)."""
+    if target == "glsl330" or not op.draws:
+        return
+    obj, where = op.object, f"objects[{op.index}]"
+    for draw, _ in op.draws:
+        if draw.polygon_mode != "fill":
+            face = "front" if obj.polygon_mode_front == draw.polygon_mode else "back"
+            raise SceneError(
+                f"{where}.polygon_mode_{face}",
+                f'"fill" for export --target {target} (OpenGL ES 3.0 and WebGL 2 have no '
+                "glPolygonMode; export for glsl330)",
+                draw.polygon_mode,
+            )
+    lines = op.raster.mode in ("lines", "line_strip", "line_loop")
+    if lines and op.raster.line_smooth:
+        raise SceneError(
+            f"{where}.line_smooth",
+            f"false for export --target {target} (OpenGL ES 3.0 and WebGL 2 have no "
+            "GL_LINE_SMOOTH; export for glsl330)",
+            True,
+        )
+    if lines and target == "webgl2" and op.raster.line_width != 1.0:
+        raise SceneError(
+            f"{where}.line_width",
+            "1 for export --target webgl2 (WebGL 2 draws lines 1 pixel wide: Chromium's "
+            "ALIASED_LINE_WIDTH_RANGE is [1, 1]; export for glsl330 or es300)",
+            op.raster.line_width,
+        )
+
+
+def raster(plan: ScenePlan, op: ObjectPlan, target: str, variants: dict) -> dict[str, Any] | None:
+    """How an object that is not filled triangles in GL's initial rasterization state
+    is drawn (render/raster.py): its primitive, line width and smoothing, polygon
+    offset, and its passes, each with its variant, glPolygonMode for both faces,
+    the face culled (instead of the object's ``cull``), the polygon offset enable
+    and, where it draws points, the point uniforms (and GL_PROGRAM_POINT_SIZE,
+    OpenGL only: ES always takes gl_PointSize). None for other objects."""
+    if not op.draws:
+        return None
+    check_raster(op, target)
+    ops, samples = op.raster, plan.scene.output.samples
+    width, height = plan.scene.output.size
+    passes = []
+    names = {ops.mode.upper()}
+    for draw, key in op.draws:
+        mode = draw.polygon_mode.upper()
+        entry: dict[str, Any] = {
+            "variant": variants[key].name,
+            "polygon_mode": mode,
+            "cull": (draw.cull or "none").upper(),
+            "polygon_offset": f"POLYGON_OFFSET_{mode}" if draw.offset else None,
+        }
+        if draw.points:
+            size, square = point_values(ops, samples)
+            entry["uniforms"] = {
+                "u_point_size": size,
+                "u_point_square": square,
+                "u_viewport": [0.0, 0.0, float(width), float(height)],
+            }
+            entry["enable"] = ["PROGRAM_POINT_SIZE"] if target == "glsl330" else []
+            names.update(entry["enable"])
+        names.update(n for n in (mode, entry["polygon_offset"]) if n)
+        if entry["cull"] != "NONE":
+            names.add(entry["cull"])
+        passes.append(entry)
+    out = {
+        "mode": ops.mode.upper(),
+        "line_width": ops.line_width,
+        "line_smooth": ops.line_smooth,
+        "polygon_offset": list(ops.polygon_offset),
+        "passes": passes,
+        "about": "draw each pass in order: its variant, glPolygonMode(GL_FRONT_AND_BACK, "
+        "polygon_mode) (OpenGL only), its culling, glPolygonOffset and the pass's offset "
+        "enable (the others disabled), glLineWidth, GL_LINE_SMOOTH, the uniforms",
+    }
+    names.update(["FRONT_AND_BACK", "LINE_SMOOTH"] if target == "glsl330" else [])
+    out["gl_enums"] = {n: RASTER_ENUMS[n] for n in sorted(names)}
+    return out
+
+
 def matrices(plan: ScenePlan, op: ObjectPlan) -> dict[str, Any]:
     m = op.matrices
     return {
@@ -232,6 +332,9 @@ def document(
             entry["texture"] = texture(plan, op, (images or {})[op.index])
         if op.clip_planes:
             entry["clip_planes"] = clip_planes(op, target)
+        drawn = raster(plan, op, target, by_key)
+        if drawn is not None:
+            entry["raster"] = drawn
         objects.append(entry)
     return {
         "format": FORMAT,

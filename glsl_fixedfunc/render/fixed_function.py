@@ -44,6 +44,11 @@ masks, blend factors, equations and color), :meth:`apply_state` sets them in
 the context for the framebuffer drawn into, :meth:`reset_state` puts back GL's
 initial state. The alpha test needs nothing: it is compiled into the object's
 program, with its reference in the Transform block :meth:`bind` binds.
+
+An object of points or lines, or whose faces are drawn in a polygon mode or
+with polygon offset (OpenGL 2.1 sections 3.3-3.5), is drawn in passes, each
+with its own program and rasterization state: :meth:`draw` draws any object
+from the application's vertex and index buffers as the renderer draws it.
 """
 
 from __future__ import annotations
@@ -60,6 +65,7 @@ from ..encoding import MAX_CLIP_PLANES
 from ..gl import egl
 from ..model.scene import Object, Scene
 from ..shading import std140
+from ..shading.shader_key import ShaderKey
 from .binder import (
     GL_CLIP_DISTANCE0,
     MAX_PLANS,
@@ -71,6 +77,7 @@ from .binder import (
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentOps, FragmentState
 from .plan import ObjectPlan, Planner, ScenePlan, vertex_data
+from .raster import MODERNGL_MODES, RasterState, point_uniforms
 from .texture_cache import TextureCache
 
 
@@ -86,6 +93,7 @@ class FixedFunction:
         }  # one buffer per block
         self._textures = TextureCache(_ForeignGL(ctx))  # type: ignore[arg-type]
         self._fragment_state = FragmentState(ctx, _ForeignGL(ctx).proc_address)
+        self._raster_state = RasterState(ctx, _ForeignGL(ctx).proc_address)
 
     def plan(self, scene: Scene) -> ScenePlan:
         """The scene's plan ("auto" shading resolved), kept for the MAX_PLANS most
@@ -107,12 +115,56 @@ class FixedFunction:
     def program(self, scene: Scene, obj: int | Object) -> moderngl.Program:
         """The object's program, compiled on first use of its variant, with its
         uniform blocks set to their bindings."""
-        key = self.object_plan(scene, obj).key
+        return self._program(self.object_plan(scene, obj).key)
+
+    def _program(self, key: ShaderKey) -> moderngl.Program:
         prog = self._programs.get(key)
         if prog is None:
             prog = compile_program(self.ctx, key)
             self._programs.put(key, prog)
         return prog
+
+    def draw(
+        self, scene: Scene, obj: int | Object, vbo: moderngl.Buffer, ibo: moderngl.Buffer
+    ) -> None:
+        """Draw the object from the application's buffers of :meth:`vertex_data` and
+        :meth:`index_data`, after :meth:`bind` (and :meth:`apply_state`), as the
+        renderer draws it: filled triangles with :meth:`program`, culling as the
+        object culls; an object of points or lines, or whose faces have a polygon
+        mode or offset (OpenGL 2.1 sections 3.3-3.5, render/raster.py), in each of
+        its passes with the pass's program, primitive, polygon mode, culling, line
+        width, point size (for the viewport current in the context) and polygon
+        offset, GL's initial rasterization state put back afterwards. The front face
+        is the application's to set (``ctx.front_face``)."""
+        op = self.object_plan(scene, obj)
+        ctx = self.ctx
+        draws = op.draws or ((None, op.key),)
+        try:
+            for draw, key in draws:
+                prog = self._program(key)
+                if op.texture is not None:
+                    self._bind_texture(scene, op, prog)
+                cull = op.cull if draw is None else draw.cull or "none"
+                if cull == "none":
+                    ctx.disable(moderngl.CULL_FACE)
+                else:
+                    ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = cull
+                mode = moderngl.TRIANGLES
+                if draw is not None:
+                    if draw.points:
+                        point_uniforms(prog, op.raster, ctx.viewport, scene.output.samples)
+                    self._raster_state.apply(op.raster, draw)
+                    mode = MODERNGL_MODES[op.raster.mode]
+                content = [(vbo, *vertex_format(op.mesh, prog))]
+                vao = ctx.vertex_array(prog, content, index_buffer=ibo, index_element_size=4)
+                try:
+                    vao.render(mode)
+                finally:
+                    vao.release()
+        finally:
+            if op.draws:
+                self._raster_state.reset()
 
     def bind(self, scene: Scene, obj: int | Object) -> None:
         """Pack the object's uniform blocks (the scene's lights, light model, fog
@@ -145,9 +197,11 @@ class FixedFunction:
         op = self.object_plan(scene, obj)
         return None if op.texture is None else self._bind_texture(scene, op)
 
-    def _bind_texture(self, scene: Scene, op: ObjectPlan) -> moderngl.Texture:
+    def _bind_texture(
+        self, scene: Scene, op: ObjectPlan, prog: moderngl.Program | None = None
+    ) -> moderngl.Texture:
         assert op.texture is not None
-        prog = self.program(scene, op.index)
+        prog = prog if prog is not None else self.program(scene, op.index)
         max_size = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
         return bind_texture(self._textures, scene, op.index, op.texture, prog, max_size)
 

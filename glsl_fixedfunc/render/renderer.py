@@ -560,6 +560,9 @@ class Renderer:
                 if op.clip_planes != clip:
                     clip = set_clip_distances(ctx, clip, op.clip_planes)
                 if op.raster is DEFAULT_RASTER:
+                    if rasterized:  # nothing of the previous object's passes stays
+                        self._raster_state.reset()
+                        rasterized = False
                     vao.render(moderngl.TRIANGLES)
                 else:
                     rasterized = True

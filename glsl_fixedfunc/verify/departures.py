@@ -18,7 +18,7 @@ The cases, each seen in Mesa 22.3.6 (llvmpipe) and pinned down by the tests:
 - a singular modelview: Mesa inverts it for the normal matrix; here its normals
   are 0 (emission and ambient remain).
 
-And two of the per-fragment operations (chapter 4), where the renderer, drawn by
+And two of the per-fragment operations (chapter 4) and polygon offset, where the renderer, drawn by
 the same llvmpipe, does as Mesa:
 
 - blending into the 8-bit buffer: llvmpipe converts the constant color to 8 bits
@@ -28,6 +28,10 @@ the same llvmpipe, does as Mesa:
   enters (the float64 reference models the fixed-point unit:
   ``reference.blend``, whose ``fixed_point=False`` is the specification's
   arithmetic);
+- polygon offset (section 3.5.5): Mesa offsets filled polygons where the line or
+  the point enable is on and the fill enable off (render/raster.mesa_offset; the
+  objects whose two faces have different modes and different enables, where
+  Mesa's first polygon decides for all, are refused);
 - a knife edge, not a departure: the alpha test compares 8-bit values (section
   4.1.4), so an alpha exactly halfway between two of them (0.5 is 127.5) is
   rounded up or down as the last bit of its interpolation decides, in either
@@ -325,7 +329,39 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
                 "takes the normals as 0 (emission and ambient remain)",
             )
         )
+    offset = [k for i, o in enumerate(scene.objects) for k in _fill_offset_keys(i, o)]
+    if offset:
+        out.append(
+            Departure(
+                "filled polygons offset by the line or point enable",
+                tuple(offset),
+                "Mesa offsets filled polygons where GL_POLYGON_OFFSET_LINE or "
+                "GL_POLYGON_OFFSET_POINT is on and GL_POLYGON_OFFSET_FILL off, where "
+                "section 3.5.5 offsets a polygon only by the enable of the mode it is "
+                "drawn in; the renderer does as Mesa",
+            )
+        )
     return tuple(out)
+
+
+def _fill_offset_keys(i: int, obj: Object) -> list[str]:
+    """The enables that make Mesa offset ``obj``'s filled polygons against section
+    3.5.5: both faces filled (a culled face taking the other's mode), GL_POLYGON_
+    OFFSET_FILL off, the line or point enable on."""
+    front, back = obj.polygon_mode_front, obj.polygon_mode_back
+    if obj.cull == "back":
+        back = front
+    elif obj.cull == "front":
+        front = back
+    if obj.draw not in (None, "triangles") or (front, back) != ("fill", "fill"):
+        return []
+    if obj.polygon_offset_fill:
+        return []
+    return [
+        f"objects[{i}].polygon_offset_{mode} = true"
+        for mode in ("line", "point")
+        if getattr(obj, f"polygon_offset_{mode}")
+    ]
 
 
 def _add(keys: list[str], key: str) -> None:

@@ -23,7 +23,7 @@ import re
 import shutil
 import subprocess
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -136,6 +136,9 @@ _SIGNATURES: dict[str, tuple[object, tuple[object, ...]]] = {
     "glBlendEquationSeparate": (None, (_u, _u)),
     "glBlendColor": (None, (_f, _f, _f, _f)),
     "glGetError": (_u, ()),
+    "glLineWidth": (None, (_f,)),
+    "glPolygonOffset": (None, (_f, _f)),
+    "glUniform1f": (None, (_i, _f)),
     "glGetString": (ctypes.c_char_p, (_u,)),
 }
 
@@ -144,6 +147,7 @@ class _GL:
     """The entry points above, from eglGetProcAddress of the current context."""
 
     def __init__(self, proc) -> None:
+        self.proc = proc
         for name, (restype, argtypes) in _SIGNATURES.items():
             addr = proc(name)
             if not addr:
@@ -239,6 +243,76 @@ def _per_fragment(gl: _GL, f: dict) -> None:
     gl.BlendColor(*f["blend_color"])
 
 
+def _draw_passes(gl: _GL, folder: Path, obj: dict, programs: dict, count: int) -> None:
+    """An object's ``raster`` entry (points, lines, polygon modes, polygon offset):
+    each pass with its variant, polygon mode, culling, offset enable and uniforms,
+    then GL's initial rasterization state again."""
+    r = obj["raster"]
+    enums = r["gl_enums"]
+    fill, both = GL_POLYGON_MODES["FILL"], enums.get("FRONT_AND_BACK")
+    polygon_mode = _optional(gl, "glPolygonMode", (_u, _u)) if both is not None else None
+    gl.LineWidth(r["line_width"])
+    if "LINE_SMOOTH" in enums:
+        (gl.Enable if r["line_smooth"] else gl.Disable)(enums["LINE_SMOOTH"])
+    gl.PolygonOffset(*r["polygon_offset"])
+    for p in r["passes"]:
+        prog = programs[p["variant"]]
+        gl.UseProgram(prog)
+        if "texture" in obj:  # the sampler and environment color of this program
+            t = obj["texture"]
+            gl.Uniform1i(gl.GetUniformLocation(prog, t["sampler"].encode()), t["unit"])
+            loc = gl.GetUniformLocation(prog, t["env_color"]["uniform"].encode())
+            if loc >= 0:
+                gl.Uniform4f(loc, *t["env_color"]["value"])
+        for name, value in p.get("uniforms", {}).items():
+            loc = gl.GetUniformLocation(prog, name.encode())
+            if loc >= 0:
+                (gl.Uniform4f if isinstance(value, list) else gl.Uniform1f)(
+                    loc, *(value if isinstance(value, list) else [value])
+                )
+        for cap in p.get("enable", []):
+            gl.Enable(enums[cap])
+        if polygon_mode is not None:
+            polygon_mode(both, enums[p["polygon_mode"]])
+        if p["cull"] == "NONE":
+            gl.Disable(GL_CULL_FACE)
+        else:
+            gl.Enable(GL_CULL_FACE)
+            gl.CullFace(enums[p["cull"]])
+        offset = p["polygon_offset"]
+        for name, cap in GL_POLYGON_OFFSET.items():
+            if name in enums or name == "POLYGON_OFFSET_FILL":
+                (gl.Enable if name == offset else gl.Disable)(cap)
+        gl.DrawElements(enums[r["mode"]], count, GL_UNSIGNED_INT, None)
+        for cap in p.get("enable", []):
+            gl.Disable(enums[cap])
+    if polygon_mode is not None:
+        polygon_mode(both, fill)
+    gl.PolygonOffset(0.0, 0.0)
+    for name, cap in GL_POLYGON_OFFSET.items():
+        if name in enums or name == "POLYGON_OFFSET_FILL":
+            gl.Disable(cap)
+    gl.LineWidth(1.0)
+    if "LINE_SMOOTH" in enums:
+        gl.Disable(enums["LINE_SMOOTH"])
+
+
+GL_POLYGON_MODES = {"POINT": 0x1B00, "LINE": 0x1B01, "FILL": 0x1B02}
+GL_POLYGON_OFFSET = {
+    "POLYGON_OFFSET_FILL": 0x8037,
+    "POLYGON_OFFSET_LINE": 0x2A02,
+    "POLYGON_OFFSET_POINT": 0x2A01,
+}
+
+
+def _optional(gl: _GL, name: str, argtypes: tuple) -> Callable[..., None]:
+    """A GL function the core profile has and OpenGL ES not (glPolygonMode)."""
+    addr = gl.proc(name)
+    if not addr:
+        raise RenderError(f"{name} is not available")
+    return ctypes.CFUNCTYPE(None, *argtypes)(addr)
+
+
 def draw_export(folder: str | os.PathLike, api: str | None = None) -> np.ndarray:
     """The (H, W, 4) uint8 image, row 0 at the top, that the export in
     ``folder`` draws; ``api`` "opengl" or "gles" (default: from the target)."""
@@ -311,7 +385,10 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
         for cap in clip.values():
             gl.Enable(cap)
         _per_fragment(gl, obj["per_fragment"])
-        gl.DrawElements(GL_TRIANGLES, mesh["index_count"], GL_UNSIGNED_INT, None)
+        if "raster" in obj:
+            _draw_passes(gl, folder, obj, programs, mesh["index_count"])
+        else:
+            gl.DrawElements(GL_TRIANGLES, mesh["index_count"], GL_UNSIGNED_INT, None)
         for cap in clip.values():
             gl.Disable(cap)
     gl.ColorMask(1, 1, 1, 1)

@@ -10,6 +10,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import replace
 from importlib import resources
 
+import numpy as np
+
 from ..model.materials import GOLD, JADE
 from ..model.scene import (
     BLEND_DST_FACTORS,
@@ -564,6 +566,107 @@ CLIP_COMBINED: dict[str, tuple[str, ...]] = {
 
 SINGLE.update(CLIP_PLANES)
 COMBINED.update(CLIP_COMBINED)
+
+
+# ------------------------------- points, lines, polygon modes and offset (3.3-3.5)
+
+
+def _sphere(**state: object) -> Callable[[Scene], Scene]:
+    """The sphere with ``state`` (draw, widths, polygon modes, offset, ...)."""
+
+    def make(s: Scene) -> Scene:
+        return replace(s, objects=(replace(s.objects[0], **state), *s.objects[1:]))
+
+    return make
+
+
+def _flagged_sphere(s: Scene) -> Scene:
+    """The sphere as a Mesh with edge flags (every third vertex's off), its faces
+    drawn as lines: the edges from unflagged vertices left out."""
+    from ..geometry.triangles import primitive_triangles
+    from ..model.mesh import Mesh
+
+    sphere = s.objects[0]
+    assert sphere.primitive is not None
+    tri = primitive_triangles(sphere.primitive)
+    flags = np.arange(len(tri.vertices)) % 3 != 0
+    mesh = Mesh(tri.vertices, tri.faces, edge_flags=flags)
+    lined = replace(sphere, mesh=mesh, primitive=None, polygon_mode_front="line",
+                    polygon_mode_back="line", line_width=2.0)  # fmt: skip
+    return replace(s, objects=(lined, *s.objects[1:]))
+
+
+def _spiral(s: Scene) -> Scene:
+    """A lit line strip with per-vertex colors and normals above the floor (a
+    Mesh of lines), tracked by glColorMaterial."""
+    from ..model.mesh import Mesh
+
+    t = np.linspace(0.0, 6.0 * np.pi, 90)
+    v = np.stack([0.9 * np.cos(t), 0.9 * np.sin(t), 0.12 * t - 0.4], axis=1)
+    n = np.stack([np.cos(t), np.sin(t), 0.3 * np.ones_like(t)], axis=1)
+    colors = np.stack([0.5 + 0.5 * np.cos(t), 0.5 + 0.5 * np.sin(t), 0.3 * np.ones_like(t)], 1)
+    spiral = Object(mesh=Mesh(v, lines=np.arange(90), normals=n, colors=colors),
+                    draw="line_strip", line_width=3.0, material=GOLD,
+                    color_material="ambient_and_diffuse")  # fmt: skip
+    return replace(s, objects=(spiral, *s.objects[1:]))
+
+
+RASTER: dict[str, Callable[[Scene], Scene]] = {
+    "sphere as points": _sphere(draw="points", point_size=3.0),
+    "sphere as points, size 1.5": _sphere(draw="points", point_size=1.5),
+    "sphere as lines": _sphere(polygon_mode_front="line", polygon_mode_back="line"),
+    "sphere as wide lines": _sphere(
+        polygon_mode_front="line", polygon_mode_back="line", line_width=3.0
+    ),
+    "sphere as smooth lines, blended": _sphere(
+        polygon_mode_front="line",
+        polygon_mode_back="line",
+        line_width=2.0,
+        line_smooth=True,
+        blend=True,
+        blend_src="src_alpha",
+        blend_dst="one_minus_src_alpha",
+    ),
+    "sphere polygon mode point": _sphere(
+        polygon_mode_front="point", polygon_mode_back="point", point_size=2.0
+    ),
+    "sphere front lines, back points": _sphere(
+        polygon_mode_front="line", polygon_mode_back="point", point_size=3.0
+    ),
+    "sphere front fill, back lines, culled back": _sphere(polygon_mode_back="line", cull="back"),
+    "sphere polygon offset": _sphere(
+        polygon_offset_fill=True, polygon_offset_factor=2.0, polygon_offset_units=4.0
+    ),
+    "sphere lines offset": _sphere(
+        polygon_mode_front="line",
+        polygon_mode_back="line",
+        polygon_offset_line=True,
+        polygon_offset_factor=-1.0,
+        polygon_offset_units=-2.0,
+    ),
+    "sphere edge flags": _flagged_sphere,
+    "lit line strip": _spiral,
+}
+"""Points, lines, polygon modes and polygon offset (sections 3.3-3.5), each alone
+on the base scene: the floor stays a lit filled plane behind."""
+
+RASTER_COMBINED: dict[str, tuple[str, ...]] = {
+    "points + point light + local viewer": ("point light", "local viewer", "sphere as points"),
+    "lines + two-sided": ("two-sided", "sphere front lines, back points"),
+    "points + spot + fog exp": ("spot", "fog exp", "sphere polygon mode point"),
+    "wide lines + msaa": ("msaa 4", "sphere as wide lines"),
+    "points + msaa": ("msaa 4", "sphere as points, size 1.5"),
+    "line strip + eight lights + separate specular": (
+        "eight lights",
+        "separate specular",
+        "lit line strip",
+    ),
+    "edge flags + two-sided + fog linear": ("two-sided", "fog linear", "sphere edge flags"),
+}
+"""Points, lines and polygon modes with the lighting."""
+
+SINGLE.update(RASTER)
+COMBINED.update(RASTER_COMBINED)
 
 
 def configurations(size: int = 96) -> Iterator[tuple[str, Scene]]:

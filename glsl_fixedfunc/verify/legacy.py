@@ -202,6 +202,7 @@ class LegacyRenderer:
                     GL.GL_NORMAL_ARRAY,
                     GL.GL_COLOR_ARRAY,
                     GL.GL_TEXTURE_COORD_ARRAY,
+                    GL.GL_EDGE_FLAG_ARRAY,
                 ):
                     GL.glDisableClientState(array)
                 GL.glDisable(GL.GL_TEXTURE_2D)

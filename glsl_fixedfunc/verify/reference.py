@@ -80,6 +80,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..errors import RenderError
 from ..geometry.textures import texture_image
 from ..geometry.triangles import VertexArrays, build_mesh
 from ..model.scene import Object, Scene
@@ -832,6 +833,23 @@ def _draw_in_order(
 # ------------------------------------------------------------------- renderer
 
 
+def _check_filled_triangles(scene: Scene) -> None:
+    """Refuse, naming the object, what this rasterizer does not draw: points, lines,
+    polygon modes other than fill and polygon offset (OpenGL 2.1 sections 3.3-3.5).
+    Their exactness is measured against Mesa itself (legacy), whose rasterization
+    rules for them (its point placement and rounding, its lines' end rules and its
+    offset's depth slopes) this rasterizer would have to copy rather than derive
+    from the specification, which leaves them to the implementation."""
+    for i, obj in enumerate(scene.objects):
+        mesh = build_mesh(obj, obj.shading_mode(scene.shading))
+        if mesh.mode != "triangles" or not obj.raster_default:
+            raise RenderError(
+                f"objects[{i}]: the float64 reference draws filled triangles only, without "
+                "polygon offset; compare points, lines, polygon modes and polygon offset "
+                "against legacy"
+            )
+
+
 class ReferenceRenderer:
     """Renders scenes in float64 numpy, independently of GL (see the module docstring).
 
@@ -844,6 +862,7 @@ class ReferenceRenderer:
 
     def render(self, scene: Scene) -> Image:
         scene = resolve_auto(scene)
+        _check_filled_triangles(scene)
         width, height = scene.output.size
         view = view_matrix(scene.camera)
         projection = projection_matrix(scene.camera, width, height)

@@ -7,7 +7,8 @@ names (resolved with PyOpenGL's ``OpenGL.GL``; unknown names are refused),
 ``A | B`` of names, ``(GLfloat[]){...}`` and ``(GLdouble[]){...}`` array
 literals (glClipPlane's), a division of two
 numbers (``512.0 / 384.0``) and the names of the vertex data (``positions``,
-``normals``, ``colors``, ``texcoords``, ``indices``, ``texels``, ``texture``).
+``normals``, ``colors``, ``texcoords``, ``indices``, ``texels``, ``texture``,
+``edgeflags``).
 It tokenizes and parses; nothing is evaluated as Python.
 
 :func:`execute` issues the parsed calls in the GL context that is current (the
@@ -51,8 +52,9 @@ class ReplayError(FixedFuncError, ValueError):
     not fit the scene it is replayed with."""
 
 
-DATA = ("positions", "normals", "colors", "texcoords", "indices", "texels", "texture")
-"""The names the listing gives the vertex data, the texels and the texture name."""
+DATA = ("positions", "normals", "colors", "texcoords", "indices", "texels", "texture", "edgeflags")
+"""The names the listing gives the vertex data, the texels, the texture name and the
+edge flags."""
 
 
 # ------------------------------------------------------------------- parsing
@@ -396,6 +398,12 @@ _SIGNATURES: dict[str, str] = {
     "glBlendColor": "nnnn",
     "glColorMask": "eeee",
     "glClipPlane": "eD",
+    "glLineWidth": "n",
+    "glPointSize": "n",
+    "glPolygonMode": "ee",
+    "glPolygonOffset": "nn",
+    "glNormal3f": "nnn",
+    "glEdgeFlagPointer": "id",
 }
 _KINDS = {
     "e": "a GL_ name",
@@ -490,6 +498,19 @@ class _Replay:
                 "GL_FLOAT values a vertex"
             )
         fn(*[int(v) for v in head], data)
+
+    def edge_flags(self, args: list[Any]) -> None:
+        """glEdgeFlagPointer (section 2.6.2): the object's flag per vertex, GLboolean,
+        tightly packed."""
+        stride, name = args
+        if name != "edgeflags" or stride != 0:
+            raise _Refused("expected glEdgeFlagPointer(0, edgeflags)")
+        flags = self.mesh().vertex_edge_flags
+        if flags is None:
+            raise _Refused(f"objects[{self.drawn}] has no edge flags")
+        data = np.ascontiguousarray(flags, dtype=np.uint8)
+        self.keep.append(data)
+        GL.glEdgeFlagPointer(0, data)
 
     def draw(self, args: list[Any]) -> None:
         mode, count, gl_type, name = args
@@ -649,6 +670,12 @@ def _handlers(r: _Replay) -> dict[str, Callable[[list[Any]], None]]:
         "glBlendColor": floats(GL.glBlendColor),
         "glColorMask": ints(GL.glColorMask),
         "glClipPlane": r.clip_plane,
+        "glLineWidth": floats(GL.glLineWidth),
+        "glPointSize": floats(GL.glPointSize),
+        "glPolygonMode": ints(GL.glPolygonMode),
+        "glPolygonOffset": floats(GL.glPolygonOffset),
+        "glNormal3f": floats(GL.glNormal3f),
+        "glEdgeFlagPointer": r.edge_flags,
     }
 
 

@@ -1,4 +1,4 @@
-"""The batch room's imports go one way: jobs <- pool, cluster <- run <- command.
+"""The batch room's imports go one way: stamps <- jobs <- pool, cluster, resume <- run <- command.
 
 Read from the source (``ast``), imports inside functions included, so a cycle
 hidden in a function body is found as well as one at module level.
@@ -12,7 +12,10 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parent.parent / "glsl_fixedfunc"
 BATCH = PACKAGE / "batch"
 
-ORDER = ["signals", "progress", "jobs", "manifest", "pool", "cluster", "run", "command"]
+ORDER = [
+    "signals", "progress", "stamps", "jobs", "manifest", "resume", "pool", "cluster", "run",
+    "command",
+]  # fmt: skip
 """The batch modules, lowest first: each may import only those before it."""
 
 HIGHER = ("export", "verify", "tools", "cli")
@@ -61,7 +64,8 @@ def test_batch_imports_only_lower_batch_modules():
 
 
 def test_jobs_knows_neither_the_pool_nor_dask():
-    assert batch_imports("jobs") == set()
+    assert batch_imports("jobs") == {"stamps"}  # file stamps, which import nothing
+    assert batch_imports("stamps") == set()
     assert batch_imports("pool") == {"jobs", "signals"}
     assert batch_imports("cluster") == {"jobs"}
 

@@ -74,7 +74,13 @@ def render_batch(args: argparse.Namespace) -> int:
     scenes = expand_scene_args(args.scene)
     outputs = (output_paths(job, options) for job in make_jobs(scenes))
     extra = [Output(args.manifest, "--manifest")] if args.manifest is not None else []
-    check_scene_files(zip(scenes, outputs), extra)  # before anything is written
+    previous = None
+    if args.skip_existing and args.manifest is not None:  # resume from the run before
+        from .resume import known_inputs, read_previous
+
+        previous = read_previous(args.manifest)
+    known = known_inputs(previous) if previous else None
+    check_scene_files(zip(scenes, outputs), extra, known)  # before anything is written
     devices = args.devices or ((args.device,) if args.device is not None else None)
     stop = StopRequest()  # Ctrl-C, SIGTERM, SIGHUP: the scenes in progress finish first
     with stop, ExitStack() as stack:
@@ -101,6 +107,7 @@ def render_batch(args: argparse.Namespace) -> int:
             scheduler_timeout=timeout,
             notice=lambda text: bar.line(f"glsl-fixedfunc: --jobs {args.jobs}: {text}"),
             stop=stop.requested,
+            previous=previous,
         ):
             counts[outcome.status] += 1
             if manifest is not None:

@@ -28,6 +28,7 @@ import numpy as np
 from ..errors import FixedFuncError, OutputError, SceneFileError
 from ..model.scene import Scene
 from ..output.collisions import check_scene_outputs
+from .stamps import Stamp, stamps
 
 if TYPE_CHECKING:
     from ..output.image import Image
@@ -125,6 +126,10 @@ class Outcome:
     exception: BaseException | None = None
     ms: float = 0.0
     worker: str = ""
+    stamps: tuple[tuple[Stamp, ...], tuple[Stamp, ...]] | None = None
+    """For a scene file rendered or found up to date in an output folder: the
+    stamps of its inputs (:func:`scene_inputs`, taken before drawing) and of its
+    outputs (after writing), for the manifest."""
 
     @property
     def failed(self) -> bool:
@@ -158,11 +163,13 @@ def expand_scene_args(args: Iterable[str | os.PathLike[str]]) -> list[str]:
     for arg in args:
         text = os.fspath(arg)
         if os.path.isdir(text):
-            found = sorted(
-                str(p)
-                for p in Path(text).iterdir()
-                if p.suffix.lower() in SCENE_SUFFIXES and p.is_file()
-            )
+            base = str(Path(text))  # the folder as pathlib writes it: "./x/" is "x"
+            with os.scandir(text) as entries:  # file types from the folder, no stat each
+                found = sorted(
+                    e.name if base == "." else os.path.join(base, e.name)
+                    for e in entries
+                    if _suffix(e.name).lower() in SCENE_SUFFIXES and e.is_file()
+                )
             if not found:
                 what = "no *.toml or *.json scene files in this folder"
                 raise SceneFileError("", what, file=text)
@@ -170,6 +177,21 @@ def expand_scene_args(args: Iterable[str | os.PathLike[str]]) -> list[str]:
         else:
             out.append(text)
     return out
+
+
+def _suffix(name: str) -> str:
+    """``PurePath(name).suffix`` of a plain file name, without making a path."""
+    i = name.rfind(".")
+    return name[i:] if 0 < i < len(name) - 1 else ""
+
+
+def _stem(text: str) -> str:
+    """``Path(text).stem``, without making a path where ``text`` is a plain one."""
+    name = os.path.basename(text)
+    if not name or name in (".", "..") or os.altsep:
+        return Path(text).stem
+    i = name.rfind(".")
+    return name[:i] if 0 < i < len(name) - 1 else name
 
 
 def make_jobs(scenes: Iterable[str | os.PathLike[str] | Scene]) -> Iterator[Job]:
@@ -180,7 +202,7 @@ def make_jobs(scenes: Iterable[str | os.PathLike[str] | Scene]) -> Iterator[Job]
             yield Job(i, item, stem)
         elif isinstance(item, (str, os.PathLike)):
             text = os.fspath(item)
-            yield Job(i, text, Path(text).stem)
+            yield Job(i, text, _stem(text))
         else:
             raise TypeError(
                 f"scene {i}: expected a scene file path or a Scene, got {type(item).__name__}"
@@ -190,15 +212,14 @@ def make_jobs(scenes: Iterable[str | os.PathLike[str] | Scene]) -> Iterator[Job]
 def output_paths(job: Job, options: BatchOptions) -> dict[str, str]:
     """The files ``job`` writes in ``options.out_dir``, by output kind."""
     assert options.out_dir is not None
-    kinds = ["color"]
+    base = os.path.join(options.out_dir, job.stem)  # + a suffix: no separator in any
+    paths = {"color": base + OUTPUT_SUFFIXES["color"]}
     if options.depth:
-        kinds.append("depth")
+        png = options.depth_format == "png"
+        paths["depth"] = base + (".depth.png" if png else OUTPUT_SUFFIXES["depth"])
     if options.float_color:
-        kinds.append("float")
-    suffixes = dict(OUTPUT_SUFFIXES)
-    if options.depth_format == "png":
-        suffixes["depth"] = ".depth.png"
-    return {k: os.path.join(options.out_dir, job.stem + suffixes[k]) for k in kinds}
+        paths["float"] = base + OUTPUT_SUFFIXES["float"]
+    return paths
 
 
 def scene_inputs(scene: Scene) -> list[str]:
@@ -290,8 +311,11 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
     """Load, render and (with an output folder) write one scene; never raises for
     the scene's own faults: they become a failed :class:`Outcome`."""
     start = time.perf_counter()
+    inputs: list[tuple[Stamp, ...]] = []  # the scene file's inputs, stamped once it loaded
 
     def done(status: str, **kw: Any) -> Outcome:
+        if inputs and kw.get("outputs"):
+            kw["stamps"] = (inputs[0], stamps(kw["outputs"]))
         ms = (time.perf_counter() - start) * 1000.0
         return Outcome(job.index, status, ms=ms, worker=worker, **kw)
 
@@ -300,6 +324,8 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
             raise OutputError(job.refusal)
         outputs = output_paths(job, options) if options.out_dir is not None else {}
         scene = prepare(job.scene)
+        if outputs and isinstance(job.scene, str):
+            inputs.append(stamps(scene_inputs(scene)))
         if options.skip_existing and outputs and _done_before(job, scene, outputs.values()):
             return done("skipped", outputs=tuple(outputs.values()))
         image = renderer.render(_overridden(scene, options), float_color=options.float_color)

@@ -4,7 +4,12 @@ Each line has ``scene`` (the file, or the output stem of a Scene without one),
 ``outputs`` (the files written or found up to date), ``status`` ("rendered",
 "skipped" or "failed"), ``error`` (the one-line message, or null),
 ``ms`` (wall time spent on it, loading and writing included) and ``worker``
-(``main``, ``local-N``, or the Dask worker's address).
+(``main``, ``local-N``, or the Dask worker's address). A scene file rendered or
+found up to date also has ``inputs``, the ``[path, size, mtime_ns]`` of its
+scene file, mesh files and texture images as they were when it was drawn, and
+``output_stamps``, the ``[path, size, mtime_ns]`` of each output as written:
+what a ``--skip-existing`` rerun with the same manifest checks instead of
+parsing the scene again (:mod:`glsl_fixedfunc.batch.resume`).
 
 Lines go to a temporary file beside the manifest as the scenes finish, and the
 file is renamed into place when the batch ends, interrupted or not: an existing
@@ -16,6 +21,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import time
 from pathlib import Path
 from typing import IO
 
@@ -24,12 +30,16 @@ from ..model.scene import Scene
 from ..output.files import check_writable
 from .jobs import Job, Outcome
 
+FLUSH_S = 0.25
+"""The temporary file is flushed at most this often while lines are written (and
+at the end), so that it can be followed as the batch goes."""
+
 
 def record(job: Job, outcome: Outcome) -> dict[str, object]:
     """The manifest line of one scene, as a dict."""
     scene = job.scene
     name = (scene.source or job.stem) if isinstance(scene, Scene) else scene
-    return {
+    line: dict[str, object] = {
         "scene": name,
         "outputs": list(outcome.outputs),
         "status": outcome.status,
@@ -37,6 +47,10 @@ def record(job: Job, outcome: Outcome) -> dict[str, object]:
         "ms": round(outcome.ms, 3),
         "worker": outcome.worker,
     }
+    if outcome.stamps is not None:
+        line["inputs"] = [list(s) for s in outcome.stamps[0]]
+        line["output_stamps"] = [list(s) for s in outcome.stamps[1]]
+    return line
 
 
 class ManifestWriter:
@@ -52,11 +66,15 @@ class ManifestWriter:
         except OSError as e:
             raise OutputError(f"{self.path}: cannot write: {e.strerror or e}") from None
         self._file: IO[str] | None = os.fdopen(fd, "w", encoding="utf-8")
+        self._flushed = time.monotonic()
 
     def write(self, job: Job, outcome: Outcome) -> None:
         assert self._file is not None
         self._file.write(json.dumps(record(job, outcome)) + "\n")
-        self._file.flush()
+        now = time.monotonic()
+        if now - self._flushed >= FLUSH_S:  # not a write per line: 100,000 skipped scenes
+            self._file.flush()
+            self._flushed = now
 
     def close(self) -> None:
         if self._file is None:

@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import os
 import warnings
-from collections.abc import Callable, Iterable, Iterator, Sized
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sized
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -53,6 +54,7 @@ def run_batch(
     scheduler_timeout: float | None = None,
     notice: Callable[[str], None] | None = None,
     stop: Callable[[], bool] | None = None,
+    previous: Mapping[str, Mapping[str, object]] | None = None,
 ) -> Iterator[tuple[Job, Outcome]]:
     """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
 
@@ -68,6 +70,10 @@ def run_batch(
     ``stop``: asked before each new scene is taken; once it returns True no new
     scene starts, and the batch ends when those in progress are done and yielded
     (the batch command's first Ctrl-C, SIGTERM or SIGHUP).
+    ``previous``: with ``options.skip_existing``, the previous manifest's lines by
+    scene (:func:`~glsl_fixedfunc.batch.resume.read_previous`): a scene file whose
+    line shows nothing changed (:func:`~glsl_fixedfunc.batch.resume.still_current`)
+    is skipped here, without being parsed or sent to a worker.
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
@@ -78,6 +84,10 @@ def run_batch(
     if devices is None and device is not None:
         devices = (device,)
     sent: dict[int, Job] = {}
+    ready: deque[Outcome] = deque()  # skipped from the previous manifest, not sent
+    resume = previous is not None and options.skip_existing and options.out_dir is not None
+    if resume:
+        from .resume import still_current
 
     def numbered() -> Iterator[Job]:
         names = OutputNames()
@@ -87,7 +97,21 @@ def run_batch(
             if options.out_dir is not None:
                 job = names.check(job)
             sent[job.index] = job
+            if resume and isinstance(job.scene, str):
+                skipped = still_current(job, options, previous)  # type: ignore[arg-type]
+                if skipped is not None:
+                    ready.append(skipped)  # in the jobs' order, as they are numbered
+                    continue
             yield job
+
+    def merged(stream: Iterator[Outcome]) -> Iterator[Outcome]:
+        """The stream's outcomes with the ones skipped here, in the jobs' order."""
+        for outcome in stream:
+            while ready and ready[0].index < outcome.index:
+                yield ready.popleft()
+            yield outcome
+        while ready:
+            yield ready.popleft()
 
     if client is not None:
         from .cluster import DEFAULT_TIMEOUT_S, run_on_dask  # Dask is optional
@@ -103,7 +127,7 @@ def run_batch(
             plural = "process" if workers == 1 else "processes"
             notice(f"{workers} worker {plural}, {why}")
         stream = run_pool(numbered(), options, workers, devices=devices)
-    for outcome in stream:
+    for outcome in merged(stream) if resume else stream:
         job = sent.pop(outcome.index)
         if progress is not None:
             progress.update(outcome)

@@ -18,7 +18,7 @@ A new kind of output is one more :class:`Output` in the caller's list.
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -68,6 +68,12 @@ def file_identity(path: str | os.PathLike[str]) -> tuple[object, ...]:
     """What a path names: the inode of an existing file (``st_dev``, ``st_ino``),
     else its real path (symbolic links resolved, case folded where the system
     folds it)."""
+    try:
+        st = os.stat(path)  # follows symbolic links as realpath would: the same inode
+    except (OSError, ValueError):
+        pass
+    else:
+        return ("file", st.st_dev, st.st_ino)
     try:
         real = os.path.realpath(path)
     except (OSError, ValueError):
@@ -151,20 +157,29 @@ def check_scene_outputs(paths: Mapping[str, str], name: str, scene: Scene) -> No
 
 
 def check_scene_files(
-    scenes: Iterable[tuple[str, Mapping[str, str]]], extra: Iterable[Output] = ()
+    scenes: Iterable[tuple[str, Mapping[str, str]]],
+    extra: Iterable[Output] = (),
+    known: Callable[[str], Sequence[str] | None] | None = None,
 ) -> None:
     """Before many scenes write anything: ``scenes`` gives each scene file with its
     outputs by kind, ``extra`` the run's other outputs (a manifest). No output may
     be a file of any of the scenes (its scene file, mesh files, texture images; a
     scene file that does not load counts alone, and fails when its turn comes),
     and no extra output may be a scene's output. Two scenes with the same output
-    paths are no collision here: the batch refuses the second on its own."""
+    paths are no collision here: the batch refuses the second on its own.
+    ``known``: the files a scene file is made of where they are known without
+    loading it (a resumed batch's manifest: its scene file unchanged since), else
+    None."""
     inputs: list[Input] = []
     outputs: list[Output] = []
     claimed: set[str] = set()
     for path, paths in scenes:
         inputs.append(Input(path, "scene file"))
-        inputs.extend(_files_of(path))
+        files = known(path) if known is not None else None
+        if files is None:
+            inputs.extend(_files_of(path))
+        else:
+            inputs.extend(Input(p, "file", path) for p in files)
         for out in kind_outputs(paths, path):
             key = os.path.abspath(out.path)
             if key not in claimed:

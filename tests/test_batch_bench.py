@@ -7,6 +7,8 @@ import csv
 import json
 import tomllib
 
+import pytest
+
 from glsl_fixedfunc.model.loader import parse_scene
 from glsl_fixedfunc.tools.bench import batch as batch_bench
 
@@ -47,3 +49,26 @@ def test_report_files(tmp_path):
         assert float(written["wall_s"]) == r["wall_s"] and int(written["images"]) == 10
     doc = json.loads((tmp_path / "batch.json").read_text())
     assert doc["rows"] == rows and doc["meta"] == {"load average before": "0.10 0.20 0.30"}
+
+
+def test_worker_start_is_the_median_of_pool_starts(monkeypatch):
+    from glsl_fixedfunc.batch import pool
+
+    made: list[tuple[int, bool]] = []
+
+    class FakePool:
+        def __init__(self, options, size, devices):
+            made.append((size, False))
+
+        def close(self):
+            made[-1] = (made[-1][0], True)
+
+    clock = iter([0.0, 0.5, 10.0, 10.9, 20.0, 20.7])  # starts of 0.5, 0.9 and 0.7 s
+    monkeypatch.setattr(pool, "_Pool", FakePool)
+    monkeypatch.setattr(batch_bench.time, "perf_counter", lambda: next(clock))
+    assert batch_bench.worker_start_s(2, runs=3) == pytest.approx(0.7)
+    assert made == [(2, True)] * 3  # each pool of 2 workers closed before the next
+
+
+def test_worker_start_starts_real_workers():
+    assert batch_bench.worker_start_s(1, runs=1) > 0

@@ -33,6 +33,7 @@ import json
 import os
 import platform
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -178,11 +179,29 @@ def run_batch_bench(
         "load average before": load_before,
         "load average after": _load(),
         "LocalCluster start s": None if cluster_start_s is None else round(cluster_start_s, 2),
+        "worker start s (--jobs 2: 2 spawned workers until each has its Renderer, "
+        "median of 3)": round(worker_start_s(2), 2),
         "scenes per size": scenes,
         "scenes timed for (a)": min(per_process, scenes),
     }
     write_report(rows, meta, out_dir)
     return rows
+
+
+def worker_start_s(workers: int = 2, runs: int = 3) -> float:
+    """How long ``workers`` spawned batch workers take from the start until every
+    one has made its Renderer and said so (what ``--jobs N`` pays before its first
+    scene), the median of ``runs`` starts."""
+    from ...batch.jobs import BatchOptions
+    from ...batch.pool import _Pool
+
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        pool = _Pool(BatchOptions(), workers, None)
+        times.append(time.perf_counter() - start)
+        pool.close()
+    return statistics.median(times)
 
 
 def _bench_size(

@@ -58,7 +58,7 @@ def test_an_egl_library_without_its_functions(monkeypatch):
     from glsl_fixedfunc.gl import egl
 
     monkeypatch.setattr(egl, "_lib", None)  # libEGL is set up once per process
-    monkeypatch.setattr(context.ctypes.util, "find_library", lambda name: LIBM)
+    monkeypatch.setattr(egl, "soname", lambda name: LIBM)  # the library loaded as libEGL
     with pytest.raises(ContextError) as info:
         context.create_surfaceless_context()
     assert str(info.value).startswith("libEGL lacks a function: ")

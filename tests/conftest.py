@@ -33,3 +33,68 @@ def oracle():
     o = LegacyRenderer()
     yield o
     o.close()
+
+
+@pytest.fixture(scope="module")
+def own_context():
+    """A moderngl context of the application's own (standalone EGL, GL 3.3)."""
+    import moderngl
+
+    try:
+        ctx = moderngl.create_standalone_context(backend="egl", require=330)
+    except Exception as e:  # no EGL device: the renderer falls back, this test cannot
+        pytest.skip(f"no standalone EGL context: {e}")
+    yield ctx
+    ctx.release()
+
+
+def _app_draw(ctx, ff, scene):  # noqa: ANN001, ANN202
+    """What an application does with FixedFunction: its framebuffer, its buffers,
+    its state, each object's per-fragment state set with apply_state."""
+    import moderngl
+    import numpy as np
+
+    from glsl_fixedfunc.shading.uniforms import clamped_color
+
+    width, height = scene.output.size
+    fbo = ctx.framebuffer(
+        color_attachments=[ctx.renderbuffer((width, height), 4)],
+        depth_attachment=ctx.depth_renderbuffer((width, height)),
+    )
+    fbo.use()
+    ctx.viewport = (0, 0, width, height)
+    ctx.enable_only(moderngl.DEPTH_TEST)
+    ctx.depth_func = "<"
+    fbo.clear(*clamped_color(scene.output.background), depth=1.0)
+    for i, obj in enumerate(scene.objects):
+        prog = ff.program(scene, i)
+        vbo = ctx.buffer(ff.vertex_data(scene, i))
+        ibo = ctx.buffer(ff.index_data(scene, i))
+        vao = ctx.vertex_array(
+            prog, [(vbo, *ff.vertex_format(scene, i))], index_buffer=ibo, index_element_size=4
+        )
+        ff.bind(scene, obj)
+        ff.apply_state(scene, i)  # the per-fragment operations (chapter 4)
+        ctx.front_face = obj.front_face
+        if ff.object_plan(scene, i).draws:  # points, lines, polygon modes: its passes
+            ff.draw(scene, i, vbo, ibo)
+        else:
+            if obj.cull == "none":
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = obj.cull
+            vao.render(moderngl.TRIANGLES)
+        for o in (vao, vbo, ibo):
+            o.release()
+    ff.reset_state()
+    color = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
+    fbo.release()
+    return color[::-1]
+
+
+@pytest.fixture
+def app_draw():
+    """The application's draw through FixedFunction: ``app_draw(ctx, ff, scene)``
+    returns the RGBA image, top row first."""
+    return _app_draw

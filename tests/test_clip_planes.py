@@ -13,10 +13,8 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-import moderngl
 import numpy as np
 import pytest
-from test_fixed_function import _draw
 
 from glsl_fixedfunc.encoding import MAX_CLIP_PLANES
 from glsl_fixedfunc.errors import SceneError
@@ -398,17 +396,7 @@ def test_the_export_without_planes_enables_nothing(tmp_path):
     assert set(block["std140"]) == {"0"}
 
 
-@pytest.fixture(scope="module")
-def own_context():
-    try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=330)
-    except Exception as e:  # no EGL device: the renderer falls back, this test cannot
-        pytest.skip(f"no standalone EGL context: {e}")
-    yield ctx
-    ctx.release()
-
-
-def test_fixed_function_enables_the_clip_distances(renderer, own_context):
+def test_fixed_function_enables_the_clip_distances(renderer, own_context, app_draw):
     """FixedFunction.bind enables GL_CLIP_DISTANCEi for the object's planes and
     disables the others: an application's draws give the renderer's pixels, and
     an object without planes after a clipped one is drawn whole."""
@@ -419,11 +407,11 @@ def test_fixed_function_enables_the_clip_distances(renderer, own_context):
         try:
             for name in ("clip planes per object", "clip planes, six"):
                 scene = CLIP_CONFIGS[name]
-                theirs = _draw(own_context, ff, scene)
+                theirs = app_draw(own_context, ff, scene)
                 assert np.array_equal(theirs, renderer.render(scene).color), name
                 assert ff.clip_planes(scene, 0) == scene.object_clip_planes(scene.objects[0])
             whole = _scene()
-            theirs = _draw(own_context, ff, whole)
+            theirs = app_draw(own_context, ff, whole)
             assert np.array_equal(theirs, renderer.render(whole).color)
         finally:
             ff.release()

@@ -12,70 +12,22 @@ import pytest
 from glsl_fixedfunc.model.loader import load_scene
 from glsl_fixedfunc.render.fixed_function import FixedFunction
 from glsl_fixedfunc.shading import std140
-from glsl_fixedfunc.shading.uniforms import clamped_color
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = sorted((ROOT / "scenes").glob("*.toml"))
 TEXTURED = [p for p in SCENES if any(o.texture is not None for o in load_scene(p).objects)]
 
 
-@pytest.fixture(scope="module")
-def own_context():
-    try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=330)
-    except Exception as e:  # no EGL device: the renderer falls back, this test cannot
-        pytest.skip(f"no standalone EGL context: {e}")
-    yield ctx
-    ctx.release()
-
-
-def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
-    """What an application does: its framebuffer, its buffers, its state."""
-    width, height = scene.output.size
-    fbo = ctx.framebuffer(
-        color_attachments=[ctx.renderbuffer((width, height), 4)],
-        depth_attachment=ctx.depth_renderbuffer((width, height)),
-    )
-    fbo.use()
-    ctx.viewport = (0, 0, width, height)
-    ctx.enable_only(moderngl.DEPTH_TEST)
-    ctx.depth_func = "<"
-    fbo.clear(*clamped_color(scene.output.background), depth=1.0)
-    for i, obj in enumerate(scene.objects):
-        prog = ff.program(scene, i)
-        vbo = ctx.buffer(ff.vertex_data(scene, i))
-        ibo = ctx.buffer(ff.index_data(scene, i))
-        vao = ctx.vertex_array(
-            prog, [(vbo, *ff.vertex_format(scene, i))], index_buffer=ibo, index_element_size=4
-        )
-        ff.bind(scene, obj)
-        ff.apply_state(scene, i)  # the per-fragment operations (chapter 4)
-        ctx.front_face = obj.front_face
-        if ff.object_plan(scene, i).draws:  # points, lines, polygon modes: its passes
-            ff.draw(scene, i, vbo, ibo)
-        else:
-            if obj.cull == "none":
-                ctx.disable(moderngl.CULL_FACE)
-            else:
-                ctx.enable(moderngl.CULL_FACE)
-                ctx.cull_face = obj.cull
-            vao.render(moderngl.TRIANGLES)
-        for o in (vao, vbo, ibo):
-            o.release()
-    ff.reset_state()
-    color = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
-    fbo.release()
-    return color[::-1]
-
-
-def test_fixed_function_in_an_own_context_gives_the_renderers_pixels(renderer, own_context):
+def test_fixed_function_in_an_own_context_gives_the_renderers_pixels(
+    renderer, own_context, app_draw
+):
     with own_context:
         ff = FixedFunction(own_context)
     for path in SCENES:
         scene = load_scene(path)
         ours = renderer.render(scene).color
         with own_context:  # the application's context is current while it draws
-            theirs = _draw(own_context, ff, scene)
+            theirs = app_draw(own_context, ff, scene)
         assert np.array_equal(ours, theirs), path.stem
     with own_context:
         ff.release()
@@ -125,7 +77,7 @@ def test_texture_is_bound_to_unit_0_with_the_objects_wrap_and_filter(own_context
         ff.release()
 
 
-def test_wrap_modes_match_the_renderer(renderer, own_context):
+def test_wrap_modes_match_the_renderer(renderer, own_context, app_draw):
     """GL_MIRRORED_REPEAT and GL_CLAMP_TO_EDGE (set with glTexParameteri in the
     application's context) give the renderer's pixels, which differ from repeat's."""
     import dataclasses
@@ -144,7 +96,7 @@ def test_wrap_modes_match_the_renderer(renderer, own_context):
         wrapped = dataclasses.replace(scene, objects=objects)
         ours = renderer.render(wrapped).color
         with own_context:
-            theirs = _draw(own_context, ff, wrapped)
+            theirs = app_draw(own_context, ff, wrapped)
         assert np.array_equal(ours, theirs), wrap
         assert np.array_equal(ours, repeat) == (wrap == "repeat"), wrap
     with own_context:

@@ -10,7 +10,6 @@ import json
 import os
 from dataclasses import replace
 
-import moderngl
 import numpy as np
 import pytest
 
@@ -19,7 +18,6 @@ from glsl_fixedfunc.errors import SceneError
 from glsl_fixedfunc.export import export_files, export_scene, legacy_calls, scene_variants
 from glsl_fixedfunc.export.page import page_data
 from glsl_fixedfunc.render.plan import plan_scene
-from glsl_fixedfunc.shading.uniforms import clamped_color
 from glsl_fixedfunc.verify.compare import figures
 from glsl_fixedfunc.verify.exported import (
     agreement,
@@ -217,53 +215,7 @@ def test_the_webgl2_page_in_chromium(renderer, tmp_path):
             assert f["coverage_differs"] <= 1, (name, f)
 
 
-@pytest.fixture(scope="module")
-def own_context():
-    try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=330)
-    except Exception as e:  # no EGL device: the renderer falls back, this test cannot
-        pytest.skip(f"no standalone EGL context: {e}")
-    yield ctx
-    ctx.release()
-
-
-def _draw(ctx: moderngl.Context, ff: FixedFunction, scene) -> np.ndarray:
-    """An application's draw, setting each object's state with apply_state."""
-    width, height = scene.output.size
-    fbo = ctx.framebuffer(
-        color_attachments=[ctx.renderbuffer((width, height), 4)],
-        depth_attachment=ctx.depth_renderbuffer((width, height)),
-    )
-    fbo.use()
-    ctx.viewport = (0, 0, width, height)
-    ctx.enable_only(moderngl.DEPTH_TEST)
-    ctx.depth_func = "<"
-    fbo.clear(*clamped_color(scene.output.background), depth=1.0)
-    for i, obj in enumerate(scene.objects):
-        prog = ff.program(scene, i)
-        vbo = ctx.buffer(ff.vertex_data(scene, i))
-        ibo = ctx.buffer(ff.index_data(scene, i))
-        vao = ctx.vertex_array(
-            prog, [(vbo, *ff.vertex_format(scene, i))], index_buffer=ibo, index_element_size=4
-        )
-        ff.bind(scene, i)
-        ff.apply_state(scene, i)
-        ctx.front_face = obj.front_face
-        if obj.cull == "none":
-            ctx.disable(moderngl.CULL_FACE)
-        else:
-            ctx.enable(moderngl.CULL_FACE)
-            ctx.cull_face = obj.cull
-        vao.render(moderngl.TRIANGLES)
-        for o in (vao, vbo, ibo):
-            o.release()
-    ff.reset_state()
-    color = np.frombuffer(fbo.read(components=4), np.uint8).reshape(height, width, 4)
-    fbo.release()
-    return color[::-1]
-
-
-def test_fixed_function_sets_and_reports_the_state(renderer, own_context):
+def test_fixed_function_sets_and_reports_the_state(renderer, own_context, app_draw):
     with own_context:
         ff = FixedFunction(own_context)
         try:
@@ -271,7 +223,7 @@ def test_fixed_function_sets_and_reports_the_state(renderer, own_context):
                 scene = CONFIGS[name]
                 if scene.output.samples:
                     continue  # the application's framebuffer here is single-sampled
-                theirs = _draw(own_context, ff, scene)
+                theirs = app_draw(own_context, ff, scene)
                 ours = renderer.render(scene).color
                 assert np.array_equal(ours, theirs), name
             scene = CONFIGS["blend with color mask"]

@@ -6,6 +6,8 @@ choices into its programs (``encoding.py``)."""
 
 from __future__ import annotations
 
+from . import scene
+
 FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
 """glFogi(GL_FOG_MODE)."""
 
@@ -43,32 +45,10 @@ TEXTURE_FILTERS = {
 
 # Per-fragment operations (OpenGL 2.1 chapter 4)
 
-COMPARE_FUNCS = {
-    name: f"GL_{name.upper()}"
-    for name in ("never", "less", "equal", "lequal", "greater", "notequal", "gequal", "always")
-}
+COMPARE_FUNCS = {name: f"GL_{name.upper()}" for name in scene.COMPARE_FUNCS}
 """glAlphaFunc's and glDepthFunc's functions (sections 4.1.4, 4.1.5)."""
 
-BLEND_FACTORS = {
-    name: f"GL_{name.upper()}"
-    for name in (
-        "zero",
-        "one",
-        "src_color",
-        "one_minus_src_color",
-        "dst_color",
-        "one_minus_dst_color",
-        "src_alpha",
-        "one_minus_src_alpha",
-        "dst_alpha",
-        "one_minus_dst_alpha",
-        "constant_color",
-        "one_minus_constant_color",
-        "constant_alpha",
-        "one_minus_constant_alpha",
-        "src_alpha_saturate",
-    )
-}
+BLEND_FACTORS = {name: f"GL_{name.upper()}" for name in scene.BLEND_FACTORS}
 """glBlendFuncSeparate's factors (section 4.1.8, table 4.2)."""
 
 BLEND_EQUATIONS = {

@@ -81,6 +81,7 @@ class ManifestWriter:
             return
         f, self._file = self._file, None
         try:
+            f.flush()  # the lines written since the last flush, before they are synced
             os.fsync(f.fileno())
             f.close()
             os.chmod(self._tmp, 0o666 & ~_umask())

@@ -133,6 +133,12 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "deeper pixels than 65535 units are clipped, with a warning",
     )
     r.add_argument(
+        "--instance",
+        metavar="OUT.png",
+        help="also write each pixel's object, its 1-based index in the scene's objects "
+        "(0: none), as a 16-bit PNG (output.instance)",
+    )
+    r.add_argument(
         "--float",
         dest="float_out",
         metavar="OUT.npy",
@@ -333,6 +339,11 @@ def _device_list(text: str) -> tuple[int, ...]:
 
 def cmd_render(args: argparse.Namespace) -> int:
     if args.out_dir is not None or len(args.scene) > 1:
+        if args.instance:
+            raise UsageError(
+                "--instance OUT.png writes the index image of one scene: a batch "
+                "(--out-dir, several scenes) does not take it"
+            )
         from .batch.command import render_batch
 
         return render_batch(args)
@@ -352,7 +363,14 @@ def cmd_render(args: argparse.Namespace) -> int:
 def _render_one(args: argparse.Namespace) -> int:
     from .model.loader import load_scene
     from .output.collisions import Output, check_separate, scene_inputs
-    from .output.files import check_outputs, image_format, image_writer, npy_writer, write_all
+    from .output.files import (
+        check_outputs,
+        image_format,
+        image_writer,
+        npy_writer,
+        png16_writer,
+        write_all,
+    )
     from .render.renderer import Renderer
 
     (path,) = args.scene
@@ -365,6 +383,10 @@ def _render_one(args: argparse.Namespace) -> int:
         scene = replace(scene, error_budget=args.error_budget)
     if args.show_lights:
         scene = replace(scene, output=replace(scene.output, show_lights=True))
+    if args.instance:
+        if not args.instance.lower().endswith(".png"):
+            raise OutputError(f"--instance {args.instance}: expected a .png file (16-bit)")
+        scene = replace(scene, output=replace(scene.output, instance=True))
     if args.orbit is not None:
         return _render_orbit(args, scene)
     if args.shading and "," in args.shading:
@@ -372,7 +394,12 @@ def _render_one(args: argparse.Namespace) -> int:
     image_format(args.output)
     if args.depth:
         args.depth_kind = depth_kind_for(args.depth, args.depth_kind)
-    named = [("-o", args.output), ("--depth", args.depth), ("--float", args.float_out)]
+    named = [
+        ("-o", args.output),
+        ("--depth", args.depth),
+        ("--float", args.float_out),
+        ("--instance", args.instance),
+    ]
     targets = [Output(path, flag) for flag, path in named if path]
     check_separate(targets, scene_inputs(scene))  # no output is an input or another output
     check_outputs([t.path for t in targets])  # before any work: writable, regular
@@ -384,6 +411,8 @@ def _render_one(args: argparse.Namespace) -> int:
         outputs.append((args.depth, _depth_writer(image, args)))
     if args.float_out:
         outputs.append((args.float_out, npy_writer(image.float_color)))
+    if args.instance:
+        outputs.append((args.instance, png16_writer(image.instance)))
     write_all(outputs)  # all written first, then all renamed
     return EXIT_OK
 
@@ -396,9 +425,10 @@ def _render_shading_grid(args: argparse.Namespace, scene: object) -> int:
     from .output.grid import grid
     from .render.renderer import Renderer
 
-    if args.depth or args.float_out:
+    if args.depth or args.float_out or args.instance:
         raise UsageError(
-            "--depth and --float write one image: they do not go with several --shading modes"
+            "--depth, --float and --instance write one image: they do not go with several "
+            "--shading modes"
         )
     modes = args.shading.split(",")
     image_format(args.output)
@@ -440,8 +470,10 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     from .render.renderer import Renderer
 
     out = args.output
-    if args.depth or args.float_out:
-        raise OutputError("--depth and --float write one frame: they do not go with --orbit")
+    if args.depth or args.float_out or args.instance:
+        raise OutputError(
+            "--depth, --float and --instance write one frame: they do not go with --orbit"
+        )
     if args.shading and "," in args.shading:
         raise UsageError("--orbit renders one shading: give --shading one mode")
     if args.fps <= 0:

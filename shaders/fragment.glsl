@@ -2,7 +2,16 @@
 // fragment, for Phong shading), applies the texture, adds the secondary color,
 // applies fog, then the alpha test (ALPHA_FUNC, COMPARE_ALWAYS: none).
 
+#ifdef INSTANCE_OUTPUT
+// output.instance: a second color attachment, an unsigned integer target that
+// takes the object's 1-based index (integer buffers are never blended: OpenGL
+// 4.5 section 17.3.8)
+layout(location = 0) out vec4 frag_color;
+layout(location = 1) out uint frag_instance;
+uniform uint u_instance;
+#else
 out vec4 frag_color;
+#endif
 
 #ifdef TEXTURE
 uniform sampler2D u_texture;  // texture unit 0
@@ -136,4 +145,7 @@ void main() {
         }
     }
     frag_color = color;
+#ifdef INSTANCE_OUTPUT
+    frag_instance = u_instance;
+#endif
 }

@@ -7,18 +7,29 @@
 // implementation may make larger than the number asked for: resolve.py learns
 // it once from RESOLVE_PROBE, which writes textureSamples() as a color.
 
+#ifdef RESOLVE_PROBE
+
 uniform sampler2DMS u_resolve_color;
 out vec4 frag_color;
-
-#ifdef RESOLVE_PROBE
 
 void main() {
     frag_color = vec4(float(textureSamples(u_resolve_color)) / 255.0);
 }
 
+#elif defined(RESOLVE_INSTANCE)
+
+uniform usampler2DMS u_resolve_instance;
+out uint frag_instance;
+
+void main() {
+    frag_instance = texelFetch(u_resolve_instance, ivec2(gl_FragCoord.xy), 0).r;
+}
+
 #else
 
+uniform sampler2DMS u_resolve_color;
 uniform sampler2DMS u_resolve_depth;
+out vec4 frag_color;
 
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);

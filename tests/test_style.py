@@ -38,6 +38,9 @@ ALLOWED_CONDITIONS = {
     "#ifdef CLIP_DISTANCE_VARYING",  # emulated clip distances' varying (GLSL ES 3.00)
     "#ifdef EDGE_FLAGS",  # the edge-flag attributes and varyings (polygons as outlines)
     "#ifdef UBER",  # the uber-shader's switch uniforms
+    # output.instance: the second fragment output and its uniform, declared and
+    # written only where the scene asks (a fragment output cannot be a folded if)
+    "#ifdef INSTANCE_OUTPUT",
     "#if SHADING == SHADING_FLAT",  # which stage lights, and its varyings
     "#if SHADING == SHADING_PHONG",
 }

@@ -327,13 +327,16 @@ class Output:
     anti-aliasing filter applied after drawing (``"none"``, or ``"post"``: edges
     smoothed in screen space, single-sampled; no fixed-function equivalent).
     ``show_lights``: an unlit marker drawn for each enabled light
-    (:func:`glsl_fixedfunc.geometry.markers.with_light_markers`)."""
+    (:func:`glsl_fixedfunc.geometry.markers.with_light_markers`). ``instance``:
+    the image also carries each pixel's object (``Image.instance``, the 1-based
+    index of the object drawn there, 0 where none is)."""
 
     size: tuple[int, int] = (512, 512)
     background: Color = (0.0, 0.0, 0.0, 1.0)
     samples: int = 0
     antialias: str = "none"
     show_lights: bool = False
+    instance: bool = False
 
     def __post_init__(self) -> None:
         size = as_list(self.size)
@@ -350,6 +353,7 @@ class Output:
             raise SceneError("samples", "0 or a power of two up to 64", self.samples)
         set_checked(self, "samples", samples)
         set_checked(self, "show_lights", check_bool("show_lights", self.show_lights))
+        set_checked(self, "instance", check_bool("instance", self.instance))
         antialias = check_choice("antialias", self.antialias, ANTIALIAS_MODES)
         if antialias != "none" and samples:
             raise SceneError(

@@ -70,6 +70,10 @@ class Image:
     where a float render target was asked for; ``camera`` the camera it was drawn
     with, whose :attr:`projection` gives :attr:`eye_depth`; ``shading`` the
     shading modes its objects were drawn in (:func:`shadings_of`).
+    ``instance`` (H, W) uint16 where ``output.instance`` asked for it: the 1-based
+    index of the object drawn at each pixel (its place in ``scene.objects``), 0
+    where none is; never blended, with MSAA sample 0's (the sample the depth is
+    resolved from), with the post filter the unfiltered frame's.
 
     ``np.asarray(image)`` is the color array; a notebook shows the image
     (``_repr_png_``); :meth:`to_pil` gives a PIL image.
@@ -80,6 +84,7 @@ class Image:
     float_color: np.ndarray | None = None
     camera: Any = field(default=None, kw_only=True, repr=False)
     shading: str | None = field(default=None, kw_only=True, repr=False)
+    instance: np.ndarray | None = field(default=None, kw_only=True, repr=False)
 
     def __repr__(self) -> str:
         """Short: ``Image(512x512, shading='phong')``, with ``float_color`` where it

@@ -13,6 +13,10 @@ makes 1 and 2 into 4), so the pass is compiled for the number the texture
 really has, learnt once per requested number and format from a 1 x 1 probe that
 writes ``textureSamples()``. Both need GL_ARB_shader_texture_image_samples
 (core in OpenGL 4.5); without it the frame is resolved with the two blits.
+
+The integer target of ``output.instance`` is resolved by a pass of its own
+(:meth:`Resolver.apply_instance`): each pixel takes sample 0's object index, the
+sample its depth comes from, so that an index is never a mean of two objects'.
 """
 
 from __future__ import annotations
@@ -26,15 +30,19 @@ from .screen import SAMPLER_UNITS, ScreenPasses, vertex_source
 EXTENSION = "GL_ARB_shader_texture_image_samples"
 COLOR_UNIT = SAMPLER_UNITS["u_resolve_color"]
 DEPTH_UNIT = SAMPLER_UNITS["u_resolve_depth"]
+INSTANCE_UNIT = SAMPLER_UNITS["u_resolve_instance"]
 
 
-def assemble(samples: int | None) -> tuple[str, str]:
-    """The (vertex, fragment) source of the resolve of ``samples`` samples, or of
-    the probe (``None``)."""
+def assemble(samples: int | str | None) -> tuple[str, str]:
+    """The (vertex, fragment) source of the resolve of ``samples`` samples, of
+    the probe (``None``) or of the instance target (``"instance"``)."""
     vertex = vertex_source()
-    which = (
-        "#define RESOLVE_PROBE 1\n" if samples is None else f"#define RESOLVE_SAMPLES {samples}\n"
-    )
+    if samples is None:
+        which = "#define RESOLVE_PROBE 1\n"
+    elif samples == "instance":
+        which = "#define RESOLVE_INSTANCE 1\n"
+    else:
+        which = f"#define RESOLVE_SAMPLES {samples}\n"
     fragment = (
         GLSL_VERSION
         + f"#extension {EXTENSION} : require\n"
@@ -54,7 +62,7 @@ class Resolver:
         self._passes = ScreenPasses(ctx)
         self._counts: dict[tuple[int, str], int] = {}
 
-    def _pass(self, samples: int | None) -> moderngl.VertexArray:
+    def _pass(self, samples: int | str | None) -> moderngl.VertexArray:
         return self._passes.get(samples, lambda: assemble(samples)[1])
 
     def samples(self, color: moderngl.Texture) -> int:
@@ -100,6 +108,16 @@ class Resolver:
         depth.use(DEPTH_UNIT)
         resolve.render(moderngl.TRIANGLES, vertices=3)
         ctx.disable(moderngl.DEPTH_TEST)
+
+    def apply_instance(self, instance: moderngl.Texture, out: moderngl.Framebuffer) -> None:
+        """Resolve the multisampled integer ``instance`` texture into ``out`` (its
+        one single-sampled attachment): sample 0's index in each pixel."""
+        ctx = self.ctx
+        out.color_mask = (True,) * 4
+        out.use()
+        ctx.disable(moderngl.DEPTH_TEST)
+        instance.use(INSTANCE_UNIT)
+        self._pass("instance").render(moderngl.TRIANGLES, vertices=3)
 
     def release(self) -> None:
         self._passes.release()

@@ -156,19 +156,25 @@ class FragmentState:
         self._proc_address = proc_address
         self._blend_color: Any = None
 
-    def apply(self, fbo: moderngl.Framebuffer, ops: FragmentOps) -> None:
+    def apply(self, fbo: moderngl.Framebuffer, ops: FragmentOps, instance: bool = False) -> None:
         """Set ``ops`` for the next draws into ``fbo``, which is bound again: the
         write masks are moderngl's per framebuffer, applied when it is bound (and
-        by its clear), with its own viewport and scissor, which stay as they were."""
+        by its clear), with its own viewport and scissor, which stay as they were.
+        ``instance``: ``fbo``'s second attachment is output.instance's index,
+        written where the object writes any channel of the color (an object that
+        writes none is not seen there)."""
         ctx = self.ctx
         if ops.depth_test:
             ctx.enable(moderngl.DEPTH_TEST)
         else:
             ctx.disable(moderngl.DEPTH_TEST)
         ctx.depth_func = DEPTH_FUNCS[ops.depth_func]
-        if fbo.depth_mask != ops.depth_mask or fbo.color_mask != ops.color_mask:
+        mask: Any = ops.color_mask
+        if instance:
+            mask = (mask, (any(mask),) * 4)
+        if fbo.depth_mask != ops.depth_mask or fbo.color_mask != mask:
             fbo.depth_mask = ops.depth_mask
-            fbo.color_mask = ops.color_mask
+            fbo.color_mask = mask
             fbo.use()
         if ops.blend:
             ctx.enable(moderngl.BLEND)

@@ -22,7 +22,7 @@ import threading
 import weakref
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -56,6 +56,9 @@ from .raster import MODERNGL_MODES, LineSmoothing, RasterState, point_uniforms
 from .targets import MAX_TARGETS, check_output, target_cache
 from .texture_cache import TextureCache
 
+INSTANCE_DTYPE = "u2"
+"""output.instance's attachment: one unsigned 16-bit integer per pixel (R16UI)."""
+
 MAX_MESHES = 256
 MAX_MESH_BYTES = 512 * 2**20
 """Meshes kept on the GPU: at most this many, and this many bytes of vertex and
@@ -71,12 +74,27 @@ class _Target:
     # output, its depth buffer the edge mask, and the same without the mask
     post: moderngl.Framebuffer | None = None
     post_color: moderngl.Framebuffer | None = None
+    # output.instance: the drawn integer attachment alone (cleared to 0) and the
+    # single-sampled one read back (the same where there is no multisampling)
+    instance_drawn: moderngl.Framebuffer | None = None
+    instance_read: moderngl.Framebuffer | None = None
+    # the post filter's source where fbo has the index attachment too: the drawn
+    # color alone (it copies that into post_color)
+    post_source: moderngl.Framebuffer | None = None
 
     def release(self) -> None:
         self.fbo.release()
-        for extra in (self.resolve, self.post, self.post_color):
+        for extra in (
+            self.resolve,
+            self.post,
+            self.post_color,
+            self.instance_drawn,
+            self.post_source,
+        ):
             if extra is not None:
                 extra.release()
+        if self.instance_read is not None and self.instance_read is not self.instance_drawn:
+            self.instance_read.release()
         for a in self.attachments:
             a.release()
 
@@ -105,6 +123,14 @@ def _release_context(gl: GLContext, pid: int, thread: int) -> None:
     process and thread it belongs to (elsewhere its GL objects must not be touched)."""
     if os.getpid() == pid and threading.get_ident() == thread and gl.binding is not None:
         gl.release()
+
+
+def _with_instance(op: ObjectPlan) -> ObjectPlan:
+    """``op`` drawn with output.instance: its programs (its passes') with the
+    index output, and its 1-based index in the scene as the value written."""
+    switches = {**op.switches, "u_instance": op.index + 1}
+    draws = tuple((draw, replace(key, instance=True)) for draw, key in op.draws)
+    return replace(op, key=replace(op.key, instance=True), switches=switches, draws=draws)
 
 
 def _as_scene(value: object) -> Scene:
@@ -154,7 +180,7 @@ class Renderer:
             weigh=lambda gm: gm.nbytes,
             max_weight=MAX_MESH_BYTES,
         )
-        self._targets: LRU[tuple[int, int, int, str, bool], _Target] = target_cache(
+        self._targets: LRU[tuple[int, int, int, str, bool, bool], _Target] = target_cache(
             _Target.release, MAX_TARGETS
         )
         self._object_ubos: list[tuple[moderngl.Buffer, ...]] = []
@@ -251,13 +277,15 @@ class Renderer:
         token = self._enter()  # not the context manager: this is the per-frame path
         try:
             check_output(scene, self._gl.max_size, self._gl.max_samples)
-            color, depth = self._draw(scene, "f1")
+            color, depth, instance = self._draw(scene, "f1")
             float_img = None
             if float_color:
-                float_img, _ = self._draw(scene, "f4")
+                float_img, _, _ = self._draw(scene, "f4")
         finally:
             self._gl.restore(token)
-        return Image(color, depth, float_img, camera=scene.camera, shading=shading)
+        return Image(
+            color, depth, float_img, camera=scene.camera, shading=shading, instance=instance
+        )
 
     def prepare(self, scene: Scene) -> None:
         """Do the CPU side of drawing ``scene`` now (its plan: variant keys, meshes,
@@ -369,9 +397,15 @@ class Renderer:
             )
 
     def _target(
-        self, width: int, height: int, samples: int, dtype: str, post: bool = False
+        self,
+        width: int,
+        height: int,
+        samples: int,
+        dtype: str,
+        post: bool = False,
+        instance: bool = False,
     ) -> _Target:
-        key = (width, height, samples, dtype, post)
+        key = (width, height, samples, dtype, post, instance)
         t = self._targets.get(key)
         if t is not None:
             return t
@@ -399,7 +433,22 @@ class Renderer:
             else:
                 color = keep(ctx.renderbuffer(size, 4, dtype=dtype))
                 depth = keep(ctx.depth_texture(size))
-            fbo = keep(ctx.framebuffer(color_attachments=[color], depth_attachment=depth))
+            colors = [color]
+            instance_drawn = instance_read = None
+            if instance:  # the object's index, an unsigned integer per pixel (or sample)
+                if samples > 0:
+                    inst = keep(ctx.texture(size, 1, samples=samples, dtype=INSTANCE_DTYPE))
+                    rinst = keep(ctx.renderbuffer(size, 1, dtype=INSTANCE_DTYPE))
+                    instance_read = keep(ctx.framebuffer(color_attachments=[rinst]))
+                else:
+                    inst = keep(ctx.renderbuffer(size, 1, dtype=INSTANCE_DTYPE))
+                instance_drawn = keep(ctx.framebuffer(color_attachments=[inst]))
+                instance_read = instance_read or instance_drawn
+                colors.append(inst)
+            fbo = keep(ctx.framebuffer(color_attachments=colors, depth_attachment=depth))
+            post_source = None
+            if post and instance:
+                post_source = keep(ctx.framebuffer(color_attachments=[color]))
             resolve = None
             if samples > 0:
                 rcolor = keep(ctx.renderbuffer(size, 4, dtype=dtype))
@@ -413,13 +462,16 @@ class Renderer:
                 f"cannot make a {width}x{height} framebuffer ({samples} samples, "
                 f"{mib:,.0f} MiB of color): {e or type(e).__name__}; out of memory?"
             ) from None
-        fbos = (fbo, resolve, post_fbo, post_color)
+        fbos = (fbo, resolve, post_fbo, post_color, instance_drawn, instance_read, post_source)
         t = _Target(
             fbo,
             resolve,
             tuple(o for o in made if not any(o is f for f in fbos)),
             post_fbo,
             post_color,
+            instance_drawn,
+            instance_read,
+            post_source,
         )
         self._targets.put(key, t)
         return t
@@ -509,11 +561,13 @@ class Renderer:
             self._raster_state.apply(op.raster, draw)
             self._vao(gm, key, prog).render(mode)
 
-    def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray]:
+    def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         ctx = self.ctx
         width, height = scene.output.size
         post = scene.output.antialias == "post"
-        target = self._target(width, height, scene.output.samples, dtype, post)
+        # the object index only into the 8-bit image's frame, never the float one
+        instance = scene.output.instance and dtype == "f1"
+        target = self._target(width, height, scene.output.samples, dtype, post, instance)
         plan = self._planner.plan(scene)
 
         for name, data in plan.frame.items():
@@ -527,6 +581,9 @@ class Renderer:
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
+        if target.instance_drawn is not None:
+            target.instance_drawn.clear()  # index 0: no object
+            fbo.use()
 
         # per-fragment operations: GL's initial state here (just set above and put
         # back below), an object's own where it has other (fragment_ops.py)
@@ -535,6 +592,8 @@ class Renderer:
         clip: tuple[int, ...] = ()  # the GL_CLIP_DISTANCEi enabled (none at the start)
         try:
             for i, op in enumerate(plan.objects):
+                if instance:
+                    op = _with_instance(op)
                 prog = self._program(op.key)
                 for name, value in op.switches.items():
                     if name in prog:
@@ -556,7 +615,7 @@ class Renderer:
                     ctx.cull_face = op.cull
                 if op.fragment is not fragment:
                     fragment = op.fragment
-                    self._fragment_state.apply(fbo, fragment)
+                    self._fragment_state.apply(fbo, fragment, instance)
                 if op.clip_planes != clip:
                     clip = set_clip_distances(ctx, clip, op.clip_planes)
                 if op.raster is DEFAULT_RASTER:
@@ -574,7 +633,7 @@ class Renderer:
                 set_clip_distances(ctx, clip, ())
             if fragment is not DEFAULT_FRAGMENT_OPS:
                 # nothing of the last object's reaches the passes or the next frame
-                self._fragment_state.apply(fbo, DEFAULT_FRAGMENT_OPS)
+                self._fragment_state.apply(fbo, DEFAULT_FRAGMENT_OPS, instance)
 
         read_from = depth_from = fbo
         if target.resolve is not None:
@@ -590,17 +649,26 @@ class Renderer:
             self._post.apply(
                 color_tex,  # type: ignore[arg-type]
                 depth_tex,  # type: ignore[arg-type]
-                fbo,
+                target.post_source or fbo,
                 target.post,
                 target.post_color,
             )
             read_from = target.post
+        if target.instance_read is not target.instance_drawn:
+            self._resolver.apply_instance(
+                target.fbo.color_attachments[1],  # type: ignore[arg-type]
+                target.instance_read,  # type: ignore[arg-type]
+            )
         # fresh arrays each frame: the Image owns them, nothing is copied again
         try:
             color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
             depth = np.empty((height, width), dtype=np.float32)
+            ids = np.empty((height, width), dtype=np.uint16) if instance else None
         except MemoryError:
             raise RenderError(f"out of memory for a {width}x{height} image") from None
         read_from.read_into(color, components=4, dtype=dtype)
         depth_from.read_into(depth, components=1, attachment=-1, dtype="f4")
-        return color[::-1], depth[::-1]
+        if ids is not None and target.instance_read is not None:
+            target.instance_read.read_into(ids, components=1, dtype=INSTANCE_DTYPE)
+            ids = ids[::-1]
+        return color[::-1], depth[::-1], ids

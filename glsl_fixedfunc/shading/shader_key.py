@@ -64,6 +64,7 @@ class ShaderKey:
     alpha_func: str = "always"  # glAlphaFunc where GL_ALPHA_TEST is on; "always": no test
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
     clip_planes: tuple[int, ...] = ()  # the user clip planes enabled (section 2.12)
+    instance: bool = False  # a second fragment output: the object's index (output.instance)
 
     @classmethod
     def uber_key(
@@ -167,7 +168,8 @@ class ShaderKey:
         ``if``. Only what changes a stage's interface is a preprocessor switch:
         the shading mode (what each stage computes, how the varyings are
         interpolated), a color per vertex (an extra vertex input) and a texture
-        (texture coordinates in, a sampler)."""
+        (texture coordinates in, a sampler), and the object's index as a second
+        fragment output (output.instance)."""
         lines = [
             encoding.glsl_defines().rstrip("\n"),
             f"#define SHADING {SHADING_IDS[self.shading]}",
@@ -179,6 +181,8 @@ class ShaderKey:
             lines.append("#define TEXTURE 1")
         if self.edge_flags:
             lines.append("#define EDGE_FLAGS 1")
+        if self.instance:
+            lines.append("#define INSTANCE_OUTPUT 1")
         # one X(i) per enabled user clip plane, in the uber-shader too (GL state says
         # which distances clip): nothing at all where none is enabled
         planes = " ".join(f"X({i})" for i in self.clip_planes)

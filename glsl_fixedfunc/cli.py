@@ -139,6 +139,13 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "(0: none), as a 16-bit PNG (output.instance)",
     )
     r.add_argument(
+        "--normals",
+        metavar="OUT.npy|OUT.png",
+        help="also write the unit normal the lighting used at each pixel (output.normal, "
+        "eye space unless output.normal_space): float32 (H, W, 3) .npy, or a normal map "
+        "PNG ([-1, 1] as [0, 255], alpha 0 where nothing was drawn)",
+    )
+    r.add_argument(
         "--float",
         dest="float_out",
         metavar="OUT.npy",
@@ -339,11 +346,12 @@ def _device_list(text: str) -> tuple[int, ...]:
 
 def cmd_render(args: argparse.Namespace) -> int:
     if args.out_dir is not None or len(args.scene) > 1:
-        if args.instance:
-            raise UsageError(
-                "--instance OUT.png writes the index image of one scene: a batch "
-                "(--out-dir, several scenes) does not take it"
-            )
+        for flag, value in (("--instance", args.instance), ("--normals", args.normals)):
+            if value:
+                raise UsageError(
+                    f"{flag} writes an image of one scene: a batch (--out-dir, several "
+                    "scenes) does not take it"
+                )
         from .batch.command import render_batch
 
         return render_batch(args)
@@ -369,6 +377,7 @@ def _render_one(args: argparse.Namespace) -> int:
         image_writer,
         npy_writer,
         png16_writer,
+        png_writer,
         write_all,
     )
     from .render.renderer import Renderer
@@ -387,6 +396,10 @@ def _render_one(args: argparse.Namespace) -> int:
         if not args.instance.lower().endswith(".png"):
             raise OutputError(f"--instance {args.instance}: expected a .png file (16-bit)")
         scene = replace(scene, output=replace(scene.output, instance=True))
+    if args.normals:
+        if not args.normals.lower().endswith((".png", ".npy")):
+            raise OutputError(f"--normals {args.normals}: expected a .npy or .png file")
+        scene = replace(scene, output=replace(scene.output, normal=True))
     if args.orbit is not None:
         return _render_orbit(args, scene)
     if args.shading and "," in args.shading:
@@ -399,6 +412,7 @@ def _render_one(args: argparse.Namespace) -> int:
         ("--depth", args.depth),
         ("--float", args.float_out),
         ("--instance", args.instance),
+        ("--normals", args.normals),
     ]
     targets = [Output(path, flag) for flag, path in named if path]
     check_separate(targets, scene_inputs(scene))  # no output is an input or another output
@@ -413,6 +427,13 @@ def _render_one(args: argparse.Namespace) -> int:
         outputs.append((args.float_out, npy_writer(image.float_color)))
     if args.instance:
         outputs.append((args.instance, png16_writer(image.instance)))
+    if args.normals:
+        if args.normals.lower().endswith(".png"):
+            from .output.image import normal_map_values
+
+            outputs.append((args.normals, png_writer(normal_map_values(image.normal))))
+        else:
+            outputs.append((args.normals, npy_writer(image.normal)))
     write_all(outputs)  # all written first, then all renamed
     return EXIT_OK
 
@@ -425,10 +446,10 @@ def _render_shading_grid(args: argparse.Namespace, scene: object) -> int:
     from .output.grid import grid
     from .render.renderer import Renderer
 
-    if args.depth or args.float_out or args.instance:
+    if args.depth or args.float_out or args.instance or args.normals:
         raise UsageError(
-            "--depth, --float and --instance write one image: they do not go with several "
-            "--shading modes"
+            "--depth, --float, --instance and --normals write one image: they do not go "
+            "with several --shading modes"
         )
     modes = args.shading.split(",")
     image_format(args.output)
@@ -470,9 +491,10 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     from .render.renderer import Renderer
 
     out = args.output
-    if args.depth or args.float_out or args.instance:
+    if args.depth or args.float_out or args.instance or args.normals:
         raise OutputError(
-            "--depth, --float and --instance write one frame: they do not go with --orbit"
+            "--depth, --float, --instance and --normals write one frame: they do not go "
+            "with --orbit"
         )
     if args.shading and "," in args.shading:
         raise UsageError("--orbit renders one shading: give --shading one mode")

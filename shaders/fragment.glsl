@@ -2,15 +2,25 @@
 // fragment, for Phong shading), applies the texture, adds the secondary color,
 // applies fog, then the alpha test (ALPHA_FUNC, COMPARE_ALWAYS: none).
 
+#ifdef EXTRA_OUTPUTS
+layout(location = 0) out vec4 frag_color;
+#else
+out vec4 frag_color;
+#endif
 #ifdef INSTANCE_OUTPUT
 // output.instance: a second color attachment, an unsigned integer target that
 // takes the object's 1-based index (integer buffers are never blended: OpenGL
 // 4.5 section 17.3.8)
-layout(location = 0) out vec4 frag_color;
 layout(location = 1) out uint frag_instance;
 uniform uint u_instance;
-#else
-out vec4 frag_color;
+#endif
+#ifdef NORMAL_OUTPUT
+// output.normal: a float target after the color (and the index) that takes the
+// unit normal the fragment was lit with, turned into the space asked for
+// (identity: eye space; the inverse of the viewing rotation: world space), alpha
+// 1 where a fragment was written; blending is disabled for it (renderer.py)
+layout(location = NORMAL_OUTPUT) out vec4 frag_normal;
+uniform mat3 u_normal_to_output;
 #endif
 
 #ifdef TEXTURE
@@ -147,5 +157,21 @@ void main() {
     frag_color = color;
 #ifdef INSTANCE_OUTPUT
     frag_instance = u_instance;
+#endif
+#ifdef NORMAL_OUTPUT
+    {
+        // Phong: v_out_normal is v_normal (the same values, interpolated alike),
+        // renormalized as lit; Gouraud: the interpolated vertex normal renormalized;
+        // flat: the provoking vertex's. A back face lit two-sided used -n.
+        vec3 n = v_out_normal;
+        float n2 = dot(n, n);
+        n = n2 > 0.0 ? n * inversesqrt(n2) : n;
+        if (LIGHTING_ON && HAS_TWO_SIDE && !gl_FrontFacing) {
+            n = -n;
+        }
+        n = u_normal_to_output * n;
+        n2 = dot(n, n);
+        frag_normal = vec4(n2 > 0.0 ? n * inversesqrt(n2) : n, 1.0);
+    }
 #endif
 }

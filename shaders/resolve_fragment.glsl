@@ -6,6 +6,10 @@
 // RESOLVE_SAMPLES is the number of samples the texture really has, which an
 // implementation may make larger than the number asked for: resolve.py learns
 // it once from RESOLVE_PROBE, which writes textureSamples() as a color.
+// RESOLVE_INSTANCE resolves the integer target of output.instance: each pixel
+// takes sample 0's index, as its depth is sample 0's (an index is never
+// averaged); RESOLVE_NORMAL the float target of output.normal, sample 0's
+// normal likewise (a mean of two surfaces' normals is neither's).
 
 #ifdef RESOLVE_PROBE
 
@@ -23,6 +27,15 @@ out uint frag_instance;
 
 void main() {
     frag_instance = texelFetch(u_resolve_instance, ivec2(gl_FragCoord.xy), 0).r;
+}
+
+#elif defined(RESOLVE_NORMAL)
+
+uniform sampler2DMS u_resolve_normal;
+out vec4 frag_normal;
+
+void main() {
+    frag_normal = texelFetch(u_resolve_normal, ivec2(gl_FragCoord.xy), 0);
 }
 
 #else

@@ -29,6 +29,12 @@ SHADED vec4 v_color;
 
 VARYING_IO float v_fog_coord;
 
+#ifdef NORMAL_OUTPUT
+// output.normal: the eye-space normal of each vertex as the lighting forms it,
+// interpolated (flat shading: the provoking vertex's) and renormalized per fragment
+SHADED vec3 v_out_normal;
+#endif
+
 // a point's square of pixels (vertex.glsl's point_square), where DRAW_POINTS:
 // interpolated, not flat, so that each point of a polygon drawn in point mode has
 // its own vertex's square (flat shading gives every point the provoking vertex's

@@ -72,6 +72,9 @@ void main() {
 #ifdef VERTEX_COLOR
     v_color = in_color;  // read where the object is unlit or lit per fragment
 #endif
+#ifdef NORMAL_OUTPUT
+    v_out_normal = eye_normal(in_normal);  // lit or not
+#endif
     vec4 eye = u_modelview * p;
     FOR_EACH_CLIP_PLANE(WRITE_CLIP_DISTANCE)
     if (FOG_MODE != FOG_NONE) {

@@ -41,6 +41,8 @@ ALLOWED_CONDITIONS = {
     # output.instance: the second fragment output and its uniform, declared and
     # written only where the scene asks (a fragment output cannot be a folded if)
     "#ifdef INSTANCE_OUTPUT",
+    "#ifdef NORMAL_OUTPUT",  # output.normal: its fragment output, varying and uniform
+    "#ifdef EXTRA_OUTPUTS",  # either: the color's output given location 0
     "#if SHADING == SHADING_FLAT",  # which stage lights, and its varyings
     "#if SHADING == SHADING_PHONG",
 }

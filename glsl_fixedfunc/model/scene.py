@@ -74,6 +74,8 @@ TEXTURE_FILTERS = ("linear", "nearest", "mipmap")
 ANTIALIAS_MODES = ("none", "post")
 """output.antialias: none, or "post", the renderer's screen-space filter over the
 geometric edges of the single-sampled image (see glsl_fixedfunc.passes.postfilter)."""
+NORMAL_SPACES = ("eye", "world")
+"""output.normal_space: the space of output.normal's vectors."""
 MESH_IMAGE = "mesh"
 """``Texture.image`` for the mesh file's own material image."""
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
@@ -329,7 +331,9 @@ class Output:
     ``show_lights``: an unlit marker drawn for each enabled light
     (:func:`glsl_fixedfunc.geometry.markers.with_light_markers`). ``instance``:
     the image also carries each pixel's object (``Image.instance``, the 1-based
-    index of the object drawn there, 0 where none is)."""
+    index of the object drawn there, 0 where none is). ``normal``: also the unit
+    normal the lighting used at each pixel (``Image.normal``), in eye space, or
+    in world space where ``normal_space`` is ``"world"``."""
 
     size: tuple[int, int] = (512, 512)
     background: Color = (0.0, 0.0, 0.0, 1.0)
@@ -337,6 +341,8 @@ class Output:
     antialias: str = "none"
     show_lights: bool = False
     instance: bool = False
+    normal: bool = False
+    normal_space: str = "eye"
 
     def __post_init__(self) -> None:
         size = as_list(self.size)
@@ -354,6 +360,10 @@ class Output:
         set_checked(self, "samples", samples)
         set_checked(self, "show_lights", check_bool("show_lights", self.show_lights))
         set_checked(self, "instance", check_bool("instance", self.instance))
+        set_checked(self, "normal", check_bool("normal", self.normal))
+        set_checked(
+            self, "normal_space", check_choice("normal_space", self.normal_space, NORMAL_SPACES)
+        )
         antialias = check_choice("antialias", self.antialias, ANTIALIAS_MODES)
         if antialias != "none" and samples:
             raise SceneError(

@@ -40,6 +40,17 @@ def depth_png_values(depth: np.ndarray, scale: float = 1.0) -> tuple[np.ndarray,
     return np.clip(values, 0, DEPTH_PNG_MAX).astype(np.uint16), clipped
 
 
+def normal_map_values(normal: np.ndarray) -> np.ndarray:
+    """Unit normals (H, W, 3) as a normal map's 8-bit RGBA: each component's
+    [-1, 1] mapped to [0, 255] (``round((n + 1) * 127.5)``), alpha 255 where a
+    normal was drawn and 0 where none was (a zero vector)."""
+    n = np.asarray(normal, np.float64)
+    rgba = np.empty((*n.shape[:2], 4), np.uint8)
+    rgba[..., :3] = np.rint(np.clip((n + 1.0) * 127.5, 0.0, 255.0))
+    rgba[..., 3] = np.where((n != 0.0).any(axis=2), 255, 0)
+    return rgba
+
+
 def depth_clip_message(path: object, clipped: int, scale: float) -> str:
     """The one warning for a depth PNG some of whose pixels were clipped."""
     deepest = DEPTH_PNG_MAX * float(scale) / 1000.0
@@ -73,7 +84,10 @@ class Image:
     ``instance`` (H, W) uint16 where ``output.instance`` asked for it: the 1-based
     index of the object drawn at each pixel (its place in ``scene.objects``), 0
     where none is; never blended, with MSAA sample 0's (the sample the depth is
-    resolved from), with the post filter the unfiltered frame's.
+    resolved from), with the post filter the unfiltered frame's. ``normal``
+    (H, W, 3) float32 where ``output.normal`` asked for it: the unit normal the
+    lighting used at each pixel, in eye space or ``output.normal_space``, (0, 0, 0)
+    where nothing is drawn; with MSAA sample 0's, with the post filter unfiltered.
 
     ``np.asarray(image)`` is the color array; a notebook shows the image
     (``_repr_png_``); :meth:`to_pil` gives a PIL image.
@@ -85,6 +99,7 @@ class Image:
     camera: Any = field(default=None, kw_only=True, repr=False)
     shading: str | None = field(default=None, kw_only=True, repr=False)
     instance: np.ndarray | None = field(default=None, kw_only=True, repr=False)
+    normal: np.ndarray | None = field(default=None, kw_only=True, repr=False)
 
     def __repr__(self) -> str:
         """Short: ``Image(512x512, shading='phong')``, with ``float_color`` where it

@@ -16,7 +16,9 @@ writes ``textureSamples()``. Both need GL_ARB_shader_texture_image_samples
 
 The integer target of ``output.instance`` is resolved by a pass of its own
 (:meth:`Resolver.apply_instance`): each pixel takes sample 0's object index, the
-sample its depth comes from, so that an index is never a mean of two objects'.
+sample its depth comes from, so that an index is never a mean of two objects';
+that of ``output.normal`` likewise takes sample 0's normal
+(:meth:`Resolver.apply_normal`).
 """
 
 from __future__ import annotations
@@ -31,16 +33,20 @@ EXTENSION = "GL_ARB_shader_texture_image_samples"
 COLOR_UNIT = SAMPLER_UNITS["u_resolve_color"]
 DEPTH_UNIT = SAMPLER_UNITS["u_resolve_depth"]
 INSTANCE_UNIT = SAMPLER_UNITS["u_resolve_instance"]
+NORMAL_UNIT = SAMPLER_UNITS["u_resolve_normal"]
 
 
 def assemble(samples: int | str | None) -> tuple[str, str]:
     """The (vertex, fragment) source of the resolve of ``samples`` samples, of
-    the probe (``None``) or of the instance target (``"instance"``)."""
+    the probe (``None``), of the instance target (``"instance"``) or of the
+    normal target (``"normal"``)."""
     vertex = vertex_source()
     if samples is None:
         which = "#define RESOLVE_PROBE 1\n"
     elif samples == "instance":
         which = "#define RESOLVE_INSTANCE 1\n"
+    elif samples == "normal":
+        which = "#define RESOLVE_NORMAL 1\n"
     else:
         which = f"#define RESOLVE_SAMPLES {samples}\n"
     fragment = (
@@ -118,6 +124,16 @@ class Resolver:
         ctx.disable(moderngl.DEPTH_TEST)
         instance.use(INSTANCE_UNIT)
         self._pass("instance").render(moderngl.TRIANGLES, vertices=3)
+
+    def apply_normal(self, normal: moderngl.Texture, out: moderngl.Framebuffer) -> None:
+        """Resolve the multisampled float ``normal`` texture into ``out`` (its one
+        single-sampled attachment): sample 0's normal in each pixel."""
+        ctx = self.ctx
+        out.color_mask = (True,) * 4
+        out.use()
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        normal.use(NORMAL_UNIT)
+        self._pass("normal").render(moderngl.TRIANGLES, vertices=3)
 
     def release(self) -> None:
         self._passes.release()

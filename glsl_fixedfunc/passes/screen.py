@@ -11,6 +11,7 @@ import moderngl
 from ..shading.shaders import GLSL_VERSION, numbered
 
 SAMPLER_UNITS = {
+    "u_resolve_normal": 10,
     "u_resolve_instance": 11,
     "u_resolve_color": 12,
     "u_resolve_depth": 13,

@@ -61,6 +61,8 @@ GL_ENUMS: dict[str, int] = {
 }
 """The OpenGL enum value of each choice of the scene format's per-fragment keys."""
 
+GL_BLEND = 0x0BE2
+
 GL_NAMES: dict[str, str] = {
     **{k: k.upper() for k in GL_ENUMS},
     "add": "FUNC_ADD",
@@ -155,14 +157,16 @@ class FragmentState:
         self.ctx = ctx
         self._proc_address = proc_address
         self._blend_color: Any = None
+        self._disablei: Any = None
 
-    def apply(self, fbo: moderngl.Framebuffer, ops: FragmentOps, instance: bool = False) -> None:
+    def apply(self, fbo: moderngl.Framebuffer, ops: FragmentOps, extras: int = 0) -> None:
         """Set ``ops`` for the next draws into ``fbo``, which is bound again: the
         write masks are moderngl's per framebuffer, applied when it is bound (and
         by its clear), with its own viewport and scissor, which stay as they were.
-        ``instance``: ``fbo``'s second attachment is output.instance's index,
-        written where the object writes any channel of the color (an object that
-        writes none is not seen there)."""
+        ``extras``: how many attachments after the color hold output.instance's
+        index and output.normal's normal; each is written where the object writes
+        any channel of the color (an object that writes none is not seen there)
+        and never blended."""
         ctx = self.ctx
         if ops.depth_test:
             ctx.enable(moderngl.DEPTH_TEST)
@@ -170,19 +174,30 @@ class FragmentState:
             ctx.disable(moderngl.DEPTH_TEST)
         ctx.depth_func = DEPTH_FUNCS[ops.depth_func]
         mask: Any = ops.color_mask
-        if instance:
-            mask = (mask, (any(mask),) * 4)
+        if extras:
+            mask = (mask, *((any(mask),) * 4,) * extras)
         if fbo.depth_mask != ops.depth_mask or fbo.color_mask != mask:
             fbo.depth_mask = ops.depth_mask
             fbo.color_mask = mask
             fbo.use()
         if ops.blend:
             ctx.enable(moderngl.BLEND)
+            for i in range(1, extras + 1):
+                self._disable_blend(i)
         else:
             ctx.disable(moderngl.BLEND)
         ctx.blend_func = tuple(GL_ENUMS[f] for f in ops.blend_func)
         ctx.blend_equation = tuple(GL_ENUMS[e] for e in ops.blend_equation)
         self._set_blend_color(ops.blend_color)
+
+    def _disable_blend(self, buffer: int) -> None:
+        """glDisablei(GL_BLEND, buffer): no blending into draw buffer ``buffer``."""
+        if self._disablei is None:
+            addr = self._proc_address("glDisablei")
+            if not addr:
+                raise RenderError("glDisablei is not available in this context")
+            self._disablei = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_uint)(addr)
+        self._disablei(GL_BLEND, buffer)
 
     def _set_blend_color(self, color: Color) -> None:
         if self._blend_color is None:

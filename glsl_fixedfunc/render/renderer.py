@@ -58,6 +58,8 @@ from .texture_cache import TextureCache
 
 INSTANCE_DTYPE = "u2"
 """output.instance's attachment: one unsigned 16-bit integer per pixel (R16UI)."""
+NORMAL_DTYPE = "f4"
+"""output.normal's attachment: RGBA float32, the unit normal and 1 where drawn."""
 
 MAX_MESHES = 256
 MAX_MESH_BYTES = 512 * 2**20
@@ -78,6 +80,9 @@ class _Target:
     # single-sampled one read back (the same where there is no multisampling)
     instance_drawn: moderngl.Framebuffer | None = None
     instance_read: moderngl.Framebuffer | None = None
+    # output.normal: the same for the normal's float attachment
+    normal_drawn: moderngl.Framebuffer | None = None
+    normal_read: moderngl.Framebuffer | None = None
     # the post filter's source where fbo has the index attachment too: the drawn
     # color alone (it copies that into post_color)
     post_source: moderngl.Framebuffer | None = None
@@ -89,12 +94,15 @@ class _Target:
             self.post,
             self.post_color,
             self.instance_drawn,
+            self.normal_drawn,
             self.post_source,
         ):
             if extra is not None:
                 extra.release()
         if self.instance_read is not None and self.instance_read is not self.instance_drawn:
             self.instance_read.release()
+        if self.normal_read is not None and self.normal_read is not self.normal_drawn:
+            self.normal_read.release()
         for a in self.attachments:
             a.release()
 
@@ -125,12 +133,32 @@ def _release_context(gl: GLContext, pid: int, thread: int) -> None:
         gl.release()
 
 
-def _with_instance(op: ObjectPlan) -> ObjectPlan:
-    """``op`` drawn with output.instance: its programs (its passes') with the
-    index output, and its 1-based index in the scene as the value written."""
-    switches = {**op.switches, "u_instance": op.index + 1}
-    draws = tuple((draw, replace(key, instance=True)) for draw, key in op.draws)
-    return replace(op, key=replace(op.key, instance=True), switches=switches, draws=draws)
+def _with_outputs(op: ObjectPlan, instance: bool, normal: tuple[float, ...] | None) -> ObjectPlan:
+    """``op`` drawn with the extra outputs asked for: its programs (its passes')
+    with the index output (``instance``: its 1-based index in the scene the value
+    written) and the normal output (``normal``: the column-major 3x3 matrix from
+    eye space to the space asked for)."""
+    switches: dict[str, Any] = dict(op.switches)
+    if instance:
+        switches["u_instance"] = op.index + 1
+    if normal is not None:
+        switches["u_normal_to_output"] = normal
+    more = {"instance": instance, "normal": normal is not None}
+    draws = tuple((draw, replace(key, **more)) for draw, key in op.draws)
+    return replace(op, key=replace(op.key, **more), switches=switches, draws=draws)
+
+
+_IDENTITY3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+
+
+def _normal_matrix(space: str, view: np.ndarray) -> tuple[float, ...]:
+    """Column-major, from eye space to ``space``: the identity, or for world space
+    the transpose of the viewing matrix's upper 3x3 (a normal goes from world to
+    eye by its inverse transpose; the way back is its transpose)."""
+    if space == "eye":
+        return _IDENTITY3
+    # the transpose, column-major: the upper 3x3's rows one after another
+    return tuple(float(v) for v in np.asarray(view, np.float64)[:3, :3].ravel())
 
 
 def _as_scene(value: object) -> Scene:
@@ -277,14 +305,20 @@ class Renderer:
         token = self._enter()  # not the context manager: this is the per-frame path
         try:
             check_output(scene, self._gl.max_size, self._gl.max_samples)
-            color, depth, instance = self._draw(scene, "f1")
+            color, depth, instance, normal = self._draw(scene, "f1")
             float_img = None
             if float_color:
-                float_img, _, _ = self._draw(scene, "f4")
+                float_img, _, _, _ = self._draw(scene, "f4")
         finally:
             self._gl.restore(token)
         return Image(
-            color, depth, float_img, camera=scene.camera, shading=shading, instance=instance
+            color,
+            depth,
+            float_img,
+            camera=scene.camera,
+            shading=shading,
+            instance=instance,
+            normal=normal,
         )
 
     def prepare(self, scene: Scene) -> None:
@@ -404,8 +438,9 @@ class Renderer:
         dtype: str,
         post: bool = False,
         instance: bool = False,
+        normal: bool = False,
     ) -> _Target:
-        key = (width, height, samples, dtype, post, instance)
+        key = (width, height, samples, dtype, post, instance, normal)
         t = self._targets.get(key)
         if t is not None:
             return t
@@ -445,9 +480,20 @@ class Renderer:
                 instance_drawn = keep(ctx.framebuffer(color_attachments=[inst]))
                 instance_read = instance_read or instance_drawn
                 colors.append(inst)
+            normal_drawn = normal_read = None
+            if normal:  # the unit normal, float RGB and 1 in alpha where drawn
+                if samples > 0:
+                    norm = keep(ctx.texture(size, 4, samples=samples, dtype=NORMAL_DTYPE))
+                    rnorm = keep(ctx.renderbuffer(size, 4, dtype=NORMAL_DTYPE))
+                    normal_read = keep(ctx.framebuffer(color_attachments=[rnorm]))
+                else:
+                    norm = keep(ctx.renderbuffer(size, 4, dtype=NORMAL_DTYPE))
+                normal_drawn = keep(ctx.framebuffer(color_attachments=[norm]))
+                normal_read = normal_read or normal_drawn
+                colors.append(norm)
             fbo = keep(ctx.framebuffer(color_attachments=colors, depth_attachment=depth))
             post_source = None
-            if post and instance:
+            if post and (instance or normal):
                 post_source = keep(ctx.framebuffer(color_attachments=[color]))
             resolve = None
             if samples > 0:
@@ -462,7 +508,17 @@ class Renderer:
                 f"cannot make a {width}x{height} framebuffer ({samples} samples, "
                 f"{mib:,.0f} MiB of color): {e or type(e).__name__}; out of memory?"
             ) from None
-        fbos = (fbo, resolve, post_fbo, post_color, instance_drawn, instance_read, post_source)
+        fbos = (
+            fbo,
+            resolve,
+            post_fbo,
+            post_color,
+            instance_drawn,
+            instance_read,
+            normal_drawn,
+            normal_read,
+            post_source,
+        )
         t = _Target(
             fbo,
             resolve,
@@ -471,6 +527,8 @@ class Renderer:
             post_color,
             instance_drawn,
             instance_read,
+            normal_drawn,
+            normal_read,
             post_source,
         )
         self._targets.put(key, t)
@@ -561,14 +619,19 @@ class Renderer:
             self._raster_state.apply(op.raster, draw)
             self._vao(gm, key, prog).render(mode)
 
-    def _draw(self, scene: Scene, dtype: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    def _draw(
+        self, scene: Scene, dtype: str
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray | None]:
         ctx = self.ctx
         width, height = scene.output.size
         post = scene.output.antialias == "post"
         # the object index only into the 8-bit image's frame, never the float one
         instance = scene.output.instance and dtype == "f1"
-        target = self._target(width, height, scene.output.samples, dtype, post, instance)
+        normal = scene.output.normal and dtype == "f1"
+        extras = int(instance) + int(normal)  # attachments after the color
+        target = self._target(width, height, scene.output.samples, dtype, post, instance, normal)
         plan = self._planner.plan(scene)
+        to_output = _normal_matrix(scene.output.normal_space, plan.view) if normal else None
 
         for name, data in plan.frame.items():
             buf = self._frame_ubos[name]
@@ -583,6 +646,9 @@ class Renderer:
         fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
         if target.instance_drawn is not None:
             target.instance_drawn.clear()  # index 0: no object
+        if target.normal_drawn is not None:
+            target.normal_drawn.clear()  # (0, 0, 0, 0): no normal
+        if extras:
             fbo.use()
 
         # per-fragment operations: GL's initial state here (just set above and put
@@ -592,8 +658,8 @@ class Renderer:
         clip: tuple[int, ...] = ()  # the GL_CLIP_DISTANCEi enabled (none at the start)
         try:
             for i, op in enumerate(plan.objects):
-                if instance:
-                    op = _with_instance(op)
+                if extras:
+                    op = _with_outputs(op, instance, to_output)
                 prog = self._program(op.key)
                 for name, value in op.switches.items():
                     if name in prog:
@@ -615,7 +681,7 @@ class Renderer:
                     ctx.cull_face = op.cull
                 if op.fragment is not fragment:
                     fragment = op.fragment
-                    self._fragment_state.apply(fbo, fragment, instance)
+                    self._fragment_state.apply(fbo, fragment, extras)
                 if op.clip_planes != clip:
                     clip = set_clip_distances(ctx, clip, op.clip_planes)
                 if op.raster is DEFAULT_RASTER:
@@ -633,7 +699,7 @@ class Renderer:
                 set_clip_distances(ctx, clip, ())
             if fragment is not DEFAULT_FRAGMENT_OPS:
                 # nothing of the last object's reaches the passes or the next frame
-                self._fragment_state.apply(fbo, DEFAULT_FRAGMENT_OPS, instance)
+                self._fragment_state.apply(fbo, DEFAULT_FRAGMENT_OPS, extras)
 
         read_from = depth_from = fbo
         if target.resolve is not None:
@@ -659,11 +725,17 @@ class Renderer:
                 target.fbo.color_attachments[1],  # type: ignore[arg-type]
                 target.instance_read,  # type: ignore[arg-type]
             )
+        if target.normal_read is not target.normal_drawn:
+            self._resolver.apply_normal(
+                target.fbo.color_attachments[extras],  # type: ignore[arg-type]
+                target.normal_read,  # type: ignore[arg-type]
+            )
         # fresh arrays each frame: the Image owns them, nothing is copied again
         try:
             color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
             depth = np.empty((height, width), dtype=np.float32)
             ids = np.empty((height, width), dtype=np.uint16) if instance else None
+            normals = np.empty((height, width, 3), dtype=np.float32) if normal else None
         except MemoryError:
             raise RenderError(f"out of memory for a {width}x{height} image") from None
         read_from.read_into(color, components=4, dtype=dtype)
@@ -671,4 +743,7 @@ class Renderer:
         if ids is not None and target.instance_read is not None:
             target.instance_read.read_into(ids, components=1, dtype=INSTANCE_DTYPE)
             ids = ids[::-1]
-        return color[::-1], depth[::-1], ids
+        if normals is not None and target.normal_read is not None:
+            target.normal_read.read_into(normals, components=3, dtype=NORMAL_DTYPE)
+            normals = normals[::-1]
+        return color[::-1], depth[::-1], ids, normals

@@ -65,6 +65,7 @@ class ShaderKey:
     uber: bool = False  # every feature a runtime branch (the benchmark's baseline)
     clip_planes: tuple[int, ...] = ()  # the user clip planes enabled (section 2.12)
     instance: bool = False  # a second fragment output: the object's index (output.instance)
+    normal: bool = False  # a fragment output: the unit normal lit with (output.normal)
 
     @classmethod
     def uber_key(
@@ -168,8 +169,8 @@ class ShaderKey:
         ``if``. Only what changes a stage's interface is a preprocessor switch:
         the shading mode (what each stage computes, how the varyings are
         interpolated), a color per vertex (an extra vertex input) and a texture
-        (texture coordinates in, a sampler), and the object's index as a second
-        fragment output (output.instance)."""
+        (texture coordinates in, a sampler), and the extra fragment outputs: the
+        object's index (output.instance) and the normal (output.normal)."""
         lines = [
             encoding.glsl_defines().rstrip("\n"),
             f"#define SHADING {SHADING_IDS[self.shading]}",
@@ -183,6 +184,11 @@ class ShaderKey:
             lines.append("#define EDGE_FLAGS 1")
         if self.instance:
             lines.append("#define INSTANCE_OUTPUT 1")
+        if self.normal:
+            # after the color and the index, where there is one
+            lines.append(f"#define NORMAL_OUTPUT {1 + self.instance}")
+        if self.instance or self.normal:
+            lines.append("#define EXTRA_OUTPUTS 1")
         # one X(i) per enabled user clip plane, in the uber-shader too (GL state says
         # which distances clip): nothing at all where none is enabled
         planes = " ".join(f"X({i})" for i in self.clip_planes)

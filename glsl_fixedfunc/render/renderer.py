@@ -17,6 +17,7 @@ both, can be used side by side in one thread.
 
 from __future__ import annotations
 
+import ctypes
 import os
 import threading
 import weakref
@@ -148,6 +149,39 @@ def _with_outputs(op: ObjectPlan, instance: bool, normal: tuple[float, ...] | No
     return replace(op, key=replace(op.key, **more), switches=switches, draws=draws)
 
 
+class _ClearBuffers:
+    """glClearBufferuiv / glClearBufferfv for the attachments after the color
+    (output.instance's at draw buffer 1, then output.normal's), loaded on first use."""
+
+    GL_COLOR = 0x1800
+
+    def __init__(self, proc_address: Any) -> None:
+        self._proc_address = proc_address
+        self._uiv: Any = None
+        self._fv: Any = None
+        self._zeros_u = (ctypes.c_uint * 4)()
+        self._zeros_f = (ctypes.c_float * 4)()
+
+    def _load(self, name: str, value: Any) -> Any:
+        addr = self._proc_address(name)
+        if not addr:
+            raise RenderError(f"{name} is not available in this context")
+        proto = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int, ctypes.POINTER(value))
+        return proto(addr)
+
+    def clear(self, instance: bool, normal: bool) -> None:
+        """Clear the index (if ``instance``) and the normal (if ``normal``) of the
+        bound framebuffer to zeros."""
+        if instance:
+            if self._uiv is None:
+                self._uiv = self._load("glClearBufferuiv", ctypes.c_uint)
+            self._uiv(self.GL_COLOR, 1, self._zeros_u)
+        if normal:
+            if self._fv is None:
+                self._fv = self._load("glClearBufferfv", ctypes.c_float)
+            self._fv(self.GL_COLOR, 1 + int(instance), self._zeros_f)
+
+
 _IDENTITY3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 
 
@@ -224,6 +258,7 @@ class Renderer:
             self._fragment_state = FragmentState(self.ctx, self._gl.proc_address)
             self._raster_state = RasterState(self.ctx, self._gl.proc_address)
             self._line_smoothing = LineSmoothing(self.ctx)
+            self._clear_buffers = _ClearBuffers(self._gl.proc_address)
             self._frame_ubos = {
                 name: self.ctx.buffer(reserve=std140.BLOCKS[std140.BINDING[name]].size)
                 for name in FRAME_BLOCKS
@@ -644,12 +679,11 @@ class Renderer:
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         fbo.clear(*uniforms.clamped_color(scene.output.background), depth=1.0)
-        if target.instance_drawn is not None:
-            target.instance_drawn.clear()  # index 0: no object
-        if target.normal_drawn is not None:
-            target.normal_drawn.clear()  # (0, 0, 0, 0): no normal
         if extras:
-            fbo.use()
+            # index 0 (no object) and normal (0, 0, 0, 0) with fbo still bound:
+            # llvmpipe then clears every attachment as each tile is first drawn,
+            # where binding another framebuffer to clear would write them all first
+            self._clear_buffers.clear(instance, normal)
 
         # per-fragment operations: GL's initial state here (just set above and put
         # back below), an object's own where it has other (fragment_ops.py)
@@ -735,7 +769,7 @@ class Renderer:
             color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
             depth = np.empty((height, width), dtype=np.float32)
             ids = np.empty((height, width), dtype=np.uint16) if instance else None
-            normals = np.empty((height, width, 3), dtype=np.float32) if normal else None
+            normals = np.empty((height, width, 4), dtype=np.float32) if normal else None
         except MemoryError:
             raise RenderError(f"out of memory for a {width}x{height} image") from None
         read_from.read_into(color, components=4, dtype=dtype)
@@ -744,6 +778,6 @@ class Renderer:
             target.instance_read.read_into(ids, components=1, dtype=INSTANCE_DTYPE)
             ids = ids[::-1]
         if normals is not None and target.normal_read is not None:
-            target.normal_read.read_into(normals, components=3, dtype=NORMAL_DTYPE)
-            normals = normals[::-1]
+            target.normal_read.read_into(normals, components=4, dtype=NORMAL_DTYPE)
+            normals = normals[::-1, :, :3]  # RGBA read whole: the fast path
         return color[::-1], depth[::-1], ids, normals

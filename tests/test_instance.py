@@ -220,3 +220,41 @@ def test_batches_and_several_modes_refuse_the_flag(tmp_path, capsys):
     assert main(["render", str(path), "-o", out, "--shading", "flat,phong", "--instance", ids]) == 2
     assert main(["render", str(path), "-o", out, "--instance", str(tmp_path / "ids.npy")]) != 0
     assert not (tmp_path / "ids.png").exists()
+
+
+def test_the_manifest_records_each_objects_pixels_and_box(tmp_path, renderer):
+    import json
+
+    path = tmp_path / "squares.toml"
+    path.write_text(
+        f"""format = 1
+[output]
+size = [{SIZE[0]}, {SIZE[1]}]
+instance = true
+[camera]
+eye = [0.0, 0.0, 3.0]
+[[objects]]
+primitive = {{ kind = "plane", size = 1.0 }}
+lighting = false
+[[objects]]
+primitive = {{ kind = "icosphere", radius = 0.3 }}
+lighting = false
+[[objects]]
+primitive = {{ kind = "plane", size = 1.0 }}
+lighting = false
+matrix = [[1, 0, 0, 9], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+"""
+    )
+    ids = renderer.render(load_scene(path)).instance
+    manifest = tmp_path / "m.jsonl"
+    out = tmp_path / "out"
+    assert main(["render", str(path), "--out-dir", str(out), "--manifest", str(manifest)]) == 0
+    (line,) = [json.loads(t) for t in manifest.read_text().splitlines()]
+    objects = line["objects"]
+    assert [o["index"] for o in objects] == [1, 2, 3]
+    for o in objects[:2]:
+        ys, xs = np.nonzero(ids == o["index"])
+        assert o["pixels"] == len(xs) > 0
+        assert o["bbox"] == [xs.min(), ys.min(), xs.max(), ys.max()]
+    assert objects[2] == {"index": 3, "pixels": 0, "bbox": None}  # out of view
+    assert sum(o["pixels"] for o in objects) == (ids != 0).sum()

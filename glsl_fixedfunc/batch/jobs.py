@@ -130,6 +130,10 @@ class Outcome:
     """For a scene file rendered or found up to date in an output folder: the
     stamps of its inputs (:func:`scene_inputs`, taken before drawing) and of its
     outputs (after writing), for the manifest."""
+    objects: tuple[dict[str, Any], ...] | None = None
+    """For a rendered scene with ``output.instance``: per object its index,
+    visible pixel count and bounding box (:func:`~glsl_fixedfunc.output.image.instance_stats`),
+    for the manifest."""
 
     @property
     def failed(self) -> bool:
@@ -329,11 +333,16 @@ def run_job(renderer: Renderer, job: Job, options: BatchOptions, worker: str = "
         if options.skip_existing and outputs and _done_before(job, scene, outputs.values()):
             return done("skipped", outputs=tuple(outputs.values()))
         image = renderer.render(_overridden(scene, options), float_color=options.float_color)
+        objects = None
+        if image.instance is not None:
+            from ..output.image import instance_stats
+
+            objects = tuple(instance_stats(image.instance, len(scene.objects)))
         if not outputs:
-            return done("rendered", image=image)
+            return done("rendered", image=image, objects=objects)
         check_scene_outputs(outputs, scene.source or job.stem, scene)  # no output is an input
         write_outputs(image, outputs, options.resolved_depth_kind, options.depth_scale)
-        return done("rendered", outputs=tuple(outputs.values()))
+        return done("rendered", outputs=tuple(outputs.values()), objects=objects)
     except FixedFuncError as e:
         return done("failed", error=str(e), exception=e)
     except Exception as e:  # a scene must not stop the batch, whatever it raises

@@ -9,7 +9,11 @@ found up to date also has ``inputs``, the ``[path, size, mtime_ns]`` of its
 scene file, mesh files and texture images as they were when it was drawn, and
 ``output_stamps``, the ``[path, size, mtime_ns]`` of each output as written:
 what a ``--skip-existing`` rerun with the same manifest checks instead of
-parsing the scene again (:mod:`glsl_fixedfunc.batch.resume`).
+parsing the scene again (:mod:`glsl_fixedfunc.batch.resume`). A scene rendered
+with ``[output] instance = true`` also has ``objects``: per object its 1-based
+``index``, its visible ``pixels`` and its ``bbox`` ``[x_min, y_min, x_max,
+y_max]`` in pixels (inclusive, row 0 at the top; null where none is visible),
+from the index image.
 
 Lines go to a temporary file beside the manifest as the scenes finish, and the
 file is renamed into place when the batch ends, interrupted or not: an existing
@@ -50,6 +54,8 @@ def record(job: Job, outcome: Outcome) -> dict[str, object]:
     if outcome.stamps is not None:
         line["inputs"] = [list(s) for s in outcome.stamps[0]]
         line["output_stamps"] = [list(s) for s in outcome.stamps[1]]
+    if outcome.objects is not None:
+        line["objects"] = list(outcome.objects)
     return line
 
 

@@ -51,6 +51,32 @@ def normal_map_values(normal: np.ndarray) -> np.ndarray:
     return rgba
 
 
+def instance_stats(ids: np.ndarray, count: int) -> list[dict[str, Any]]:
+    """Per object 1..``count`` of an index image (``Image.instance``): its
+    ``index``, visible ``pixels`` and ``bbox``, the [x_min, y_min, x_max, y_max]
+    of its pixels (inclusive, row 0 at the top; null where it has none)."""
+    ids = np.asarray(ids)
+    pixels = np.bincount(ids.ravel(), minlength=count + 1)
+    lo = np.full((count + 1, 2), np.iinfo(np.int64).max, np.int64)
+    hi = np.full((count + 1, 2), -1, np.int64)
+    ys, xs = np.nonzero(ids)
+    k = ids[ys, xs].astype(np.int64)
+    inside = k <= count  # markers of show_lights come after the scene's objects
+    k, yx = k[inside], np.stack([xs[inside], ys[inside]], axis=1)
+    np.minimum.at(lo, k, yx)
+    np.maximum.at(hi, k, yx)
+    return [
+        {
+            "index": i,
+            "pixels": int(pixels[i]),
+            "bbox": [int(lo[i, 0]), int(lo[i, 1]), int(hi[i, 0]), int(hi[i, 1])]
+            if pixels[i]
+            else None,
+        }
+        for i in range(1, count + 1)
+    ]
+
+
 def depth_clip_message(path: object, clipped: int, scale: float) -> str:
     """The one warning for a depth PNG some of whose pixels were clipped."""
     deepest = DEPTH_PNG_MAX * float(scale) / 1000.0

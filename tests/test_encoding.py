@@ -224,14 +224,17 @@ def test_features_are_switched_one_way(name):
     """Features are folded constants tested with `if`; the preprocessor only
     picks what changes a stage's interface (the shading mode, a color per
     vertex, texture coordinates and a sampler, the emulated clip distances'
-    varying, the edge-flag attributes and varyings; the post filter's pass and
-    the resolve's probe, whose outputs differ) and declares the uber-shader's
-    switch uniforms, or asks whether the
+    varying, the edge-flag attributes and varyings, the extra fragment outputs
+    of output.instance and output.normal; the post filter's pass and the
+    resolve's probe and its index and normal passes, whose outputs differ) and
+    declares the uber-shader's switch uniforms, or asks whether the
     compiler has an extension (textureGather)."""
     allowed = (
         r"\s*#\s*(if SHADING [!=]= SHADING_\w+"
         r"|ifdef (UBER|VERTEX_COLOR|TEXTURE|CLIP_DISTANCE_VARYING|EDGE_FLAGS)"
+        r"|ifdef (INSTANCE_OUTPUT|NORMAL_OUTPUT|EXTRA_OUTPUTS)"
         r"|if POST_PASS == POST_PASS_\w+"
+        r"|elif defined\((RESOLVE_INSTANCE|RESOLVE_NORMAL)\)"
         r"|ifdef (GL_ARB_texture_gather|POST_GATHER|RESOLVE_PROBE))\s*"
     )
     for line in source(name).splitlines():

@@ -18,6 +18,7 @@ from contextlib import contextmanager
 from dataclasses import replace
 
 from .errors import ContextError, FixedFuncError, OutputError, RenderError, UsageError
+from .model.scene import SHADING_CHOICES
 from .model.sizes import parse_size
 from .output.image import DEPTH_KINDS
 from .version import __version__
@@ -126,7 +127,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     )
     r.add_argument(
         "--depth-scale",
-        type=_millimetres,
+        type=_positive("millimetres per unit"),
         default=1.0,
         metavar="MM",
         help="millimetres per unit of a depth PNG (default 1; 0.1: tenths of a mm); "
@@ -198,7 +199,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     )
     batch.add_argument(
         "--scheduler-timeout",
-        type=_seconds,
+        type=_positive("a number of seconds"),
         metavar="SECONDS",
         help="give up connecting to the scheduler, or waiting for a worker, after this long "
         "(default 10)",
@@ -282,7 +283,7 @@ def _count(low: int):  # noqa: ANN202 - an argparse type
     return parse
 
 
-SHADINGS = ("flat", "gouraud", "phong", "auto")
+SHADINGS = SHADING_CHOICES
 """What ``render --shading`` takes, alone or in a comma-separated list."""
 
 
@@ -296,14 +297,19 @@ def _shadings(text: str) -> str:
     return text
 
 
-def _millimetres(text: str) -> float:
-    try:
-        mm = float(text)
-    except ValueError:
-        mm = 0.0
-    if not 0 < mm < float("inf"):
-        raise argparse.ArgumentTypeError(f"expected millimetres per unit > 0, got {text!r}")
-    return mm
+def _positive(what: str):  # noqa: ANN202 - an argparse type
+    """An argparse type: a finite number > 0, the error naming ``what`` it counts."""
+
+    def parse(text: str) -> float:
+        try:
+            x = float(text)
+        except ValueError:
+            x = 0.0
+        if not 0 < x < float("inf"):
+            raise argparse.ArgumentTypeError(f"expected {what} > 0, got {text!r}")
+        return x
+
+    return parse
 
 
 def depth_kind_for(path: object, kind: str | None, flag: str = "--depth") -> str:
@@ -320,16 +326,6 @@ def depth_kind_for(path: object, kind: str | None, flag: str = "--depth") -> str
             "in millimetres; write window depth to .npy"
         )
     return kind
-
-
-def _seconds(text: str) -> float:
-    try:
-        seconds = float(text)
-    except ValueError:
-        seconds = 0.0
-    if not 0 < seconds < float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a number of seconds > 0, got {text!r}")
-    return seconds
 
 
 def _device_list(text: str) -> tuple[int, ...]:

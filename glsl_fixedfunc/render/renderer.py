@@ -504,28 +504,28 @@ class Renderer:
                 color = keep(ctx.renderbuffer(size, 4, dtype=dtype))
                 depth = keep(ctx.depth_texture(size))
             colors = [color]
+
+            def extra_target(components: int, dtype: str) -> tuple[Any, Any]:
+                """An extra color target drawn beside the color: (what is drawn into,
+                the framebuffer read back; a resolve pass's single-sampled target
+                where the frame is multisampled)."""
+                if samples > 0:
+                    drawn = keep(ctx.texture(size, components, samples=samples, dtype=dtype))
+                    read = keep(ctx.renderbuffer(size, components, dtype=dtype))
+                    read_fbo = keep(ctx.framebuffer(color_attachments=[read]))
+                else:
+                    drawn = keep(ctx.renderbuffer(size, components, dtype=dtype))
+                    read_fbo = None
+                drawn_fbo = keep(ctx.framebuffer(color_attachments=[drawn]))
+                colors.append(drawn)
+                return drawn_fbo, read_fbo or drawn_fbo
+
             instance_drawn = instance_read = None
             if instance:  # the object's index, an unsigned integer per pixel (or sample)
-                if samples > 0:
-                    inst = keep(ctx.texture(size, 1, samples=samples, dtype=INSTANCE_DTYPE))
-                    rinst = keep(ctx.renderbuffer(size, 1, dtype=INSTANCE_DTYPE))
-                    instance_read = keep(ctx.framebuffer(color_attachments=[rinst]))
-                else:
-                    inst = keep(ctx.renderbuffer(size, 1, dtype=INSTANCE_DTYPE))
-                instance_drawn = keep(ctx.framebuffer(color_attachments=[inst]))
-                instance_read = instance_read or instance_drawn
-                colors.append(inst)
+                instance_drawn, instance_read = extra_target(1, INSTANCE_DTYPE)
             normal_drawn = normal_read = None
             if normal:  # the unit normal, float RGB and 1 in alpha where drawn
-                if samples > 0:
-                    norm = keep(ctx.texture(size, 4, samples=samples, dtype=NORMAL_DTYPE))
-                    rnorm = keep(ctx.renderbuffer(size, 4, dtype=NORMAL_DTYPE))
-                    normal_read = keep(ctx.framebuffer(color_attachments=[rnorm]))
-                else:
-                    norm = keep(ctx.renderbuffer(size, 4, dtype=NORMAL_DTYPE))
-                normal_drawn = keep(ctx.framebuffer(color_attachments=[norm]))
-                normal_read = normal_read or normal_drawn
-                colors.append(norm)
+                normal_drawn, normal_read = extra_target(4, NORMAL_DTYPE)
             fbo = keep(ctx.framebuffer(color_attachments=colors, depth_attachment=depth))
             post_source = None
             if post and (instance or normal):

@@ -30,6 +30,16 @@ OpenGL 2.1 implementation has (its minimum, section 6.2), so that a scene's
 legacy calls run on any of them. Mesa's llvmpipe has 8 (GL_MAX_CLIP_PLANES and
 GL_MAX_CLIP_DISTANCES); the block layout and the shaders follow this number."""
 
+MAX_TEXTURE_UNITS = 8
+"""The texture units an object may use, GL_TEXTURE0 .. 7: GL_MAX_TEXTURE_UNITS as
+Mesa's fixed-function pipeline reports it on llvmpipe (OpenGL 2.1 section
+3.8.13 applies them in unit order). The uniform block of the units
+(blocks.glsl's TextureUnits) and the shaders follow this number."""
+
+TEXTURE_COORDS = 4
+"""A texture coordinate's components s, t, r and q (section 2.11.4: one texgen
+mode and plane each)."""
+
 FACES = ("front", "back")
 """The faces a material is given for (glMaterial's GL_FRONT and GL_BACK), by index."""
 
@@ -41,6 +51,44 @@ NORMALIZE_IDS = {"none": 0, "normalize": 1, "rescale": 2}
 FOG_IDS = {"none": 0, "linear": 1, "exp": 2, "exp2": 3}
 TEXENV_IDS = {"none": 0, "modulate": 1, "replace": 2, "decal": 3, "blend": 4, "add": 5}
 """GL_TEXTURE_ENV_MODE as the shaders number it; "none": no texture."""
+COMBINE_IDS = {
+    "replace": 0,
+    "modulate": 1,
+    "add": 2,
+    "add_signed": 3,
+    "interpolate": 4,
+    "subtract": 5,
+    "dot3_rgb": 6,
+    "dot3_rgba": 7,
+}
+"""GL_COMBINE_RGB and GL_COMBINE_ALPHA's functions (OpenGL 2.1 section 3.8.13,
+tables 3.24 and 3.25) as the shaders number them."""
+SOURCE_IDS = {
+    **{f"texture{i}": i for i in range(MAX_TEXTURE_UNITS)},
+    "constant": MAX_TEXTURE_UNITS,
+    "primary_color": MAX_TEXTURE_UNITS + 1,
+    "previous": MAX_TEXTURE_UNITS + 2,
+}
+"""A combiner argument's source (GL_SOURCEn_RGB / _ALPHA): the texel of unit i
+(GL_TEXTUREi, ARB_texture_env_crossbar; GL_TEXTURE is the unit's own, resolved
+to its number before it is encoded), GL_CONSTANT, GL_PRIMARY_COLOR, GL_PREVIOUS."""
+OPERAND_IDS = {
+    "src_color": 0,
+    "one_minus_src_color": 1,
+    "src_alpha": 2,
+    "one_minus_src_alpha": 3,
+}
+"""GL_OPERANDn_RGB / _ALPHA (table 3.26 and 3.27) as the shaders number them."""
+TEXGEN_IDS = {
+    "none": 0,
+    "object_linear": 1,
+    "eye_linear": 2,
+    "sphere_map": 3,
+    "normal_map": 4,
+    "reflection_map": 5,
+}
+"""glTexGen's GL_TEXTURE_GEN_MODE per coordinate (section 2.11.4); "none": the
+coordinate is not generated (GL_TEXTURE_GEN_S .. Q off)."""
 COMPARE_IDS = {
     "never": 0,
     "less": 1,
@@ -133,6 +181,8 @@ def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
         f"#define MAX_LIGHTS {max_lights}",
         f"#define PRODUCTS {len(FACES) * max_lights}",
         f"#define MAX_CLIP_PLANES {MAX_CLIP_PLANES}",
+        f"#define MAX_TEXTURE_UNITS {MAX_TEXTURE_UNITS}",
+        f"#define TEXTURE_COORDS {TEXTURE_COORDS}",
         "#define PRODUCT_INDEX(face, light) ((face) * MAX_LIGHTS + (light))",
     ]
     lines += [f"#define FACE_{name.upper()} {i}" for i, name in enumerate(FACES)]
@@ -142,6 +192,10 @@ def glsl_defines(max_lights: int = MAX_LIGHTS) -> str:
         ("FOG", FOG_IDS),
         ("TEXENV", TEXENV_IDS),
         ("COMPARE", COMPARE_IDS),
+        ("COMBINE", COMBINE_IDS),
+        ("SOURCE", SOURCE_IDS),
+        ("OPERAND", OPERAND_IDS),
+        ("TEXGEN", TEXGEN_IDS),
     ):
         lines += [f"#define {prefix}_{name.upper()} {i}" for name, i in ids.items()]
     lines += [

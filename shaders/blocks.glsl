@@ -69,6 +69,23 @@ layout(std140) uniform ClipPlanes {
     vec4 u_clip_plane[MAX_CLIP_PLANES];
 };
 
+// Texture units (OpenGL 2.1 sections 2.11.2, 2.11.4, 3.8.8, 3.8.13), index i is
+// GL_TEXTUREi: the texture matrix, glTexGen's object planes and eye planes (the
+// eye planes carried into eye space by the inverse of the modelview current when
+// they were given, formed on the CPU), GL_TEXTURE_ENV_COLOR clamped to [0, 1],
+// and lod.x the level-of-detail bias.
+struct TextureUnit {
+    mat4 matrix;
+    vec4 object_plane[TEXTURE_COORDS];  // s, t, r, q
+    vec4 eye_plane[TEXTURE_COORDS];
+    vec4 env_color;
+    vec4 lod;
+};
+
+layout(std140) uniform TextureUnits {
+    TextureUnit u_unit[MAX_TEXTURE_UNITS];
+};
+
 #ifdef UBER
 // The uber-shader's switches: what a specialized program compiles in or out.
 uniform int u_features;         // FEATURE_* bits
@@ -76,6 +93,12 @@ uniform int u_light_mask;       // bit i: light i is enabled and lights this obj
 uniform int u_normalize;        // NORMALIZE_*
 uniform int u_fog_mode;         // FOG_*
 uniform int u_color_material;   // CM_BIT_*: the properties that track the per-vertex color
-uniform int u_texenv_mode;      // TEXENV_*
+// unit 0's combiner in force (FOR_EACH_TEXTURE_ENV, shader_key.py)
+uniform ivec2 u_combine_func;          // COMBINE_* of RGB and alpha
+uniform ivec3 u_combine_rgb_source;    // SOURCE_*
+uniform ivec3 u_combine_rgb_operand;   // OPERAND_*
+uniform ivec3 u_combine_alpha_source;
+uniform ivec3 u_combine_alpha_operand;
+uniform vec2 u_combine_scale;          // GL_RGB_SCALE, GL_ALPHA_SCALE
 uniform int u_alpha_func;       // COMPARE_* (in programs that may discard)
 #endif

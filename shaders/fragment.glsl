@@ -24,8 +24,11 @@ uniform mat3 u_normal_to_output;
 #endif
 
 #ifdef TEXTURE
-uniform sampler2D u_texture;  // texture unit 0
-uniform vec4 u_env_color;     // GL_TEXTURE_ENV_COLOR
+// one sampler per texture unit with a texture: u_textureI for GL_TEXTUREi
+#define DECLARE_SAMPLER(unit, sampler, kind, varying) uniform kind sampler;
+FOR_EACH_TEXTURE_UNIT(DECLARE_SAMPLER)
+#define SAMPLE_TEXTURE_UNIT(unit, sampler, varying, projective, clamped, has_bias) texel[unit] = sample_unit(sampler, varying, projective, clamped, has_bias, u_unit[unit].lod.x);
+#define APPLY_TEXTURE_ENV(unit, rgb_f, rgb_s, rgb_o, alpha_f, alpha_s, alpha_o, scale) previous = texture_env(texel, u_unit[unit].env_color, primary, previous, rgb_f, rgb_s, rgb_o, alpha_f, alpha_s, alpha_o, scale);
 #endif
 
 #ifdef VERTEX_COLOR
@@ -95,19 +98,18 @@ void main() {
 
     vec4 color = primary;
 #ifdef TEXTURE
-    // Texture environment (section 3.8.13, table 3.22 for an RGBA texture): Cf, Af
-    // the primary color, Cs, As the texel, Cc the environment color.
-    vec4 texel = texture(u_texture, v_uv);
-    if (TEXENV_MODE == TEXENV_MODULATE) {
-        color = primary * texel;
-    } else if (TEXENV_MODE == TEXENV_REPLACE) {
-        color = texel;
-    } else if (TEXENV_MODE == TEXENV_DECAL) {
-        color = vec4(mix(primary.rgb, texel.rgb, texel.a), primary.a);
-    } else if (TEXENV_MODE == TEXENV_BLEND) {
-        color = vec4(mix(primary.rgb, u_env_color.rgb, texel.rgb), primary.a * texel.a);
-    } else if (TEXENV_MODE == TEXENV_ADD) {
-        color = vec4(min(primary.rgb + texel.rgb, 1.0), primary.a * texel.a);
+    {
+        // Texturing (section 3.8): every unit's texel first (a combiner may read
+        // another unit's: ARB_texture_env_crossbar), then each unit's environment in
+        // unit order on the previous unit's result, the first on the primary color.
+        vec4 texel[MAX_TEXTURE_UNITS];
+        for (int i = 0; i < MAX_TEXTURE_UNITS; ++i) {
+            texel[i] = vec4(0.0);
+        }
+        FOR_EACH_TEXTURE_SAMPLE(SAMPLE_TEXTURE_UNIT)
+        vec4 previous = primary;
+        FOR_EACH_TEXTURE_ENV(APPLY_TEXTURE_ENV)
+        color = previous;
     }
 #endif
     if (HAS_SEPARATE_SPECULAR) {

@@ -56,6 +56,8 @@ VARYING_IO float v_clip_distance[MAX_CLIP_PLANES];
 #endif
 
 #ifdef TEXTURE
-// texture coordinates are interpolated in every shading mode (GL_FLAT shades colors only)
-VARYING_IO vec2 v_uv;
+// each texture unit's coordinates (s, t, r, q), interpolated in every shading
+// mode (GL_FLAT shades colors only)
+#define DECLARE_TEXCOORD(unit, sampler, kind, varying) VARYING_IO vec4 varying;
+FOR_EACH_TEXTURE_UNIT(DECLARE_TEXCOORD)
 #endif

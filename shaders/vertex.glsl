@@ -12,8 +12,9 @@ layout(location = IN_COLOR_LOCATION) in vec4 in_color;
 #define CURRENT_COLOR u_color
 #endif
 #ifdef TEXTURE
-// glTexCoordPointer; the texture matrix is the identity
-layout(location = IN_UV_LOCATION) in vec2 in_uv;
+// glTexCoordPointer, one attribute per set of texture coordinates the units read
+#define DECLARE_UV_SET(attribute, where) layout(location = where) in vec2 attribute;
+FOR_EACH_UV_SET(DECLARE_UV_SET)
 #endif
 #ifdef EDGE_FLAGS
 // glEdgeFlagPointer (section 2.6.2): which corner of its triangle the vertex is,
@@ -55,6 +56,37 @@ vec4 point_square(vec4 clip) {
 // clipped to where it is >= 0.
 #define WRITE_CLIP_DISTANCE(i) CLIP_DISTANCE(i) = dot(u_clip_plane[i], gl_Position);
 
+// A texture unit's coordinates (OpenGL 2.1 section 2.11.4): (s, t) as given
+// with r = 0 and q = 1 (GL's current texture coordinate), each coordinate whose
+// texgen mode is not TEXGEN_NONE generated instead, then the unit's texture
+// matrix (section 2.11.2). `position` is the vertex in object coordinates, `eye`
+// in eye coordinates, `n` the eye-space normal as the normalize mode leaves it
+// (as for lighting, and as Mesa generates with it).
+vec4 texture_coords(int unit, vec2 uv, ivec4 gen, bool has_matrix, vec4 position, vec4 eye,
+                    vec3 n) {
+    vec4 tc = vec4(uv, 0.0, 1.0);
+    // sphere and reflection mapping: r = u - 2 n (n . u), u the unit vector to the vertex
+    vec3 u = normalize(eye.xyz);
+    vec3 r = u - 2.0 * n * dot(n, u);
+    float m = 2.0 * sqrt(r.x * r.x + r.y * r.y + (r.z + 1.0) * (r.z + 1.0));
+    for (int c = 0; c < TEXTURE_COORDS; ++c) {
+        if (gen[c] == TEXGEN_OBJECT_LINEAR) {
+            tc[c] = dot(u_unit[unit].object_plane[c], position);
+        } else if (gen[c] == TEXGEN_EYE_LINEAR) {
+            tc[c] = dot(u_unit[unit].eye_plane[c], eye);
+        } else if (gen[c] == TEXGEN_SPHERE_MAP) {
+            tc[c] = r[c] / m + 0.5;  // s and t alone
+        } else if (gen[c] == TEXGEN_NORMAL_MAP) {
+            tc[c] = n[c];
+        } else if (gen[c] == TEXGEN_REFLECTION_MAP) {
+            tc[c] = r[c];
+        }
+    }
+    return has_matrix ? u_unit[unit].matrix * tc : tc;
+}
+
+#define WRITE_TEXCOORD(unit, varying, uv, gen_s, gen_t, gen_r, gen_q, has_matrix) varying = texture_coords(unit, uv, ivec4(gen_s, gen_t, gen_r, gen_q), has_matrix, p, eye, eye_normal(in_normal));
+
 void main() {
     vec4 p = vec4(in_position, 1.0);
     gl_Position = u_mvp * p;
@@ -66,9 +98,6 @@ void main() {
     v_edge_corner = in_edge_corner;
     v_edge_flags = in_edge_flags;
 #endif
-#ifdef TEXTURE
-    v_uv = in_uv;
-#endif
 #ifdef VERTEX_COLOR
     v_color = in_color;  // read where the object is unlit or lit per fragment
 #endif
@@ -76,6 +105,9 @@ void main() {
     v_out_normal = eye_normal(in_normal);  // lit or not
 #endif
     vec4 eye = u_modelview * p;
+#ifdef TEXTURE
+    FOR_EACH_TEXCOORD(WRITE_TEXCOORD)
+#endif
     FOR_EACH_CLIP_PLANE(WRITE_CLIP_DISTANCE)
     if (FOG_MODE != FOG_NONE) {
         v_fog_coord = abs(eye.z);  // Mesa's default fog coordinate, |z_eye|

@@ -206,7 +206,7 @@ def test_env_mode_is_shape_wrap_and_filter_are_not(tmp_path):
     assert key(env_color=(1, 0, 0, 1)) == key(env_color=(0, 1, 0, 1))
     assert len({key(env=e) for e in ("modulate", "replace", "decal", "blend", "add")}) == 5
     untextured = replace(_square(Texture(image=CHECKER)).objects[0], texture=None)
-    assert ShaderKey.for_object(Scene(objects=(untextured,)), untextured).texture_env == "none"
+    assert ShaderKey.for_object(Scene(objects=(untextured,)), untextured).textures == ()
 
 
 def test_textures_are_cached_by_file_and_time(tmp_path):
@@ -246,7 +246,8 @@ def _cases(tmp_path: Path, limit: int = 16384) -> dict[str, tuple[str, str]]:
             '[[objects]]\nprimitive = { kind = "icosphere" }\n'
             f'texture = {{ image = "{CHECKER}" }}\n',
             "objects[0].texture: expected texture coordinates for a textured object (OBJ vt, "
-            'PLY s/t or u/v, glTF TEXCOORD_0; of the primitives only "plane" has them), got '
+            'PLY s/t or u/v, glTF TEXCOORD_0; of the primitives only "plane" has them; or '
+            "texgen), got "
             "'primitive \"icosphere\"' (the mesh has none)",
         ),
         "unreadable-image": (
@@ -307,7 +308,7 @@ def test_texture_table_errors(tmp_path):
         load_scene(path)
     assert str(info.value) == (
         f"{path}: objects[0].texture.env: expected one of "
-        '"modulate", "replace", "decal", "blend", "add", got \'multiply\''
+        '"modulate", "replace", "decal", "blend", "add", "combine", got \'multiply\''
     )
 
 

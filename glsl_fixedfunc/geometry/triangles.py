@@ -58,6 +58,21 @@ class VertexArrays:
     current_normal: bool = False
     edge_corner: np.ndarray | None = None
     edge_flags: np.ndarray | None = None
+    # texture coordinate sets 1 .. 7 (set 0 is ``uv``), where the mesh has them
+    uv1: np.ndarray | None = None
+    uv2: np.ndarray | None = None
+    uv3: np.ndarray | None = None
+    uv4: np.ndarray | None = None
+    uv5: np.ndarray | None = None
+    uv6: np.ndarray | None = None
+    uv7: np.ndarray | None = None
+
+    @property
+    def uv_set_count(self) -> int:
+        """How many sets of texture coordinates the arrays carry."""
+        if self.uv is None:
+            return 0
+        return 1 + sum(getattr(self, f"uv{k}") is not None for k in range(1, 8))
 
     @property
     def vertex_edge_flags(self) -> np.ndarray | None:
@@ -96,6 +111,7 @@ class Triangles:
     lines: np.ndarray | None = None
     points: np.ndarray | None = None
     edge_flags: np.ndarray | None = None
+    uv_sets: tuple[np.ndarray, ...] = ()  # texture coordinate sets 1, 2, ... (set 0: uv)
 
     def stored_normals(self) -> np.ndarray:
         """The normals as stored in the mesh (trimesh's vertex normals where the
@@ -603,7 +619,12 @@ def _mesh_triangles(mesh: Mesh) -> Triangles:
     """A Mesh's triangles through its Trimesh, with its lines, points and edge
     flags; a Mesh without faces directly from its arrays (colors / 255 as a
     trimesh's vertex colors give them, texture coordinates and image as given)."""
-    extra = {"lines": mesh.lines, "points": mesh.points, "edge_flags": mesh.edge_flags}
+    extra = {
+        "lines": mesh.lines,
+        "points": mesh.points,
+        "edge_flags": mesh.edge_flags,
+        "uv_sets": mesh.uv_sets,
+    }
     if len(mesh.faces):
         return replace(triangles_from_trimesh(mesh.to_trimesh(), None), **extra)
     colors = None if mesh.colors is None else mesh.colors.astype(np.float64) / 255.0
@@ -678,15 +699,22 @@ def build_mesh(obj: Object, shading: str) -> VertexArrays:
     texture coordinates where the object has a texture."""
     tri, mode = object_geometry(obj)
     colors = obj.vertex_colors == "mesh" and tri.colors is not None
-    textured = obj.texture is not None
-    if textured and tri.uv is None:
-        raise MeshError(
-            "texture",
-            "texture coordinates for a textured object (OBJ vt, PLY s/t or u/v, glTF "
-            'TEXCOORD_0; of the primitives only "plane" has them)',
-            _mesh_name(obj),
-            detail="the mesh has none",
-        )
+    reading = [(i, t) for i, t in obj.units() if t.reads_coordinates]
+    textured = bool(reading)
+    available = 0 if tri.uv is None else 1 + len(tri.uv_sets)
+    for i, t in reading:
+        if t.uv_set >= available:
+            key = "texture" if i == 0 and t.uv_set == 0 else f"textures[{i}].uv_set"
+            raise MeshError(
+                key,
+                "texture coordinates for a textured object (OBJ vt, PLY s/t or u/v, glTF "
+                'TEXCOORD_0; of the primitives only "plane" has them; or texgen)'
+                if t.uv_set == 0
+                else f"a mesh with texture coordinate set {t.uv_set} (Mesh(uv=[...]) "
+                "with several sets)",
+                _mesh_name(obj),
+                detail="the mesh has none" if available == 0 else f"the mesh has {available}",
+            )
     if mode != "triangles":
         return _build_lines_points(tri, mode, obj, colors, textured)
     built = _build(tri, obj.normal_source(shading), colors, textured)
@@ -720,6 +748,7 @@ def _with_edge_flags(tri: Triangles, built: VertexArrays) -> VertexArrays:
         expand(built.uv),
         edge_corner=np.tile(np.eye(3, dtype=np.float32), (count, 1)),
         edge_flags=np.ascontiguousarray(np.repeat(flags, 3, axis=0)),
+        **{f"uv{k}": expand(getattr(built, f"uv{k}")) for k in range(1, 8)},
     )
     cache[key] = mesh
     return mesh
@@ -777,6 +806,7 @@ def _build_lines_points(
         None if uv is None else np.ascontiguousarray(uv, dtype=np.float32),
         mode=mode,
         current_normal=current,
+        **_more_uv(tri.uv_sets if with_uv else (), None),
     )
     built[key] = mesh
     return mesh
@@ -821,6 +851,17 @@ def _build(
         np.ascontiguousarray(indices, dtype=np.uint32),
         None if colors is None else np.ascontiguousarray(colors, dtype=np.float32),
         None if uv is None else np.ascontiguousarray(uv, dtype=np.float32),
+        **_more_uv(tri.uv_sets if with_uv else (), faces if source == "faceted" else None),
     )
     built[key] = mesh
     return mesh
+
+
+def _more_uv(sets: tuple[np.ndarray, ...], faces: np.ndarray | None) -> dict[str, np.ndarray]:
+    """VertexArrays' ``uv1`` .. of texture coordinate sets 1, 2, ...: per vertex, or
+    per corner of ``faces`` (faceted normals give each corner a vertex of its own)."""
+    out = {}
+    for k, a in enumerate(sets, start=1):
+        a = a[faces].reshape(-1, 2) if faces is not None else a
+        out[f"uv{k}"] = np.ascontiguousarray(a, dtype=np.float32)
+    return out

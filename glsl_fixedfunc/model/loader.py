@@ -53,6 +53,7 @@ from .scene import (
     field_names,
     unknown_key,
 )
+from .texturing import TEXGEN_SHORTHAND
 from .transforms import matrix_tuple, rotate, scale, translate
 
 __all__ = ["FORMAT_VERSION", "load_scene", "parse_scene"]
@@ -88,6 +89,7 @@ SECTIONS: dict[str, type] = {
 
 OBJECT_KEYS = (
     *(k for k in field_names(Object) if k != "matrix"),
+    "texture",  # texture unit 0 (the argument Object(texture=...))
     *BLEND_SHORTHANDS,  # glBlendFunc / glBlendEquation: both halves at once
     "transform",
     "matrix",
@@ -265,9 +267,25 @@ def _object(value: Any, path: str, materials: dict[str, Material], base_dir: str
             table[key] = _material_ref(table[key], f"{path}.{key}", materials)
     if "transform" in table:
         table["matrix"] = _transform(table.pop("transform"), f"{path}.transform")
+    if "texture" in table and "textures" in table:
+        raise SceneError(
+            f"{path}.texture",
+            "either `texture` (unit 0) or `textures` (every unit)",
+            detail="both given",
+        )
     if "texture" in table:
         table["texture"] = _texture(table["texture"], f"{path}.texture", base_dir)
+    if "textures" in table:
+        units = _list(table["textures"], f"{path}.textures", "a list of texture tables")
+        table["textures"] = [
+            None if unit == NO_TEXTURE else _texture(unit, f"{path}.textures[{i}]", base_dir)
+            for i, unit in enumerate(units)
+        ]
     return _make(path, Object, **table)
+
+
+NO_TEXTURE = "none"
+"""An entry of ``textures`` for a unit without a texture."""
 
 
 CAMERA_MATRICES = {
@@ -291,14 +309,25 @@ def _camera_matrices(table: dict[str, Any]) -> None:
 def _texture(value: Any, path: str, base_dir: str) -> Texture:
     """A texture table; its image path (unless "mesh") relative to the scene file."""
     table = dict(_table(value, path))
-    _check_keys(table, field_names(Texture), path)
-    if "image" not in table:
+    _check_keys(table, (*field_names(Texture), *TEXGEN_SHORTHAND), path)
+    if "image" not in table and "cube" not in table:
         raise SceneError(
-            f"{path}.image", f'an image file (a path) or "{MESH_IMAGE}"', detail="missing"
+            f"{path}.image",
+            f'an image file (a path) or "{MESH_IMAGE}" (or `cube`, six image files)',
+            detail="missing",
         )
-    image = table["image"]
+    image = table.get("image")
     if isinstance(image, str) and image and image != MESH_IMAGE:
         table["image"] = _existing_file(image, f"{path}.image", base_dir, "image")
+    for key in ("levels", "cube"):
+        if key in table:
+            files = _list(table[key], f"{path}.{key}", "a list of image files")
+            table[key] = [
+                _existing_file(f, f"{path}.{key}[{i}]", base_dir, "image")
+                if isinstance(f, str) and f
+                else f
+                for i, f in enumerate(files)
+            ]
     return _make(path, Texture, **table)
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from ..encoding import MAX_TEXTURE_UNITS
 from ..errors import MeshError, keyword_errors
 from .checks import FLOAT32_EXPECTED, fits_float32
 from .lazynp import np
@@ -118,7 +119,9 @@ class Mesh:
       as for a mesh file that stores none);
     - ``colors``: (V, 3) or (V, 4) per-vertex colors, 8 bits per channel as in mesh
       files: uint8, or floats in [0, 1] rounded to 8 bits;
-    - ``uv``: (V, 2) texture coordinates, origin at the image's bottom-left;
+    - ``uv``: (V, 2) texture coordinates, origin at the image's bottom-left, or
+      (K, V, 2) (a list of K such arrays): K sets, read by the texture units
+      through their ``uv_set`` (set 0 stays ``uv``, the others ``uv_sets``);
     - ``texture``: the material's image, a PIL image or an (H, W, 3|4) uint8 array
       (row 0 at the top); it needs ``uv``. It is kept as the RGBA8 texels
       glTexImage2D would store (:mod:`glsl_fixedfunc.model.texels`: a 16-bit or
@@ -188,9 +191,33 @@ class Mesh:
         if self.colors is not None:
             c = _array("colors", self.colors, (3, 4), n, f"an array of shape ({n}, 3) or ({n}, 4)")
             object.__setattr__(self, "colors", _frozen(_colors8(c)))
+        sets: tuple[np.ndarray, ...] = ()
         if self.uv is not None:
-            uv = _array("uv", self.uv, (2,), n, f"an array of shape ({n}, 2)")
-            object.__setattr__(self, "uv", _frozen(_finite("uv", uv)))
+            raw = self.uv
+            several = not isinstance(raw, np.ndarray) and isinstance(raw, (list, tuple))
+            several = several and len(raw) > 0 and np.ndim(raw[0]) == 2
+            if several or (isinstance(raw, np.ndarray) and raw.ndim == 3):
+                if not 1 <= len(raw) <= MAX_TEXTURE_UNITS:
+                    raise MeshError(
+                        "uv",
+                        f"1 to {MAX_TEXTURE_UNITS} sets of texture coordinates",
+                        detail=f"got {len(raw)}",
+                    )
+                sets = tuple(
+                    _frozen(
+                        _finite(
+                            f"uv[{k}]",
+                            _array(f"uv[{k}]", a, (2,), n, f"an array of shape ({n}, 2)"),
+                        )
+                    )
+                    for k, a in enumerate(raw)
+                )
+                object.__setattr__(self, "uv", sets[0])
+                sets = sets[1:]
+            else:
+                uv = _array("uv", self.uv, (2,), n, f"an array of shape ({n}, 2)")
+                object.__setattr__(self, "uv", _frozen(_finite("uv", uv)))
+        object.__setattr__(self, "uv_sets", sets)
         if self.texture is not None:
             if self.uv is None:
                 raise MeshError("texture", "texture coordinates (uv) with it", detail="no uv given")
@@ -229,7 +256,8 @@ class Mesh:
         # pickled (for worker processes) as its arrays: made, checked and frozen again
         # on the other side, without the caches
         faces = self.faces if len(self.faces) else None
-        arrays = (self.normals, self.colors, self.uv, self.texture)
+        uv = self.uv if not self.uv_sets or self.uv is None else [self.uv, *self.uv_sets]
+        arrays = (self.normals, self.colors, uv, self.texture)
         return (Mesh, (self.vertices, faces, *arrays, self.lines, self.points, self.edge_flags))
 
     def __repr__(self) -> str:

@@ -11,6 +11,7 @@ it, the renderer and the references read it.
 
 from __future__ import annotations
 
+import functools
 import os
 import sys
 from dataclasses import InitVar, dataclass, field, fields, replace
@@ -41,6 +42,13 @@ from .checks import (
 )
 from .mesh import Mesh
 
+# the texture unit's state and its choices live in texturing.py, named here too
+from .texturing import MESH_IMAGE as MESH_IMAGE
+from .texturing import TEXTURE_ENV_MODES as TEXTURE_ENV_MODES
+from .texturing import TEXTURE_FILTERS as TEXTURE_FILTERS
+from .texturing import TEXTURE_WRAP_MODES as TEXTURE_WRAP_MODES
+from .texturing import Texture
+
 MAX_OBJECTS = 10_000
 """The most objects a scene may have (each is one draw call with uniform buffers
 of its own)."""
@@ -68,16 +76,11 @@ CLIP_PLANE_SPACES = LIGHT_SPACES
 FRONT_FACES = ("ccw", "cw")
 CULL_MODES = ("none", "back", "front")
 VERTEX_COLOR_SOURCES = ("mesh", "none")
-TEXTURE_ENV_MODES = ("modulate", "replace", "decal", "blend", "add")
-TEXTURE_WRAP_MODES = ("repeat", "clamp_to_edge", "mirrored_repeat")
-TEXTURE_FILTERS = ("linear", "nearest", "mipmap")
 ANTIALIAS_MODES = ("none", "post")
 """output.antialias: none, or "post", the renderer's screen-space filter over the
 geometric edges of the single-sampled image (see glsl_fixedfunc.passes.postfilter)."""
 NORMAL_SPACES = ("eye", "world")
 """output.normal_space: the space of output.normal's vectors."""
-MESH_IMAGE = "mesh"
-"""``Texture.image`` for the mesh file's own material image."""
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
 
 # Per-fragment operations (OpenGL 2.1 chapter 4): the choices of each key.
@@ -467,42 +470,34 @@ def _kind_of(value: Any) -> Any:
     return Text(f"a {type(value).__module__}.{type(value).__qualname__}")
 
 
-@keyword_errors
-@dataclass(frozen=True)
-class Texture:
-    """One texture unit (OpenGL 2.1 sections 3.8 and 3.8.13).
+def _unit_zero_argument(cls: type) -> type:
+    """Give ``cls(...)`` (and so ``dataclasses.replace``) the argument ``texture``:
+    texture unit 0, set into ``textures`` (which keeps the other units). It is an
+    argument, not a field, so that ``replace(obj, textures=...)`` is not undone by
+    the old unit 0 that a field would carry along."""
+    init = cls.__init__
 
-    ``image`` is a PNG/JPEG file (a path) or ``"mesh"``: the mesh file's own
-    material image. ``env`` is GL_TEXTURE_ENV_MODE, ``env_color``
-    GL_TEXTURE_ENV_COLOR (kept as given; drawn clamped to [0, 1], as glTexEnv
-    clamps it when it is specified), ``wrap`` GL_TEXTURE_WRAP_S and _T, ``filter``
-    "linear" (min and mag GL_LINEAR), "nearest" or "mipmap" (min
-    GL_LINEAR_MIPMAP_LINEAR after glGenerateMipmap, mag GL_LINEAR).
-    """
+    @functools.wraps(init)
+    def __init__(self: Any, *args: Any, texture: Any = _NOT_GIVEN, **kwargs: Any) -> None:
+        if texture is not _NOT_GIVEN:
+            units = kwargs.get("textures", ())
+            units = (units,) if isinstance(units, Texture) else as_list(units)
+            if not isinstance(units, (list, tuple)):
+                raise SceneError("textures", "a list of Texture (or None) per texture unit", units)
+            if texture is not None and not isinstance(texture, Texture):
+                raise SceneError("texture", "a Texture or None", _kind_of(texture))
+            kwargs["textures"] = (texture, *tuple(units)[1:])
+        init(self, *args, **kwargs)
 
-    image: str
-    env: str = "modulate"
-    env_color: Color = (0.0, 0.0, 0.0, 0.0)
-    wrap: str = "repeat"
-    filter: str = "linear"
+    cls.__init__ = __init__  # type: ignore[misc]
+    return cls
 
-    def __post_init__(self) -> None:
-        if not isinstance(self.image, str) or not self.image:
-            raise SceneError("image", f'an image file (a path) or "{MESH_IMAGE}"', self.image)
-        check_choice("env", self.env, TEXTURE_ENV_MODES)
-        # kept as given, like the fog and clear colors: whoever draws it clamps it to
-        # [0, 1] as glTexEnv does when GL_TEXTURE_ENV_COLOR is specified (3.8.13)
-        set_checked(self, "env_color", check_color("env_color", self.env_color))
-        check_choice("wrap", self.wrap, TEXTURE_WRAP_MODES)
-        check_choice("filter", self.filter, TEXTURE_FILTERS)
 
-    @property
-    def from_mesh(self) -> bool:
-        """Whether the image is the mesh's own (``image = "mesh"``)."""
-        return self.image == MESH_IMAGE
+_NOT_GIVEN: Any = object()
 
 
 @keyword_errors
+@_unit_zero_argument
 @dataclass(frozen=True)
 class Object:
     """One drawn object: geometry, materials and per-object GL state.
@@ -519,7 +514,12 @@ class Object:
     picks the cheapest mode within ``error_budget`` LSB (default: the scene's;
     see :mod:`glsl_fixedfunc.render.auto`). ``vertex_colors`` "mesh" makes a mesh's
     per-vertex colors the current color at each vertex (glColorPointer), "none"
-    ignores them. ``texture`` is the object's one texture unit, or None.
+    ignores them. ``textures`` are the object's texture units in unit order
+    (GL_TEXTURE0 first; ``None`` where a unit has no texture; at most
+    :data:`~glsl_fixedfunc.encoding.MAX_TEXTURE_UNITS`), applied in that order
+    (section 3.8.13). ``texture`` is unit 0: the argument ``texture=`` sets unit 0
+    of ``textures`` (also in ``dataclasses.replace``), and the property
+    ``obj.texture`` reads it.
     ``clip_planes`` ``None`` means every enabled plane of ``Scene.clip_planes``
     clips the object (GL enables them for every draw); a list chooses some, ``[]``
     none.
@@ -570,7 +570,7 @@ class Object:
     color: Color = WHITE
     color_material: str = "none"
     vertex_colors: str = "mesh"
-    texture: Texture | None = None
+    textures: tuple[Texture | None, ...] = ()
     front_face: str = "ccw"
     cull: str = "none"
     matrix: Matrix4 = IDENTITY
@@ -653,8 +653,7 @@ class Object:
         set_checked(self, "color", check_color("color", self.color))
         check_choice("color_material", self.color_material, COLOR_MATERIAL_MODES)
         check_choice("vertex_colors", self.vertex_colors, VERTEX_COLOR_SOURCES)
-        if self.texture is not None:
-            check_instance("texture", self.texture, Texture, "a Texture or None")
+        self._check_textures()
         check_choice("front_face", self.front_face, FRONT_FACES)
         check_choice("cull", self.cull, CULL_MODES)
         set_checked(self, "matrix", check_matrix("matrix", self.matrix))
@@ -672,6 +671,38 @@ class Object:
                     for i, v in enumerate(planes)
                 ),
             )
+
+    def _check_textures(self) -> None:
+        """The texture units: Texture or None each, at most MAX_TEXTURE_UNITS,
+        trailing units without a texture dropped (they change nothing)."""
+        units = as_list(self.textures)
+        if isinstance(units, Texture):
+            units = (units,)
+        if not isinstance(units, (list, tuple)):
+            raise SceneError("textures", "a list of Texture (or None) per texture unit", units)
+        if len(units) > encoding.MAX_TEXTURE_UNITS:
+            raise SceneError(
+                "textures",
+                f"at most {encoding.MAX_TEXTURE_UNITS} texture units "
+                "(GL_MAX_TEXTURE_UNITS of Mesa's fixed-function pipeline)",
+                detail=f"{len(units)} given",
+            )
+        for i, t in enumerate(units):
+            if t is not None:
+                check_instance(f"textures[{i}]", t, Texture, "a Texture or None")
+        units = list(units)
+        while units and units[-1] is None:
+            units.pop()
+        set_checked(self, "textures", tuple(units))
+
+    @property
+    def texture(self) -> Texture | None:
+        """Texture unit 0's texture, or None."""
+        return self.textures[0] if self.textures else None
+
+    def units(self) -> tuple[tuple[int, Texture], ...]:
+        """(unit, texture) of every unit that has a texture, in unit order."""
+        return tuple((i, t) for i, t in enumerate(self.textures) if t is not None)
 
     def _check_raster(self) -> None:
         """The primitive and rasterization keys (sections 2.7, 3.3-3.5): widths and

@@ -126,3 +126,50 @@ def _transparent(im: Any, c: np.ndarray) -> np.ndarray | None:
     if not isinstance(t, int) or isinstance(t, bool):
         return None
     return np.where(c == t, 0, 255).astype(np.uint8)
+
+
+GRAY_MODES = frozenset({"1", "L", "LA", "La", "I", "F"} | set(UNSIGNED_SHORT_MODES))
+"""Pillow modes of gray images: their base internal format is luminance."""
+ALPHA_MODES = frozenset({"LA", "La", "RGBA", "RGBa", "PA"})
+"""Pillow modes with an alpha channel."""
+
+
+def natural_format(mode: str, info: dict[str, Any]) -> str:
+    """The base internal format of an image of Pillow mode ``mode`` (section 3.8.1,
+    table 3.15): luminance for gray images, rgb for color, each with alpha where
+    the image has an alpha channel or a transparent color (a PNG's tRNS chunk)."""
+    gray = mode in GRAY_MODES
+    alpha = mode in ALPHA_MODES or "transparency" in info
+    if mode == "P" and "transparency" not in info:
+        alpha = False
+    base = "luminance" if gray else "rgb"
+    return f"{base}_alpha" if gray and alpha else ("rgba" if alpha else base)
+
+
+def as_base_format(rgba: np.ndarray, fmt: str) -> np.ndarray:
+    """RGBA8 texels as a texture of base internal format ``fmt`` holds them, read
+    back as RGBA (table 3.15 for the conversion of the image's components, table
+    3.21's expansion for sampling): luminance and intensity take red, alpha takes
+    alpha; luminance is (L, L, L, 1), luminance_alpha (L, L, L, A), intensity
+    (I, I, I, I), alpha (0, 0, 0, A), rgb (R, G, B, 1)."""
+    out = np.empty_like(rgba)
+    r, a = rgba[..., 0], rgba[..., 3]
+    if fmt == "rgba":
+        return rgba
+    if fmt == "rgb":
+        out[..., :3] = rgba[..., :3]
+        out[..., 3] = 255
+    elif fmt == "luminance":
+        out[..., :3] = r[..., None]
+        out[..., 3] = 255
+    elif fmt == "luminance_alpha":
+        out[..., :3] = r[..., None]
+        out[..., 3] = a
+    elif fmt == "intensity":
+        out[...] = r[..., None]
+    elif fmt == "alpha":
+        out[..., :3] = 0
+        out[..., 3] = a
+    else:
+        raise ValueError(fmt)
+    return out

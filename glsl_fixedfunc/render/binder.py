@@ -9,15 +9,16 @@ and the limits of the caches both keep are defined here once.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import moderngl
 
 from ..errors import RenderError
-from ..geometry.textures import TextureImage
+from ..geometry.textures import UnitTexels
 from ..lru import LRU
 from ..model.scene import Scene
-from ..shading import std140, uniforms
+from ..shading import std140
 from ..shading.shader_key import ShaderKey
 from ..shading.shaders import SOURCE_NUMBERS, assemble
 from .plan import mesh_attributes
@@ -88,25 +89,33 @@ def vertex_format(mesh: Any, prog: moderngl.Program) -> tuple[str, ...]:
     return (fmt, *[a.name for a in present if a.name in prog])
 
 
-def bind_texture(
+def bind_textures(
     textures: TextureCache,
     scene: Scene,
     index: int,
-    image: TextureImage,
+    texels: Sequence[UnitTexels | None],
     prog: moderngl.Program,
     max_size: int,
-) -> moderngl.Texture:
-    """Object ``index``'s texture bound to :data:`TEXTURE_UNIT` with its wrap and
-    filter modes (glTexParameteri; OpenGL 2.1 sections 3.8.4, 3.8.7-3.8.10) and the
-    environment color set, clamped as glTexEnv clamps GL_TEXTURE_ENV_COLOR
-    (section 3.8.13). An image beyond GL_MAX_TEXTURE_SIZE (``max_size``) is a
-    SceneError naming ``objects[index].texture.image``."""
-    image.check_size(max_size, f"objects[{index}].texture.image", scene.source)
-    tex = scene.objects[index].texture
-    assert tex is not None
-    bound = textures.bind(image, tex.wrap, tex.filter)
-    if "u_env_color" in prog:
-        prog["u_env_color"].value = uniforms.clamped_color(tex.env_color)
-    if "u_texture" in prog:
-        prog["u_texture"].value = TEXTURE_UNIT
+) -> list[Any]:
+    """Object ``index``'s textures bound, unit i's to texture unit
+    ``TEXTURE_UNIT + i`` (the program's ``u_textureI``), with each unit's wrap
+    modes, filters and level limits (glTexParameter; OpenGL 2.1 sections 3.8.4,
+    3.8.7-3.8.10). An image beyond GL_MAX_TEXTURE_SIZE (``max_size``) is a
+    SceneError naming ``objects[index].texture.image`` (``textures[i]`` for unit
+    i > 0); the moderngl textures bound, by unit (None where a unit has none)."""
+    obj = scene.objects[index]
+    bound: list[Any] = []
+    for unit, t in enumerate(texels):
+        if t is None:
+            bound.append(None)
+            continue
+        where = "texture" if unit == 0 else f"textures[{unit}]"
+        what = "cube[0]" if t.target == "cube" else "image"
+        t.check_size(max_size, f"objects[{index}].{where}.{what}", scene.source)
+        tex = obj.textures[unit]
+        assert tex is not None
+        bound.append(textures.bind(t, tex, unit))
+        name = f"u_texture{unit}"
+        if name in prog:
+            prog[name].value = TEXTURE_UNIT + unit
     return bound

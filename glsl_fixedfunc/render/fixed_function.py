@@ -57,6 +57,7 @@ import ctypes
 import ctypes.util
 import functools
 from collections.abc import Callable
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -69,7 +70,7 @@ from ..shading.shader_key import ShaderKey
 from .binder import (
     GL_CLIP_DISTANCE0,
     MAX_PLANS,
-    bind_texture,
+    bind_textures,
     compile_program,
     program_cache,
     vertex_format,
@@ -142,8 +143,8 @@ class FixedFunction:
         try:
             for draw, key in draws:
                 prog = self._program(key)
-                if op.texture is not None:
-                    self._bind_texture(scene, op, prog)
+                if op.textures:
+                    self._bind_textures(scene, op, prog)
                 cull = op.cull if draw is None else draw.cull or "none"
                 if cull == "none":
                     ctx.disable(moderngl.CULL_FACE)
@@ -176,8 +177,8 @@ class FixedFunction:
             buf = self._buffers[name]
             buf.write(data)
             buf.bind_to_uniform_block(std140.BINDING[name])
-        if op.texture is not None:
-            self._bind_texture(scene, op)
+        if op.textures:
+            self._bind_textures(scene, op)
         for i in range(MAX_CLIP_PLANES):
             if i in op.clip_planes:
                 self.ctx.enable_direct(GL_CLIP_DISTANCE0 + i)
@@ -189,21 +190,29 @@ class FixedFunction:
         GL_CLIP_DISTANCEi :meth:`bind` enables."""
         return self.object_plan(scene, obj).clip_planes
 
-    def texture(self, scene: Scene, obj: int | Object) -> moderngl.Texture | None:
-        """The object's texture, uploaded where it is not yet, bound to unit 0
-        with the object's wrap and filter modes; None for an untextured object.
-        An image beyond GL_MAX_TEXTURE_SIZE is a SceneError naming
+    def texture(self, scene: Scene, obj: int | Object, unit: int = 0) -> moderngl.Texture | None:
+        """The object's texture of texture unit ``unit``, uploaded where it is not
+        yet, bound (every unit of the object is) with the unit's wrap modes,
+        filters and level limits; None for a unit without a texture. An image
+        beyond GL_MAX_TEXTURE_SIZE is a SceneError naming
         ``objects[i].texture.image``."""
         op = self.object_plan(scene, obj)
-        return None if op.texture is None else self._bind_texture(scene, op)
+        if unit >= len(op.textures) or op.textures[unit] is None:
+            return None
+        return self._bind_textures(scene, op)[unit]
 
-    def _bind_texture(
+    def textures(self, scene: Scene, obj: int | Object) -> list[Any]:
+        """Every texture unit's texture of the object, bound (None where a unit has
+        none)."""
+        op = self.object_plan(scene, obj)
+        return self._bind_textures(scene, op) if op.textures else []
+
+    def _bind_textures(
         self, scene: Scene, op: ObjectPlan, prog: moderngl.Program | None = None
-    ) -> moderngl.Texture:
-        assert op.texture is not None
+    ) -> list[Any]:
         prog = prog if prog is not None else self.program(scene, op.index)
         max_size = int(self.ctx.info["GL_MAX_TEXTURE_SIZE"])
-        return bind_texture(self._textures, scene, op.index, op.texture, prog, max_size)
+        return bind_textures(self._textures, scene, op.index, op.textures, prog, max_size)
 
     def fragment_ops(self, scene: Scene, obj: int | Object) -> FragmentOps:
         """The object's depth test, blending and color mask (OpenGL 2.1 sections

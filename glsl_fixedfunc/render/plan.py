@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import SceneError
-from ..geometry.textures import TextureImage, texture_image
+from ..geometry.textures import UnitTexels, unit_texels
 from ..geometry.triangles import VertexArrays, build_mesh, load_mesh_file, mesh_inputs
 from ..lru import LRU
 from ..model.mesh import Mesh
@@ -56,7 +56,7 @@ from .raster import Pass, RasterOps
 FRAME_BLOCKS = ("Lights", "LightModel", "FogParams", "ClipPlanes")
 """The uniform blocks written once per frame."""
 
-OBJECT_BLOCKS = ("Transform", "Materials", "Products")
+OBJECT_BLOCKS = ("Transform", "Materials", "Products", "TextureUnits")
 """The uniform blocks written per object."""
 
 __all__ = [
@@ -108,7 +108,7 @@ class ObjectPlan:
     model: np.ndarray
     front_face: str
     cull: str
-    texture: TextureImage | None = None  # the texels of ``object.texture``
+    textures: tuple[UnitTexels | None, ...] = ()  # the texels of each unit of ``object.textures``
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
     raster: RasterOps = DEFAULT_RASTER  # what it draws and how it is rasterized
     draws: tuple[tuple[Pass, ShaderKey], ...] = ()  # its passes and their programs
@@ -141,7 +141,7 @@ class ScenePlan:
     def blocks(self, i: int) -> dict[str, bytes]:
         """Every block object ``i`` is drawn with, by name, in binding order."""
         both = {**self.frame, **self.objects[i].blocks}
-        return {b.name: both[b.name] for b in std140.BLOCKS}
+        return {b.name: both[b.name] for b in std140.BLOCKS if b.name in both}
 
 
 def plan_scene(scene: Scene, *, uber: bool = False) -> ScenePlan:
@@ -167,7 +167,7 @@ class _Static:
     mesh: VertexArrays
     materials: bytes
     products: bytes
-    texture: TextureImage | None = None
+    textures: tuple[UnitTexels | None, ...] = ()
     fragment: FragmentOps = DEFAULT_FRAGMENT_OPS
     raster: RasterOps = DEFAULT_RASTER
     draws: tuple[tuple[Pass, ShaderKey], ...] = ()
@@ -189,12 +189,13 @@ def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
             out.extend(mesh_inputs(mesh))
         elif mesh is not None and not isinstance(mesh, Mesh):
             out.append((id(mesh), hash(mesh)))
-        if obj.texture is not None and not obj.texture.from_mesh:
-            try:
-                st = os.stat(obj.texture.image)
-                out.append((obj.texture.image, st.st_mtime_ns, st.st_size))
-            except OSError:
-                out.append((obj.texture.image, -1, -1))
+        for _, tex in obj.units():
+            for image in tex.images():
+                try:
+                    st = os.stat(image)
+                    out.append((image, st.st_mtime_ns, st.st_size))
+                except OSError:
+                    out.append((image, -1, -1))
     return tuple(out)
 
 
@@ -290,6 +291,8 @@ class Planner:
                 "Materials": static.materials,
                 "Products": static.products,
             }
+            if obj.textures:  # (eye planes move with the camera)
+                blocks["TextureUnits"] = uniforms.texture_units_block(obj, view)
             objects.append(
                 ObjectPlan(
                     i,
@@ -302,7 +305,7 @@ class Planner:
                     model_matrix(obj),
                     obj.front_face,
                     obj.cull,
-                    static.texture,
+                    static.textures,
                     static.fragment,
                     raster=static.raster,
                     draws=static.draws,
@@ -341,15 +344,22 @@ class Planner:
             mesh = build_mesh(obj, shading)
         except SceneError as e:
             raise e.located(scene.source, f"objects[{i}]") from None
-        key = ShaderKey.for_object(scene, obj, vertex_colors=mesh.colors is not None)
+        textures: list[UnitTexels | None] = [None] * len(obj.textures)
+        for unit, _ in obj.units():
+            try:
+                textures[unit] = unit_texels(obj, unit)
+            except SceneError as e:
+                raise e.located(scene.source, f"objects[{i}]") from None
+        formats = {u: t.base_format for u, t in enumerate(textures) if t is not None}
+        key = ShaderKey.for_object(scene, obj, mesh.colors is not None, formats)
         switches: dict[str, int] = {}
         clip_planes = key.clip_planes
-        if self.uber:
+        if self.uber and (not key.textures or key.uber_textures):
             switches = key.uber_uniforms()
             key = ShaderKey.uber_key(
                 shading,
                 key.vertex_color,
-                key.texture_env != "none",
+                bool(key.textures),
                 key.alpha_func != "always",
                 clip_planes=bool(key.clip_planes),
             )
@@ -363,12 +373,6 @@ class Planner:
         if raster is not DEFAULT_RASTER:
             draws = object_draws(raster, key, obj.cull, mesh.edge_corner is not None)
             key = draws[0][1] if draws else key
-        texture = None
-        if obj.texture is not None:
-            try:
-                texture = texture_image(obj)
-            except SceneError as e:
-                raise e.located(scene.source, f"objects[{i}]") from None
         static = _Static(
             depends,
             values,
@@ -377,7 +381,7 @@ class Planner:
             mesh,
             uniforms.materials_block(obj),
             uniforms.products_block(scene, obj),
-            texture,
+            tuple(textures),
             FragmentOps.of(obj),
             raster=raster,
             draws=draws,

@@ -43,7 +43,7 @@ from ..shading.shader_key import ShaderKey
 from .binder import (
     MAX_PLANS,
     MAX_PROGRAMS,
-    bind_texture,
+    bind_textures,
     compile_program,
     program_cache,
     set_clip_distances,
@@ -640,9 +640,9 @@ class Renderer:
             for name, value in op.switches.items():
                 if name in prog:
                     prog[name].value = value
-            if op.texture is not None:
-                bind_texture(
-                    self._textures, scene, op.index, op.texture, prog, self._gl.max_texture_size
+            if op.textures:
+                bind_textures(
+                    self._textures, scene, op.index, op.textures, prog, self._gl.max_texture_size
                 )
             if draw.points:
                 point_uniforms(prog, op.raster, (0, 0, width, height), samples)
@@ -701,11 +701,18 @@ class Renderer:
                 vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
                 buffers = self._object_buffers(i)
                 for buf, block in zip(buffers, OBJECT_BLOCKS):
-                    self._write(buf, op.blocks[block])
-                    buf.bind_to_uniform_block(std140.BINDING[block])
-                if op.texture is not None:
-                    bind_texture(
-                        self._textures, scene, op.index, op.texture, prog, self._gl.max_texture_size
+                    data = op.blocks.get(block)
+                    if data is not None:  # (TextureUnits: textured objects alone)
+                        self._write(buf, data)
+                        buf.bind_to_uniform_block(std140.BINDING[block])
+                if op.textures:
+                    bind_textures(
+                        self._textures,
+                        scene,
+                        op.index,
+                        op.textures,
+                        prog,
+                        self._gl.max_texture_size,
                     )
                 ctx.front_face = op.front_face
                 if op.cull == "none":

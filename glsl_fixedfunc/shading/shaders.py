@@ -43,6 +43,7 @@ ATTRIBUTES = (
     Attribute("in_uv", 3, 2, "uv"),
     Attribute("in_edge_corner", 4, 3, "edge_corner"),
     Attribute("in_edge_flags", 5, 3, "edge_flags"),
+    *(Attribute(f"in_uv{k}", 5 + k, 2, f"uv{k}") for k in range(1, 8)),
 )
 """Every vertex attribute a program may read, with its fixed location. A mesh's
 buffer interleaves, as float32 and in this order, those it has."""
@@ -70,6 +71,7 @@ SOURCE_FILES = (
     "screen_vertex.glsl",
     "post_fragment.glsl",
     "resolve_fragment.glsl",
+    "texturing.glsl",
 )
 """The GLSL files of ``shaders/`` that go into programs; a file's ``#line`` source
 string number (GLSL 3.30 section 3.3) is its place here, from 1."""
@@ -115,5 +117,8 @@ def assemble(key: ShaderKey, emulate_clip_distance: bool = False) -> tuple[str, 
     )
     varyings = numbered("varyings.glsl")
     vertex = common + "#define VARYING_IO out\n" + varyings + numbered("vertex.glsl")
-    fragment = common + "#define VARYING_IO in\n" + varyings + numbered("fragment.glsl")
+    fragment = common + "#define VARYING_IO in\n" + varyings
+    if key.textures:
+        fragment += numbered("texturing.glsl")
+    fragment += numbered("fragment.glsl")
     return vertex, fragment

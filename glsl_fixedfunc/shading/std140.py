@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..encoding import FACES, MAX_CLIP_PLANES, MAX_LIGHTS
+from ..encoding import FACES, MAX_CLIP_PLANES, MAX_LIGHTS, MAX_TEXTURE_UNITS, TEXTURE_COORDS
 
 # (size in bytes, base alignment, component count) of the basic types used here
 _BASIC: dict[str, tuple[int, int, int]] = {
@@ -230,6 +230,18 @@ TRANSFORM = BlockLayout(
 
 CLIP_PLANES = BlockLayout("ClipPlanes", [("u_clip_plane", Array("vec4", MAX_CLIP_PLANES))])
 
+TEXTURE_UNIT = Struct(
+    "TextureUnit",
+    (
+        ("matrix", "mat4"),
+        ("object_plane", Array("vec4", TEXTURE_COORDS)),
+        ("eye_plane", Array("vec4", TEXTURE_COORDS)),
+        ("env_color", "vec4"),
+        ("lod", "vec4"),
+    ),
+)
+TEXTURE_UNITS = BlockLayout("TextureUnits", [("u_unit", Array(TEXTURE_UNIT, MAX_TEXTURE_UNITS))])
+
 BLOCKS: tuple[BlockLayout, ...] = (
     LIGHTS,
     MATERIALS,
@@ -238,6 +250,7 @@ BLOCKS: tuple[BlockLayout, ...] = (
     FOG,
     TRANSFORM,
     CLIP_PLANES,
+    TEXTURE_UNITS,
 )
 """Every block of shaders/blocks.glsl, with the binding index its position gives."""
 

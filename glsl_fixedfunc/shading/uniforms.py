@@ -280,3 +280,37 @@ def transform_block(obj: Object, m: ObjectMatrices) -> bytes:
     buf[t["u_normal_scale"]] = m.normal_scale
     buf[t["u_alpha_ref"]] = min(max(obj.alpha_ref, 0.0), 1.0)
     return buf.tobytes()
+
+
+_UNIT_STRIDE = std140.TEXTURE_UNITS.offset("u_unit[1].matrix") // 4
+_UNIT_FIELDS = {
+    name: std140.TEXTURE_UNITS.offset(f"u_unit[0].{name}") // 4
+    for name in ("matrix", "object_plane[0]", "eye_plane[0]", "env_color", "lod")
+}
+
+
+def texture_unit_plane(plane: tuple[float, ...], space: str, view: np.ndarray) -> np.ndarray:
+    """A texgen eye plane in eye coordinates, float64: (p1 p2 p3 p4) M^-1 with M the
+    modelview current at glTexGen (section 2.11.4), the viewing matrix for a plane
+    in "world" space, the identity for one in "eye" space (as for clip planes)."""
+    p = np.asarray(plane, dtype=np.float64)
+    return p if space == "eye" else p @ _inverse(view)
+
+
+def texture_units_block(obj: Object, view: np.ndarray) -> bytes:
+    """The TextureUnits block of ``obj``'s units (sections 2.11.2, 2.11.4, 3.8.8,
+    3.8.13): each unit's texture matrix (column-major), object and eye planes,
+    environment color clamped to [0, 1] as glTexEnv clamps it, and its bias;
+    zeros for units without a texture."""
+    buf = np.zeros(std140.TEXTURE_UNITS.size // 4, np.float32)
+    for unit, tex in obj.units():
+        base = unit * _UNIT_STRIDE
+        at = {k: base + v for k, v in _UNIT_FIELDS.items()}
+        buf[at["matrix"] : at["matrix"] + 16] = np.asarray(tex.matrix, np.float64).T.ravel()
+        planes = np.asarray(tex.object_planes, np.float64)
+        buf[at["object_plane[0]"] : at["object_plane[0]"] + 16] = planes.ravel()
+        eye = [texture_unit_plane(p, tex.eye_plane_space, view) for p in tex.eye_planes]
+        buf[at["eye_plane[0]"] : at["eye_plane[0]"] + 16] = np.concatenate(eye)
+        buf[at["env_color"] : at["env_color"] + 4] = clamped_color(tex.env_color)
+        buf[at["lod"]] = tex.lod_bias
+    return buf.tobytes()

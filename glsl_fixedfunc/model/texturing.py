@@ -408,10 +408,12 @@ class Texture:
 
     @property
     def object_planes(self) -> tuple[Vec4, Vec4, Vec4, Vec4]:
+        """GL_OBJECT_PLANE of s, t, r and q."""
         return (self.object_plane_s, self.object_plane_t, self.object_plane_r, self.object_plane_q)
 
     @property
     def eye_planes(self) -> tuple[Vec4, Vec4, Vec4, Vec4]:
+        """GL_EYE_PLANE of s, t, r and q, as given (in ``eye_plane_space``)."""
         return (self.eye_plane_s, self.eye_plane_t, self.eye_plane_r, self.eye_plane_q)
 
     @property
@@ -422,6 +424,7 @@ class Texture:
 
     @property
     def has_matrix(self) -> bool:
+        """Whether the texture matrix is other than the identity."""
         return self.matrix != IDENTITY
 
     def images(self) -> tuple[str, ...]:

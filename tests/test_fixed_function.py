@@ -64,10 +64,10 @@ def test_texture_is_bound_to_unit_0_with_the_objects_wrap_and_filter(own_context
         ff.bind(scene, i)
         tex = ff.texture(scene, i)
         assert tex is not None
-        image = ff.object_plan(scene, i).texture
+        image = ff.object_plan(scene, i).textures[0]
         assert (tex.width, tex.height) == (image.width, image.height)
-        assert tex.read() == image.pixels.tobytes()  # rows bottom first, RGBA8
-        assert ff.program(scene, i)["u_texture"].value == 0
+        assert tex.read() == image.images[0].tobytes()  # rows bottom first, RGBA8
+        assert ff.program(scene, i)["u_texture0"].value == 0
         want_min = {"nearest": moderngl.NEAREST, "linear": moderngl.LINEAR}.get(
             tex_state.filter, moderngl.LINEAR_MIPMAP_LINEAR
         )

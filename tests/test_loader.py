@@ -506,13 +506,14 @@ LIGHT = (
 MATERIAL = "emission, ambient, diffuse, specular, shininess"
 OBJECT = (
     "mesh, primitive, material, back_material, shading, normals, normalize, lights, lighting, "
-    "color, color_material, vertex_colors, texture, front_face, cull, error_budget, "
+    "color, color_material, vertex_colors, textures, front_face, cull, error_budget, "
     "draw, normal, line_width, line_smooth, line_stipple, point_size, point_smooth, "
     "polygon_mode_front, polygon_mode_back, polygon_offset_factor, polygon_offset_units, "
     "polygon_offset_fill, polygon_offset_line, polygon_offset_point, "
     "alpha_test, alpha_func, alpha_ref, blend, blend_src_rgb, blend_dst_rgb, blend_src_alpha, "
     "blend_dst_alpha, blend_equation_rgb, blend_equation_alpha, blend_color, depth_test, "
-    "depth_func, depth_mask, color_mask, clip_planes, blend_src, blend_dst, blend_equation, "
+    "depth_func, depth_mask, color_mask, clip_planes, texture, blend_src, blend_dst, "
+    "blend_equation, "
     "transform, matrix"
 )
 KINDS = '"icosphere", "uv_sphere", "box", "torus", "cylinder", "plane"'

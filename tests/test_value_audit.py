@@ -438,7 +438,7 @@ ROWS = [
         "multiply",
         TEXTURED,
         message='audit.toml: objects[0].texture.env: expected one of "modulate", "replace", '
-        '"decal", "blend", "add", got \'multiply\'',
+        '"decal", "blend", "add", "combine", got \'multiply\'',
         gl_probe=lambda: GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, GL.GL_LINE),
         gl_error=0x0500,
     ),
@@ -449,7 +449,7 @@ ROWS = [
         "tile",
         TEXTURED,
         message='audit.toml: objects[0].texture.wrap: expected one of "repeat", '
-        '"clamp_to_edge", "mirrored_repeat", got \'tile\'',
+        '"clamp_to_edge", "mirrored_repeat", "clamp", "clamp_to_border", got \'tile\'',
         gl_probe=_tex_parameter("GL_TEXTURE_WRAP_S"),
         gl_error=0x0500,
     ),

@@ -236,12 +236,12 @@ def scene_inputs(scene: Scene) -> list[str]:
         mesh = getattr(obj, "mesh", None)
         if isinstance(mesh, (str, os.PathLike)):
             files.append(os.fspath(mesh))
-        texture = getattr(obj, "texture", None)
-        image = getattr(texture, "image", None)
-        if isinstance(image, (str, os.PathLike)) and os.fspath(image) != "mesh":
-            files.append(os.fspath(image))
-        elif image == "mesh" and isinstance(mesh, (str, os.PathLike)):
-            files.extend(_resolved_files(os.fspath(mesh)))
+        for texture in getattr(obj, "textures", ()) or ():
+            if texture is None:
+                continue
+            files.extend(texture.images())  # the image, its levels, a cube's faces
+            if texture.from_mesh and isinstance(mesh, (str, os.PathLike)):
+                files.extend(_resolved_files(os.fspath(mesh)))
     return files
 
 

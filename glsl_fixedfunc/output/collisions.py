@@ -23,7 +23,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ..errors import FixedFuncError, OutputError
-from ..model.scene import MESH_IMAGE
 
 if TYPE_CHECKING:
     from ..model.scene import Scene
@@ -122,9 +121,9 @@ def scene_inputs(scene: Scene) -> list[Input]:
             path = os.fspath(mesh)
             found.append(Input(path, "mesh file", source))
             found.extend(Input(p, "file", f"the mesh {path}") for p in _resolved(path))
-        image = getattr(getattr(obj, "texture", None), "image", None)
-        if isinstance(image, (str, os.PathLike)) and os.fspath(image) != MESH_IMAGE:
-            found.append(Input(os.fspath(image), "texture image", source))
+        for texture in getattr(obj, "textures", ()) or ():
+            if texture is not None:  # the image, its mip levels, a cube map's faces
+                found.extend(Input(f, "texture image", source) for f in texture.images())
     return found
 
 

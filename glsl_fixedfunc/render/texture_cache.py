@@ -43,8 +43,6 @@ GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE_CUBE_MAP = 0x8513
 GL_TARGETS = {"2d": GL_TEXTURE_2D, "cube": GL_TEXTURE_CUBE_MAP}
 GL_TEXTURE_WRAP = (0x2802, 0x2803, 0x8072)  # GL_TEXTURE_WRAP_S, _T, _R
-GL_TEXTURE_MIN_FILTER = 0x2801
-GL_TEXTURE_MAG_FILTER = 0x2800
 GL_TEXTURE_BORDER_COLOR = 0x1004
 GL_TEXTURE_MIN_LOD = 0x813A
 GL_TEXTURE_MAX_LOD = 0x813B
@@ -55,6 +53,7 @@ GL_RGBA8 = 0x8058
 GL_UNSIGNED_BYTE = 0x1401
 GL_UNPACK_ALIGNMENT = 0x0CF5
 GL_CLAMP_TO_BORDER = 0x812D
+GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 GL_CLAMP_TO_EDGE = 0x812F
 GL_WRAP = {
     "repeat": 0x2901,
@@ -111,7 +110,8 @@ class _Entry:
 
 
 class TextureCache:
-    """Textures by what they were made from, at most TEXTURE_CACHE_SIZE of them."""
+    """Textures by what they were made from and the parameters they are sampled
+    with (one texture object each), at most TEXTURE_CACHE_SIZE of them."""
 
     def __init__(self, gl: GLContext, capacity: int | None = None) -> None:
         self._gl = gl
@@ -129,11 +129,24 @@ class TextureCache:
         """Bind ``texels``' texture to texture unit ``TEXTURE_UNIT + unit`` with the
         parameters of ``tex``, uploading it first where it is not on the GPU yet;
         the moderngl texture."""
-        e = self._entries.get(texels.key)
-        if e is None:
-            e = self._upload(texels)
-        e.texture.use(TEXTURE_UNIT + unit)
+        # one texture object per (texels, parameters): two units of one draw that
+        # sample the same image with different wrap modes, filters or levels need
+        # two objects, as a fixed-function program has them (the parameters are
+        # the object's, section 3.8; one object bound to both units would sample
+        # both with the parameters set last)
         state = sampling_state(tex)
+        key = (texels.key, state)
+        e = self._entries.get(key)
+        if e is None:
+            e = self._upload(texels, key)
+        e.texture.use(TEXTURE_UNIT + unit)
+        if e.target == GL_TEXTURE_CUBE_MAP:
+            # OpenGL 2.1 filters each cube face alone, its wrap modes at its edges
+            # (section 3.8.6); moderngl enables seamless filtering across faces for
+            # the whole context (GL 3.2's GL_TEXTURE_CUBE_MAP_SEAMLESS), which
+            # differs from Mesa's fixed-function lookups by up to 39 LSB under a
+            # mipmap filter (measured: tests/test_texture_units.py)
+            self._f("glDisable")(GL_TEXTURE_CUBE_MAP_SEAMLESS)
         if state != e.state:
             if tex.mipmapped and not texels.explicit_levels and not e.mipmaps:
                 self._f("glTexParameteri")(e.target, GL_TEXTURE_BASE_LEVEL, 0)
@@ -141,6 +154,7 @@ class TextureCache:
                 e.texture.build_mipmaps()  # glGenerateMipmap: the context's own levels
                 e.mipmaps = True
             self._set(e.target, state)
+            e.texture.filter = (state[1], state[2])  # (what moderngl reports, too)
             e.state = state
         return e.texture
 
@@ -151,19 +165,17 @@ class TextureCache:
     # ------------------------------------------------------------- internals
 
     def _set(self, target: int, state: tuple[Any, ...]) -> None:
-        wraps, min_filter, mag_filter, border, min_lod, max_lod, base, top = state
+        wraps, _, _, border, min_lod, max_lod, base, top = state  # (filters: bind)
         parameteri, parameterf = self._f("glTexParameteri"), self._f("glTexParameterf")
         for name, mode in zip(GL_TEXTURE_WRAP, wraps):
             parameteri(target, name, mode)
-        parameteri(target, GL_TEXTURE_MIN_FILTER, min_filter)
-        parameteri(target, GL_TEXTURE_MAG_FILTER, mag_filter)
         self._f("glTexParameterfv")(target, GL_TEXTURE_BORDER_COLOR, (ctypes.c_float * 4)(*border))
         parameterf(target, GL_TEXTURE_MIN_LOD, min_lod)
         parameterf(target, GL_TEXTURE_MAX_LOD, max_lod)
         parameteri(target, GL_TEXTURE_BASE_LEVEL, base)
         parameteri(target, GL_TEXTURE_MAX_LEVEL, top)
 
-    def _upload(self, texels: UnitTexels) -> _Entry:
+    def _upload(self, texels: UnitTexels, key: tuple[Any, ...]) -> _Entry:
         if texels.target == "cube":
             # the faces as their files store them, top row first (texels hold them
             # bottom row first, as 2D images are given to glTexImage2D)
@@ -180,8 +192,8 @@ class TextureCache:
                     data = pixels.tobytes()
                     image(GL_TEXTURE_2D, level, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, data)
         self.uploads += 1
-        e = _Entry(tex, texels.key, GL_TARGETS[texels.target])
-        self._entries.put(texels.key, e)
+        e = _Entry(tex, key, GL_TARGETS[texels.target])
+        self._entries.put(key, e)
         return e
 
     _PROTOTYPES = {
@@ -189,6 +201,7 @@ class TextureCache:
         "glTexParameterf": (ctypes.c_uint, ctypes.c_uint, ctypes.c_float),
         "glTexParameterfv": (ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_float)),
         "glPixelStorei": (ctypes.c_uint, ctypes.c_int),
+        "glDisable": (ctypes.c_uint,),
         "glTexImage2D": (
             ctypes.c_uint,
             ctypes.c_int,

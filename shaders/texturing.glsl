@@ -22,12 +22,21 @@ vec2 lookup_coords(vec4 tc, bool projective, bvec3 clamped) {
 // A 2D unit's texel: textureProj as Mesa's lookup (TXP) where the coordinates
 // are projective and nothing is clamped; the level-of-detail bias where the unit
 // has one (GL_TEXTURE_LOD_BIAS, section 3.8.8).
+// Where GL_CLAMP clamps a coordinate, the level of detail is still that of the
+// coordinates as given (section 3.8.8 computes it before wrapping): the lookup
+// takes their derivatives explicitly (textureGrad), scaled by 2^bias for the bias,
+// since the clamped coordinates' own would be 0 beyond the edge.
 vec4 sample_unit(sampler2D s, vec4 tc, bool projective, bvec3 clamped, bool has_bias, float bias) {
-    if (projective && !any(clamped.xy)) {
-        return has_bias ? textureProj(s, tc, bias) : textureProj(s, tc);
+    if (!any(clamped.xy)) {
+        if (projective) {
+            return has_bias ? textureProj(s, tc, bias) : textureProj(s, tc);
+        }
+        return has_bias ? texture(s, tc.xy, bias) : texture(s, tc.xy);
     }
+    vec2 given = projective ? tc.xy / tc.w : tc.xy;
     vec2 c = lookup_coords(tc, projective, clamped);
-    return has_bias ? texture(s, c, bias) : texture(s, c);
+    float k = has_bias ? exp2(bias) : 1.0;
+    return textureGrad(s, c, dFdx(given) * k, dFdy(given) * k);
 }
 
 // A cube map's texel (section 3.8.6): (s, t, r) as the direction, divided by q

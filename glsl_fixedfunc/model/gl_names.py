@@ -6,7 +6,7 @@ choices into its programs (``encoding.py``)."""
 
 from __future__ import annotations
 
-from . import scene
+from . import scene, texturing
 
 FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
 """glFogi(GL_FOG_MODE)."""
@@ -26,6 +26,7 @@ TEXTURE_ENV_MODES = {
     "decal": "GL_DECAL",
     "blend": "GL_BLEND",
     "add": "GL_ADD",
+    "combine": "GL_COMBINE",
 }
 """glTexEnvi(GL_TEXTURE_ENV_MODE)."""
 
@@ -33,8 +34,11 @@ TEXTURE_WRAP_MODES = {
     "repeat": "GL_REPEAT",
     "clamp_to_edge": "GL_CLAMP_TO_EDGE",
     "mirrored_repeat": "GL_MIRRORED_REPEAT",
+    "clamp": "GL_CLAMP",
+    "clamp_to_border": "GL_CLAMP_TO_BORDER",
 }
-"""glTexParameteri(GL_TEXTURE_WRAP_S / _T)."""
+"""glTexParameteri(GL_TEXTURE_WRAP_S / _T / _R); GL_CLAMP is the compatibility
+profile's own (section 3.8.7), which a core profile has not."""
 
 TEXTURE_FILTERS = {
     "nearest": ("GL_NEAREST", "GL_NEAREST"),
@@ -42,6 +46,59 @@ TEXTURE_FILTERS = {
     "mipmap": ("GL_LINEAR_MIPMAP_LINEAR", "GL_LINEAR"),
 }
 """(GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER) of each filter."""
+
+MIN_FILTERS = {name: f"GL_{name.upper()}" for name in texturing.MIN_FILTERS}
+"""glTexParameteri(GL_TEXTURE_MIN_FILTER) (section 3.8.8)."""
+
+MAG_FILTERS = {name: f"GL_{name.upper()}" for name in texturing.MAG_FILTERS}
+"""glTexParameteri(GL_TEXTURE_MAG_FILTER) (section 3.8.9)."""
+
+TEXTURE_TARGETS = {"2d": "GL_TEXTURE_2D", "cube": "GL_TEXTURE_CUBE_MAP"}
+"""glBindTexture's and glEnable's target of ``Texture.target``."""
+
+CUBE_FACES = {
+    "+x": "GL_TEXTURE_CUBE_MAP_POSITIVE_X",
+    "-x": "GL_TEXTURE_CUBE_MAP_NEGATIVE_X",
+    "+y": "GL_TEXTURE_CUBE_MAP_POSITIVE_Y",
+    "-y": "GL_TEXTURE_CUBE_MAP_NEGATIVE_Y",
+    "+z": "GL_TEXTURE_CUBE_MAP_POSITIVE_Z",
+    "-z": "GL_TEXTURE_CUBE_MAP_NEGATIVE_Z",
+}
+"""glTexImage2D's target for each of ``Texture.cube``'s faces (texturing.CUBE_FACES
+order)."""
+
+INTERNAL_FORMATS = {
+    "rgb": "GL_RGB8",
+    "rgba": "GL_RGBA8",
+    "luminance": "GL_LUMINANCE8",
+    "luminance_alpha": "GL_LUMINANCE8_ALPHA8",
+    "intensity": "GL_INTENSITY8",
+    "alpha": "GL_ALPHA8",
+}
+"""glTexImage2D's internal format of each base internal format (table 3.16: the
+sized format of 8 bits a component)."""
+
+COMBINE_FUNCS = {name: f"GL_{name.upper()}" for name in texturing.COMBINE_RGB_FUNCS}
+"""glTexEnvi(GL_COMBINE_RGB / GL_COMBINE_ALPHA) (tables 3.24 and 3.25)."""
+
+COMBINE_SOURCES = {
+    "texture": "GL_TEXTURE",
+    **{f"texture{i}": f"GL_TEXTURE{i}" for i in range(8)},
+    "constant": "GL_CONSTANT",
+    "primary_color": "GL_PRIMARY_COLOR",
+    "previous": "GL_PREVIOUS",
+}
+"""glTexEnvi(GL_SRCn_RGB / GL_SRCn_ALPHA) (section 3.8.13; GL_TEXTUREi is
+ARB_texture_env_crossbar's)."""
+
+COMBINE_OPERANDS = {name: f"GL_{name.upper()}" for name in texturing.RGB_OPERANDS}
+"""glTexEnvi(GL_OPERANDn_RGB / GL_OPERANDn_ALPHA) (tables 3.26 and 3.27)."""
+
+TEXGEN_MODES = {name: f"GL_{name.upper()}" for name in texturing.TEXGEN_MODES if name != "none"}
+"""glTexGeni(GL_TEXTURE_GEN_MODE) (section 2.11.4); "none" is GL_TEXTURE_GEN_x off."""
+
+TEXGEN_COORDS = {"s": "GL_S", "t": "GL_T", "r": "GL_R", "q": "GL_Q"}
+"""glTexGen's coordinate and, with GL_TEXTURE_GEN_ prefixed, its enable."""
 
 # Per-fragment operations (OpenGL 2.1 chapter 4)
 

@@ -53,6 +53,8 @@ MIN_FILTERS = (
     "linear_mipmap_linear",
 )
 """GL_TEXTURE_MIN_FILTER (section 3.8.8)."""
+CLAMP_MIN_FILTERS = tuple(f for f in MIN_FILTERS if f != "linear_mipmap_nearest")
+"""The minification filters GL_CLAMP may be drawn with (Texture._check_clamp)."""
 MAG_FILTERS = ("nearest", "linear")
 """GL_TEXTURE_MAG_FILTER (section 3.8.9)."""
 COMBINE_RGB_FUNCS = (
@@ -104,7 +106,30 @@ CUBE_FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 """The order of ``Texture.cube``'s six images: GL_TEXTURE_CUBE_MAP_POSITIVE_X,
 NEGATIVE_X, POSITIVE_Y, NEGATIVE_Y, POSITIVE_Z, NEGATIVE_Z."""
 MESH_IMAGE = "mesh"
-"""``Texture.image`` for the mesh file's own material image."""
+"""``Texture.image`` for the mesh file's own material image (its base color map)."""
+MESH_MAPS = {
+    "base_color": "baseColorTexture",
+    "emissive": "emissiveTexture",
+    "occlusion": "occlusionTexture",
+    "normal": "normalTexture",
+    "metallic_roughness": "metallicRoughnessTexture",
+}
+"""The maps of a mesh's material ``image = "mesh:NAME"`` may take (glTF's texture
+maps, as trimesh's PBRMaterial holds them; an OBJ's MTL has ``map_Kd``, the base
+color, alone): "mesh" is "mesh:base_color"."""
+
+
+def mesh_map(image: object) -> str | None:
+    """The material map ``image`` names ("mesh" or "mesh:NAME"), else None."""
+    if image == MESH_IMAGE:
+        return "base_color"
+    if isinstance(image, str) and image.startswith(MESH_IMAGE + ":"):
+        name = image[len(MESH_IMAGE) + 1 :]
+        return name if name in MESH_MAPS else None
+    return None
+
+
+MESH_IMAGE_CHOICES = (MESH_IMAGE, *(f"{MESH_IMAGE}:{m}" for m in MESH_MAPS))
 MAX_LEVEL = 1000
 """GL_TEXTURE_MAX_LEVEL's initial value (table 6.16)."""
 
@@ -289,6 +314,7 @@ class Texture:
                 check_choice(name, getattr(self, name), allowed)
         set_checked(self, "border_color", check_color("border_color", self.border_color))
         check_choice("filter", self.filter, TEXTURE_FILTERS)
+        self._check_clamp()
         for name in ("min_lod", "max_lod", "lod_bias"):
             set_checked(self, name, check_float(name, getattr(self, name)))
         set_checked(self, "base_level", check_int("base_level", self.base_level, 0, MAX_LEVEL))
@@ -321,17 +347,67 @@ class Texture:
             raise SceneError(
                 "image", f'an image file (a path), "{MESH_IMAGE}", or `cube` instead', self.image
             )
+        if self.image.startswith(MESH_IMAGE + ":") and mesh_map(self.image) is None:
+            raise SceneError(
+                "image",
+                "one of " + ", ".join(f'"{c}"' for c in MESH_IMAGE_CHOICES) + " for a map of "
+                "the mesh's material",
+                self.image,
+            )
         levels = self.levels
         if isinstance(levels, str) or not isinstance(levels, (list, tuple)):
             raise SceneError("levels", "a list of image files (mip levels 1, 2, ...)", levels)
         for i, level in enumerate(levels):
             if not isinstance(level, str) or not level or level == MESH_IMAGE:
                 raise SceneError(f"levels[{i}]", "an image file (a path)", level)
-        if levels and self.image == MESH_IMAGE:
+        if levels and self.from_mesh:
             raise SceneError(
                 "levels", f'no explicit levels for image = "{MESH_IMAGE}"', list(levels)
             )
         set_checked(self, "levels", tuple(levels))
+
+    def _check_clamp(self) -> None:
+        """Refuse GL_CLAMP where the renderer cannot draw it as Mesa does
+        (verify/departures.py, CLAMP_REFUSED): a core profile has no GL_CLAMP, which
+        the renderer draws as GL_CLAMP_TO_BORDER with the coordinate clamped to
+        [0, 1] for a linear filter and as GL_CLAMP_TO_EDGE for a nearest one, one
+        choice for the whole object; GL_CLAMP itself filters each fragment as its
+        own filter says. So the filter within a level must be the same for
+        minification and magnification, and not GL_LINEAR_MIPMAP_NEAREST (whose
+        level switches the explicit derivatives move: measured up to 48 LSB)."""
+        wraps = [w for w in (self.wrap_s, self.wrap_t, self.wrap_r) if w is not None]
+        if "clamp" not in (*wraps, self.wrap):
+            return
+        axes = [
+            name
+            for name in ("wrap_s", "wrap_t", "wrap_r")
+            if (getattr(self, name) or self.wrap) == "clamp"
+        ]
+        if self.cube is None and axes == ["wrap_r"]:
+            return  # (a 2D texture never reads r)
+        min_filter, mag_filter = self.filters
+        within = "nearest" if min_filter.startswith("nearest") else "linear"
+        key = "wrap" if self.wrap == "clamp" else axes[0]
+        allowed = [f for f in CLAMP_MIN_FILTERS if f.startswith(mag_filter)]
+        if within != mag_filter:
+            raise SceneError(
+                key,
+                "a minification filter that filters within a level as the magnification "
+                f"filter does ({mag_filter}: {', '.join(allowed)}) "
+                'for "clamp", or another wrap mode: GL_CLAMP under mixed filters is '
+                "drawn per fragment by Mesa and cannot be reproduced in a core profile",
+                "clamp",
+                detail=f"min_filter {min_filter}, mag_filter {mag_filter}",
+            )
+        if min_filter == "linear_mipmap_nearest":
+            raise SceneError(
+                key,
+                'a minification filter other than linear_mipmap_nearest for "clamp" '
+                "(its level choice under the clamped coordinates' derivatives differs "
+                "from Mesa's), or another wrap mode",
+                "clamp",
+                detail=f"min_filter {min_filter}",
+            )
 
     def _check_texgen(self, texgen: str | None) -> None:
         if texgen is not None:
@@ -369,8 +445,9 @@ class Texture:
 
     @property
     def from_mesh(self) -> bool:
-        """Whether the image is the mesh's own (``image = "mesh"``)."""
-        return self.image == MESH_IMAGE
+        """Whether the image is a map of the mesh's own material (``image = "mesh"``
+        or ``"mesh:NAME"``, :data:`MESH_MAPS`)."""
+        return mesh_map(self.image) is not None
 
     @property
     def target(self) -> str:

@@ -681,3 +681,458 @@ def configurations(size: int = 96) -> Iterator[tuple[str, Scene]]:
         if name == "spot + attenuation":
             s = _lights(s, replace(SPOT, linear_attenuation=0.3, quadratic_attenuation=0.2))
         yield name, s
+
+
+# ------------------------------------------- texture units (sections 2.11.4, 3.8)
+
+UNIT_ASSETS = "units"
+"""The folder of ``glsl_fixedfunc/data`` holding the texture-unit images
+(:func:`write_unit_assets` makes them)."""
+
+
+def _unit_images() -> dict[str, np.ndarray]:
+    """The texture-unit images, top row first, by file name: ``pattern.png`` (64x64
+    RGBA: red along x, green along y, a blue checker, alpha in rings),
+    ``gray.png`` (32x32 gray, a lightmap's soft spot), ``bumps.png`` (32x32 RGB, a
+    normal map of bumps), ``mip0.png`` .. ``mip5.png`` (32x32 down to 1x1, each
+    level a checker of its own two colors) and the six faces of a cube map,
+    ``cube_px.png`` .. ``cube_nz.png`` (16x16 RGB, a hue each with gradients and
+    a grid)."""
+    out: dict[str, np.ndarray] = {}
+    y, x = np.mgrid[0:64, 0:64]
+    checker = ((x // 4 + y // 4) % 2).astype(np.float64)
+    rings = 0.5 + 0.5 * np.cos(np.hypot(x - 31.5, y - 31.5) / 4.0)
+    out["pattern.png"] = (
+        np.stack([x * 4 + 2, y * 4 + 2, 40 + 200 * checker, 60 + 195 * rings], axis=-1)
+        .round()
+        .astype(np.uint8)
+    )
+    y, x = np.mgrid[0:32, 0:32]
+    spot = np.exp(-((x - 12.0) ** 2 + (y - 18.0) ** 2) / 90.0)
+    out["gray.png"] = (50 + 205 * spot).round().astype(np.uint8)
+    bump = 0.8 * np.sin(x * np.pi / 8.0) * np.sin(y * np.pi / 8.0)
+    dx = np.gradient(bump, axis=1)
+    dy = np.gradient(bump, axis=0)
+    n = np.stack([-dx, -dy, np.full_like(dx, 0.35)], axis=-1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    out["bumps.png"] = (127.5 + 127.5 * n).round().clip(0, 255).astype(np.uint8)
+    colors = [
+        ((230, 60, 40, 255), (120, 30, 20, 200)),
+        ((40, 200, 60, 255), (20, 100, 30, 180)),
+        ((50, 80, 230, 255), (25, 40, 120, 160)),
+        ((230, 220, 40, 255), (120, 110, 20, 140)),
+        ((40, 220, 220, 255), (20, 110, 110, 120)),
+        ((220, 40, 220, 255), (110, 20, 110, 100)),
+    ]
+    for level, (a, b) in enumerate(colors):
+        size = 32 >> level
+        y, x = np.mgrid[0:size, 0:size]
+        odd = ((x // 2 + y // 2) % 2)[..., None].astype(bool)
+        out[f"mip{level}.png"] = np.where(odd, np.array(b), np.array(a)).astype(np.uint8)
+    hues = [
+        (220, 60, 60),
+        (60, 220, 60),
+        (60, 60, 220),
+        (220, 220, 60),
+        (60, 220, 220),
+        (220, 60, 220),
+    ]
+    y, x = np.mgrid[0:16, 0:16]
+    for name, hue in zip(("px", "nx", "py", "ny", "pz", "nz"), hues):
+        shade = (0.45 + 0.55 * (x / 15.0))[..., None] * (0.6 + 0.4 * (y / 15.0))[..., None]
+        face = np.asarray(hue, np.float64) * shade
+        face[(x % 5 == 0) | (y % 5 == 0)] = 250.0
+        out[f"cube_{name}.png"] = face.round().clip(0, 255).astype(np.uint8)
+    return out
+
+
+def write_unit_assets(folder: str) -> list[str]:
+    """Write :func:`_unit_images` as PNG files into ``folder``; their paths."""
+    import os
+
+    from PIL import Image
+
+    os.makedirs(folder, exist_ok=True)
+    paths = []
+    for name, pixels in _unit_images().items():
+        path = os.path.join(folder, name)
+        Image.fromarray(pixels).save(path, optimize=True)
+        paths.append(path)
+    return paths
+
+
+def unit_asset(name: str) -> str:
+    """A texture-unit image of ``glsl_fixedfunc/data/units``."""
+    return data_file(f"{UNIT_ASSETS}/{name}")
+
+
+CUBE_FILES = tuple(unit_asset(f"cube_{f}.png") for f in ("px", "nx", "py", "ny", "pz", "nz"))
+MIP_FILES = tuple(unit_asset(f"mip{k}.png") for k in range(1, 6))
+
+
+def _unit_floor_mesh() -> object:
+    """The floor as a Mesh with two sets of texture coordinates: set 0 running from
+    -1 to 2 (every wrap mode shows, as tiled_quad.obj's), set 1 from 0 to 1 (a
+    lightmap's)."""
+    from ..model.mesh import Mesh
+
+    n = 9
+    g = np.linspace(-1.0, 1.0, n)
+    xs, ys = np.meshgrid(g, g)
+    vertices = np.stack([xs.ravel(), ys.ravel(), np.zeros(n * n)], axis=1)
+    faces = []
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a = j * n + i
+            faces += [(a, a + 1, a + n + 1), (a, a + n + 1, a + n)]
+    normals = np.tile((0.0, 0.0, 1.0), (n * n, 1))
+    unit01 = (vertices[:, :2] + 1.0) / 2.0
+    return Mesh(vertices, np.array(faces), normals=normals, uv=[unit01 * 3.0 - 1.0, unit01])
+
+
+_UNIT_FLOOR = None
+
+
+def _units(*floor: Texture | None, sphere: tuple[Texture | None, ...] = ()):
+    """The floor drawn as :func:`_unit_floor_mesh` with the texture units ``floor``
+    (the sphere with ``sphere``), both lit as the base scene lights them."""
+    global _UNIT_FLOOR
+
+    def make(s: Scene) -> Scene:
+        global _UNIT_FLOOR
+        if _UNIT_FLOOR is None:
+            _UNIT_FLOOR = _unit_floor_mesh()
+        f = s.objects[1]
+        objects = list(s.objects)
+        if floor:
+            objects[1] = replace(
+                f,
+                primitive=None,
+                mesh=_UNIT_FLOOR,
+                normals="mesh",
+                matrix=matrix_tuple(_arr(f.matrix) @ scale(2.0, 2.0, 1.0)),
+                textures=tuple(floor),
+            )
+        if sphere:
+            objects[0] = replace(objects[0], textures=tuple(sphere))
+        return replace(s, objects=tuple(objects))
+
+    return make
+
+
+def _tex(image: str = "pattern.png", **keys: object) -> Texture:
+    return Texture(image=unit_asset(image), **keys)  # type: ignore[arg-type]
+
+
+def _matrix(sx: float = 1.0, sy: float = 1.0, tx: float = 0.0, ty: float = 0.0) -> tuple:
+    return matrix_tuple(translate(tx, ty, 0.0) @ scale(sx, sy, 1.0))
+
+
+ENV = (0.9, 0.3, 0.5, 0.6)
+"""The environment color of the texture-unit configurations."""
+
+_COMBINE_UNITS: dict[str, Texture] = {
+    "replace": _tex(
+        env="combine", combine_rgb="replace", source0_rgb="texture0",
+        operand0_rgb="one_minus_src_color", combine_alpha="replace",
+        source0_alpha="primary_color",
+    ),
+    "modulate": _tex(
+        "gray.png", env="combine", combine_rgb="modulate", source0_rgb="texture",
+        source1_rgb="primary_color", rgb_scale=2.0, combine_alpha="modulate",
+        source0_alpha="previous", source1_alpha="constant", env_color=ENV,
+    ),
+    "add": _tex(
+        "gray.png", env="combine", combine_rgb="add", source0_rgb="previous",
+        source1_rgb="constant", operand1_rgb="src_alpha", combine_alpha="add",
+        source0_alpha="texture", source1_alpha="constant", operand1_alpha="one_minus_src_alpha",
+        env_color=(0.2, 0.1, 0.3, 0.8),
+    ),
+    "add_signed": _tex(
+        "gray.png", env="combine", combine_rgb="add_signed", source0_rgb="previous",
+        source1_rgb="texture", rgb_scale=2.0, combine_alpha="add_signed",
+        source0_alpha="previous", source1_alpha="texture", alpha_scale=2.0,
+    ),
+    "interpolate": _tex(
+        "gray.png", env="combine", combine_rgb="interpolate", source0_rgb="constant",
+        source1_rgb="previous", source2_rgb="texture", operand2_rgb="src_color",
+        combine_alpha="interpolate", source0_alpha="constant", source1_alpha="previous",
+        source2_alpha="texture", operand2_alpha="one_minus_src_alpha", env_color=ENV,
+    ),
+    "subtract": _tex(
+        "gray.png", env="combine", combine_rgb="subtract", source0_rgb="previous",
+        source1_rgb="texture", operand1_rgb="one_minus_src_color", rgb_scale=4.0,
+        combine_alpha="subtract", source0_alpha="primary_color", source1_alpha="texture",
+        operand1_alpha="one_minus_src_alpha",
+    ),
+    "dot3_rgb": _tex(
+        "bumps.png", env="combine", combine_rgb="dot3_rgb", source0_rgb="texture",
+        source1_rgb="constant", env_color=(0.75, 0.65, 0.9, 0.5), combine_alpha="replace",
+        source0_alpha="previous",
+    ),
+    "dot3_rgba": _tex(
+        "bumps.png", env="combine", combine_rgb="dot3_rgba", source0_rgb="texture",
+        source1_rgb="constant", env_color=(0.7, 0.6, 0.85, 0.5), rgb_scale=2.0,
+        alpha_scale=4.0,
+    ),
+}  # fmt: skip
+"""Unit 1 of each GL_COMBINE_RGB configuration, over unit 0's modulated pattern
+(``replace`` reads unit 0's texel by the crossbar, GL_TEXTURE0)."""
+
+_BASE = _tex(wrap="mirrored_repeat")
+"""Unit 0 of the two-unit configurations: the pattern, modulated."""
+
+TEXTURE_UNITS: dict[str, Callable[[Scene], Scene]] = {
+    "units: modulate + add": _units(_BASE, _tex("gray.png", env="add", uv_set=1)),
+    "units: lightmap modulate, sets shared": _units(
+        _tex(uv_set=1, matrix=_matrix(3.0, 3.0), filter="mipmap"),
+        _tex("gray.png", uv_set=1),
+        _tex("bumps.png", env="blend", env_color=ENV, uv_set=0, wrap="repeat"),
+    ),
+    **{f"units: combine {f}": _units(_BASE, t) for f, t in _COMBINE_UNITS.items()},
+    "units: combine crossbar texture1 on unit 0": _units(
+        _tex(
+            env="combine",
+            combine_rgb="interpolate",
+            source0_rgb="texture",
+            source1_rgb="texture1",
+            source2_rgb="primary_color",
+            operand2_rgb="src_alpha",
+            combine_alpha="modulate",
+            source0_alpha="texture1",
+            source1_alpha="primary_color",
+        ),
+        _tex("gray.png", env="replace", uv_set=1),
+    ),  # fmt: skip
+    "units: combine, crossbar to a unit without texture": _units(
+        _tex(
+            env="combine",
+            combine_rgb="add",
+            source0_rgb="texture",
+            source1_rgb="texture3",
+            source1_alpha="texture3",
+            combine_alpha="add",
+        ),  # fmt: skip
+    ),
+    **{
+        f"units: {env} {fmt}": _units(_tex(env=env, format=fmt, env_color=ENV))
+        for env in ("modulate", "replace", "decal", "blend", "add")
+        for fmt in ("luminance", "luminance_alpha", "intensity", "alpha", "rgb", "rgba")
+    },
+    "units: natural luminance": _units(_tex("gray.png", env="blend", env_color=ENV)),
+    "units: wrap clamp / clamp_to_border, linear": _units(
+        _tex(
+            wrap_s="clamp",
+            wrap_t="clamp_to_border",
+            border_color=(0.2, 0.9, 0.4, 0.5),
+            matrix=_matrix(1.6, 1.4, -0.1, 0.2),
+        )  # fmt: skip
+    ),
+    "units: wrap clamp / clamp_to_border, nearest": _units(
+        _tex(
+            wrap_s="clamp_to_border",
+            wrap_t="clamp",
+            border_color=(1.2, -0.3, 0.6, 0.7),
+            filter="nearest",
+            matrix=_matrix(1.6, 1.4, -0.1, 0.2),
+        )  # fmt: skip
+    ),
+    "units: wrap mirrored_repeat / clamp": _units(
+        _tex(
+            wrap_s="mirrored_repeat",
+            wrap_t="clamp",
+            border_color=(0.9, 0.8, 0.1, 1.0),
+            matrix=_matrix(1.5, 1.2, 0.3, -0.1),
+        )  # fmt: skip
+    ),
+    "units: wrap clamp, both filters linear, minified": _units(
+        _tex(wrap="clamp", border_color=(0.1, 0.2, 0.9, 1.0), matrix=_matrix(0.6, 0.5, 0.3))
+    ),
+    **{
+        f"units: wrap clamp, min {mn} / mag {mg}": _units(
+            _tex(
+                wrap="clamp",
+                border_color=(0.9, 0.2, 0.1, 0.8),
+                min_filter=mn,
+                mag_filter=mg,
+                matrix=_matrix(1.3, 1.2, -0.1, -0.05),
+            )  # fmt: skip
+        )
+        for mn, mg in (
+            ("nearest_mipmap_linear", "nearest"),
+            ("linear_mipmap_linear", "linear"),
+        )
+    },
+    "units: wrap clamp, mipmap, lod bias 1": _units(
+        _tex(
+            wrap="clamp",
+            border_color=(0.9, 0.2, 0.1, 0.8),
+            filter="mipmap",
+            lod_bias=1.0,
+            matrix=_matrix(1.3, 1.2, -0.1, -0.05),
+        )  # fmt: skip
+    ),
+    **{
+        f"units: min filter {f}": _units(
+            _tex("mip0.png", min_filter=f, mag_filter="nearest", matrix=_matrix(6.0, 6.0))
+        )
+        for f in (
+            "nearest",
+            "linear",
+            "nearest_mipmap_nearest",
+            "linear_mipmap_nearest",
+            "nearest_mipmap_linear",
+            "linear_mipmap_linear",
+        )
+    },
+    **{
+        f"units: mag filter {f}": _units(
+            _tex(mag_filter=f, min_filter="linear_mipmap_linear", matrix=_matrix(0.15, 0.15))
+        )
+        for f in ("nearest", "linear")
+    },
+    **{
+        f"units: explicit levels, {f}": _units(
+            _tex("mip0.png", levels=MIP_FILES, min_filter=f, matrix=_matrix(5.0, 5.0))
+        )
+        for f in ("linear_mipmap_linear", "nearest_mipmap_nearest")
+    },
+    "units: lod bias 1.5": _units(
+        _tex("mip0.png", levels=MIP_FILES, filter="mipmap", lod_bias=1.5, matrix=_matrix(2.0, 2.0))
+    ),
+    "units: lod bias -1": _units(
+        _tex("mip0.png", levels=MIP_FILES, filter="mipmap", lod_bias=-1.0, matrix=_matrix(6.0, 6.0))
+    ),
+    "units: min_lod 1.5, max_lod 2.5": _units(
+        _tex(
+            "mip0.png",
+            levels=MIP_FILES,
+            filter="mipmap",
+            min_lod=1.5,
+            max_lod=2.5,
+            matrix=_matrix(3.0, 3.0),
+        )  # fmt: skip
+    ),
+    "units: base_level 1, max_level 3": _units(
+        _tex(
+            "mip0.png",
+            levels=MIP_FILES,
+            filter="mipmap",
+            base_level=1,
+            max_level=3,
+            matrix=_matrix(4.0, 4.0),
+        )  # fmt: skip
+    ),
+    "units: base_level 2, generated levels": _units(
+        _tex(filter="mipmap", base_level=2, max_level=4, matrix=_matrix(3.0, 3.0))
+    ),
+    "units: texgen object_linear": _units(
+        _tex(
+            texgen="object_linear",
+            object_plane_s=(0.6, 0.1, 0.0, 0.5),
+            object_plane_t=(-0.1, 0.7, 0.2, 0.4),
+        ),  # fmt: skip
+        sphere=(
+            _tex(
+                texgen="object_linear",
+                object_plane_s=(1.0, 0.0, 0.5, 0.5),
+                object_plane_t=(0.0, 1.0, 0.3, 0.5),
+            ),
+        ),  # fmt: skip
+    ),
+    "units: texgen eye_linear, world planes": _units(
+        _tex(
+            texgen="eye_linear", eye_plane_s=(0.5, 0.0, 0.1, 0.5), eye_plane_t=(0.0, 0.5, 0.3, 0.5)
+        ),  # fmt: skip
+        sphere=(
+            _tex(
+                texgen="eye_linear",
+                eye_plane_s=(1.0, 0.2, 0.0, 0.5),
+                eye_plane_t=(0.0, 0.3, 1.0, 0.2),
+            ),
+        ),  # fmt: skip
+    ),
+    "units: texgen eye_linear, eye planes": _units(
+        _tex(
+            texgen="eye_linear",
+            eye_plane_space="eye",
+            eye_plane_s=(0.4, 0.0, 0.0, 0.5),
+            eye_plane_t=(0.0, 0.4, 0.1, 0.5),
+        ),  # fmt: skip
+        sphere=(
+            _tex(
+                texgen="eye_linear",
+                eye_plane_space="eye",
+                eye_plane_s=(0.7, 0.0, 0.2, 0.5),
+                eye_plane_t=(0.0, 0.7, 0.0, 0.5),
+            ),
+        ),  # fmt: skip
+    ),
+    "units: texgen s object_linear, t from the mesh": _units(
+        _tex(texgen_s="object_linear", object_plane_s=(0.3, 0.3, 0.0, 0.5))
+    ),
+    "units: texgen sphere_map": _units(_BASE, sphere=(_tex(texgen="sphere_map", filter="mipmap"),)),
+    "units: texgen reflection_map, cube": _units(
+        _BASE, sphere=(Texture(cube=CUBE_FILES, texgen="reflection_map"),)
+    ),
+    "units: texgen normal_map, cube, mipmap": _units(
+        _BASE, sphere=(Texture(cube=CUBE_FILES, texgen="normal_map", filter="mipmap"),)
+    ),
+    "units: cube normal_map + 2d reflection add": _units(
+        _BASE,
+        sphere=(
+            Texture(cube=CUBE_FILES, texgen="normal_map", env="replace"),
+            Texture(cube=CUBE_FILES, texgen="reflection_map", env="add"),
+        ),
+    ),
+    "units: texgen q object_linear (projective)": _units(
+        _tex(texgen_q="object_linear", object_plane_q=(0.4, 0.3, 0.0, 1.0), wrap="repeat")
+    ),
+    "units: matrix with a projective row": _units(
+        _tex(
+            matrix=(
+                (1.2, 0.1, 0.0, 0.0),
+                (0.0, 1.1, 0.0, 0.1),
+                (0.0, 0.0, 1.0, 0.0),
+                (0.35, -0.25, 0.0, 1.0),
+            )
+        )  # fmt: skip
+    ),
+    "units: eight units": _units(
+        *(
+            _tex(
+                "gray.png" if k % 2 else "pattern.png",
+                env=("modulate", "add", "blend", "modulate")[k % 4],
+                env_color=ENV,
+                uv_set=k % 2,
+                matrix=_matrix(1.0 + 0.25 * k, 1.0),
+            )
+            for k in range(8)
+        )
+    ),
+    "units: gap (unit 1 empty)": _units(_BASE, None, _tex("gray.png", env="add", uv_set=1)),
+}
+"""Texture units (issue 24): several units, GL_COMBINE, base formats, wrap,
+filters, mip levels, LOD, texgen, texture matrices and cube maps, on the lit
+base scene (the floor with two coordinate sets; the sphere for texgen)."""
+
+TEXTURE_UNITS_COMBINED: dict[str, tuple[str, ...]] = {
+    "units + fog exp": ("fog exp", "units: modulate + add"),
+    "units + separate specular": ("separate specular", "units: combine interpolate"),
+    "units + two-sided (back faces)": ("front face cw", "units: combine dot3_rgb"),
+    "units + msaa": ("msaa 4", "units: lightmap modulate, sets shared"),
+    "units + eight lights + separate specular": (
+        "eight lights",
+        "separate specular",
+        "units: texgen reflection_map, cube",
+    ),
+    "units + vertex-colored sphere + spot": (
+        "spot",
+        "vertex colors, color material ambient_and_diffuse",
+        "units: combine modulate",
+    ),
+}
+"""Texture units with the lighting."""
+
+SINGLE.update(TEXTURE_UNITS)
+COMBINED.update(TEXTURE_UNITS_COMBINED)

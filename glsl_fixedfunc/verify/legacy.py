@@ -34,24 +34,37 @@ from typing import Any
 
 import numpy as np
 
+from ..encoding import MAX_TEXTURE_UNITS
 from ..errors import ContextError, RenderError
-from ..geometry.textures import texture_image
+from ..geometry.textures import UnitTexels, unit_texels
 from ..geometry.triangles import build_mesh
 from ..lru import LRU
 from ..model.gl_names import (
     BLEND_EQUATIONS,
     BLEND_FACTORS,
     COLOR_MATERIAL_MODES,
+    COMBINE_FUNCS,
+    COMBINE_OPERANDS,
+    COMBINE_SOURCES,
     COMPARE_FUNCS,
+    CUBE_FACES,
     DRAW_MODES,
     FOG_MODES,
+    INTERNAL_FORMATS,
+    MAG_FILTERS,
+    MIN_FILTERS,
     POLYGON_MODES,
     POLYGON_OFFSET_ENABLES,
+    TEXGEN_COORDS,
+    TEXGEN_MODES,
     TEXTURE_ENV_MODES,
-    TEXTURE_FILTERS,
+    TEXTURE_TARGETS,
     TEXTURE_WRAP_MODES,
 )
 from ..model.scene import MAX_CLIP_PLANES, MAX_LIGHTS, Light, Material, Object, Scene
+from ..model.texturing import CUBE_FACES as CUBE_FACE_ORDER
+from ..model.texturing import TEXGEN_COORDS as TEXGEN_COORD_ORDER
+from ..model.texturing import Texture
 from ..model.transforms import gl_float32, model_matrix, projection_matrix, view_matrix
 from ..output.image import Image
 from ..render.auto import resolve as resolve_auto
@@ -205,7 +218,7 @@ class LegacyRenderer:
                     GL.GL_EDGE_FLAG_ARRAY,
                 ):
                     GL.glDisableClientState(array)
-                GL.glDisable(GL.GL_TEXTURE_2D)
+                self._reset_texture_units()
             color, depth = self._read_back(scene, target)
         except GLError as e:  # outside the listing's calls: setting up, reading back
             raise RenderError(f"the legacy oracle's {gl_failure(e)} in the replay") from None
@@ -337,6 +350,7 @@ class LegacyRenderer:
         for cap in POLYGON_OFFSET_ENABLES.values():
             GL.glDisable(_enum(cap))
         GL.glNormal3f(0.0, 0.0, 1.0)
+        self._reset_texture_units()
         return target
 
     def _draw(self, scene: Scene) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
@@ -548,7 +562,9 @@ class LegacyRenderer:
         else:
             GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
             GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
-        uv = self._set_texture(obj, mesh)
+        uv = self._set_textures(obj, mesh, view)
+        GL.glMatrixMode(GL.GL_MODELVIEW)
+        GL.glLoadMatrixf(gl_float32(modelview))  # (eye planes are given under another)
         colors = None
         if mesh.colors is not None:
             # the current color of each vertex, tracked by glColorMaterial (2.14.3)
@@ -568,12 +584,8 @@ class LegacyRenderer:
             GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
             GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
             GL.glDisableClientState(GL.GL_COLOR_ARRAY)
-            GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
             GL.glDisableClientState(GL.GL_EDGE_FLAG_ARRAY)
-            GL.glDisable(GL.GL_TEXTURE_2D)
-            if self._texture is not None:
-                GL.glDeleteTextures(1, [self._texture])
-                self._texture = None
+            self._reset_texture_units()
         # the arrays are referenced up to here, so they outlive the draw
         del positions, normals, indices, colors, uv, edges
 
@@ -628,52 +640,173 @@ class LegacyRenderer:
             on = getattr(obj, f"polygon_offset_{mode}")
             (GL.glEnable if on else GL.glDisable)(_enum(cap))
 
-    _texture: int | None = None
+    _textures: tuple[int, ...] = ()
 
-    def _set_texture(self, obj: Object, mesh: Any) -> np.ndarray | None:
-        """Texture unit 0 for ``obj`` (sections 3.8.1, 3.8.4, 3.8.7-3.8.10, 3.8.13):
-        glTexImage2D with the RGBA8 texels (bottom row first), glTexParameteri for
-        wrap and filter (glGenerateMipmap for "mipmap"), glTexEnv, and the texture
-        coordinates as a client array. Returns the coordinate array (kept alive for
-        the draw), or None for an untextured object."""
-        GL.glDisable(GL.GL_TEXTURE_2D)
-        tex = obj.texture
-        if tex is None:
-            return None
-        image = texture_image(obj)
-        image.check_size(int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE)), "texture.image")
-        name = int(GL.glGenTextures(1))
-        self._texture = name
-        GL.glActiveTexture(GL.GL_TEXTURE0)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, name)
+    def _set_textures(self, obj: Object, mesh: Any, view: np.ndarray) -> list[np.ndarray]:
+        """Every texture unit of ``obj`` (sections 2.11.2, 2.11.4, 3.8, 3.8.13), each
+        with glActiveTexture and glClientActiveTexture: its texture object (the
+        images with the base format's sized internal format, the mip levels given
+        or generated, wrap, border color, filters, level-of-detail limits and
+        bias), its texture environment (the classic mode as GL_TEXTURE_ENV_MODE,
+        or GL_COMBINE with its functions, sources, operands and scales), texgen per
+        coordinate, the texture matrix, and the coordinate set the unit reads as a
+        client array. The modelview is ``view @ model`` again afterwards (eye
+        planes are given under another). Returns the coordinate arrays (kept
+        alive for the draw)."""
+        arrays: list[np.ndarray] = []
+        names: list[int] = []
+        view32 = gl_float32(view)
+        try:
+            for unit, tex in obj.units():
+                texels = unit_texels(obj, unit)
+                key = "texture" if unit == 0 else f"textures[{unit}]"
+                limit = GL.GL_MAX_TEXTURE_SIZE
+                if texels.target == "cube":
+                    limit = GL.GL_MAX_CUBE_MAP_TEXTURE_SIZE
+                texels.check_size(int(GL.glGetIntegerv(limit)), f"{key}.image")
+                GL.glActiveTexture(GL.GL_TEXTURE0 + unit)
+                name = int(GL.glGenTextures(1))
+                names.append(name)
+                self._texture_object(tex, texels, name)
+                self._texture_env(tex)
+                self._texgen(tex, view32)
+                GL.glMatrixMode(GL.GL_TEXTURE)
+                GL.glLoadMatrixf(gl_float32(np.asarray(tex.matrix, np.float64)))
+                GL.glMatrixMode(GL.GL_MODELVIEW)
+                GL.glEnable(_enum(TEXTURE_TARGETS[tex.target]))
+                GL.glClientActiveTexture(GL.GL_TEXTURE0 + unit)
+                if tex.reads_coordinates:
+                    field = "uv" if tex.uv_set == 0 else f"uv{tex.uv_set}"
+                    uv = np.ascontiguousarray(getattr(mesh, field), dtype=np.float32)
+                    arrays.append(uv)
+                    GL.glEnableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+                    GL.glTexCoordPointer(2, GL.GL_FLOAT, 0, uv)
+                else:
+                    # every coordinate generated: r and q not generated are the
+                    # current texture coordinate's, GL's initial (0, 0, 0, 1)
+                    GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+                    GL.glMultiTexCoord4f(GL.GL_TEXTURE0 + unit, 0.0, 0.0, 0.0, 1.0)
+        finally:
+            self._textures = tuple(names)
+            GL.glActiveTexture(GL.GL_TEXTURE0)
+            GL.glClientActiveTexture(GL.GL_TEXTURE0)
+        return arrays
+
+    @staticmethod
+    def _texture_object(tex: Texture, texels: UnitTexels, name: int) -> None:
+        """The texture object bound to the active unit (sections 3.8.1, 3.8.4,
+        3.8.7-3.8.10): glTexImage2D of level 0 (or of each cube face, top row
+        first as the files store them) with the base format's sized internal
+        format, from the RGBA8 texels (GL takes red for luminance and intensity,
+        alpha for alpha); the explicit levels each with its glTexImage2D, or
+        glGenerateMipmap from level 0 for a mipmap filter, before the base and
+        maximum levels are set; then wrap, border color, filters, LOD limits,
+        base and maximum level and GL_TEXTURE_LOD_BIAS as the object's own."""
+        target = _enum(TEXTURE_TARGETS[tex.target])
+        internal = _enum(INTERNAL_FORMATS[texels.base_format])
+        GL.glBindTexture(target, name)
         GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
-        GL.glTexImage2D(
-            GL.GL_TEXTURE_2D,
-            0,
-            GL.GL_RGBA8,
-            image.width,
-            image.height,
-            0,
-            GL.GL_RGBA,
-            GL.GL_UNSIGNED_BYTE,
-            np.ascontiguousarray(image.pixels),
-        )
-        wrap = _enum(TEXTURE_WRAP_MODES[tex.wrap])
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, wrap)
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, wrap)
-        minify, magnify = TEXTURE_FILTERS[tex.filter]
-        if tex.filter == "mipmap":
-            GL.glGenerateMipmap(GL.GL_TEXTURE_2D)
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, _enum(minify))
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, _enum(magnify))
-        GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, _enum(TEXTURE_ENV_MODES[tex.env]))
-        GL.glTexEnvfv(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_COLOR, _f32(tex.env_color))
-        GL.glEnable(GL.GL_TEXTURE_2D)
-        uv = np.ascontiguousarray(mesh.uv, dtype=np.float32)
+
+        def image(face: int, level: int, pixels: np.ndarray) -> None:
+            h, w = pixels.shape[:2]
+            GL.glTexImage2D(face, level, internal, w, h, 0, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE,
+                            np.ascontiguousarray(pixels))  # fmt: skip
+
+        if texels.target == "cube":
+            for k, face in enumerate(CUBE_FACE_ORDER):
+                image(_enum(CUBE_FACES[face]), 0, texels.images[k][::-1])
+        else:
+            for level, pixels in enumerate(texels.images):
+                image(target, level, pixels)
+        if tex.mipmapped and not texels.explicit_levels:
+            GL.glGenerateMipmap(target)
+        for pname, mode in zip(
+            (GL.GL_TEXTURE_WRAP_S, GL.GL_TEXTURE_WRAP_T, GL.GL_TEXTURE_WRAP_R), tex.wraps
+        ):
+            GL.glTexParameteri(target, pname, _enum(TEXTURE_WRAP_MODES[mode]))
+        GL.glTexParameterfv(target, GL.GL_TEXTURE_BORDER_COLOR, _f32(tex.border_color))
+        min_filter, mag_filter = tex.filters
+        GL.glTexParameteri(target, GL.GL_TEXTURE_MIN_FILTER, _enum(MIN_FILTERS[min_filter]))
+        GL.glTexParameteri(target, GL.GL_TEXTURE_MAG_FILTER, _enum(MAG_FILTERS[mag_filter]))
+        GL.glTexParameterf(target, GL.GL_TEXTURE_MIN_LOD, tex.min_lod)
+        GL.glTexParameterf(target, GL.GL_TEXTURE_MAX_LOD, tex.max_lod)
+        GL.glTexParameteri(target, GL.GL_TEXTURE_BASE_LEVEL, tex.base_level)
+        GL.glTexParameteri(target, GL.GL_TEXTURE_MAX_LEVEL, tex.max_level)
+        GL.glTexParameterf(target, GL.GL_TEXTURE_LOD_BIAS, tex.lod_bias)
+
+    @staticmethod
+    def _texture_env(tex: Texture) -> None:
+        """The active unit's texture environment (section 3.8.13): every parameter
+        set, so that nothing of an earlier object's stays: the mode, the color,
+        and the GL_COMBINE state (which only GL_COMBINE reads)."""
+        env = GL.GL_TEXTURE_ENV
+        GL.glTexEnvi(env, GL.GL_TEXTURE_ENV_MODE, _enum(TEXTURE_ENV_MODES[tex.env]))
+        GL.glTexEnvfv(env, GL.GL_TEXTURE_ENV_COLOR, _f32(tex.env_color))
+        GL.glTexEnvi(env, GL.GL_COMBINE_RGB, _enum(COMBINE_FUNCS[tex.combine_rgb]))
+        GL.glTexEnvi(env, GL.GL_COMBINE_ALPHA, _enum(COMBINE_FUNCS[tex.combine_alpha]))
+        for i in range(3):
+            for half in ("RGB", "ALPHA"):
+                source = getattr(tex, f"source{i}_{half.lower()}")
+                operand = getattr(tex, f"operand{i}_{half.lower()}")
+                GL.glTexEnvi(env, _enum(f"GL_SRC{i}_{half}"), _enum(COMBINE_SOURCES[source]))
+                GL.glTexEnvi(env, _enum(f"GL_OPERAND{i}_{half}"), _enum(COMBINE_OPERANDS[operand]))
+        GL.glTexEnvf(env, GL.GL_RGB_SCALE, tex.rgb_scale)
+        GL.glTexEnvf(env, GL.GL_ALPHA_SCALE, tex.alpha_scale)
+
+    @staticmethod
+    def _texgen(tex: Texture, view32: np.ndarray) -> None:
+        """glTexGen of the active unit (section 2.11.4): each coordinate's mode and
+        enable, its object plane, and its eye plane given under the viewing matrix
+        ("world") or the identity ("eye"), which GL carries into eye space by
+        the inverse of the modelview in force. Leaves the modelview changed."""
+        GL.glMatrixMode(GL.GL_MODELVIEW)
+        if tex.eye_plane_space == "world":
+            GL.glLoadMatrixf(view32)
+        else:
+            GL.glLoadIdentity()
+        for c, mode, obj_plane, eye_plane in zip(
+            TEXGEN_COORD_ORDER, tex.texgens, tex.object_planes, tex.eye_planes
+        ):
+            coord = _enum(TEXGEN_COORDS[c])
+            GL.glTexGenfv(coord, GL.GL_OBJECT_PLANE, _f32(obj_plane))
+            GL.glTexGenfv(coord, GL.GL_EYE_PLANE, _f32(eye_plane))
+            enable = _enum(f"GL_TEXTURE_GEN_{c.upper()}")
+            if mode == "none":
+                GL.glDisable(enable)
+            else:
+                GL.glTexGeni(coord, GL.GL_TEXTURE_GEN_MODE, _enum(TEXGEN_MODES[mode]))
+                GL.glEnable(enable)
+
+    def _reset_texture_units(self) -> None:
+        """Every texture unit as GL starts it, and the textures of the last object
+        deleted: no target enabled, no texgen (mode GL_EYE_LINEAR, planes as table
+        6.18), the identity texture matrix, GL_MODULATE with GL_COMBINE's initial
+        state (table 6.19), no coordinate array, current coordinate (0, 0, 0, 1)."""
+        for unit in range(MAX_TEXTURE_UNITS):
+            GL.glActiveTexture(GL.GL_TEXTURE0 + unit)
+            GL.glDisable(GL.GL_TEXTURE_2D)
+            GL.glDisable(GL.GL_TEXTURE_CUBE_MAP)
+            GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+            GL.glBindTexture(GL.GL_TEXTURE_CUBE_MAP, 0)
+            for c in TEXGEN_COORD_ORDER:
+                GL.glDisable(_enum(f"GL_TEXTURE_GEN_{c.upper()}"))
+            GL.glMatrixMode(GL.GL_TEXTURE)
+            GL.glLoadIdentity()
+            self._texture_env(_DEFAULT_UNIT)
+            GL.glClientActiveTexture(GL.GL_TEXTURE0 + unit)
+            GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+            GL.glMultiTexCoord4f(GL.GL_TEXTURE0 + unit, 0.0, 0.0, 0.0, 1.0)
+        GL.glMatrixMode(GL.GL_MODELVIEW)
+        GL.glActiveTexture(GL.GL_TEXTURE0)
         GL.glClientActiveTexture(GL.GL_TEXTURE0)
-        GL.glEnableClientState(GL.GL_TEXTURE_COORD_ARRAY)
-        GL.glTexCoordPointer(2, GL.GL_FLOAT, 0, uv)
-        return uv
+        if self._textures:
+            GL.glDeleteTextures(len(self._textures), list(self._textures))
+            self._textures = ()
+
+
+_DEFAULT_UNIT = Texture(image="(initial state)")
+"""A texture unit's initial environment (table 6.19), for
+:meth:`LegacyRenderer._reset_texture_units`."""
 
 
 def _phong_notes(scene: Scene) -> tuple[str, ...]:

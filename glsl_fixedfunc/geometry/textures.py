@@ -36,7 +36,7 @@ from ..model.texels import (
     natural_format,
     unsigned_short_to_8,
 )
-from ..model.texturing import Texture
+from ..model.texturing import MESH_MAPS, Texture, mesh_map
 from .triangles import load_mesh_file, mesh_inputs, object_triangles
 
 IMAGE_EXPECTED = "a PNG or JPEG image Pillow can read"
@@ -110,12 +110,20 @@ def texture_image(obj: Object, tex: Texture | None = None) -> TextureImage:
     read or a mesh without an image of its own)."""
     tex = tex if tex is not None else obj.texture
     assert tex is not None
+    material_map = mesh_map(tex.image)
     if tex.from_mesh and obj.mesh is not None and not isinstance(obj.mesh, str):
+        if material_map != "base_color":
+            raise MeshError(
+                "texture.image",
+                f'a mesh file for image = "{tex.image}" (a Mesh or Trimesh given in '
+                "memory has its base color image alone)",
+                detail="the mesh is in memory",
+            )
         return _memory_image(obj)
     key = texture_key(obj, tex)
     if tex.from_mesh:
         load_mesh_file(key[0])  # (re)loaded where it or a file it refers to changed
-        return _mesh_image(mesh_inputs(key[0]))
+        return _mesh_image(mesh_inputs(key[0]), material_map or "base_color")
     return _file_image(*key)
 
 
@@ -184,15 +192,26 @@ def _bomb_expected() -> str:
 
 
 @lru_cache(maxsize=16)
-def _mesh_image(inputs: tuple[tuple[str, int, int], ...]) -> TextureImage:
-    """Keyed by the stamps of the mesh file and the files it refers to (MTL, images)."""
+def _mesh_image(inputs: tuple[tuple[str, int, int], ...], material_map: str) -> TextureImage:
+    """Keyed by the stamps of the mesh file and the files it refers to (MTL, images)
+    and the map of its material (MESH_MAPS)."""
     path = inputs[0][0]
-    image = load_mesh_file(path).image
+    loaded = load_mesh_file(path)
+    if material_map == "base_color":
+        image = loaded.image
+    else:
+        material = getattr(getattr(loaded.source, "visual", None), "material", None)
+        image = getattr(material, MESH_MAPS[material_map], None)
     if image is None:
+        given = "mesh" if material_map == "base_color" else f"mesh:{material_map}"
         raise MeshError(
             "texture.image",
-            'a mesh with an image of its own for image = "mesh" (OBJ+MTL map_Kd, '
-            "glTF base color texture)",
+            f'a mesh with an image of its own for image = "{given}" ('
+            + (
+                "OBJ+MTL map_Kd, glTF base color texture)"
+                if material_map == "base_color"
+                else f"a glTF material with its {MESH_MAPS[material_map]})"
+            ),
             path,
             detail="the mesh has none",
         )
@@ -204,7 +223,7 @@ def _mesh_image(inputs: tuple[tuple[str, int, int], ...]) -> TextureImage:
         raise SceneError(
             "texture.image", IMAGE_EXPECTED, path, detail=f"{type(e).__name__}: {e}"
         ) from None
-    return TextureImage(pixels, inputs, path, _image_format(image))
+    return TextureImage(pixels, (*inputs, material_map), path, _image_format(image))
 
 
 def _rgba8(im: object) -> np.ndarray:

@@ -81,13 +81,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import RenderError
-from ..geometry.textures import texture_image
 from ..geometry.triangles import VertexArrays, build_mesh
 from ..model.scene import Object, Scene
 from ..model.transforms import model_matrix, projection_matrix, view_matrix
 from ..output.image import Image
 from ..render.auto import resolve as resolve_auto
 from . import spec
+from .texture_units import apply_units, sample_level
 
 SUBPIXEL_BITS = 8
 """Fractional bits window x and y are snapped to (llvmpipe's FIXED_ORDER)."""
@@ -258,16 +258,25 @@ def clip_triangles(
 class _Fragments:
     """The nearest fragment found so far at every pixel (flattened, row 0 at the
     bottom): depth, the drawing triangle's global index (-1: none), the
-    barycentric weights on that triangle's original vertices, and its facing."""
+    barycentric weights on that triangle's original vertices, their derivatives
+    with respect to window x and y (for the textures' level of detail), and its
+    facing."""
 
     depth: np.ndarray
     tri: np.ndarray
     bary: np.ndarray
+    dbary: np.ndarray
     front: np.ndarray
 
     @classmethod
     def empty(cls, n: int) -> _Fragments:
-        return cls(np.ones(n), np.full(n, -1, np.int64), np.zeros((n, 3)), np.zeros(n, bool))
+        return cls(
+            np.ones(n),
+            np.full(n, -1, np.int64),
+            np.zeros((n, 3)),
+            np.zeros((n, 2, 3)),
+            np.zeros(n, bool),
+        )
 
 
 @dataclass
@@ -399,14 +408,22 @@ def _covered(
 
 def _original_barycentrics(
     st: _Setup, t: np.ndarray, px: np.ndarray, py: np.ndarray, lam: np.ndarray
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """Perspective-correct weights of triangles ``t``'s vertices at the samples
     (equation 3.6), from the unsnapped window coordinates, as barycentric weights
-    on the original (unclipped) triangle."""
-    m = _unsnapped_barycentrics(st, t, px, py, lam)
-    m /= st.w[t]
-    m /= m.sum(axis=1, keepdims=True)
-    return np.einsum("nk,nkj->nj", m, st.bary[t])
+    on the original (unclipped) triangle (n, 3); and their derivatives with
+    respect to window x and y at the samples (n, 2, 3), exact: with the
+    screen-space weights a_k linear in x and y, m_k = a_k / w_k and b_k = m_k / M,
+    M = sum m_k, db_k = (dm_k M - m_k dM) / M^2."""
+    a, da = _unsnapped_barycentrics(st, t, px, py, lam)
+    w = st.w[t]
+    m = a / w
+    dm = da / w[:, None, :]
+    M = m.sum(axis=1, keepdims=True)
+    dM = dm.sum(axis=2, keepdims=True)
+    b = m / M
+    db = (dm * M[:, None, :] - m[:, None, :] * dM) / (M * M)[:, None, :]
+    return np.einsum("nk,nkj->nj", b, st.bary[t]), np.einsum("nak,nkj->naj", db, st.bary[t])
 
 
 def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
@@ -427,13 +444,13 @@ def _rasterize(st: _Setup, width: int, height: int, frags: _Fragments) -> None:
         ts = t[sel]
         frags.depth[p] = z[sel]
         frags.tri[p] = st.key[ts]
-        frags.bary[p] = _original_barycentrics(st, ts, px[sel], py[sel], lam[sel])
+        frags.bary[p], frags.dbary[p] = _original_barycentrics(st, ts, px[sel], py[sel], lam[sel])
         frags.front[p] = st.front[ts]
 
 
 def _unsnapped_barycentrics(
     st: _Setup, t: np.ndarray, px: np.ndarray, py: np.ndarray, snapped: np.ndarray
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """Screen-space barycentrics of pixel centers (px, py) in triangles ``t``,
     from the vertices' window coordinates as computed, not snapped.
 
@@ -445,7 +462,9 @@ def _unsnapped_barycentrics(
     shifts every attribute by up to half a subpixel's worth of its gradient: a
     GL_NEAREST lookup then lands in the next texel wherever a texel boundary
     passes that close to a pixel center. Where the unsnapped triangle has no
-    area (the snapped one has), ``snapped`` is kept."""
+    area (the snapped one has), ``snapped`` is kept (its derivatives taken as 0).
+    Returns the weights (n, 3) and their derivatives with respect to window x
+    and y (n, 2, 3), constant over the triangle."""
     x = st.xf[t]
     y = st.yf[t]
     ex = np.roll(x, -1, axis=1) - x
@@ -453,8 +472,12 @@ def _unsnapped_barycentrics(
     e = ex * (py.astype(np.float64)[:, None] - y) - ey * (px.astype(np.float64)[:, None] - x)
     area = ex[:, 0] * (y[:, 2] - y[:, 0]) - ey[:, 0] * (x[:, 2] - x[:, 0])
     flat = area == 0.0
-    lam = np.roll(e, -1, axis=1) / np.where(flat, 1.0, area)[:, None]
-    return np.where(flat[:, None], snapped, lam)
+    safe = np.where(flat, 1.0, area)[:, None]
+    lam = np.roll(e, -1, axis=1) / safe
+    # de_j/dx = -ey_j, de_j/dy = ex_j; weight k is edge (k + 1) % 3's
+    grad = np.stack([-np.roll(ey, -1, axis=1), np.roll(ex, -1, axis=1)], axis=1) / safe[:, None]
+    grad = np.where(flat[:, None, None], 0.0, grad)
+    return np.where(flat[:, None], snapped, lam), grad
 
 
 # -------------------------------------------------------------------- shading
@@ -507,10 +530,12 @@ def _shade(
     tri: np.ndarray,
     bary: np.ndarray,
     front: np.ndarray,
+    dbary: np.ndarray | None = None,
 ) -> np.ndarray:
     """The fragment colors (RGBA, clamped) of one object's winning fragments:
     triangle ``tri`` (original index), barycentric weights ``bary`` (perspective
-    corrected), facing ``front``."""
+    corrected), facing ``front``, ``dbary`` the weights' derivatives with respect
+    to window x and y (n, 2, 3; None: 0, every texture magnified)."""
     idx = mesh.indices[tri].astype(np.int64)  # (n, 3)
     positions = mesh.positions.astype(np.float64)
     eye = positions @ modelview[:3, :3].T + modelview[:3, 3]
@@ -552,10 +577,11 @@ def _shade(
                 sel = front == is_front if len(sides) == 2 else slice(None)
                 color[sel] = interp(vc)[sel]
     primary, secondary = color[:, :4], color[:, 4:]
-    if obj.texture is not None:
-        uv = interp(mesh.uv.astype(np.float64))  # perspective-correct (equation 3.6)
-        texel = sample_texture(_texels(obj), uv, obj.texture.wrap, obj.texture.filter)
-        primary = texture_env(obj.texture.env, primary, texel, obj.texture.env_color)
+    if obj.units():  # the texture units in order (section 3.8, texture_units.py)
+        if dbary is None:
+            dbary = np.zeros((tri.size, 2, 3))
+        view = view_matrix(scene.camera)
+        primary = apply_units(obj, mesh, modelview, view, idx, bary, dbary, primary)
     color = primary.copy()
     color[:, :3] += secondary[:, :3]  # the color sum, after texturing (section 3.9)
     if scene.fog is not None:
@@ -565,88 +591,19 @@ def _shade(
 
 
 # -------------------------------------------------------------------- texturing
-# Written from OpenGL 2.1 sections 3.8.7-3.8.8 and 3.8.13, independently of the
-# renderer (which leaves sampling to GL and writes the environment in GLSL).
-
-
-def _texels(obj: Object) -> np.ndarray:
-    """The texture image as floats (H, W, 4), row 0 at t = 0 (section 3.8.1: the
-    8-bit components / 255)."""
-    return texture_image(obj).pixels.astype(np.float64) / 255.0
-
-
-def _wrap_coordinate(s: np.ndarray, size: int, wrap: str) -> np.ndarray:
-    """Section 3.8.7: s after TEXTURE_WRAP (repeat: the fraction; mirrored repeat:
-    the fraction, reflected where the integer part is odd; clamp to edge: clamped
-    to [1 / 2N, 1 - 1 / 2N])."""
-    if wrap == "repeat":
-        return s - np.floor(s)
-    if wrap == "mirrored_repeat":
-        f = s - np.floor(s)
-        return np.where(np.floor(s) % 2 == 1, 1.0 - f, f)
-    half = 0.5 / size
-    return np.clip(s, half, 1.0 - half)
-
-
-def _texel_index(i: np.ndarray, size: int, wrap: str) -> np.ndarray:
-    """A texel index in range: modulo the size for repeat, clamped otherwise."""
-    if wrap == "repeat":
-        return np.mod(i, size)
-    return np.clip(i, 0, size - 1)
+# The texture units are verify/texture_units.py (OpenGL 2.1 sections 2.11.2,
+# 2.11.4, 3.8 and 3.8.13, written independently of the renderer).
 
 
 def sample_texture(texels: np.ndarray, uv: np.ndarray, wrap: str, filter: str) -> np.ndarray:
-    """The texture value at coordinates ``uv`` (n, 2) (section 3.8.8): GL_NEAREST
-    takes the texel containing u = s W, v = t H; GL_LINEAR weights the four texels
-    whose centers surround (u, v) (texel centers at half-integers). "mipmap" is
-    sampled as GL_LINEAR on level 0: the reference does not select levels."""
-    H, W = texels.shape[:2]
-    s = _wrap_coordinate(uv[:, 0], W, wrap)
-    t = _wrap_coordinate(uv[:, 1], H, wrap)
-    u = s * W
-    v = t * H
-    if filter == "nearest":
-        i = _texel_index(np.floor(u).astype(np.int64), W, wrap)
-        j = _texel_index(np.floor(v).astype(np.int64), H, wrap)
-        return texels[j, i]
-    u0 = np.floor(u - 0.5)
-    v0 = np.floor(v - 0.5)
-    a = (u - 0.5 - u0)[:, None]
-    b = (v - 0.5 - v0)[:, None]
-    i0 = _texel_index(u0.astype(np.int64), W, wrap)
-    i1 = _texel_index(u0.astype(np.int64) + 1, W, wrap)
-    j0 = _texel_index(v0.astype(np.int64), H, wrap)
-    j1 = _texel_index(v0.astype(np.int64) + 1, H, wrap)
-    return (
-        (1 - a) * (1 - b) * texels[j0, i0]
-        + a * (1 - b) * texels[j0, i1]
-        + (1 - a) * b * texels[j1, i0]
-        + a * b * texels[j1, i1]
-    )
-
-
-def texture_env(env: str, cf: np.ndarray, cs: np.ndarray, env_color: tuple) -> np.ndarray:
-    """Table 3.22 (an RGBA texture): the fragment's primary color Cf, Af combined
-    with the texture value Cs, As and the environment color Cc, which glTexEnv
-    clamps to [0, 1] when it is specified (section 3.8.13; the scene keeps the
-    value as given, so the clamp is repeated here, independently of the renderer)."""
-    cc = np.clip(np.asarray(env_color[:3], np.float64), 0.0, 1.0)
-    out = np.empty_like(cf)
-    if env == "replace":
-        out[:] = cs
-    elif env == "modulate":
-        out[:] = cf * cs
-    elif env == "decal":
-        a = cs[:, 3:4]
-        out[:, :3] = cf[:, :3] * (1.0 - a) + cs[:, :3] * a
-        out[:, 3] = cf[:, 3]
-    elif env == "blend":
-        out[:, :3] = cf[:, :3] * (1.0 - cs[:, :3]) + cc * cs[:, :3]
-        out[:, 3] = cf[:, 3] * cs[:, 3]
-    else:  # add
-        out[:, :3] = np.minimum(cf[:, :3] + cs[:, :3], 1.0)
-        out[:, 3] = cf[:, 3] * cs[:, 3]
-    return out
+    """One level's texture value at coordinates ``uv`` (n, 2) (section 3.8.8) with
+    the wrap mode ``wrap`` on s and t: GL_NEAREST takes the texel containing
+    u = s W, v = t H; GL_LINEAR weights the four texels whose centers (at
+    half-integers) surround (u, v); "mipmap" is GL_LINEAR here (one level). Border
+    texels are (0, 0, 0, 0), the initial border color
+    (:func:`~glsl_fixedfunc.verify.texture_units.sample_level` for the rest)."""
+    f = "linear" if filter == "mipmap" else filter
+    return sample_level(texels, uv[:, 0], uv[:, 1], f, (wrap, wrap), np.zeros(4))
 
 
 # ------------------------------------------------- per-fragment operations
@@ -803,8 +760,10 @@ def _draw_in_order(
         if not chunks:
             continue
         t, px, py, pix, lam, z = (np.concatenate(part) for part in zip(*chunks))
-        weights = _original_barycentrics(st, t, px, py, lam)
-        rgba = _shade(scene, obj, mesh, modelview, lights, src[st.key[t]], weights, st.front[t])
+        weights, dweights = _original_barycentrics(st, t, px, py, lam)
+        rgba = _shade(
+            scene, obj, mesh, modelview, lights, src[st.key[t]], weights, st.front[t], dweights
+        )
         if obj.alpha_test:
             keep = alpha_passes(obj.alpha_func, rgba[:, 3], obj.alpha_ref)
             t, pix, z, rgba = t[keep], pix[keep], z[keep], rgba[keep]
@@ -899,7 +858,15 @@ class ReferenceRenderer:
                 continue
             tri = src[frags.tri[sel] - k0]
             color[sel] = _shade(
-                scene, obj, mesh, modelview, lights, tri, frags.bary[sel], frags.front[sel]
+                scene,
+                obj,
+                mesh,
+                modelview,
+                lights,
+                tri,
+                frags.bary[sel],
+                frags.front[sel],
+                frags.dbary[sel],
             )
         self.last_notes = self._notes(scene)
         return spec.window_image(color, frags.depth, width, height)
@@ -909,8 +876,6 @@ class ReferenceRenderer:
         notes = []
         if scene.output.samples:
             notes.append("the reference renderer samples once per pixel (no MSAA)")
-        if any(o.texture is not None and o.texture.filter == "mipmap" for o in scene.objects):
-            notes.append("the reference renderer samples mipmapped textures as GL_LINEAR, level 0")
         return tuple(notes)
 
     def close(self) -> None:

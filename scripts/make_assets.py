@@ -19,6 +19,14 @@ fixed seed), so the files can be rebuilt byte for byte:
 - ``scenes/meshes/grille.png``: a 16 x 16 RGBA grille, opaque bars around
   transparent holes (alpha 0), with half-transparent rivets (alpha 100), for the
   alpha test scene.
+- ``scenes/meshes/bricks.png``: a 64 x 64 brick wall, the base texture of the
+  lightmap scene;
+- ``scenes/meshes/lightmap.png``: a 64 x 64 gray (luminance) lightmap, two soft
+  pools of light, for texture unit 1 of the lightmap scene;
+- ``scenes/meshes/chrome.png``: a 64 x 64 sphere map of a sky over a checkered
+  ground, for the chrome scene (GL_SPHERE_MAP);
+- ``scenes/meshes/sky_px.png`` .. ``sky_nz.png``: the six 64 x 64 faces of a cube
+  map (+x, -x, +y, -y, +z, -z) of the same kind of sky, for the reflection scene.
 """
 
 from __future__ import annotations
@@ -191,6 +199,89 @@ def grille() -> bytes:
     return _png(px)
 
 
+def bricks() -> bytes:
+    s = 64
+    y, x = np.mgrid[0:s, 0:s]
+    row = y // 8
+    shifted = (x + (row % 2) * 8) % 16
+    mortar = ((y % 8) == 0) | (shifted == 0)
+    k = 0.85 + 0.15 * np.sin(0.9 * x + 1.7 * row) * np.cos(0.6 * y)
+    brick = np.stack([170 * k, 80 * k, 55 * k], axis=-1)
+    px = np.where(mortar[..., None], (200, 195, 185), brick)
+    return _png(np.clip(np.rint(px), 0, 255).astype(np.uint8))
+
+
+def lightmap() -> bytes:
+    s = 64
+    y, x = (np.mgrid[0:s, 0:s] + 0.5) / s
+    pools = 0.9 * np.exp(-((x - 0.3) ** 2 + (y - 0.35) ** 2) / 0.03)
+    pools += 0.7 * np.exp(-((x - 0.72) ** 2 + (y - 0.7) ** 2) / 0.02)
+    k = np.clip(0.2 + pools, 0.0, 1.0)  # 0.5 is "as lit" under GL_RGB_SCALE 2
+    return _png(np.rint(k * 255).astype(np.uint8))  # mode L: a luminance texture
+
+
+def _sky(d: np.ndarray) -> np.ndarray:
+    """The color seen in unit directions ``d`` (..., 3), z up: a blue sky graded to
+    the horizon, a sun, and a checkered ground, as 8-bit RGB."""
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    up = np.clip(z, 0.0, 1.0)[..., None]
+    sky = (1 - up) * np.array([0.85, 0.9, 1.0]) + up * np.array([0.2, 0.4, 0.85])
+    sun_dir = np.array([0.2, 0.15, 0.97]) / np.linalg.norm([0.2, 0.15, 0.97])
+    sun = np.clip((d @ sun_dir - 0.97) * 25.0, 0.0, 1.0)[..., None]
+    sky = sky + sun * np.array([1.0, 0.9, 0.6])
+    t = -0.6 / np.minimum(z, -1e-3)  # the ground plane z = -0.6
+    check = (np.floor(x * t * 1.5) + np.floor(y * t * 1.5)) % 2 == 0
+    ground = np.where(check[..., None], (0.45, 0.35, 0.25), (0.15, 0.12, 0.1))
+    far = np.clip(1.0 + 3.0 * z, 0.0, 1.0)[..., None]  # toward the horizon: its mean
+    ground = (1 - far) * ground + far * np.array([0.3, 0.235, 0.175])
+    color = np.where((z < 0)[..., None], ground, sky)
+    return np.clip(np.rint(color * 255), 0, 255).astype(np.uint8)
+
+
+def chrome() -> bytes:
+    """A sphere map (section 2.11.4): texel (s, t) shows the direction a mirror
+    sphere reflects there toward a viewer on +z; the sky's up is +y here."""
+    s = 64
+    t, u = (np.mgrid[s - 1 : -1 : -1, 0:s] + 0.5) / s  # row 0 at the top: t = 1
+    nx, ny = 2 * u - 1, 2 * t - 1
+    r2 = nx**2 + ny**2
+    nz = np.sqrt(np.clip(1 - r2, 0, 1))
+    n = np.stack([nx, ny, nz], axis=-1)
+    r = 2 * nz[..., None] * n - np.array([0.0, 0.0, 1.0])  # reflect (0, 0, -1)
+    world = np.stack([r[..., 0], -r[..., 2], r[..., 1]], axis=-1)  # eye y up -> z up
+    px = _sky(world)
+    px[r2 > 1] = (0, 0, 0)
+    return _png(px)
+
+
+SKY_FACES = ("px", "nx", "py", "ny", "pz", "nz")
+
+
+def sky_faces() -> dict[str, bytes]:
+    """The six faces of a cube map, each as glTexImage2D's cube face (table 3.21:
+    the face's s and t axes), row 0 at the top as the files are read."""
+    s = 64
+    a = (np.arange(s) + 0.5) / s * 2 - 1
+    sc, tc = np.meshgrid(a, a)  # sc along columns, tc along rows (row 0: tc = -1)
+    one = np.ones_like(sc)
+    # table 3.21: major axis and the sc, tc of each face
+    dirs = {
+        "px": (one, -tc, -sc),
+        "nx": (-one, -tc, sc),
+        "py": (sc, one, tc),
+        "ny": (sc, -one, -tc),
+        "pz": (sc, -tc, one),
+        "nz": (-sc, -tc, -one),
+    }
+    out = {}
+    for name in SKY_FACES:
+        d = np.stack(dirs[name], axis=-1)
+        d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+        world = np.stack([d[..., 0], -d[..., 2], d[..., 1]], axis=-1)  # GL y up -> z up
+        out[f"sky_{name}.png"] = _png(_sky(world))
+    return out
+
+
 def files() -> dict[Path, bytes]:
     out = {
         DATA / "colored_sphere.ply": colored_sphere(),
@@ -199,7 +290,11 @@ def files() -> dict[Path, bytes]:
         MESHES / "colored_torus.ply": colored_torus(),
         MESHES / "dark_tiles.png": dark_tiles(),
         MESHES / "grille.png": grille(),
+        MESHES / "bricks.png": bricks(),
+        MESHES / "lightmap.png": lightmap(),
+        MESHES / "chrome.png": chrome(),
     }
+    out.update({MESHES / name: data for name, data in sky_faces().items()})
     out.update({MESHES / name: data for name, data in crate().items()})
     return out
 

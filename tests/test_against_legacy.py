@@ -108,8 +108,10 @@ MATRIX_COVERS_EXCEPT.update(
 
 SCENE_COVERS = {
     "attenuation": 0.73,  # measured at 160x120: 0.742
+    "chrome_sphere": 0.36,  # 0.371
     "clip_planes": 0.53,  # 0.538
     "color_material": 0.25,  # 0.258
+    "cube_reflection": 0.31,  # 0.326
     "eight_lights": 0.22,  # 0.228
     "fog_exp": 0.20,  # 0.208
     "fog_exp2": 0.20,
@@ -117,6 +119,7 @@ SCENE_COVERS = {
     "gold_sphere": 0.42,  # 0.428
     "grille_cutout": 0.24,  # 0.250: the torus and the grille's bars
     "light_eye": 0.34,  # 0.347
+    "lightmap": 0.33,  # 0.343
     "light_world": 0.34,
     "lit_points": 0.34,  # 0.348: points
     "local_viewer": 0.79,  # 0.798

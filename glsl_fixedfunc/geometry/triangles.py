@@ -112,6 +112,7 @@ class Triangles:
     points: np.ndarray | None = None
     edge_flags: np.ndarray | None = None
     uv_sets: tuple[np.ndarray, ...] = ()  # texture coordinate sets 1, 2, ... (set 0: uv)
+    uv_sets_problem: str | None = None  # why a file's sets 1, 2, ... could not be read
 
     def stored_normals(self) -> np.ndarray:
         """The normals as stored in the mesh (trimesh's vertex normals where the
@@ -390,7 +391,11 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
         if lines is None:
             raise MeshError("mesh", "a mesh with at least one triangle, line or point", path)
         return lines, tuple(resolver.stamps)
-    return triangles_from_trimesh(m, path, path), tuple(resolver.stamps)
+    tri = triangles_from_trimesh(m, path, path)
+    if _is_gltf(path):
+        sets, problem = gltf_uv_sets(path, tri.uv)
+        tri = replace(tri, uv_sets=sets, uv_sets_problem=problem)
+    return tri, tuple(resolver.stamps)
 
 
 def _lines_instead(path: str) -> Triangles | None:
@@ -703,6 +708,14 @@ def build_mesh(obj: Object, shading: str) -> VertexArrays:
     textured = bool(reading)
     available = 0 if tri.uv is None else 1 + len(tri.uv_sets)
     for i, t in reading:
+        if t.uv_set >= available and t.uv_set > 0 and tri.uv_sets_problem is not None:
+            raise MeshError(
+                f"textures[{i}].uv_set",
+                f"a mesh file whose texture coordinate set {t.uv_set} (glTF "
+                f"TEXCOORD_{t.uv_set}) can be read",
+                _mesh_name(obj),
+                detail=tri.uv_sets_problem,
+            )
         if t.uv_set >= available:
             key = "texture" if i == 0 and t.uv_set == 0 else f"textures[{i}].uv_set"
             raise MeshError(
@@ -865,3 +878,304 @@ def _more_uv(sets: tuple[np.ndarray, ...], faces: np.ndarray | None) -> dict[str
         a = a[faces].reshape(-1, 2) if faces is not None else a
         out[f"uv{k}"] = np.ascontiguousarray(a, dtype=np.float32)
     return out
+
+
+# -- glTF's texture coordinate sets 1, 2, ... -----------------------------------
+#
+# trimesh reads a glTF primitive's TEXCOORD_0 alone (into TextureVisuals.uv); the
+# other sets are read here from the file's accessors, in the vertex order of
+# trimesh's concatenated mesh, which is checked against its TEXCOORD_0.
+
+GLTF_SUFFIXES = (".glb", ".gltf")
+_GLB_MAGIC = b"glTF"
+_GLB_JSON = 0x4E4F534A
+_GLB_BIN = 0x004E4942
+_GLTF_TRIANGLES = (4, 5)  # TRIANGLES and TRIANGLE_STRIP: the primitives trimesh keeps
+_TEXCOORD_TYPES = {5126: ("<f4", None), 5121: ("u1", 255.0), 5123: ("<u2", 65535.0)}
+"""The accessor component types glTF 2.0 allows for TEXCOORD_n (section 3.7.2.1:
+float, and unsigned byte and short normalized) and the divisor of the normalized."""
+_COMPONENT_SIZES = {5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4}
+_INDEX_TYPES = {5121: "u1", 5123: "<u2", 5125: "<u4"}
+
+
+def _is_gltf(path: str) -> bool:
+    return path.lower().endswith(GLTF_SUFFIXES)
+
+
+class _GltfProblem(Exception):
+    """What keeps a file's texture coordinate sets 1, 2, ... from being read."""
+
+
+def gltf_uv_sets(path: str, uv: np.ndarray | None) -> tuple[tuple[np.ndarray, ...], str | None]:
+    """The texture coordinate sets 1, 2, ... (TEXCOORD_1, ...) of the glTF or GLB
+    file ``path``, per vertex of the mesh trimesh loaded from it, whose set 0 is
+    ``uv`` (TEXCOORD_0 with v flipped to a bottom-left origin); each flipped the
+    same way. Returns (sets, None), or ((), why) where the file has such sets that
+    cannot be matched to trimesh's vertices or read; ((), None) where it has none."""
+    try:
+        return _gltf_uv_sets(path, uv), None
+    except _GltfProblem as e:
+        return (), str(e)
+    except (KeyError, IndexError, TypeError, ValueError, AttributeError) as e:
+        return (), f"its JSON is not valid glTF ({type(e).__name__}: {e})"
+
+
+def _gltf_uv_sets(path: str, uv: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    import json
+
+    doc, binary = _gltf_document(path)
+    try:
+        gltf = json.loads(doc)
+    except ValueError as e:
+        raise _GltfProblem(f"its JSON cannot be read ({e})") from None
+    if not isinstance(gltf, dict):
+        raise _GltfProblem("its JSON is not an object")
+    meshes = gltf.get("meshes") or []
+    count = 0
+    for mesh in meshes:
+        for prim in mesh.get("primitives", []) if isinstance(mesh, dict) else []:
+            attrs = prim.get("attributes", {}) if isinstance(prim, dict) else {}
+            while f"TEXCOORD_{count + 1}" in attrs:
+                count += 1
+    if count == 0:
+        return ()
+    if uv is None:
+        raise _GltfProblem(
+            "trimesh loaded no TEXCOORD_0 (it reads texture coordinates of primitives "
+            "with a material only)"
+        )
+    reader = _Accessors(gltf, binary, path)
+    problems = []
+    for order in _primitive_orders(gltf):
+        prims = [p for p in order if p.get("mode", 4) in _GLTF_TRIANGLES]
+        sizes = [reader.count(p["attributes"]["POSITION"]) for p in prims]
+        if sum(sizes) != len(uv):
+            problems.append(f"{sum(sizes)} vertices in the file's primitives, {len(uv)} loaded")
+            continue
+        first = [reader.texcoord(p, 0, n) for p, n in zip(prims, sizes, strict=True)]
+        if any(a is None for a in first):
+            problems.append("a primitive has no TEXCOORD_0")
+            continue
+        set0 = np.concatenate(first)
+        if not np.allclose(set0, uv, rtol=0.0, atol=1e-6):
+            problems.append("trimesh's TEXCOORD_0 is not the file's, in the file's order")
+            continue
+        sets = []
+        for k in range(1, count + 1):
+            parts = [reader.texcoord(p, k, n) for p, n in zip(prims, sizes, strict=True)]
+            if any(a is None for a in parts):
+                raise _GltfProblem(f"a primitive has no TEXCOORD_{k} where another has")
+            a = np.concatenate(parts)
+            check_numbers(a, path, f"TEXCOORD_{k} texture coordinates", "uv row")
+            sets.append(a)
+        return tuple(sets)
+    raise _GltfProblem(
+        "the vertices trimesh loaded do not follow the file's primitives ("
+        + "; ".join(dict.fromkeys(problems))
+        + ")"
+    )
+
+
+def _gltf_document(path: str) -> tuple[bytes, bytes | None]:
+    """The JSON of a glTF or GLB file and, for a GLB, its BIN chunk."""
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        raise _GltfProblem(e.strerror or type(e).__name__) from None
+    if data[:4] != _GLB_MAGIC:
+        return data, None
+    if len(data) < 20:
+        raise _GltfProblem("a GLB shorter than its header")
+    offset, doc, binary = 12, None, None
+    while offset + 8 <= len(data):
+        size = int.from_bytes(data[offset : offset + 4], "little")
+        kind = int.from_bytes(data[offset + 4 : offset + 8], "little")
+        chunk = data[offset + 8 : offset + 8 + size]
+        if len(chunk) != size:
+            raise _GltfProblem("a truncated GLB chunk")
+        if kind == _GLB_JSON and doc is None:
+            doc = chunk
+        elif kind == _GLB_BIN and binary is None:
+            binary = chunk
+        offset += 8 + size
+    if doc is None:
+        raise _GltfProblem("a GLB without a JSON chunk")
+    return doc, binary
+
+
+def _primitive_orders(gltf: dict) -> list[list[dict]]:
+    """The primitives the file's scene draws, one entry per instance, in the orders
+    trimesh may concatenate them in: its nodes depth first and breadth first from
+    the scene's roots, and every mesh once in the file's order."""
+    nodes = gltf.get("nodes") or []
+    meshes = gltf.get("meshes") or []
+
+    def prims(node: int) -> list[dict]:
+        n = nodes[node] if isinstance(node, int) and 0 <= node < len(nodes) else {}
+        m = n.get("mesh") if isinstance(n, dict) else None
+        if isinstance(m, int) and 0 <= m < len(meshes):
+            return list(meshes[m].get("primitives", []))
+        return []
+
+    def children(node: int) -> list[int]:
+        n = nodes[node] if isinstance(node, int) and 0 <= node < len(nodes) else {}
+        return list(n.get("children", [])) if isinstance(n, dict) else []
+
+    scenes = gltf.get("scenes") or []
+    index = gltf.get("scene", 0)
+    scene = scenes[index] if isinstance(index, int) and 0 <= index < len(scenes) else {}
+    roots = list(scene.get("nodes", [])) if isinstance(scene, dict) else []
+    orders = []
+    if roots:
+        depth: list[dict] = []
+        stack = list(reversed(roots))
+        seen = 0
+        while stack and seen < 100_000:
+            node = stack.pop()
+            seen += 1
+            depth += prims(node)
+            stack += reversed(children(node))
+        breadth: list[dict] = []
+        queue, seen = list(roots), 0
+        while queue and seen < 100_000:
+            node = queue.pop(0)
+            seen += 1
+            breadth += prims(node)
+            queue += children(node)
+        orders += [depth, breadth]
+    orders.append([p for m in meshes for p in m.get("primitives", [])])
+    keys = [[id(p) for p in o] for o in orders]
+    return [o for i, o in enumerate(orders) if keys[i] not in keys[:i]]
+
+
+class _Accessors:
+    """A glTF file's accessors, read from its buffers (the GLB's BIN chunk, data
+    URIs or files beside it)."""
+
+    def __init__(self, gltf: dict, binary: bytes | None, path: str) -> None:
+        self.gltf = gltf
+        self.binary = binary
+        self.folder = os.path.dirname(path)
+        self.buffers: dict[int, bytes] = {}
+
+    def _accessor(self, index: object) -> dict:
+        accessors = self.gltf.get("accessors") or []
+        if not isinstance(index, int) or not 0 <= index < len(accessors):
+            raise _GltfProblem(f"no accessor {index}")
+        return accessors[index]
+
+    def count(self, index: object) -> int:
+        return int(self._accessor(index).get("count", 0))
+
+    def texcoord(self, prim: dict, k: int, vertices: int) -> np.ndarray | None:
+        """TEXCOORD_k of a primitive, float64 (vertices, 2) with v flipped; None
+        where the primitive has none."""
+        index = prim.get("attributes", {}).get(f"TEXCOORD_{k}")
+        if index is None:
+            return None
+        acc = self._accessor(index)
+        kind = acc.get("componentType")
+        if kind not in _TEXCOORD_TYPES or acc.get("type") != "VEC2":
+            raise _GltfProblem(
+                f"TEXCOORD_{k} is a {acc.get('type')} of component type {kind}: glTF "
+                "allows VEC2 of float (5126), normalized unsigned byte (5121) or short (5123)"
+            )
+        if kind != 5126 and not acc.get("normalized", False):
+            raise _GltfProblem(f"TEXCOORD_{k} of component type {kind} is not normalized")
+        if acc.get("count") != vertices:
+            raise _GltfProblem(
+                f"TEXCOORD_{k} has {acc.get('count')} entries for {vertices} vertices"
+            )
+        dtype, divisor = _TEXCOORD_TYPES[kind]
+        a = self._read(acc, np.dtype(dtype), 2)
+        a = a.astype(np.float64)
+        if divisor is not None:
+            a = a / divisor
+        a[:, 1] = 1.0 - a[:, 1]  # glTF's origin is the image's top-left (as trimesh flips)
+        return a
+
+    def _read(self, acc: dict, dtype: np.dtype, width: int) -> np.ndarray:
+        count = int(acc["count"])
+        if "bufferView" in acc:
+            out = self._view(acc["bufferView"], int(acc.get("byteOffset", 0)), dtype, width, count)
+        else:
+            out = np.zeros((count, width), dtype)
+        sparse = acc.get("sparse")
+        if sparse:
+            n = int(sparse["count"])
+            ind = sparse["indices"]
+            kind = _INDEX_TYPES.get(ind.get("componentType"))
+            if kind is None:
+                raise _GltfProblem("a sparse accessor with indices of no index type")
+            where = self._view(
+                ind["bufferView"], int(ind.get("byteOffset", 0)), np.dtype(kind), 1, n
+            ).ravel()
+            values = sparse["values"]
+            new = self._view(
+                values["bufferView"], int(values.get("byteOffset", 0)), dtype, width, n
+            )
+            if len(where) and where.max() >= count:
+                raise _GltfProblem("a sparse accessor's index beyond its count")
+            out = out.copy()
+            out[where.astype(np.int64)] = new
+        return out
+
+    def _view(self, index: object, offset: int, dtype: np.dtype, width: int, count: int):  # noqa: ANN202
+        views = self.gltf.get("bufferViews") or []
+        if not isinstance(index, int) or not 0 <= index < len(views):
+            raise _GltfProblem(f"no bufferView {index}")
+        view = views[index]
+        data = self._buffer(view.get("buffer"))
+        start = int(view.get("byteOffset", 0)) + offset
+        element = dtype.itemsize * width
+        stride = int(view.get("byteStride", element) or element)
+        end = start + stride * (count - 1) + element if count else start
+        if (
+            start < 0
+            or end > int(view.get("byteOffset", 0)) + int(view["byteLength"])
+            or end > len(data)
+        ):
+            raise _GltfProblem(f"an accessor beyond the end of bufferView {index}")
+        if count == 0:
+            return np.zeros((0, width), dtype)
+        return (
+            np.lib.stride_tricks.as_strided(
+                np.frombuffer(data, np.uint8, end - start, start).view(np.uint8),
+                shape=(count, element),
+                strides=(stride, 1),
+            )
+            .copy()
+            .view(dtype)
+            .reshape(count, width)
+        )
+
+    def _buffer(self, index: object) -> bytes:
+        if index in self.buffers:
+            return self.buffers[index]
+        buffers = self.gltf.get("buffers") or []
+        if not isinstance(index, int) or not 0 <= index < len(buffers):
+            raise _GltfProblem(f"no buffer {index}")
+        uri = buffers[index].get("uri")
+        if uri is None:
+            if index != 0 or self.binary is None:
+                raise _GltfProblem(f"buffer {index} has no data")
+            data = self.binary
+        elif uri.startswith("data:"):
+            import base64
+
+            head, _, payload = uri.partition(",")
+            if not head.endswith(";base64"):
+                raise _GltfProblem(f"buffer {index}: a data URI that is not base64")
+            data = base64.b64decode(payload)
+        else:
+            from urllib.parse import unquote
+
+            full = os.path.join(self.folder, unquote(uri))
+            problem = input_file_problem(full)
+            if problem is not None:
+                raise _GltfProblem(f"buffer {index} ({uri}): {problem}")
+            with open(full, "rb") as f:
+                data = f.read()
+        self.buffers[index] = data
+        return data

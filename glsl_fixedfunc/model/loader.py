@@ -317,7 +317,8 @@ def _texture(value: Any, path: str, base_dir: str) -> Texture:
             detail="missing",
         )
     image = table.get("image")
-    if isinstance(image, str) and image and not image.startswith(MESH_IMAGE):
+    mesh_map = image == MESH_IMAGE or str(image).startswith(MESH_IMAGE + ":")
+    if isinstance(image, str) and image and not mesh_map:  # "meshes/a.png" is a file
         table["image"] = _existing_file(image, f"{path}.image", base_dir, "image")
     for key in ("levels", "cube"):
         if key in table:

@@ -134,6 +134,8 @@ def test_uber_shader_draws_the_same_images():
     with Renderer() as special, Renderer(uber=True) as uber:
         for name, s in configurations(48):
             for o, op in zip(s.objects, plan_scene(s).objects):
+                if op.key.textures and not op.key.uber_textures:
+                    continue  # more than unit 0's combiner: drawn with its own program
                 colored = op.mesh.colors is not None
                 discards = o.alpha_test and o.alpha_func != "always"
                 clipped = bool(s.object_clip_planes(o))
@@ -152,7 +154,9 @@ def test_uber_shader_draws_the_same_images():
         # whether it writes clip distances, places points or tests edge flags
         # (points, lines and polygon modes: a program per pass); the texture environment, the alpha
         # function and which clip planes are on are switches (GL state for those)
-        assert len(uber.programs) == 3 * len(inputs)
+        # (texture units beyond the uber-shader's one unit with its switchable
+        # combiner, texgen or a texture matrix are drawn by specialized programs)
+        assert len([k for k in uber.programs if k.uber]) == 3 * len(inputs)
         assert len(special.programs) > 40
 
 

@@ -15,7 +15,7 @@ all (black light or material specular leaves the half vector and the power out).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .. import encoding
 from ..encoding import (
@@ -92,11 +92,6 @@ class TextureUnitShape:
     def uv_name(self) -> str:
         """The vertex attribute of its coordinate set (shaders.ATTRIBUTES)."""
         return "in_uv" if self.uv_set <= 0 else f"in_uv{self.uv_set}"
-
-    def _replace_combine(self, combine: Combine) -> TextureUnitShape:
-        from dataclasses import replace
-
-        return replace(self, combine=combine)
 
 
 UBER_TEXTURE_UNIT = TextureUnitShape(
@@ -416,9 +411,10 @@ class ShaderKey:
     def uber_textures(self) -> bool:
         """Whether the uber-shader can draw these texture units: unit 0 alone, a 2D
         texture read with coordinate set 0, no texgen, matrix, GL_CLAMP or bias."""
-        return len(self.textures) == 1 and self.textures[0] == UBER_TEXTURE_UNIT._replace_combine(
-            self.textures[0].combine
-        )
+        if len(self.textures) != 1:
+            return False
+        unit = self.textures[0]
+        return replace(unit, combine=UBER_TEXTURE_UNIT.combine) == UBER_TEXTURE_UNIT
 
 
 def _uv(k: int) -> str:

@@ -12,11 +12,13 @@ which :mod:`.preprocess` resolves into one readable file per stage.
 - glsl330, es300: ``<variant>.vert`` and ``<variant>.frag`` per distinct
   variant, ``uniforms.json`` (per object: the variant, every uniform block's
   name, binding, std140 bytes in hex and member values; the attributes; the
-  matrices; the draw state), ``object<i>.vertices.f32`` and
-  ``object<i>.indices.u32`` (the vertex data the renderer draws),
-  ``object<i>.texture.png`` per textured object (RGBA8, top row first as PNG
-  stores it; its sampler, unit, wrap, filters and environment in
-  ``uniforms.json``), ``README.md``;
+  matrices; the draw state; each texture unit's images and sampler state),
+  ``object<i>.vertices.f32`` and ``object<i>.indices.u32`` (the vertex data the
+  renderer draws), one RGBA8 PNG per image of each texture unit (top row first
+  as PNG stores it: ``object<i>.texture.png`` for unit 0's level 0,
+  ``object<i>.texture<u>.png`` for unit u's, ``.level<k>.png`` for explicit mip
+  levels, ``.px.png`` .. ``.nz.png`` for cube faces; :mod:`.textures`),
+  ``README.md``;
 - webgl2: ``index.html`` (everything inline) and ``README.md``.
 
 ``glsl-fixedfunc export --legacy-calls SCENE`` prints the equivalent
@@ -38,16 +40,27 @@ from .legacy_calls import legacy_calls
 from .page import page
 from .readme import readme
 from .sources import TARGETS, Variant, variants
-from .values import document, dumps, mesh_arrays, texture_png
+from .textures import border_emulated
+from .textures import images as texture_images
+from .textures import png as texture_png
+from .values import document, dumps, mesh_arrays
 
 __all__ = ["TARGETS", "export_files", "export_scene", "legacy_calls", "scene_variants"]
 
 
 def scene_variants(plan: ScenePlan, target: str) -> dict:
     """The scene's distinct variants, by key, in the order objects use them (the
-    programs of every pass of an object drawn in several)."""
-    keys = [k for op in plan.objects for k in (op.key, *(key for _, key in op.draws))]
-    return variants(keys, target)
+    programs of every pass of an object drawn in several), each with the texture
+    borders its fragment stage emulates for an OpenGL ES target (a SceneError for
+    texture state the target cannot draw: :func:`.textures.border_emulated`)."""
+    keys: list = []
+    borders: dict = {}
+    for op in plan.objects:
+        emulated = frozenset(border_emulated(op, target))
+        for k in (op.key, *(key for _, key in op.draws)):
+            keys.append(k)
+            borders[k] = borders.get(k, frozenset()) | emulated
+    return variants(keys, target, borders)
 
 
 def export_files(scene: Scene, target: str) -> dict[str, bytes]:
@@ -75,11 +88,9 @@ def _export_files(scene: Scene, target: str) -> dict[str, bytes]:
             files[f"{v.name}.vert"] = v.vertex.encode("utf-8")
             files[f"{v.name}.frag"] = v.fragment.encode("utf-8")
         meshes = []
-        images: dict[int, str] = {}
         for op in plan.objects:
-            if op.texture is not None:
-                images[op.index] = f"object{op.index}.texture.png"
-                files[images[op.index]] = texture_png(op)
+            for image in texture_images(op):
+                files[image["file"]] = texture_png(image)
             vertices, indices = mesh_arrays(op)
             stem = f"object{op.index}"
             files[f"{stem}.vertices.f32"] = vertices
@@ -93,7 +104,7 @@ def _export_files(scene: Scene, target: str) -> dict[str, bytes]:
                     "index_type": "uint32",
                 }
             )
-        doc = document(plan, target, found, meshes, images)
+        doc = document(plan, target, found, meshes)
         files["uniforms.json"] = (dumps(doc) + "\n").encode("utf-8")
     files["README.md"] = readme(plan, found, target, title).encode("utf-8")
     return files

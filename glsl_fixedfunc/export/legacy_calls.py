@@ -4,17 +4,20 @@
 fixed-function state of the scene (glLight, glLightModel, glMaterial,
 glColorMaterial, glShadeModel, glFog, GL_NORMALIZE / GL_RESCALE_NORMAL, the
 matrices, user clip planes (glClipPlane, GL_CLIP_PLANEi), facing and culling,
-the per-fragment operations, texture unit 0, the
+the per-fragment operations, every texture unit (glActiveTexture, the texture
+object's images and parameters, glTexEnv with GL_COMBINE, glTexGen, the texture
+matrix, glClientActiveTexture and its coordinates), the
 client arrays and the draw) in the order an application would issue it, each call commented with the
 exported uniform that replaces it. Values are printed as the scene holds them
 (shortest round-trip form); the renderer converts them to float32 as glLightfv
 and glMaterialfv do.
 
 The vertex data are named, not printed: ``positions``, ``normals``,
-``colors``, ``texcoords`` (one float32 array per attribute, the columns of
-``object<i>.vertices.f32``), ``indices`` (``object<i>.indices.u32``),
-``texels`` (``object<i>.texture.png``'s RGBA8 rows, bottom row first) and
-``texture`` (a name from glGenTextures). :mod:`glsl_fixedfunc.verify.replay`
+``colors``, ``texcoords`` and ``texcoords1`` .. ``texcoords7`` (one float32
+array per attribute, the columns of ``object<i>.vertices.f32``), ``indices``
+(``object<i>.indices.u32``), ``texels`` (the RGBA8 rows of the image the
+comment names, in the order given there: an export's PNG of that unit, level
+or face) and ``texture`` (a new name from glGenTextures). :mod:`glsl_fixedfunc.verify.replay`
 replays this text on Mesa's fixed-function pipeline.
 """
 
@@ -28,19 +31,30 @@ from ..model.gl_names import (
     BLEND_EQUATIONS,
     BLEND_FACTORS,
     COLOR_MATERIAL_MODES,
+    COMBINE_FUNCS,
+    COMBINE_OPERANDS,
+    COMBINE_SOURCES,
     COMPARE_FUNCS,
     DRAW_MODES,
     FOG_MODES,
+    INTERNAL_FORMATS,
+    MAG_FILTERS,
+    MIN_FILTERS,
     POLYGON_MODES,
     POLYGON_OFFSET_ENABLES,
+    TEXGEN_COORDS,
+    TEXGEN_MODES,
     TEXTURE_ENV_MODES,
-    TEXTURE_FILTERS,
+    TEXTURE_TARGETS,
     TEXTURE_WRAP_MODES,
 )
 from ..model.scene import Light, Material, Object, Primitive, Scene
+from ..model.texturing import MAX_LEVEL, Texture
 from ..render.plan import ObjectPlan, ScenePlan
 from .escape import c_comment
 from .sources import variant_name
+from .textures import images as texture_images
+from .textures import units
 
 
 def _num(x: float) -> str:
@@ -400,8 +414,7 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
         out.call(f"glEnable(GL_CULL_FACE); glCullFace({face});", "cull")
     _raster(out, i, obj, state)
     state = _fragment_ops(out, i, obj, state)
-    if op.texture is not None:
-        _texture(out, scene, op)
+    _textures(out, op)
     out.call(
         "glEnableClientState(GL_VERTEX_ARRAY); glVertexPointer(3, GL_FLOAT, 0, positions);",
         f"in_position (object{i}.vertices.f32)",
@@ -437,58 +450,183 @@ def _object(out: _Out, scene: Scene, op: ObjectPlan, state: Object) -> Object:
         out.call("glDisableClientState(GL_COLOR_ARRAY);")
     if op.mesh.vertex_edge_flags is not None:
         out.call("glDisableClientState(GL_EDGE_FLAG_ARRAY);")
-    if op.texture is not None:
-        out.call("glDisableClientState(GL_TEXTURE_COORD_ARRAY); glDisable(GL_TEXTURE_2D);")
+    _untextured(out, op)
     return state
 
 
-def _texture(out: _Out, scene: Scene, op: ObjectPlan) -> None:
-    """Texture unit 0 (sections 3.8.1, 3.8.4, 3.8.8, 3.8.13) and the texture
-    coordinates as a client array."""
-    tex, image, i = op.object.texture, op.texture, op.index
-    assert tex is not None and image is not None
-    out.call(
-        "glActiveTexture(GL_TEXTURE0); glBindTexture(GL_TEXTURE_2D, texture);",
-        "u_texture (unit 0); texture: a name from glGenTextures",
-    )
-    out.call("glPixelStorei(GL_UNPACK_ALIGNMENT, 1);", "texture.unpack_alignment")
-    out.call(
-        f"glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, {image.width}, {image.height}, 0, GL_RGBA, "
-        "GL_UNSIGNED_BYTE, texels);",
-        f"object{i}.texture.png, rows bottom first",
-    )
-    wrap = TEXTURE_WRAP_MODES[tex.wrap]
-    for axis in ("S", "T"):
+def _textures(out: _Out, op: ObjectPlan) -> None:
+    """Every texture unit of the object (sections 2.11.2, 2.11.4, 3.8, 3.8.13), as
+    the legacy oracle sets them (verify/legacy.py): per unit glActiveTexture, the
+    texture object (glTexImage2D per explicit level or cube face with the base
+    format's sized internal format, glGenerateMipmap before the level limits,
+    the wraps with GL_CLAMP and GL_CLAMP_TO_BORDER, border color, filters, LOD
+    limits and bias), the environment (GL_COMBINE with its functions, sources,
+    operands and scales), glTexGen with its planes (eye planes under the
+    modelview in force: the view, or the identity for eye-space planes), the
+    texture matrix, then the coordinate set it reads as a client array."""
+    i = op.index
+    for unit, tex, texels in units(op):
+        gl_unit = f"GL_TEXTURE{unit}"
+        target = TEXTURE_TARGETS[texels.target]
+        block = f"TextureUnits.u_unit[{unit}]"
         out.call(
-            f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_{axis}, {wrap});",
-            f"texture.wrap_{axis.lower()}",
+            f"glActiveTexture({gl_unit}); glBindTexture({target}, texture);",
+            f"u_texture{unit} (unit {unit}); texture: a new name from glGenTextures",
         )
-    minify, magnify = TEXTURE_FILTERS[tex.filter]
-    if tex.filter == "mipmap":
+        out.call("glPixelStorei(GL_UNPACK_ALIGNMENT, 1);", "textures[].unpack_alignment")
+        internal = INTERNAL_FORMATS[texels.base_format]
+        for image in texture_images(op):
+            if image["unit"] != unit:
+                continue
+            h, w = image["upload"].shape[:2]
+            face = f"GL_{image['target']}" if texels.target == "cube" else target
+            rows = "rows bottom first" if image["flip"] else "rows as the file stores them"
+            out.call(
+                f"glTexImage2D({face}, {image['level']}, {internal}, {w}, {h}, 0, GL_RGBA, "
+                "GL_UNSIGNED_BYTE, texels);",
+                f"{image['file']}, {rows}",
+            )
+        if tex.mipmapped and not texels.explicit_levels:
+            out.call(
+                f"glGenerateMipmap({target});",
+                "OpenGL 3.0 (GL_GENERATE_MIPMAP in 2.1); before the base and maximum levels",
+            )
+        wraps = tex.wraps if texels.target == "cube" or tex.wrap_r else tex.wraps[:2]
+        for axis, mode in zip("STR", wraps):
+            out.call(
+                f"glTexParameteri({target}, GL_TEXTURE_WRAP_{axis}, {TEXTURE_WRAP_MODES[mode]});",
+                f"textures[].parameters.TEXTURE_WRAP_{axis}",
+            )
+        if tex.border_color != (0.0, 0.0, 0.0, 0.0):
+            out.call(
+                f"glTexParameterfv({target}, GL_TEXTURE_BORDER_COLOR, "
+                f"(GLfloat[]){_vec(tex.border_color)});",
+                "textures[].parameters (OpenGL ES: the border uniforms)",
+            )
+        minify, magnify = tex.filters
         out.call(
-            "glGenerateMipmap(GL_TEXTURE_2D);",
-            "OpenGL 3.0; in 2.1: glTexParameteri(GL_GENERATE_MIPMAP, GL_TRUE) before the image",
+            f"glTexParameteri({target}, GL_TEXTURE_MIN_FILTER, {MIN_FILTERS[minify]});",
+            "textures[].parameters.TEXTURE_MIN_FILTER",
         )
-    out.call(
-        f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, {minify});", "texture.min_filter"
-    )
-    out.call(
-        f"glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, {magnify});", "texture.mag_filter"
-    )
+        out.call(
+            f"glTexParameteri({target}, GL_TEXTURE_MAG_FILTER, {MAG_FILTERS[magnify]});",
+            "textures[].parameters.TEXTURE_MAG_FILTER",
+        )
+        for pname, value, default, f in (
+            ("GL_TEXTURE_MIN_LOD", tex.min_lod, -1000.0, True),
+            ("GL_TEXTURE_MAX_LOD", tex.max_lod, 1000.0, True),
+            ("GL_TEXTURE_BASE_LEVEL", tex.base_level, 0, False),
+            ("GL_TEXTURE_MAX_LEVEL", tex.max_level, MAX_LEVEL, False),
+        ):
+            if value != default:
+                call = f"glTexParameterf({target}, {pname}, {_num(value)});" if f else (
+                    f"glTexParameteri({target}, {pname}, {value});"
+                )  # fmt: skip
+                out.call(call, f"textures[].parameters.{pname[3:]}")
+        if tex.lod_bias != 0.0:
+            out.call(
+                f"glTexParameterf({target}, GL_TEXTURE_LOD_BIAS, {_num(tex.lod_bias)});",
+                f"{block}.lod.x (the lookup's bias)",
+            )
+        _texture_env(out, tex, block)
+        _texgen(out, tex, block)
+        if tex.has_matrix:
+            out.call("glMatrixMode(GL_TEXTURE);")
+            out.call(
+                f"glLoadMatrixf((GLfloat[]){_matrix(np.asarray(tex.matrix))});", f"{block}.matrix"
+            )
+            out.call("glMatrixMode(GL_MODELVIEW);")
+        out.call(f"glEnable({target});", "the variant (its texture units)")
+        if tex.reads_coordinates:
+            name = "texcoords" if tex.uv_set == 0 else f"texcoords{tex.uv_set}"
+            attribute = "in_uv" if tex.uv_set == 0 else f"in_uv{tex.uv_set}"
+            out.call(
+                f"glClientActiveTexture({gl_unit}); glEnableClientState(GL_TEXTURE_COORD_ARRAY); "
+                f"glTexCoordPointer(2, GL_FLOAT, 0, {name});",
+                f"{attribute} (object{i}.vertices.f32)",
+            )
+    if len(units(op)) > 1 or any(u for u, _, _ in units(op)):
+        out.call("glActiveTexture(GL_TEXTURE0); glClientActiveTexture(GL_TEXTURE0);")
+
+
+def _texture_env(out: _Out, tex: Texture, block: str) -> None:
+    """The active unit's glTexEnv (section 3.8.13): the mode and color, and with
+    GL_COMBINE its functions, sources, operands and scales."""
     out.call(
         f"glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, {TEXTURE_ENV_MODES[tex.env]});",
-        f"the variant (texture env {tex.env})",
+        "the variant (its combiner)",
     )
     out.call(
         f"glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, (GLfloat[]){_vec(tex.env_color)});",
-        "u_env_color",
+        f"{block}.env_color",
     )
-    out.call("glEnable(GL_TEXTURE_2D);", "the variant (texture)")
-    out.call(
-        "glClientActiveTexture(GL_TEXTURE0); glEnableClientState(GL_TEXTURE_COORD_ARRAY); "
-        "glTexCoordPointer(2, GL_FLOAT, 0, texcoords);",
-        f"in_uv (object{i}.vertices.f32)",
-    )
+    if tex.env != "combine":
+        return
+    for half in ("RGB", "ALPHA"):
+        function = getattr(tex, f"combine_{half.lower()}")
+        out.call(
+            f"glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_{half}, {COMBINE_FUNCS[function]});",
+            "the variant",
+        )
+        for k in range(3):
+            source = getattr(tex, f"source{k}_{half.lower()}")
+            operand = getattr(tex, f"operand{k}_{half.lower()}")
+            out.call(
+                f"glTexEnvi(GL_TEXTURE_ENV, GL_SRC{k}_{half}, {COMBINE_SOURCES[source]}); "
+                f"glTexEnvi(GL_TEXTURE_ENV, GL_OPERAND{k}_{half}, {COMBINE_OPERANDS[operand]});",
+                "the variant",
+            )
+    out.call(f"glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, {_num(tex.rgb_scale)});", "the variant")
+    out.call(f"glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, {_num(tex.alpha_scale)});", "the variant")
+
+
+def _texgen(out: _Out, tex: Texture, block: str) -> None:
+    """glTexGen of the active unit (section 2.11.4) for each generated coordinate:
+    its mode, its plane (an eye plane under the modelview in force: the view for
+    world-space planes, the identity for eye-space ones) and its enable."""
+    generated = [
+        (c, mode, k) for k, (c, mode) in enumerate(zip("strq", tex.texgens)) if mode != "none"
+    ]
+    eye = tex.eye_plane_space == "eye" and any(m == "eye_linear" for _, m, _ in generated)
+    if eye:
+        out.call("glPushMatrix(); glLoadIdentity();", "the eye planes are fixed to the eye")
+    for c, mode, k in generated:
+        coord = TEXGEN_COORDS[c]
+        out.call(f"glTexGeni({coord}, GL_TEXTURE_GEN_MODE, {TEXGEN_MODES[mode]});", "the variant")
+        if mode in ("object_linear", "eye_linear"):
+            kind = "OBJECT" if mode == "object_linear" else "EYE"
+            plane = (tex.object_planes if kind == "OBJECT" else tex.eye_planes)[k]
+            out.call(
+                f"glTexGenfv({coord}, GL_{kind}_PLANE, (GLfloat[]){_vec(plane)});",
+                f"{block}.{kind.lower()}_plane[{k}]" + (" (eye space)" if kind == "EYE" else ""),
+            )
+        out.call(f"glEnable(GL_TEXTURE_GEN_{c.upper()});", "the variant")
+    if eye:
+        out.call("glPopMatrix();")
+
+
+def _untextured(out: _Out, op: ObjectPlan) -> None:
+    """After the draw: every unit the object used as GL starts it (no target
+    enabled, no texgen, the identity texture matrix, no coordinate array)."""
+    found = units(op)
+    for unit, tex, texels in found:
+        calls = [f"glActiveTexture(GL_TEXTURE{unit});"] if len(found) > 1 or unit else []
+        calls.append(f"glDisable({TEXTURE_TARGETS[texels.target]});")
+        calls += [
+            f"glDisable(GL_TEXTURE_GEN_{c.upper()});"
+            for c, mode in zip("strq", tex.texgens)
+            if mode != "none"
+        ]
+        if tex.has_matrix:
+            calls.append("glMatrixMode(GL_TEXTURE); glLoadIdentity(); glMatrixMode(GL_MODELVIEW);")
+        if tex.reads_coordinates:
+            calls.append(
+                f"glClientActiveTexture(GL_TEXTURE{unit}); "
+                "glDisableClientState(GL_TEXTURE_COORD_ARRAY);"
+            )
+        out.call(" ".join(calls))
+    if len(found) > 1 or any(u for u, _, _ in found):
+        out.call("glActiveTexture(GL_TEXTURE0); glClientActiveTexture(GL_TEXTURE0);")
 
 
 def _bool(v: bool) -> str:

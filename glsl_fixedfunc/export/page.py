@@ -1,14 +1,15 @@
 """The WebGL 2 page: one self-contained ``index.html`` that draws an exported scene.
 
 Everything is inline (shaders, the std140 bytes of every block, the vertex
-data and each texture's RGBA8 texels, bottom row first, in base64), so the
+data and each texture image's RGBA8 texels in upload order, base64), so the
 page needs no network and no server. It draws exactly as the renderer does:
 into an RGBA8 + DEPTH_COMPONENT24 framebuffer of the scene's output size
 (multisampled where the scene asks for samples), depth test LESS, the scene's
 clear color, each object with its variant, its blocks bound to their std140
-bindings, its texture on unit 0 with its wrap and filters (generateMipmap for
-mipmaps), its front face and culling, its depth test, blending and color mask
-(the objects in the scene's order), points and lines in their passes
+bindings, each of its texture units on its own unit (2D levels or cube faces,
+generateMipmap before the level limits, the unit's parameters; a border
+emulated as export/textures.py says), its front face and culling, its depth
+test, blending and color mask (the objects in the scene's order), points and lines in their passes
 (:func:`~glsl_fixedfunc.export.values.raster`; WebGL 2 has no polygon modes,
 no smooth lines and lines 1 pixel wide only: such objects are refused); then
 blits the
@@ -37,6 +38,7 @@ from ..render.plan import ObjectPlan, ScenePlan
 from ..shading import std140, uniforms
 from . import values
 from .escape import html_text, script_json
+from .textures import images as texture_images
 
 _SCRIPT = r"""
 "use strict";
@@ -102,6 +104,20 @@ _SCRIPT = r"""
       programs[name] = p;
     }
 
+    // a program's samplers (unit i's u_textureI on TEXTUREi) and, where its
+    // variant emulates GL_CLAMP_TO_BORDER, the border uniforms
+    function textureUniforms(p, units) {
+      for (const t of units) {
+        const loc = gl.getUniformLocation(p, t.sampler);
+        if (loc !== null) gl.uniform1i(loc, t.unit);
+        for (const [name, value] of Object.entries((t.border || {}).uniforms || {})) {
+          const at = gl.getUniformLocation(p, name);
+          if (at === null) continue;
+          if (value.length === 4) gl.uniform4fv(at, value); else gl.uniform2iv(at, value);
+        }
+      }
+    }
+
     gl.viewport(0, 0, width, height);
     gl.disable(gl.BLEND);
     gl.disable(gl.DITHER);
@@ -113,26 +129,32 @@ _SCRIPT = r"""
 
     for (const obj of data.objects) {
       gl.useProgram(programs[obj.variant]);
-      if (obj.texture) {
-        // glTexImage2D's first row is t = 0: the texels come bottom row first
-        const t = obj.texture;
+      // each texture unit (export/textures.py): its images (level 0 and explicit
+      // levels, or the six cube faces), generateMipmap before the level limits,
+      // then its parameters in order
+      for (const t of obj.textures) {
+        const target = gl[t.target];
         gl.activeTexture(gl.TEXTURE0 + t.unit);
-        gl.bindTexture(gl.TEXTURE_2D, gl.createTexture());
+        gl.bindTexture(target, gl.createTexture());
         gl.pixelStorei(gl.UNPACK_ALIGNMENT, t.unpack_alignment);
         gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
         gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
-        gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, t.width, t.height, 0, gl.RGBA,
-                      gl.UNSIGNED_BYTE, bytes(t.rgba_base64));
-        if (t.generate_mipmap) gl.generateMipmap(gl.TEXTURE_2D);
-        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl[t.wrap_s]);
-        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl[t.wrap_t]);
-        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl[t.min_filter]);
-        gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl[t.mag_filter]);
-        const p = programs[obj.variant];
-        gl.uniform1i(gl.getUniformLocation(p, t.sampler), t.unit);
-        const env = gl.getUniformLocation(p, t.env_color.uniform);
-        if (env !== null) gl.uniform4fv(env, t.env_color.value);
+        gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+        for (const image of t.images) {
+          gl.texImage2D(gl[image.target], image.level, gl.RGBA8, image.width, image.height, 0,
+                        gl.RGBA, gl.UNSIGNED_BYTE, bytes(image.rgba_base64));
+        }
+        if (t.generate_mipmap) gl.generateMipmap(target);
+        for (const [name, value] of Object.entries(t.parameters)) {
+          if (name === "TEXTURE_MIN_LOD" || name === "TEXTURE_MAX_LOD") {
+            gl.texParameterf(target, gl[name], value);
+          } else {
+            gl.texParameteri(target, gl[name], typeof value === "string" ? gl[value] : value);
+          }
+        }
       }
+      gl.activeTexture(gl.TEXTURE0);
+      textureUniforms(programs[obj.variant], obj.textures);
       for (const block of obj.blocks) {
         const ubo = gl.createBuffer();
         gl.bindBuffer(gl.UNIFORM_BUFFER, ubo);
@@ -179,11 +201,7 @@ _SCRIPT = r"""
       for (const p of r.passes) {
         const prog = programs[p.variant];
         gl.useProgram(prog);
-        if (obj.texture) {
-          gl.uniform1i(gl.getUniformLocation(prog, obj.texture.sampler), obj.texture.unit);
-          const env = gl.getUniformLocation(prog, obj.texture.env_color.uniform);
-          if (env !== null) gl.uniform4fv(env, obj.texture.env_color.value);
-        }
+        textureUniforms(prog, obj.textures);
         for (const [name, value] of Object.entries(p.uniforms || {})) {
           const loc = gl.getUniformLocation(prog, name);
           if (loc === null) continue;
@@ -260,15 +278,18 @@ def page_data(plan: ScenePlan, variants: dict) -> dict:
     objects = []
     for op in plan.objects:
         vertices, indices = values.mesh_arrays(op)
-        texture = values.texture(plan, op, None)
-        if texture is not None and op.texture is not None:
-            del texture["image"]
-            texture["format"] = "RGBA8 (RGBA, UNSIGNED_BYTE), raw"
-            texture["rows"] = "bottom row first (texImage2D's first row is t = 0)"
-            texture["rgba_base64"] = base64.b64encode(op.texture.pixels.tobytes()).decode("ascii")
+        units = values.textures(op, "webgl2", variants[op.key])
+        uploads = {(i["unit"], i["target"], i["level"]): i["upload"] for i in texture_images(op)}
+        for t in units:
+            t["rows"] = "each image's rows in upload order (texImage2D's first row)"
+            t["format"] = "RGBA8 (RGBA, UNSIGNED_BYTE), raw, base64"
+            for image in t["images"]:
+                del image["file"], image["flip_rows"]
+                pixels = uploads[t["unit"], image["target"], image["level"]]
+                image["rgba_base64"] = base64.b64encode(pixels.tobytes()).decode("ascii")
         objects.append(
             {
-                "texture": texture,
+                "textures": units,
                 "variant": variants[op.key].name,
                 "front_face": op.front_face.upper(),
                 "cull": op.cull.upper(),

@@ -6,6 +6,7 @@ from ..render.plan import ATTRIBUTES, ScenePlan
 from ..shading import std140
 from .escape import markdown_code, markdown_text
 from .sources import describe
+from .textures import image_name
 
 
 def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
@@ -85,20 +86,41 @@ def readme(plan: ScenePlan, variants: dict, target: str, title: str) -> str:
             "uniforms, with glDrawElements(`mode`, ...), glLineWidth and glPolygonOffset",
             "as the entry gives them.",
         ]
-    textured = [op.index for op in plan.objects if op.texture is not None]
+    textured = [op for op in plan.objects if any(t is not None for t in op.textures)]
     if textured and target != "webgl2":
         lines += [
             "",
             "## Textures",
             "",
-            *[f"- object {i}: `object{i}.texture.png` on unit 0 (`u_texture`)" for i in textured],
+            *[
+                f"- object {op.index}: "
+                + ", ".join(
+                    f"unit {u} (`u_texture{u}`, `{image_name(op, u)}`"
+                    + (", a cube map" if t.target == "cube" else "")
+                    + ")"
+                    for u, t in enumerate(op.textures)
+                    if t is not None
+                )
+                for op in textured
+            ],
             "",
-            "RGBA8 PNG, top row first: upload its rows bottom first with glTexImage2D",
-            "(GL_RGBA, GL_UNSIGNED_BYTE, GL_UNPACK_ALIGNMENT 1; the first row is t = 0).",
-            "Wrap, filters (glGenerateMipmap where `generate_mipmap` is true), the",
-            "environment mode and `u_env_color` are in `uniforms.json`",
-            "(`objects[i].texture`).",
+            "Each unit is `objects[i].textures[]` in `uniforms.json`: bind a texture to",
+            "GL_TEXTURE0 + `unit`, upload its `images` with glTexImage2D (RGBA8 PNGs, top",
+            "row first: where `flip_rows`, upload the rows bottom first, the first row",
+            "being t = 0; GL_RGBA, GL_UNSIGNED_BYTE, GL_UNPACK_ALIGNMENT 1), call",
+            "glGenerateMipmap where `generate_mipmap` is true, then glTexParameter for",
+            "each of its `parameters` in order, and set the sampler uniform to the unit.",
+            "The texture matrix, the texgen planes, the environment color and the",
+            "level-of-detail bias are in the TextureUnits block.",
         ]
+        if target != "glsl330":
+            lines += [
+                "",
+                "OpenGL ES 3.0 has no GL_CLAMP_TO_BORDER: where a unit has a `border`",
+                "entry its variant emulates it (nearest filters only), from the uniforms",
+                "listed there. A border read by a linear filter, and a cube map under a",
+                "linear filter, are refused for this target (export for glsl330).",
+            ]
     return "\n".join(lines) + "\n"
 
 

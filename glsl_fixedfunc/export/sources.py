@@ -25,15 +25,17 @@ import hashlib
 import textwrap
 from dataclasses import dataclass
 
-from ..shading.shader_key import ShaderKey
+from ..shading.shader_key import ShaderKey, TextureUnitShape
 from ..shading.shaders import GLSL_VERSION, assemble
 from .preprocess import fold_constant_branches, resolve
+from .textures import emulate_border
 
 TARGETS = ("glsl330", "es300", "webgl2")
 """The export's targets: GLSL 3.30 core, GLSL ES 3.00, a WebGL 2 page."""
 
 ES_HEADER = (
     "#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler2D;\n"
+    "precision highp samplerCube;\n"
 )
 
 
@@ -45,6 +47,7 @@ class Variant:
     key: ShaderKey
     vertex: str
     fragment: str
+    border_units: frozenset[int] = frozenset()  # units whose GL_CLAMP_TO_BORDER it emulates
 
 
 def version_header(target: str) -> str:
@@ -59,8 +62,12 @@ def emulates_clip_distance(target: str) -> bool:
     return version_header(target) != GLSL_VERSION
 
 
-def standalone(key: ShaderKey, target: str, name: str | None = None) -> tuple[str, str]:
-    """The (vertex, fragment) source of ``key``'s program for ``target``."""
+def standalone(
+    key: ShaderKey, target: str, name: str | None = None, border_units: frozenset[int] = frozenset()
+) -> tuple[str, str]:
+    """The (vertex, fragment) source of ``key``'s program for ``target``;
+    ``border_units``: the 2D units whose GL_CLAMP_TO_BORDER the fragment stage
+    emulates (OpenGL ES targets: export/textures.py)."""
     header = version_header(target)
     about = describe(key)
     out = []
@@ -69,6 +76,8 @@ def standalone(key: ShaderKey, target: str, name: str | None = None) -> tuple[st
         if not text.startswith(GLSL_VERSION):
             raise ValueError("assembled shaders start with the #version line")
         body = fold_constant_branches(resolve(text[len(GLSL_VERSION) :]))
+        if stage == "fragment" and border_units:
+            body = emulate_border(body, tuple(sorted(border_units)))
         title = f"glsl_fixedfunc {stage} shader, variant {name or variant_name(key)}: {about}."
         banner = "".join(f"// {line}\n" for line in textwrap.wrap(title, 92)) + (
             "// Generated from shaders/*.glsl with this variant's constants in place;\n"
@@ -98,10 +107,40 @@ def describe(key: ShaderKey) -> str:
             continue
         value = getattr(key, f.name)
         if value != getattr(defaults, f.name):
+            if f.name == "textures":
+                parts.extend(_describe_unit(u) for u in value)
+                continue
             if isinstance(value, tuple):  # indices: the clip planes
                 value = " ".join(str(v) for v in value)
             parts.append(f.name.replace("_", " ") + ("" if value is True else f" {value}"))
     return ", ".join(parts)
+
+
+def _describe_unit(u: TextureUnitShape) -> str:
+    """One texture unit of a key in words: target, coordinates, combiner."""
+    words = [u.target]
+    if u.uv_set > 0:
+        words.append(f"coordinate set {u.uv_set}")
+    gen = [f"{c} {g}" for c, g in zip("strq", u.texgen) if g != "none"]
+    if gen:
+        words.append("texgen " + " ".join(gen))
+    flags = (("texture matrix", u.matrix), ("projective", u.projective),
+             ("GL_CLAMP", any(u.clamp)), ("lod bias", u.lod_bias))  # fmt: skip
+    words += [w for w, on in flags if on]
+    c = u.combine
+    words.append(f"combine {c.rgb}/{c.alpha}")
+    if (c.rgb_scale, c.alpha_scale) != (1.0, 1.0):
+        words.append(f"scale {c.rgb_scale:g}/{c.alpha_scale:g}")
+    return f"texture unit {u.index} ({', '.join(words)})"
+
+
+def _unit_name(u: TextureUnitShape) -> str:
+    """A texture unit in a file stem: ``tex<i>`` then its flags (cube, uv<k>, gen,
+    mat, clamp, bias) and its RGB combiner function."""
+    flags = [f for f, on in (("cube", u.target == "cube"), (f"uv{u.uv_set}", u.uv_set > 0),
+                             ("gen", any(g != "none" for g in u.texgen)), ("mat", u.matrix),
+                             ("clamp", any(u.clamp)), ("bias", u.lod_bias)) if on]  # fmt: skip
+    return f"tex{u.index}{''.join(flags)}-{u.combine.rgb.replace('_', '')}"
 
 
 def variant_name(key: ShaderKey) -> str:
@@ -127,6 +166,9 @@ def variant_name(key: ShaderKey) -> str:
             continue
         value = getattr(key, f.name)
         if value != getattr(defaults, f.name):
+            if f.name == "textures":
+                parts.extend(_unit_name(u) for u in value)
+                continue
             short = f.name.replace("_", "")
             if isinstance(value, tuple):  # indices: clipplanes-0-2
                 value = "-".join(str(v) for v in value)
@@ -134,9 +176,12 @@ def variant_name(key: ShaderKey) -> str:
     return "_".join(parts)
 
 
-def variants(keys: list[ShaderKey], target: str) -> dict[ShaderKey, Variant]:
+def variants(
+    keys: list[ShaderKey], target: str, borders: dict[ShaderKey, frozenset[int]] | None = None
+) -> dict[ShaderKey, Variant]:
     """One :class:`Variant` per distinct key, in first-use order, with unique names
-    (a short hash of the key is added should two names collide)."""
+    (a short hash of the key is added should two names collide); ``borders``: per
+    key the units whose border its fragment stage emulates."""
     out: dict[ShaderKey, Variant] = {}
     names: set[str] = set()
     for key in keys:
@@ -146,6 +191,7 @@ def variants(keys: list[ShaderKey], target: str) -> dict[ShaderKey, Variant]:
         if name in names:
             name += "_" + hashlib.sha1(repr(key).encode()).hexdigest()[:6]
         names.add(name)
-        vs, fs = standalone(key, target, name)
-        out[key] = Variant(name, key, vs, fs)
+        units = (borders or {}).get(key, frozenset())
+        vs, fs = standalone(key, target, name, units)
+        out[key] = Variant(name, key, vs, fs, units)
     return out

@@ -24,8 +24,11 @@ from ..render.raster import point_values
 from ..shading import std140, uniforms
 from ..version import __version__
 from .sources import Variant, describe, emulates_clip_distance
+from .textures import border_emulated
+from .textures import entries as texture_entries
 
-FORMAT = 1
+FORMAT = 2
+"""2: texture units (``objects[i].textures``, issue 24) instead of one ``texture``."""
 
 _GLSL_TYPES = {1: "float", 2: "vec2", 3: "vec3", 4: "vec4"}
 
@@ -53,9 +56,16 @@ def attributes(op: ObjectPlan) -> list[dict[str, Any]]:
 
 
 def blocks(plan: ScenePlan, i: int, *, encoding: str = "hex") -> list[dict[str, Any]]:
-    """Object ``i``'s uniform blocks in binding order."""
+    """Object ``i``'s uniform blocks in binding order: every block a variant
+    declares, TextureUnits (zeros) for an untextured object too (a std140 block is
+    active even where unused, GLSL ES 3.00 section 4.3.7, and WebGL refuses a draw
+    whose active block has no buffer)."""
     out = []
-    for name, data in plan.blocks(i).items():
+    found = dict(plan.blocks(i))
+    for name in std140.BINDING:
+        if name == std140.TEXTURE_UNITS.name and name not in found:
+            found[name] = bytes(std140.TEXTURE_UNITS.size)
+    for name, data in sorted(found.items(), key=lambda item: std140.BINDING[item[0]]):
         layout = std140.BLOCKS[std140.BINDING[name]]
         entry: dict[str, Any] = {
             "name": name,
@@ -71,67 +81,12 @@ def blocks(plan: ScenePlan, i: int, *, encoding: str = "hex") -> list[dict[str, 
     return out
 
 
-GL_ENUMS = {
-    "REPEAT": 0x2901,
-    "CLAMP_TO_EDGE": 0x812F,
-    "MIRRORED_REPEAT": 0x8370,
-    "NEAREST": 0x2600,
-    "LINEAR": 0x2601,
-    "LINEAR_MIPMAP_LINEAR": 0x2703,
-}
-# (GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER) per scene filter (section 3.8.8-3.8.9)
-TEXTURE_FILTERS = {
-    "nearest": ("NEAREST", "NEAREST"),
-    "linear": ("LINEAR", "LINEAR"),
-    "mipmap": ("LINEAR_MIPMAP_LINEAR", "LINEAR"),
-}
-
-
-def texture_png(op: ObjectPlan) -> bytes:
-    """The object's texture image as an RGBA8 PNG, top row first as PNG stores
-    it (so the file looks right in a viewer)."""
-    import io
-
-    from PIL import Image
-
-    assert op.texture is not None
-    out = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(op.texture.pixels[::-1]), "RGBA").save(out, "PNG")
-    return out.getvalue()
-
-
-def texture(plan: ScenePlan, op: ObjectPlan, image: str) -> dict[str, Any] | None:
-    """How the object's texture is set up (OpenGL 2.1 sections 3.8.1, 3.8.4,
-    3.8.7-3.8.10, 3.8.13); None for an untextured object."""
-    if op.texture is None:
-        return None
-    tex = plan.scene.objects[op.index].texture
-    assert tex is not None
-    wrap = tex.wrap.upper()
-    min_filter, mag_filter = TEXTURE_FILTERS[tex.filter]
-    return {
-        "sampler": "u_texture",
-        "unit": 0,
-        "image": image,
-        "width": op.texture.width,
-        "height": op.texture.height,
-        "format": "RGBA8 (GL_RGBA, GL_UNSIGNED_BYTE), PNG",
-        "rows": "the PNG's first row is the image's top: upload its rows bottom first "
-        "(glTexImage2D's first row is t = 0; texture coordinate (0, 0) is the "
-        "bottom-left corner)",
-        "unpack_alignment": 1,
-        "wrap_s": wrap,
-        "wrap_t": wrap,
-        "min_filter": min_filter,
-        "mag_filter": mag_filter,
-        "generate_mipmap": tex.filter == "mipmap",
-        "gl_enums": {n: GL_ENUMS[n] for n in dict.fromkeys((wrap, min_filter, mag_filter))},
-        "env": op.key.texture_env.upper(),
-        "env_color": {
-            "uniform": "u_env_color",
-            "value": list(uniforms.clamped_color(tex.env_color)),
-        },
-    }
+def textures(op: ObjectPlan, target: str, variant: Variant) -> list[dict[str, Any]]:
+    """The object's texture units (OpenGL 2.1 sections 2.11.2, 2.11.4, 3.8,
+    3.8.13): per unit its sampler, images and sampler state (export/textures.py);
+    the texture matrix, texgen planes, environment color and bias are in the
+    TextureUnits block. Empty for an untextured object."""
+    return texture_entries(op, target, border_emulated(op, target), variant.border_units)
 
 
 GL_CLIP_DISTANCE0 = 0x3000
@@ -290,9 +245,19 @@ def per_fragment(op: ObjectPlan) -> dict[str, Any]:
     return out
 
 
-def state(plan: ScenePlan) -> dict[str, Any]:
+GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
+
+
+def state(plan: ScenePlan, target: str = "glsl330") -> dict[str, Any]:
+    """The context's state for every draw. ``disable``: the capabilities to
+    disable (GL names without ``GL_``: their values): for glsl330
+    GL_TEXTURE_CUBE_MAP_SEAMLESS, GL's initial state, which a context may have
+    changed (moderngl enables it): cube maps filtered each face alone, as in
+    OpenGL 2.1 and the renderer (OpenGL ES 3.0 has no such switch)."""
     out = plan.scene.output
+    disable = {"TEXTURE_CUBE_MAP_SEAMLESS": GL_TEXTURE_CUBE_MAP_SEAMLESS}
     return {
+        "disable": disable if target == "glsl330" else {},
         "viewport": [0, 0, *out.size],
         "clear_color": list(uniforms.clamped_color(out.background)),
         "clear_depth": 1.0,
@@ -310,9 +275,8 @@ def document(
     target: str,
     variants: dict,
     mesh_files: list[dict],
-    images: dict[int, str] | None = None,
 ) -> dict:
-    """The whole of ``uniforms.json``; ``images``: the texture file per textured object."""
+    """The whole of ``uniforms.json``."""
     by_key: dict = variants
     objects = []
     for op in plan.objects:
@@ -328,8 +292,9 @@ def document(
             "matrices": matrices(plan, op),
             "per_fragment": per_fragment(op),
         }
-        if op.texture is not None:
-            entry["texture"] = texture(plan, op, (images or {})[op.index])
+        units = textures(op, target, v)
+        if units:
+            entry["textures"] = units
         if op.clip_planes:
             entry["clip_planes"] = clip_planes(op, target)
         drawn = raster(plan, op, target, by_key)
@@ -342,7 +307,7 @@ def document(
         "target": target,
         "scene": plan.scene.source,
         "output": {"size": list(plan.scene.output.size), "samples": plan.scene.output.samples},
-        "state": state(plan),
+        "state": state(plan, target),
         "variants": {
             v.name: {
                 "vertex": f"{v.name}.vert",

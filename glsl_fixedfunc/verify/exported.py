@@ -67,12 +67,7 @@ GL_NEAREST = 0x2600
 GL_RGBA = 0x1908
 GL_PACK_ALIGNMENT = 0x0D05
 GL_INVALID_INDEX = 0xFFFFFFFF
-GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE0 = 0x84C0
-GL_TEXTURE_WRAP_S = 0x2802
-GL_TEXTURE_WRAP_T = 0x2803
-GL_TEXTURE_MIN_FILTER = 0x2801
-GL_TEXTURE_MAG_FILTER = 0x2800
 GL_UNPACK_ALIGNMENT = 0x0CF5
 
 _u = ctypes.c_uint
@@ -126,6 +121,9 @@ _SIGNATURES: dict[str, tuple[object, tuple[object, ...]]] = {
     "glBindTexture": (None, (_u, _u)),
     "glTexImage2D": (None, (_u, _i, _i, _i, _i, _i, _u, _u, _p)),
     "glTexParameteri": (None, (_u, _u, _i)),
+    "glTexParameterf": (None, (_u, _u, _f)),
+    "glTexParameterfv": (None, (_u, _u, _p)),
+    "glUniform2i": (None, (_i, _i, _i)),
     "glGenerateMipmap": (None, (_u,)),
     "glGetUniformLocation": (_i, (_u, ctypes.c_char_p)),
     "glUniform1i": (None, (_i, _i)),
@@ -201,30 +199,55 @@ def _buffer(gl: _GL, target: int, data: bytes) -> int:
     return buf
 
 
-def _texture(gl: _GL, folder: Path, prog: int, t: dict) -> None:
-    """Upload and bind an object's texture as ``uniforms.json`` describes it."""
+def _textures(gl: _GL, folder: Path, units: list[dict]) -> None:
+    """Upload and bind an object's texture units as ``uniforms.json`` describes
+    them (``objects[i].textures``: each unit's images, glGenerateMipmap, then its
+    parameters in order)."""
     from PIL import Image
 
-    with Image.open(folder / t["image"]) as im:
-        pixels = np.asarray(im.convert("RGBA"), dtype=np.uint8)
-    pixels = np.ascontiguousarray(pixels[::-1])  # glTexImage2D's first row is t = 0
-    enums = t["gl_enums"]
-    gl.ActiveTexture(GL_TEXTURE0 + t["unit"])
-    gl.BindTexture(GL_TEXTURE_2D, gl.gen("Textures"))
-    gl.PixelStorei(GL_UNPACK_ALIGNMENT, t["unpack_alignment"])
-    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, t["width"], t["height"], 0, GL_RGBA,
-                  GL_UNSIGNED_BYTE, pixels.ctypes.data)  # fmt: skip
-    if t["generate_mipmap"]:
-        gl.GenerateMipmap(GL_TEXTURE_2D)
-    for pname, key in ((GL_TEXTURE_WRAP_S, "wrap_s"), (GL_TEXTURE_WRAP_T, "wrap_t"),
-                       (GL_TEXTURE_MIN_FILTER, "min_filter"),
-                       (GL_TEXTURE_MAG_FILTER, "mag_filter")):  # fmt: skip
-        gl.TexParameteri(GL_TEXTURE_2D, pname, enums[t[key]])
-    gl.Uniform1i(gl.GetUniformLocation(prog, t["sampler"].encode()), t["unit"])
-    env = t["env_color"]
-    loc = gl.GetUniformLocation(prog, env["uniform"].encode())
-    if loc >= 0:
-        gl.Uniform4f(loc, *env["value"])
+    for t in units:
+        enums = t["gl_enums"]
+        target = enums[t["target"]]
+        gl.ActiveTexture(GL_TEXTURE0 + t["unit"])
+        gl.BindTexture(target, gl.gen("Textures"))
+        gl.PixelStorei(GL_UNPACK_ALIGNMENT, t["unpack_alignment"])
+        for image in t["images"]:
+            with Image.open(folder / image["file"]) as im:
+                pixels = np.asarray(im.convert("RGBA"), dtype=np.uint8)
+            if image["flip_rows"]:  # glTexImage2D's first row is t = 0
+                pixels = pixels[::-1]
+            pixels = np.ascontiguousarray(pixels)
+            gl.TexImage2D(enums[image["target"]], image["level"], GL_RGBA8, image["width"],
+                          image["height"], 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                          pixels.ctypes.data)  # fmt: skip
+        if t["generate_mipmap"]:
+            gl.GenerateMipmap(target)
+        for name, value in t["parameters"].items():
+            pname = enums[name]
+            if isinstance(value, list):
+                gl.TexParameterfv(target, pname, (ctypes.c_float * 4)(*value))
+            elif name in ("TEXTURE_MIN_LOD", "TEXTURE_MAX_LOD"):
+                gl.TexParameterf(target, pname, value)
+            else:
+                gl.TexParameteri(target, pname, enums[value] if isinstance(value, str) else value)
+    gl.ActiveTexture(GL_TEXTURE0)
+
+
+def _texture_uniforms(gl: _GL, prog: int, units: list[dict]) -> None:
+    """The samplers of a program (unit i's ``u_textureI`` on GL_TEXTUREi) and, where
+    its variant emulates a border, the border uniforms."""
+    for t in units:
+        loc = gl.GetUniformLocation(prog, t["sampler"].encode())
+        if loc >= 0:
+            gl.Uniform1i(loc, t["unit"])
+        for name, value in t.get("border", {}).get("uniforms", {}).items():
+            loc = gl.GetUniformLocation(prog, name.encode())
+            if loc < 0:
+                continue
+            if len(value) == 4:
+                gl.Uniform4f(loc, *value)
+            else:
+                gl.Uniform2i(loc, *value)
 
 
 def _per_fragment(gl: _GL, f: dict) -> None:
@@ -258,12 +281,7 @@ def _draw_passes(gl: _GL, folder: Path, obj: dict, programs: dict, count: int) -
     for p in r["passes"]:
         prog = programs[p["variant"]]
         gl.UseProgram(prog)
-        if "texture" in obj:  # the sampler and environment color of this program
-            t = obj["texture"]
-            gl.Uniform1i(gl.GetUniformLocation(prog, t["sampler"].encode()), t["unit"])
-            loc = gl.GetUniformLocation(prog, t["env_color"]["uniform"].encode())
-            if loc >= 0:
-                gl.Uniform4f(loc, *t["env_color"]["value"])
+        _texture_uniforms(gl, prog, obj.get("textures", []))  # this program's samplers
         for name, value in p.get("uniforms", {}).items():
             loc = gl.GetUniformLocation(prog, name.encode())
             if loc >= 0:
@@ -350,6 +368,8 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
     )
     programs = {name: _program(gl, folder, v, bindings) for name, v in doc["variants"].items()}
     gl.Viewport(0, 0, width, height)
+    for cap in doc["state"].get("disable", {}).values():
+        gl.Disable(cap)  # GL_TEXTURE_CUBE_MAP_SEAMLESS (glsl330)
     gl.Disable(GL_BLEND)
     gl.Disable(GL_DITHER)
     gl.Enable(GL_DEPTH_TEST)
@@ -359,8 +379,8 @@ def _draw(gl: _GL, folder: Path, doc: dict) -> np.ndarray:
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT)
     for obj in doc["objects"]:
         gl.UseProgram(programs[obj["variant"]])
-        if "texture" in obj:
-            _texture(gl, folder, programs[obj["variant"]], obj["texture"])
+        _textures(gl, folder, obj.get("textures", []))
+        _texture_uniforms(gl, programs[obj["variant"]], obj.get("textures", []))
         for block in obj["blocks"]:
             ubo = _buffer(gl, GL_UNIFORM_BUFFER, bytes.fromhex(block["std140"]))
             gl.BindBufferBase(GL_UNIFORM_BUFFER, block["binding"], ubo)

@@ -7,8 +7,8 @@ names (resolved with PyOpenGL's ``OpenGL.GL``; unknown names are refused),
 ``A | B`` of names, ``(GLfloat[]){...}`` and ``(GLdouble[]){...}`` array
 literals (glClipPlane's), a division of two
 numbers (``512.0 / 384.0``) and the names of the vertex data (``positions``,
-``normals``, ``colors``, ``texcoords``, ``indices``, ``texels``, ``texture``,
-``edgeflags``).
+``normals``, ``colors``, ``texcoords``, ``texcoords1`` .. ``texcoords7``,
+``indices``, ``texels``, ``texture``, ``edgeflags``).
 It tokenizes and parses; nothing is evaluated as Python.
 
 :func:`execute` issues the parsed calls in the GL context that is current (the
@@ -17,8 +17,9 @@ Each function the listing uses has its argument kinds here, so a wrong count
 or kind is an error naming the line and the statement, as is an unknown
 function. The vertex data of the k-th ``glDrawElements`` are object k's arrays
 of :func:`~glsl_fixedfunc.geometry.triangles.build_mesh` (the arrays the export writes to
-``object<k>.vertices.f32`` and ``object<k>.indices.u32``), its texels those of
-:func:`~glsl_fixedfunc.geometry.textures.texture_image`.
+``object<k>.vertices.f32`` and ``object<k>.indices.u32``), the texels of a
+glTexImage2D those of the active unit's level or cube face
+(:func:`~glsl_fixedfunc.geometry.textures.unit_texels`).
 
 The GLU calls (``gluPerspective``, ``gluLookAt``) are computed here from the
 GLU 1.3 specification's formulas (section 4.1, Matrix Setup) in float64 and
@@ -39,12 +40,15 @@ from typing import Any
 import numpy as np
 
 from ..errors import FixedFuncError, RenderError
-from ..geometry.textures import texture_image
+from ..geometry.textures import unit_texels
 from ..geometry.triangles import VertexArrays, build_mesh
 from ..model.scene import Scene
 
 # GL is None where PyOpenGL is missing: parse() still works, execute() cannot run
 from .mesa_context import GL, GLError, flush_material, gl_failure
+
+_FACES = ("POSITIVE_X", "NEGATIVE_X", "POSITIVE_Y", "NEGATIVE_Y", "POSITIVE_Z", "NEGATIVE_Z")
+"""GL_TEXTURE_CUBE_MAP_* in the order of ``Texture.cube``."""
 
 
 class ReplayError(FixedFuncError, ValueError):
@@ -52,9 +56,19 @@ class ReplayError(FixedFuncError, ValueError):
     not fit the scene it is replayed with."""
 
 
-DATA = ("positions", "normals", "colors", "texcoords", "indices", "texels", "texture", "edgeflags")
-"""The names the listing gives the vertex data, the texels, the texture name and the
-edge flags."""
+DATA = (
+    "positions",
+    "normals",
+    "colors",
+    "texcoords",
+    *(f"texcoords{k}" for k in range(1, 8)),
+    "indices",
+    "texels",
+    "texture",
+    "edgeflags",
+)
+"""The names the listing gives the vertex data (``texcoordsK``: the mesh's set K
+of texture coordinates), the texels, the texture name and the edge flags."""
 
 
 # ------------------------------------------------------------------- parsing
@@ -388,9 +402,14 @@ _SIGNATURES: dict[str, str] = {
     "glPixelStorei": "ei",
     "glTexImage2D": "eieiiieed",
     "glTexParameteri": "eei",
+    "glTexParameterf": "een",
+    "glTexParameterfv": "eea",
     "glGenerateMipmap": "e",
     "glTexEnvi": "eei",
+    "glTexEnvf": "een",
     "glTexEnvfv": "eea",
+    "glTexGeni": "eei",
+    "glTexGenfv": "eea",
     "glAlphaFunc": "en",
     "glDepthMask": "e",
     "glBlendFuncSeparate": "eeee",
@@ -453,6 +472,7 @@ class _Replay:
         self.drawn = 0
         self.keep: list[np.ndarray] = []
         self.textures: list[int] = []
+        self.unit = 0  # the active texture unit
         self._meshes: dict[int, VertexArrays] = {}
 
     # --- the data of the object being set up
@@ -473,7 +493,7 @@ class _Replay:
     def array(self, name: str) -> np.ndarray:
         mesh = self.mesh()
         field = {"positions": "positions", "normals": "normals", "colors": "colors"}.get(
-            name, "uv" if name == "texcoords" else "indices"
+            name, "uv" + name[len("texcoords") :] if name.startswith("texcoords") else "indices"
         )
         data = getattr(mesh, field)
         if data is None:
@@ -487,6 +507,8 @@ class _Replay:
 
     def pointer(self, fn: Callable[..., None], expected: str, args: list[Any]) -> None:
         *head, name = args
+        if expected == "texcoords" and name in DATA and name.startswith("texcoords"):
+            expected = name  # any set of texture coordinates
         if name != expected:
             raise _Refused(f"expected {expected} as its array, got {name}")
         data = self.array(name)
@@ -533,27 +555,45 @@ class _Replay:
         self.textures.append(texture)
         GL.glBindTexture(int(target), texture)
 
+    def active_texture(self, args: list[Any]) -> None:
+        (unit,) = args
+        self.unit = int(unit) - GL.GL_TEXTURE0
+        GL.glActiveTexture(int(unit))
+
     def tex_image(self, args: list[Any]) -> None:
+        """glTexImage2D of the active unit's texture: ``texels`` are the RGBA8 texels
+        of that unit's level (a 2D texture, bottom row first) or cube face (top row
+        first, as its file stores it) that the target and level name."""
         *head, name = args
         if name != "texels":
             raise _Refused(f"expected texels as its pixels, got {name}")
         obj = self.object()
-        if obj.texture is None:
-            raise _Refused(f"objects[{self.drawn}] has no texture")
-        image = texture_image(obj)
-        image.check_size(int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE)), "texture.image")
+        unit = self.unit
+        if unit >= len(obj.textures) or obj.textures[unit] is None:
+            raise _Refused(f"objects[{self.drawn}] has no texture on unit {unit}")
+        texels = unit_texels(obj, unit)
         target, level, internal, width, height, border, fmt, gl_type = head
-        if (width, height) != (image.width, image.height) or (fmt, gl_type) != (
-            GL.GL_RGBA,
-            GL.GL_UNSIGNED_BYTE,
-        ):
+        faces = [int(getattr(GL, f"GL_TEXTURE_CUBE_MAP_{s}")) for s in _FACES]
+        if texels.target == "cube":
+            if int(target) not in faces or level != 0:
+                raise _Refused(f"unit {unit} of objects[{self.drawn}] is a cube map")
+            pixels = texels.images[faces.index(int(target))][::-1]
+        else:
+            if int(target) != GL.GL_TEXTURE_2D or not 0 <= level < len(texels.images):
+                raise _Refused(
+                    f"unit {unit} of objects[{self.drawn}] has levels 0 to "
+                    f"{len(texels.images) - 1} of a 2D texture"
+                )
+            pixels = texels.images[int(level)]
+        h, w = pixels.shape[:2]
+        if (width, height) != (w, h) or (fmt, gl_type) != (GL.GL_RGBA, GL.GL_UNSIGNED_BYTE):
             raise _Refused(
-                f"the texels of objects[{self.drawn}] are {image.width} x {image.height} "
-                "GL_RGBA GL_UNSIGNED_BYTE"
+                f"the texels of objects[{self.drawn}] unit {unit} level {int(level)} are "
+                f"{w} x {h} GL_RGBA GL_UNSIGNED_BYTE"
             )
-        texels = np.ascontiguousarray(image.pixels)
-        self.keep.append(texels)
-        GL.glTexImage2D(*[int(v) for v in head], texels)
+        data = np.ascontiguousarray(pixels)
+        self.keep.append(data)
+        GL.glTexImage2D(*[int(v) for v in head], data)
 
     def matrix(self, fn: Callable[..., None], values: np.ndarray) -> None:
         if values.size != 16:
@@ -654,15 +694,20 @@ def _handlers(r: _Replay) -> dict[str, Callable[[list[Any]], None]]:
         "glColorPointer": lambda a: r.pointer(GL.glColorPointer, "colors", a),
         "glTexCoordPointer": lambda a: r.pointer(GL.glTexCoordPointer, "texcoords", a),
         "glDrawElements": r.draw,
-        "glActiveTexture": ints(GL.glActiveTexture),
+        "glActiveTexture": r.active_texture,
         "glClientActiveTexture": ints(GL.glClientActiveTexture),
         "glBindTexture": r.bind_texture,
         "glPixelStorei": ints(GL.glPixelStorei),
         "glTexImage2D": r.tex_image,
         "glTexParameteri": ints(GL.glTexParameteri),
+        "glTexParameterf": enum_then_number(GL.glTexParameterf),
+        "glTexParameterfv": lambda a: r.vector(GL.glTexParameterfv, a),
         "glGenerateMipmap": ints(GL.glGenerateMipmap),
         "glTexEnvi": ints(GL.glTexEnvi),
+        "glTexEnvf": enum_then_number(GL.glTexEnvf),
         "glTexEnvfv": lambda a: r.vector(GL.glTexEnvfv, a),
+        "glTexGeni": ints(GL.glTexGeni),
+        "glTexGenfv": lambda a: r.vector(GL.glTexGenfv, a),
         "glAlphaFunc": enum_then_number(GL.glAlphaFunc),
         "glDepthMask": ints(GL.glDepthMask),
         "glBlendFuncSeparate": ints(GL.glBlendFuncSeparate),

@@ -42,8 +42,9 @@ vec4 sample_unit(sampler2D s, vec4 tc, bool projective, bvec3 clamped, bool has_
 // A cube map's texel (section 3.8.6): (s, t, r) as the direction, divided by q
 // where projective as Mesa divides it.
 vec4 sample_unit(samplerCube s, vec4 tc, bool projective, bvec3 clamped, bool has_bias, float bias) {
+    // (GL_CLAMP wraps the face coordinates, which lie in [0, 1]: the direction is
+    // not clamped; GL_CLAMP_TO_BORDER under a linear filter does the rest)
     vec3 c = projective ? tc.xyz / tc.w : tc.xyz;
-    c = mix(c, clamp(c, 0.0, 1.0), clamped);
     return has_bias ? texture(s, c, bias) : texture(s, c);
 }
 

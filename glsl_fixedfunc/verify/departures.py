@@ -62,6 +62,25 @@ from ..model.transforms import model_matrix, unit, view_matrix
 from ..render.auto import resolve as resolve_auto
 from . import spec
 
+CLAMP_REFUSED = (
+    "GL_CLAMP (a compatibility-profile wrap mode; a core profile has none) is drawn by "
+    "the renderer as GL_CLAMP_TO_BORDER with the coordinate clamped to [0, 1] (its "
+    "level of detail kept from the unclamped coordinates by textureGrad) under a linear "
+    "filter and as GL_CLAMP_TO_EDGE under a nearest one, one choice per object; "
+    "llvmpipe filters GL_CLAMP per fragment with the filter in force there "
+    "(minification or magnification). Refused by model/texturing.py (Texture, "
+    "_check_clamp), measured against Mesa 22.3 at 96 x 96: a minification filter "
+    "that filters within a level otherwise than the magnification filter (up to 144 "
+    "LSB on 40% of the covered pixels) and GL_LINEAR_MIPMAP_NEAREST (up to 48 LSB, "
+    "a row of level switches along the clamped edge). Allowed and within 1 LSB: "
+    "nearest / nearest, linear / linear, nearest_mipmap_nearest and "
+    "nearest_mipmap_linear with nearest, linear_mipmap_linear with linear, any "
+    "lod_bias, cube maps (GL_CLAMP wraps their face coordinates, which need no "
+    "clamping)."
+)
+"""Not a departure of Mesa's but a state the renderer refuses, as it cannot be drawn
+as Mesa's fixed-function pipeline draws it (tests/test_texture_units.py)."""
+
 LIMIT_SHININESS = 1e-6
 """The shininess the limit comparison gives Mesa in place of 0."""
 

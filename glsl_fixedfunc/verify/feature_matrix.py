@@ -1075,6 +1075,18 @@ TEXTURE_UNITS: dict[str, Callable[[Scene], Scene]] = {
     "units: texgen reflection_map, cube": _units(
         _BASE, sphere=(Texture(cube=CUBE_FILES, texgen="reflection_map"),)
     ),
+    "units: cube wrap clamp / clamp_to_border": _units(
+        _BASE,
+        sphere=(
+            Texture(
+                cube=CUBE_FILES,
+                texgen="reflection_map",
+                wrap="clamp",
+                wrap_t="clamp_to_border",
+                border_color=(1.0, 0.1, 0.1, 1.0),
+            ),
+        ),
+    ),  # fmt: skip
     "units: texgen normal_map, cube, mipmap": _units(
         _BASE, sphere=(Texture(cube=CUBE_FILES, texgen="normal_map", filter="mipmap"),)
     ),

@@ -136,15 +136,22 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     r.add_argument(
         "--instance",
         metavar="OUT.png",
+        nargs="?",
+        const=True,
         help="also write each pixel's object, its 1-based index in the scene's objects "
-        "(0: none), as a 16-bit PNG (output.instance)",
+        "(0: none), as a 16-bit PNG (output.instance); with --out-dir no file name "
+        "(<stem>.instance.png); with --orbit a numbered pattern (masks/%%03d.png)",
     )
     r.add_argument(
         "--normals",
         metavar="OUT.npy|OUT.png",
+        nargs="?",
+        const=True,
         help="also write the unit normal the lighting used at each pixel (output.normal, "
         "eye space unless output.normal_space): float32 (H, W, 3) .npy, or a normal map "
-        "PNG ([-1, 1] as [0, 255], alpha 0 where nothing was drawn)",
+        "PNG ([-1, 1] as [0, 255], alpha 0 where nothing was drawn); with --out-dir no "
+        "file name (<stem>.normal.npy) or png (<stem>.normal.png); with --orbit a "
+        "numbered pattern",
     )
     r.add_argument(
         "--float",
@@ -342,12 +349,6 @@ def _device_list(text: str) -> tuple[int, ...]:
 
 def cmd_render(args: argparse.Namespace) -> int:
     if args.out_dir is not None or len(args.scene) > 1:
-        for flag, value in (("--instance", args.instance), ("--normals", args.normals)):
-            if value:
-                raise UsageError(
-                    f"{flag} writes an image of one scene: a batch (--out-dir, several "
-                    "scenes) does not take it"
-                )
         from .batch.command import render_batch
 
         return render_batch(args)
@@ -388,6 +389,12 @@ def _render_one(args: argparse.Namespace) -> int:
         scene = replace(scene, error_budget=args.error_budget)
     if args.show_lights:
         scene = replace(scene, output=replace(scene.output, show_lights=True))
+    for flag in ("instance", "normals"):
+        if getattr(args, flag) is True:
+            raise UsageError(
+                f"--{flag}: give the file to write (a batch, with --out-dir, names it "
+                f"DIR/<stem>.{'instance.png' if flag == 'instance' else 'normal.npy'})"
+            )
     if args.instance:
         if not args.instance.lower().endswith(".png"):
             raise OutputError(f"--instance {args.instance}: expected a .png file (16-bit)")
@@ -460,16 +467,17 @@ def _render_shading_grid(args: argparse.Namespace, scene: object) -> int:
     return EXIT_OK
 
 
-def _depth_writer(image: object, args: argparse.Namespace):  # noqa: ANN202 - a Writer
-    """The writer of ``--depth``: a 16-bit PNG (one warning on stderr where pixels
-    were clipped) or float32 .npy."""
+def _depth_writer(image: object, args: argparse.Namespace, path: str | None = None):  # noqa: ANN202 - a Writer
+    """The writer of ``--depth`` (``path``: the file, default ``args.depth``): a
+    16-bit PNG (one warning on stderr where pixels were clipped) or float32 .npy."""
     from .output.files import npy_writer, png16_writer
     from .output.image import depth_clip_message
 
-    if args.depth.lower().endswith(".png"):
+    path = path or args.depth
+    if path.lower().endswith(".png"):
         values, clipped = image.depth_png(args.depth_kind, args.depth_scale)  # type: ignore[attr-defined]
         if clipped:
-            message = depth_clip_message(args.depth, clipped, args.depth_scale)
+            message = depth_clip_message(path, clipped, args.depth_scale)
             print(f"glsl-fixedfunc: warning: {message}", file=sys.stderr)
         return png16_writer(values)
     return npy_writer(image.depth_of(args.depth_kind))  # type: ignore[attr-defined]
@@ -477,7 +485,9 @@ def _depth_writer(image: object, args: argparse.Namespace):  # noqa: ANN202 - a 
 
 def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     """``render --orbit N``: an animated GIF, or numbered files from a %-pattern; all
-    frames are rendered before anything is written."""
+    frames are rendered before anything is written. ``--depth``, ``--float``,
+    ``--instance`` and ``--normals`` take numbered patterns of their own, one file
+    per frame (a dataset's views)."""
     from pathlib import Path
 
     from .geometry.framing import orbit
@@ -487,48 +497,99 @@ def _render_orbit(args: argparse.Namespace, scene: object) -> int:
     from .render.renderer import Renderer
 
     out = args.output
-    if args.depth or args.float_out or args.instance or args.normals:
-        raise OutputError(
-            "--depth, --float, --instance and --normals write one frame: they do not go "
-            "with --orbit"
-        )
     if args.shading and "," in args.shading:
         raise UsageError("--orbit renders one shading: give --shading one mode")
     if args.fps <= 0:
         raise OutputError(f"--fps: expected a number > 0, got {args.fps}")
+    extras = {
+        flag: _frame_names(flag, value, args.orbit)
+        for flag, value in (
+            ("--depth", args.depth),
+            ("--float", args.float_out),
+            ("--instance", args.instance),
+            ("--normals", args.normals),
+        )
+        if value
+    }
     names: list[str] = []
     if "%" in out:
-        try:
-            names = [out % k for k in range(args.orbit)]
-        except (TypeError, ValueError):
-            raise OutputError(
-                f"{out}: expected one number pattern such as frames/%03d.png"
-            ) from None
-        if len(set(names)) != len(names):
-            raise OutputError(f"{out}: expected a pattern that numbers the frames (%03d)")
+        names = _frame_names("-o", out, args.orbit)
         image_format(names[0])
-        targets = [Output(n, f"-o (frame {k})") for k, n in enumerate(names)]
-        check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
-        make_folder(Path(names[0]).parent if str(Path(names[0]).parent) else ".")
-        check_outputs(names)
     elif out.lower().endswith(ANIMATION_SUFFIXES):
         check_animation(out)  # an MP4 needs an ffmpeg: said before rendering
-        targets = [Output(out, "-o")]
-        check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
-        check_outputs([out])
     else:
         raise OutputError(
             f"{out}: with --orbit, expected an animated .gif or a numbered pattern such as "
             "frames/%03d.png, or an .mp4"
         )
-    with Renderer(args.backend, device=args.device) as r:
-        frames = [r.render(view).color for view in orbit(scene, args.orbit, args.orbit_axis)]  # type: ignore[arg-type]
+    if args.depth:
+        args.depth_kind = depth_kind_for(args.depth, args.depth_kind)
+    targets = (
+        [Output(n, f"-o (frame {k})") for k, n in enumerate(names)]
+        if names
+        else [Output(out, "-o")]
+    )
+    for flag, files in extras.items():
+        targets += [Output(n, f"{flag} (frame {k})") for k, n in enumerate(files)]
     check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
+    for files in [names, *extras.values()]:
+        if files:
+            make_folder(Path(files[0]).parent if str(Path(files[0]).parent) else ".")
+    check_outputs([t.path for t in targets])
+    with Renderer(args.backend, device=args.device) as r:
+        views = orbit(scene, args.orbit, args.orbit_axis)  # type: ignore[arg-type]
+        images = [r.render(view, float_color=bool(args.float_out)) for view in views]
+    check_separate(targets, scene_inputs(scene))  # type: ignore[arg-type]
+    writers = []
+    for k, image in enumerate(images):
+        writers += [(files[k], w) for files, w in _frame_writers(args, extras, k, image)]
     if names:
-        write_all([(n, image_writer(n, c)) for n, c in zip(names, frames, strict=True)])
-    else:
-        save_animation(out, frames, args.fps)
+        writers += [(n, image_writer(n, im.color)) for n, im in zip(names, images, strict=True)]
+    write_all(writers)  # every file of every frame, then all renamed
+    if not names:
+        save_animation(out, [im.color for im in images], args.fps)
     return EXIT_OK
+
+
+def _frame_names(flag: str, pattern: object, frames: int) -> list[str]:
+    """The file of each frame from a numbered %-pattern given to ``flag``."""
+    if not isinstance(pattern, str) or "%" not in pattern:
+        shown = "" if pattern is True else f" {pattern}"
+        raise OutputError(
+            f"{flag}{shown}: with --orbit, expected a numbered pattern such as "
+            "frames/%03d.png, one file per frame"
+        )
+    try:
+        names = [pattern % k for k in range(frames)]
+    except (TypeError, ValueError):
+        raise OutputError(
+            f"{pattern}: expected one number pattern such as frames/%03d.png"
+        ) from None
+    if len(set(names)) != len(names):
+        raise OutputError(f"{pattern}: expected a pattern that numbers the frames (%03d)")
+    return names
+
+
+def _frame_writers(args: argparse.Namespace, extras: dict[str, list[str]], k: int, image: object):  # noqa: ANN202
+    """(files, writer) of frame ``k``'s outputs other than the color."""
+    from .output.files import npy_writer, png16_writer, png_writer
+
+    out = []
+    for flag, files in extras.items():
+        name = files[k]
+        if flag == "--depth":
+            out.append((files, _depth_writer(image, args, name)))
+        elif flag == "--float":
+            out.append((files, npy_writer(image.float_color)))  # type: ignore[attr-defined]
+        elif flag == "--instance":
+            out.append((files, png16_writer(image.instance)))  # type: ignore[attr-defined]
+        elif name.lower().endswith(".png"):
+            from .output.image import normal_map_values
+
+            out.append((files, png_writer(normal_map_values(image.normal))))  # type: ignore[attr-defined]
+        else:
+            out.append((files, npy_writer(image.normal)))  # type: ignore[attr-defined]
+    return out
 
 
 def cmd_info(args: argparse.Namespace) -> int:

@@ -210,16 +210,100 @@ def test_an_object_that_writes_no_color_writes_no_index(renderer, mask, seen):
     assert (2 in image.instance) == seen
 
 
-def test_batches_and_several_modes_refuse_the_flag(tmp_path, capsys):
+def test_several_modes_refuse_the_flag_and_a_batch_names_the_file(tmp_path, capsys):
     path = tmp_path / "s.toml"
     path.write_text('format = 1\n[[objects]]\nprimitive = { kind = "plane" }\n')
     ids = str(tmp_path / "ids.png")
     out = str(tmp_path / "o.png")
     assert main(["render", str(path), "--out-dir", str(tmp_path / "d"), "--instance", ids]) == 2
-    assert "--instance" in capsys.readouterr().err
+    assert (
+        capsys.readouterr()
+        .err.strip()
+        .endswith(
+            "--instance takes no file name with --out-dir: the outputs are named "
+            "DIR/<stem>.instance.png"
+        )
+    )
     assert main(["render", str(path), "-o", out, "--shading", "flat,phong", "--instance", ids]) == 2
     assert main(["render", str(path), "-o", out, "--instance", str(tmp_path / "ids.npy")]) != 0
-    assert not (tmp_path / "ids.png").exists()
+    assert main(["render", str(path), "-o", out, "--instance"]) == 2
+    assert (
+        capsys.readouterr()
+        .err.strip()
+        .endswith(
+            "--instance: give the file to write (a batch, with --out-dir, names it "
+            "DIR/<stem>.instance.png)"
+        )
+    )
+    assert not (tmp_path / "ids.png").exists() and not (tmp_path / "d").exists()
+
+
+def _two_objects(tmp_path, name):
+    path = tmp_path / name
+    path.write_text(
+        """format = 1
+[output]
+size = [32, 24]
+[camera]
+eye = [0.0, 0.4, 3.0]
+[[lights]]
+position = [1.0, 1.0, 1.0, 0.0]
+[[objects]]
+primitive = { kind = "plane", size = 1.5 }
+[[objects]]
+primitive = { kind = "icosphere", radius = 0.4 }
+"""
+    )
+    return path
+
+
+def test_a_batch_writes_every_scenes_index_and_normals(tmp_path, renderer):
+    """--out-dir with --instance and --normals: <stem>.instance.png (16-bit) and
+    <stem>.normal.npy / .normal.png, the same arrays the scene gives rendered alone."""
+    from glsl_fixedfunc.output.image import normal_map_values
+
+    a, b = _two_objects(tmp_path, "a.toml"), _two_objects(tmp_path, "b.toml")
+    out = tmp_path / "out"
+    assert main(["render", str(a), str(b), "--out-dir", str(out), "--instance", "--quiet"]) == 0
+    alone = renderer.render(replace(load_scene(a), output=replace(load_scene(a).output,
+                                                                  instance=True, normal=True)))  # fmt: skip
+    for stem in ("a", "b"):
+        with PILImage.open(out / f"{stem}.instance.png") as png:
+            np.testing.assert_array_equal(np.asarray(png).astype(np.uint16), alone.instance)
+        assert not (out / f"{stem}.normal.npy").exists()
+    npy = tmp_path / "npy"
+    assert main(["render", str(a), "--out-dir", str(npy), "--normals", "--quiet"]) == 0
+    np.testing.assert_array_equal(np.load(npy / "a.normal.npy"), alone.normal)
+    png_dir = tmp_path / "png"
+    assert main(["render", str(a), "--out-dir", str(png_dir), "--normals", "png", "--quiet"]) == 0
+    with PILImage.open(png_dir / "a.normal.png") as png:
+        np.testing.assert_array_equal(np.asarray(png), normal_map_values(alone.normal))
+
+
+def test_an_orbit_writes_each_views_index_normals_and_depth(tmp_path, renderer):
+    """--orbit with numbered patterns for --instance, --normals and --depth: frame k
+    holds what the k-th view of glsl_fixedfunc.orbit gives rendered alone."""
+    from glsl_fixedfunc import orbit
+
+    path = _two_objects(tmp_path, "s.toml")
+    args = ["render", str(path), "--orbit", "3", "-o", str(tmp_path / "f" / "%02d.png")]
+    args += ["--instance", str(tmp_path / "m" / "%02d.png")]
+    args += ["--normals", str(tmp_path / "n" / "%02d.npy")]
+    args += ["--depth", str(tmp_path / "d" / "%02d.npy")]
+    assert main(args) == 0
+    scene = load_scene(path)
+    scene = replace(scene, output=replace(scene.output, instance=True, normal=True))
+    for k, view in enumerate(orbit(scene, 3)):
+        image = renderer.render(view)
+        with PILImage.open(tmp_path / "m" / f"{k:02d}.png") as png:
+            np.testing.assert_array_equal(np.asarray(png).astype(np.uint16), image.instance)
+        np.testing.assert_array_equal(np.load(tmp_path / "n" / f"{k:02d}.npy"), image.normal)
+        np.testing.assert_array_equal(np.load(tmp_path / "d" / f"{k:02d}.npy"), image.depth)
+        with PILImage.open(tmp_path / "f" / f"{k:02d}.png") as png:
+            np.testing.assert_array_equal(np.asarray(png.convert("RGBA")), image.color)
+    bad = ["render", str(path), "--orbit", "3", "-o", str(tmp_path / "x.gif")]
+    assert main([*bad, "--instance", str(tmp_path / "one.png")]) == 2
+    assert not (tmp_path / "x.gif").exists()
 
 
 def test_the_manifest_records_each_objects_pixels_and_box(tmp_path, renderer):

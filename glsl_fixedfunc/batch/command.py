@@ -32,6 +32,16 @@ def options_from(args: argparse.Namespace) -> BatchOptions:
         raise UsageError(
             "--float takes no file name with --out-dir: the outputs are named DIR/<stem>.float.npy"
         )
+    if args.instance not in (None, True):
+        raise UsageError(
+            "--instance takes no file name with --out-dir: the outputs are named "
+            "DIR/<stem>.instance.png"
+        )
+    if args.normals not in (None, True, "npy", "png"):
+        raise UsageError(
+            "--normals takes no file name with --out-dir: the outputs are named "
+            "DIR/<stem>.normal.npy, or with --normals png DIR/<stem>.normal.png"
+        )
     if args.depth == "png" and args.depth_kind == "window":
         raise UsageError(
             "--depth-kind window: a 16-bit depth PNG (--depth png) holds eye or distance "
@@ -46,6 +56,8 @@ def options_from(args: argparse.Namespace) -> BatchOptions:
         depth_kind=args.depth_kind,
         depth_scale=args.depth_scale,
         float_color=bool(args.float_out),
+        instance=bool(args.instance),
+        normals="png" if args.normals == "png" else bool(args.normals),
         skip_existing=args.skip_existing,
         show_lights=args.show_lights,
         backend=args.backend,

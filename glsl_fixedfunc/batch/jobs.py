@@ -37,7 +37,13 @@ if TYPE_CHECKING:
 SCENE_SUFFIXES = (".toml", ".json")
 """What a folder given as a scene argument contributes: its files with these suffixes."""
 
-OUTPUT_SUFFIXES = {"color": ".png", "depth": ".depth.npy", "float": ".float.npy"}
+OUTPUT_SUFFIXES = {
+    "color": ".png",
+    "depth": ".depth.npy",
+    "float": ".float.npy",
+    "instance": ".instance.png",
+    "normal": ".normal.npy",
+}
 """Each output's name is the scene's stem followed by its suffix."""
 
 
@@ -49,7 +55,10 @@ class BatchOptions:
     ``depth`` (True or "npy": float32 ``<stem>.depth.npy``; "png": a 16-bit
     ``<stem>.depth.png`` in units of ``depth_scale`` millimetres) of
     ``depth_kind`` ("window", "eye" or "distance"; None: window for .npy, eye
-    for PNG) and ``float_color`` add those outputs; ``show_lights`` draws the
+    for PNG) and ``float_color`` add those outputs, as do ``instance`` (each
+    pixel's 1-based object index, a 16-bit ``<stem>.instance.png``) and
+    ``normals`` (True or "npy": float32 ``<stem>.normal.npy``; "png": a normal map
+    ``<stem>.normal.png``); ``show_lights`` draws the
     lights' markers (``output.show_lights``); ``out_dir`` writes files
     instead of returning images; ``skip_existing`` leaves a scene alone whose
     outputs are all newer than its scene file and the mesh and texture files
@@ -66,6 +75,8 @@ class BatchOptions:
     depth_kind: str | None = None
     depth_scale: float = 1.0
     float_color: bool = False
+    instance: bool = False
+    normals: bool | str = False
     skip_existing: bool = False
     backend: str = "egl"
     show_lights: bool = False
@@ -75,6 +86,8 @@ class BatchOptions:
 
         if self.depth not in (False, True, "npy", "png"):
             raise OutputError(f'depth: expected True, "npy" or "png", got {self.depth!r}')
+        if self.normals not in (False, True, "npy", "png"):
+            raise OutputError(f'normals: expected True, "npy" or "png", got {self.normals!r}')
         if self.depth_kind is not None and self.depth_kind not in DEPTH_KINDS:
             kinds = ", ".join(DEPTH_KINDS)
             raise OutputError(f"depth_kind: expected one of {kinds}, got {self.depth_kind!r}")
@@ -223,6 +236,11 @@ def output_paths(job: Job, options: BatchOptions) -> dict[str, str]:
         paths["depth"] = base + (".depth.png" if png else OUTPUT_SUFFIXES["depth"])
     if options.float_color:
         paths["float"] = base + OUTPUT_SUFFIXES["float"]
+    if options.instance:
+        paths["instance"] = base + OUTPUT_SUFFIXES["instance"]
+    if options.normals:
+        png = options.normals == "png"
+        paths["normal"] = base + (".normal.png" if png else OUTPUT_SUFFIXES["normal"])
     return paths
 
 
@@ -308,6 +326,10 @@ def _overridden(scene: Scene, options: BatchOptions) -> Scene:
         scene = replace(scene, error_budget=options.error_budget)
     if options.show_lights:
         scene = replace(scene, output=replace(scene.output, show_lights=True))
+    if options.instance and not scene.output.instance:
+        scene = replace(scene, output=replace(scene.output, instance=True))
+    if options.normals and not scene.output.normal:
+        scene = replace(scene, output=replace(scene.output, normal=True))
     return scene
 
 
@@ -371,6 +393,14 @@ def write_outputs(
             writers.append((path, png16_writer(values)))
         elif kind == "depth":
             writers.append((path, npy_writer(image.depth_of(depth_kind))))
+        elif kind == "instance":
+            writers.append((path, png16_writer(image.instance)))
+        elif kind == "normal" and path.lower().endswith(".png"):
+            from ..output.image import normal_map_values
+
+            writers.append((path, png_writer(normal_map_values(image.normal))))
+        elif kind == "normal":
+            writers.append((path, npy_writer(image.normal)))
         else:
             writers.append((path, npy_writer(image.float_color)))
     write_all(writers)

@@ -265,8 +265,10 @@ def test_a_batch_writes_every_scenes_index_and_normals(tmp_path, renderer):
     a, b = _two_objects(tmp_path, "a.toml"), _two_objects(tmp_path, "b.toml")
     out = tmp_path / "out"
     assert main(["render", str(a), str(b), "--out-dir", str(out), "--instance", "--quiet"]) == 0
-    alone = renderer.render(replace(load_scene(a), output=replace(load_scene(a).output,
-                                                                  instance=True, normal=True)))  # fmt: skip
+    scene = load_scene(a)
+    alone = renderer.render(
+        replace(scene, output=replace(scene.output, instance=True, normal=True))
+    )
     for stem in ("a", "b"):
         with PILImage.open(out / f"{stem}.instance.png") as png:
             np.testing.assert_array_equal(np.asarray(png).astype(np.uint16), alone.instance)

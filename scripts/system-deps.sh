@@ -2,7 +2,9 @@
 # Installs, through apt-get, the system libraries glsl_fixedfunc needs where they
 # are missing: Mesa's EGL and llvmpipe (the renderer and the legacy-GL oracle),
 # libOSMesa (the fallback backend), libGL/libOpenGL (PyOpenGL), python3-venv,
-# and headless Chromium (the tests open the HTML reports in it).
+# headless Chromium (the tests open the HTML reports in it), and for the port's
+# tests apitrace with its tracers, gcc and the GLU/EGL headers (they compile the
+# legacy C programs of tests/legacy_programs and trace them).
 set -euo pipefail
 
 need=()
@@ -18,6 +20,11 @@ python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 command -v chromium-headless-shell >/dev/null 2>&1 \
   || [ -x /usr/lib/chromium/chromium-headless-shell ] \
   || need+=(chromium-headless-shell)
+command -v apitrace >/dev/null 2>&1 || need+=(apitrace)
+ls /usr/lib/*/apitrace/wrappers/egltrace.so >/dev/null 2>&1 || need+=(apitrace-tracers)
+command -v gcc >/dev/null 2>&1     || need+=(gcc)
+[ -f /usr/include/GL/glu.h ]       || need+=(libglu1-mesa-dev)
+[ -f /usr/include/EGL/egl.h ]      || need+=(libegl-dev)
 
 if [ ${#need[@]} -eq 0 ]; then
   exit 0

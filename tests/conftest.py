@@ -98,3 +98,28 @@ def app_draw():
     """The application's draw through FixedFunction: ``app_draw(ctx, ff, scene)``
     returns the RGBA image, top row first."""
     return _app_draw
+
+
+@pytest.fixture(scope="session")
+def legacy_trace(tmp_path_factory):
+    """``legacy_trace(name)``: the apitrace trace of tests/legacy_programs/NAME.c,
+    compiled and traced once per session; skips without gcc/apitrace, fails
+    instead where GLSL_FIXEDFUNC_REQUIRE_APITRACE is set (CI)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "legacy_programs_build", ROOT / "tests" / "legacy_programs" / "build.py"
+    )
+    build = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(build)
+    out = tmp_path_factory.mktemp("legacy_traces")
+
+    def trace(name: str) -> Path:
+        reason = build.missing_tools()
+        if reason is not None:
+            if os.environ.get("GLSL_FIXEDFUNC_REQUIRE_APITRACE"):
+                pytest.fail(f"{reason}, and GLSL_FIXEDFUNC_REQUIRE_APITRACE is set (CI)")
+            pytest.skip(reason)
+        return build.traced(name, out)
+
+    return trace

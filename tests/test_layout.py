@@ -92,6 +92,7 @@ LAYERS = (
     ("batch",),
     ("export",),
     ("verify",),
+    ("port",),
     ("tools",),
     ("cli", "__main__"),
 )

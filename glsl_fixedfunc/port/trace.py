@@ -133,19 +133,6 @@ def _freeze(value: Any) -> Any:
     return value
 
 
-def _to_call(path: Path, obj: Any) -> Call:
-    try:
-        number, name, args, ret, flags = obj
-        pairs = tuple((str(k), _freeze(v)) for k, v in args)
-        call = Call(int(number), str(name), pairs, _freeze(ret), int(flags))
-    except (TypeError, ValueError) as e:
-        raise PortInputError(
-            f"{path}: expected apitrace's calls (number, name, arguments, return value, "
-            f"flags), got {type(obj).__name__} ({e})"
-        ) from None
-    return call
-
-
 def apitrace_command() -> str:
     """The path of the ``apitrace`` command; PortInputError naming the packages when missing."""
     found = shutil.which("apitrace")
@@ -179,6 +166,20 @@ def read_calls(path: str | os.PathLike[str], *, until: int | None = None) -> Ite
     trace is truncated (apitrace hit the end of the file inside a call; raised
     after the last complete call was yielded).
     """
+    for number, name, args, ret, flags in _pickled(path, until):
+        pairs = tuple(
+            (key, value if type(value) not in _CONTAINERS else _freeze(value))
+            for key, value in args
+        )
+        yield Call(number, name, pairs, ret if type(ret) not in _CONTAINERS else _freeze(ret),
+                   flags)  # fmt: skip
+
+
+_CONTAINERS = (list, tuple, dict)
+
+
+def _pickled(path: str | os.PathLike[str], until: int | None) -> Iterator[tuple]:
+    """The raw call tuples ``(number, name, args, ret, flags)``, checked for shape."""
     p = check_trace_file(path)
     apitrace = apitrace_command()
     with tempfile.TemporaryFile() as err:
@@ -190,29 +191,41 @@ def read_calls(path: str | os.PathLike[str], *, until: int | None = None) -> Ite
         )
         assert proc.stdout is not None
         stream = io.BufferedReader(proc.stdout, buffer_size=1 << 16)
-        unpickler = _TraceUnpickler(stream, encoding="utf-8", errors="surrogateescape")
+        load = _TraceUnpickler(stream, encoding="utf-8", errors="surrogateescape").load
         count = 0
         last = -1
         stopped = False
         try:
             while True:
                 try:
-                    obj = unpickler.load()
+                    obj = load()
                 except EOFError:
                     break
-                except (pickle.UnpicklingError, ValueError, TypeError, AttributeError) as e:
+                except (pickle.UnpicklingError, ValueError, TypeError, AttributeError,
+                        IndexError, KeyError, MemoryError) as e:  # fmt: skip
                     raise PortInputError(
                         f"{p}: expected apitrace's pickled calls after call {last}, got "
-                        f"something else ({e})"
+                        f"something else ({shorten(str(e), _STDERR_SHOWN)})"
                     ) from None
-                call = _to_call(p, obj)
-                if until is not None and call.number > until:
+                if (
+                    type(obj) is not tuple
+                    or len(obj) != 5
+                    or type(obj[0]) is not int
+                    or type(obj[1]) is not str
+                    or type(obj[2]) is not list
+                    or type(obj[4]) is not int
+                ):
+                    raise PortInputError(
+                        f"{p}: expected apitrace's calls (number, name, arguments, return "
+                        f"value, flags) after call {last}, got {shorten(repr(obj), 80)}"
+                    )
+                if until is not None and obj[0] > until:
                     stopped = True
                     break
                 count += 1
-                last = call.number
-                yield call
-                if until is not None and call.number >= until:
+                last = obj[0]
+                yield obj
+                if until is not None and last >= until:
                     stopped = True
                     break
         finally:
@@ -256,8 +269,14 @@ def _apitrace_said(stderr: str, returncode: int) -> str:
 def frame_ends(path: str | os.PathLike[str], *, calls: Iterable[Call] | None = None) -> list[int]:
     """The call numbers of the swaps (eglSwapBuffers, glXSwapBuffers) of the trace:
     frame N ends at ``frame_ends(path)[N]``. Reads the whole trace (or ``calls``)."""
-    source = read_calls(path) if calls is None else calls
-    return [c.number for c in source if c.ends_frame]
+    if calls is not None:
+        return [c.number for c in calls if c.ends_frame]
+    swaps = SWAP_CALLS
+    return [
+        number
+        for number, name, _, _, flags in _pickled(path, None)
+        if flags & CALL_FLAG_END_FRAME or name in swaps
+    ]
 
 
 def frame_call(path: str | os.PathLike[str], frame: int | None,

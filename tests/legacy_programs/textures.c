@@ -85,11 +85,15 @@ int main(void) {
     textured_quad(0.0f, 0.0f, 0.7f);
     glPopMatrix();
     glBindTexture(GL_TEXTURE_2D, tex[1]);
-    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
     glPushMatrix();
     glTranslatef(0.9f, 0.0f, 0.0f);
-    glRotatef(150.0f, 0.0f, 1.0f, 0.0f); /* shows the back face */
+    glRotatef(150.0f, 0.0f, 1.0f, 0.0f); /* shows the back face, lit with the back material */
     textured_quad(0.0f, 0.0f, 0.7f);
+    glPopMatrix();
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    glPushMatrix();
+    glTranslatef(0.0f, -1.1f, 0.0f);
+    textured_quad(0.0f, 0.0f, 0.3f);
     glPopMatrix();
     glDisable(GL_TEXTURE_2D);
     legacy_swap();

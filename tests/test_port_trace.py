@@ -104,6 +104,13 @@ def test_blobs_are_bytes(legacy_trace):
     # the C program's checker: texel (row 0, column 0) = (40, 0, 215, 255)
     assert level0[:4] == bytes((40, 0, 215, 255))
     assert level0[4 * 4 : 4 * 4 + 4] == bytes((255, 0, 0, 255))
+    sub = next(c for c in calls if c.name == "glTexSubImage2D")
+    assert sub.values[:6] == (0x0DE1, 0, 2, 5, 3, 3)
+    assert sub.arg("pixels") == bytes(v for i in range(9) for v in (255, i * 25, 0))
+    store = [c.values for c in calls if c.name == "glPixelStorei" and not c.fake]
+    assert (0x0CF5, 1) in store  # GL_UNPACK_ALIGNMENT 1, set by the program
+    multi = next(c for c in calls if c.name == "glMultiTexCoord2f")
+    assert multi.values == (0x84C0, 0.0, 0.0)  # GL_TEXTURE0
 
 
 def test_client_arrays_and_buffers_are_exact(legacy_trace):

@@ -167,12 +167,19 @@ def read_calls(path: str | os.PathLike[str], *, until: int | None = None) -> Ite
     after the last complete call was yielded).
     """
     for number, name, args, ret, flags in _pickled(path, until):
-        pairs = tuple(
-            (key, value if type(value) not in _CONTAINERS else _freeze(value))
-            for key, value in args
-        )
-        yield Call(number, name, pairs, ret if type(ret) not in _CONTAINERS else _freeze(ret),
-                   flags)  # fmt: skip
+        try:
+            pairs = tuple(
+                (key, value if type(value) not in _CONTAINERS else _freeze(value))
+                for key, value in args
+            )
+            if type(ret) in _CONTAINERS:
+                ret = _freeze(ret)
+        except (TypeError, ValueError, RecursionError):
+            raise PortInputError(
+                f"{path}: expected call {number} {name}'s arguments as (name, value) pairs "
+                "of apitrace's plain values"
+            ) from None
+        yield Call(number, name, pairs, ret, flags)
 
 
 _CONTAINERS = (list, tuple, dict)

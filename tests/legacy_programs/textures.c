@@ -1,15 +1,17 @@
 /* Textures with mipmaps: gluBuild2DMipmaps (traced as one glTexImage2D per
  * level), glTexImage2D per level by hand with GL_UNPACK_ALIGNMENT 1 on an RGB
- * image (rows of 6 and 3 bytes at levels 2 and 3), glTexParameter, glTexEnv; two-sided lighting. */
+ * image (rows of 6 and 3 bytes at levels 2 and 3), glTexSubImage2D, glTexParameter,
+ * glTexEnv, glMultiTexCoord2f; two-sided lighting. */
 #include "legacy.h"
 
 static GLubyte checker[16 * 16 * 4];
 static GLubyte level_rgb[4][8 * 8 * 3];
+static GLubyte patch_rgb[3 * 3 * 3];
 
 static void textured_quad(float x, float y, float s) {
     glBegin(GL_QUADS);
     glNormal3f(0.0f, 0.0f, 1.0f);
-    glTexCoord2f(0.0f, 0.0f);
+    glMultiTexCoord2f(GL_TEXTURE0, 0.0f, 0.0f);
     glVertex2f(x - s, y - s);
     glTexCoord2f(2.0f, 0.0f);
     glVertex2f(x + s, y - s);
@@ -55,6 +57,13 @@ int main(void) {
         glTexImage2D(GL_TEXTURE_2D, level, GL_RGB, size, size, 0, GL_RGB, GL_UNSIGNED_BYTE,
                      level_rgb[level]);
     }
+    /* a 3x3 patch of level 0 at (2, 5): rows of 9 bytes, unpadded at alignment 1 */
+    for (i = 0; i < 9; i++) {
+        patch_rgb[i * 3 + 0] = 255;
+        patch_rgb[i * 3 + 1] = (GLubyte)(i * 25);
+        patch_rgb[i * 3 + 2] = 0;
+    }
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 2, 5, 3, 3, GL_RGB, GL_UNSIGNED_BYTE, patch_rgb);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import io
 import math
+import os
 import pickle
 import re
 import shutil
 import signal
 import subprocess
+import sys
 import time
 
 import numpy as np
@@ -203,7 +205,16 @@ def test_truncated_trace(legacy_trace, tmp_path):
     )
 
 
-def test_not_a_trace(tmp_path):
+@pytest.fixture
+def apitrace_here():
+    """Skips without apitrace (fails where GLSL_FIXEDFUNC_REQUIRE_APITRACE is set)."""
+    if shutil.which("apitrace") is None:
+        if os.environ.get("GLSL_FIXEDFUNC_REQUIRE_APITRACE"):
+            pytest.fail("no apitrace, and GLSL_FIXEDFUNC_REQUIRE_APITRACE is set (CI)")
+        pytest.skip("apitrace is not installed (Debian packages apitrace and apitrace-tracers)")
+
+
+def test_not_a_trace(tmp_path, apitrace_here):
     bad = tmp_path / "notes.trace"
     bad.write_text("hello, not a trace\n")
     with pytest.raises(PortInputError) as e:
@@ -258,7 +269,10 @@ def _fake_apitrace(tmp_path, monkeypatch, payload: bytes):
     bin_dir.mkdir()
     (tmp_path / "payload").write_bytes(payload)
     script = bin_dir / "apitrace"
-    script.write_text(f"#!/bin/sh\nexec {shutil.which('cat')} '{tmp_path / 'payload'}'\n")
+    script.write_text(
+        f"#!{sys.executable}\nimport sys\n"
+        f"sys.stdout.buffer.write(open({str(tmp_path / 'payload')!r}, 'rb').read())\n"
+    )
     script.chmod(0o755)
     monkeypatch.setenv("PATH", str(bin_dir))
     trace = tmp_path / "x.trace"

@@ -248,6 +248,10 @@ OPTIONAL_COMMANDS: dict[str, tuple[str, str]] = {
         "glsl_fixedfunc.verify.agreement",
         "measure agreement with Mesa's fixed-function pipeline, per feature",
     ),
+    "port": (
+        "glsl_fixedfunc.port.command",
+        "port a frame of an apitrace trace of a legacy program: scene, exports, proof against Mesa",
+    ),
     "bench": (
         "glsl_fixedfunc.tools.bench",
         "frame time against error over shading, tessellation, size and lights",

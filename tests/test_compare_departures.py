@@ -9,11 +9,22 @@ import tempfile
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from glsl_fixedfunc.cli import main
 from glsl_fixedfunc.model.loader import load_scene
-from glsl_fixedfunc.model.scene import Light, LightModel, Material, Object, Output, Primitive, Scene
+from glsl_fixedfunc.model.scene import (
+    Camera,
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Output,
+    Primitive,
+    Scene,
+    Texture,
+)
 from glsl_fixedfunc.tools.stability.edges import TILTED_PLANE, edge_cases
 from glsl_fixedfunc.verify.compare import compare, figures, format_text
 from glsl_fixedfunc.verify.departures import find_departures
@@ -205,3 +216,72 @@ def test_a_grazing_light_at_shininess_0_is_noted_as_a_knife_edge(renderer, oracl
         scene, objects=(replace(scene.objects[0], material=replace(material, shininess=10.0)),)
     )
     assert compare(smooth, "legacy", renderer=renderer, reference=oracle).figures.max_lsb <= 1
+
+
+@pytest.fixture(scope="module")
+def levels_image(tmp_path_factory):
+    """A 16 x 16 RGB noise image (its mip levels generated)."""
+    from PIL import Image
+
+    rgb = np.random.default_rng(7).integers(0, 256, (16, 16, 3), dtype=np.uint8)
+    path = tmp_path_factory.mktemp("switch") / "noise.png"
+    Image.fromarray(rgb, "RGB").save(path)
+    return str(path)
+
+
+def _minified_square(texture: Texture) -> Scene:
+    """An unlit square filling the 32 x 32 frame, the 16 x 16 texture on unit 1
+    rotated and scaled to 2^0.3 texels a pixel (lambda = 0.3: magnified by
+    section 3.8.9's c = 0.5, minified by llvmpipe's 0)."""
+    k = 2**0.3 * 32 / 16
+    c, s = k * np.cos(np.radians(30)), k * np.sin(np.radians(30))
+    matrix = ((c, -s, 0, 0.1), (s, c, 0, 0.2), (0, 0, 1, 0), (0, 0, 0, 1))
+    return Scene(
+        objects=(
+            Object(
+                primitive=Primitive.make("plane", size=2.0),
+                textures=(None, replace(texture, matrix=matrix, env="replace")),
+                lighting=False,
+            ),
+        ),
+        camera=Camera(projection="ortho", ortho=(-1, 1, -1, 1), near=0.5, far=9.0),
+        output=Output(size=(32, 32)),
+    )
+
+
+def test_the_switch_point_of_nearest_mipmap_filters_is_noted(renderer, oracle, levels_image):
+    """GL_LINEAR magnification with GL_NEAREST_MIPMAP_NEAREST minification: section
+    3.8.9 switches at c = 0.5, llvmpipe at 0. The renderer does as Mesa (within 1
+    LSB) and compare names the unit's keys; other filters get no note."""
+    tex = Texture(image=levels_image, min_filter="nearest_mipmap_nearest", mag_filter="linear")
+    scene = _minified_square(tex)
+    cmp = compare(scene, "legacy", renderer=renderer, reference=oracle)
+    assert cmp.figures.max_lsb <= 1 and cmp.figures.coverage_diff == 0
+    assert cmp.figures.covered == cmp.figures.pixels
+    # the float64 reference, which switches at c = 0.5, magnifies there: GL_LINEAR
+    assert compare(scene, "reference", renderer=renderer).figures.max_lsb > 16
+    (note,) = cmp.departures
+    assert note.departure.name == "the switch between magnification and minification"
+    assert note.departure.keys == (
+        'objects[0].textures[1].min_filter = "nearest_mipmap_nearest"',
+        'objects[0].textures[1].mag_filter = "linear"',
+    )
+    assert note.at_limit is None and note.departure.mesa_departs
+    text = cmp.all_notes()[-1]
+    assert text.startswith("Mesa 22.3 departs from the specification (the switch between")
+    assert "c = 0.5" in text and "llvmpipe switches at lambda = 0" in text
+    # nearest_mipmap_linear with the default filter's GL_LINEAR magnification: noted
+    default_mag = Texture(image=levels_image, min_filter="nearest_mipmap_linear")
+    (d,) = find_departures(_minified_square(default_mag))
+    assert d.keys == (
+        'objects[0].textures[1].min_filter = "nearest_mipmap_linear"',
+        'objects[0].textures[1].filter = "linear"',
+    )
+    # c = 0 for the others: GL_NEAREST magnification, GL_LINEAR_MIPMAP_NEAREST
+    for other in (
+        replace(tex, mag_filter="nearest"),
+        replace(tex, min_filter="linear_mipmap_nearest"),
+        replace(tex, min_filter=None, filter="mipmap"),
+    ):
+        plain = compare(_minified_square(other), "legacy", renderer=renderer, reference=oracle)
+        assert plain.departures == () and plain.figures.max_lsb <= 1

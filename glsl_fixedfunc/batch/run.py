@@ -171,9 +171,14 @@ def render_many(
     ``progress``: a progress bar on stderr where it is
     a terminal. Fewer workers than ``jobs`` start where there are fewer scenes,
     cores or memory (a ``RuntimeWarning`` says so). Further keywords: those of
-    :class:`BatchOptions` (``size``,
-    ``shading``, ``error_budget``, ``depth``, ``float_color``, ``skip_existing``,
-    ``backend``) and ``device``/``devices`` (EGL device numbers).
+    :class:`BatchOptions` (``size``, ``shading``, ``error_budget``, ``depth``
+    (True or "npy": ``<stem>.depth.npy``; "png": ``<stem>.depth.png``),
+    ``depth_kind``, ``depth_scale``, ``float_color``, ``instance``
+    (``<stem>.instance.png``; without ``out_dir`` the image's ``instance``),
+    ``normals`` (True or "npy": ``<stem>.normal.npy``; "png":
+    ``<stem>.normal.png``; without ``out_dir`` the image's ``normal``),
+    ``skip_existing``, ``show_lights``, ``backend``) and ``device``/``devices``
+    (EGL device numbers).
     """
     device = options.pop("device", None)
     devices = options.pop("devices", None)

@@ -37,6 +37,16 @@ the same llvmpipe, does as Mesa:
   rounded up or down as the last bit of its interpolation decides, in either
   pipeline.
 
+And one of texturing, where the renderer, sampling on the same llvmpipe, does as
+Mesa:
+
+- the switch between magnification and minification (section 3.8.9): c = 0.5
+  where the magnification filter is GL_LINEAR and the minification filter
+  GL_NEAREST_MIPMAP_NEAREST or GL_NEAREST_MIPMAP_LINEAR, else 0; llvmpipe
+  switches at 0, so for 0 < lambda <= 0.5 it minifies where the specification
+  magnifies (the float64 reference follows the specification:
+  ``texture_units.switch_point``).
+
 For other lights Mesa 22.3 gives the factor 1 at shininess 0, also where
 n.h <= 0 < n.L (measured on a plane where that holds on every pixel), so that is
 not a departure. What does differ there is a knife edge of the specification:
@@ -360,6 +370,21 @@ def find_departures(scene: Scene) -> tuple[Departure, ...]:
                 "drawn in; the renderer does as Mesa",
             )
         )
+    switched = [k for i, o in enumerate(scene.objects) for k in _switch_point_keys(i, o)]
+    if switched:
+        out.append(
+            Departure(
+                "the switch between magnification and minification",
+                tuple(switched),
+                "with GL_LINEAR magnification and GL_NEAREST_MIPMAP_NEAREST or "
+                "GL_NEAREST_MIPMAP_LINEAR minification section 3.8.9 switches to "
+                'minification at c = 0.5 ("so that a minified texture does not appear '
+                'sharper than a magnified texture"); llvmpipe switches at lambda = 0, so '
+                "where 0 < lambda <= 0.5 Mesa minifies (nearest texels of the mip "
+                "levels) where the specification magnifies (GL_LINEAR on the base "
+                "level); the renderer, sampling on the same llvmpipe, does as Mesa",
+            )
+        )
     return tuple(out)
 
 
@@ -381,6 +406,30 @@ def _fill_offset_keys(i: int, obj: Object) -> list[str]:
         for mode in ("line", "point")
         if getattr(obj, f"polygon_offset_{mode}")
     ]
+
+
+SWITCH_MIN_FILTERS = ("nearest_mipmap_nearest", "nearest_mipmap_linear")
+"""The minification filters for which section 3.8.9 puts c at 0.5 (with a
+GL_LINEAR magnification filter)."""
+
+
+def _switch_point_keys(i: int, obj: Object) -> list[str]:
+    """The keys of ``obj``'s texture units (object ``i``) whose filters put section
+    3.8.9's switch point c at 0.5 where llvmpipe switches at 0: GL_LINEAR
+    magnification with GL_NEAREST_MIPMAP_NEAREST or _LINEAR minification (unit 0
+    named ``objects[i].texture``, unit u ``objects[i].textures[u]``)."""
+    keys = []
+    for u, tex in obj.units():
+        min_filter, mag_filter = tex.filters
+        if mag_filter != "linear" or min_filter not in SWITCH_MIN_FILTERS:
+            continue
+        where = f"objects[{i}]." + ("texture" if u == 0 else f"textures[{u}]")
+        keys.append(f'{where}.min_filter = "{min_filter}"')
+        if tex.mag_filter is not None:
+            keys.append(f'{where}.mag_filter = "linear"')
+        else:
+            keys.append(f'{where}.filter = "{tex.filter}"')
+    return keys
 
 
 def _add(keys: list[str], key: str) -> None:

@@ -1081,7 +1081,7 @@ class LegacyState:
         """Split a primitive as Mesa does and record it with the state in force."""
         if not self.recording or not verts:
             return
-        kind, elements = split(mode, len(verts))
+        kind, elements = split(mode, len(verts), self.s["flat"] or self.depth > 0)
         if not elements:
             return
         state = self._draw_state()
@@ -1799,7 +1799,7 @@ _ATTRIBUTE = re.compile(
 _KIND_OF_CODE = {"b": "b", "B": "ub", "h": "s", "H": "us", "i": "i", "I": "ui", "f": "f", "d": "d"}
 
 
-def split(mode: int, n: int) -> tuple[str, list[tuple[int, ...]]]:
+def split(mode: int, n: int, flat: bool = False) -> tuple[str, list[tuple[int, ...]]]:
     """A primitive of ``n`` vertices as Mesa's llvmpipe draws it: ("triangles",
     [(a, b, c), ...]) with each triangle's provoking vertex last, ("lines",
     [(a, b), ...]) or ("points", [(a,), ...]); incomplete primitives dropped."""
@@ -1822,9 +1822,12 @@ def split(mode: int, n: int) -> tuple[str, list[tuple[int, ...]]]:
     if mode == TRIANGLE_FAN:
         return "triangles", [(0, i + 1, i + 2) for i in range(n - 2)]
     if mode == QUADS:
+        # measured against Mesa 22.3 llvmpipe: smooth quads are cut along (0, 2),
+        # flat ones along (1, 3), so that vertex 3 provokes both halves
+        pattern = ((0, 1, 3), (1, 2, 3)) if flat else ((0, 1, 2), (0, 2, 3))
         tris = []
         for i in range(0, n - 3, 4):
-            tris += [(i, i + 1, i + 3), (i + 1, i + 2, i + 3)]
+            tris += [tuple(i + k for k in t) for t in pattern]
         return "triangles", tris
     if mode == QUAD_STRIP:
         tris = []

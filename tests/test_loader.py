@@ -564,7 +564,7 @@ ERRORS = [
         "unknown-output",
         "[output]\nwidth = 30",
         "output.width: expected a key of output: size, background, samples, antialias, "
-        "show_lights, instance, normal, normal_space, got 'width'",
+        "show_lights, instance, normal, normal_space, phong, got 'width'",
         error=UnknownKeyError,
     ),
     case(

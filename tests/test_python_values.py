@@ -123,7 +123,7 @@ TYPOS: list[tuple[Callable[[], object], str]] = [
     (
         lambda: Output(width=3),
         "width: expected a key of Output: size, background, samples, antialias, show_lights, "
-        "instance, normal, normal_space, got 'width'",
+        "instance, normal, normal_space, phong, got 'width'",
     ),
 ]
 

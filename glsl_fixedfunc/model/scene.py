@@ -81,6 +81,11 @@ ANTIALIAS_MODES = ("none", "post")
 geometric edges of the single-sampled image (see glsl_fixedfunc.passes.postfilter)."""
 NORMAL_SPACES = ("eye", "world")
 """output.normal_space: the space of output.normal's vectors."""
+PHONG_MODES = ("split", "per_fragment")
+"""output.phong: how Phong shading is drawn. "split": per fragment only on the
+triangles where lighting per vertex could change the 8-bit image by more than
+1 LSB, the rest with the Gouraud program (glsl_fixedfunc.render.phong_split);
+"per_fragment": every fragment lit."""
 PRIMITIVE_KINDS = ("icosphere", "uv_sphere", "box", "torus", "cylinder", "plane")
 
 # Per-fragment operations (OpenGL 2.1 chapter 4): the choices of each key.
@@ -336,7 +341,10 @@ class Output:
     the image also carries each pixel's object (``Image.instance``, the 1-based
     index of the object drawn there, 0 where none is). ``normal``: also the unit
     normal the lighting used at each pixel (``Image.normal``), in eye space, or
-    in world space where ``normal_space`` is ``"world"``."""
+    in world space where ``normal_space`` is ``"world"``. ``phong``: how Phong
+    shading is drawn (:data:`PHONG_MODES`): ``"per_fragment"`` (every fragment lit),
+    or ``"split"``: within 1 LSB of it, per fragment only where lighting per vertex
+    could change the 8-bit image (docs/SPEED.md: what it costs)."""
 
     size: tuple[int, int] = (512, 512)
     background: Color = (0.0, 0.0, 0.0, 1.0)
@@ -346,6 +354,7 @@ class Output:
     instance: bool = False
     normal: bool = False
     normal_space: str = "eye"
+    phong: str = "per_fragment"
 
     def __post_init__(self) -> None:
         size = as_list(self.size)
@@ -367,6 +376,7 @@ class Output:
         set_checked(
             self, "normal_space", check_choice("normal_space", self.normal_space, NORMAL_SPACES)
         )
+        set_checked(self, "phong", check_choice("phong", self.phong, PHONG_MODES))
         antialias = check_choice("antialias", self.antialias, ANTIALIAS_MODES)
         if antialias != "none" and samples:
             raise SceneError(

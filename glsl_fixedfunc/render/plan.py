@@ -50,6 +50,7 @@ from ..shading.shaders import ATTRIBUTES, Attribute
 from .auto import resolve as resolve_auto
 from .fragment_ops import DEFAULT as DEFAULT_FRAGMENT_OPS
 from .fragment_ops import FragmentOps
+from .phong_split import Split, ineligible, plan_split
 from .raster import DEFAULT as DEFAULT_RASTER
 from .raster import Pass, RasterOps
 
@@ -113,6 +114,8 @@ class ObjectPlan:
     raster: RasterOps = DEFAULT_RASTER  # what it draws and how it is rasterized
     draws: tuple[tuple[Pass, ShaderKey], ...] = ()  # its passes and their programs
     clip_planes: tuple[int, ...] = ()  # GL_CLIP_DISTANCEi enabled for the draw (2.12)
+    # Phong drawn split (phong_split.py): this frame's triangles for each program
+    split: Split | None = None
 
 
 def object_draws(raster: RasterOps, key: ShaderKey, cull: str, edge_flags: bool) -> tuple:
@@ -172,6 +175,7 @@ class _Static:
     raster: RasterOps = DEFAULT_RASTER
     draws: tuple[tuple[Pass, ShaderKey], ...] = ()
     clip_planes: tuple[int, ...] = ()
+    splits: bool = False  # Phong drawn split (phong_split.ineligible found nothing)
 
 
 def mesh_files(objects: Sequence[Object]) -> tuple[tuple[Any, ...], ...]:
@@ -293,6 +297,9 @@ class Planner:
             }
             if obj.textures:  # (eye planes move with the camera)
                 blocks["TextureUnits"] = uniforms.texture_units_block(obj, view)
+            split = None
+            if static.splits:  # which triangles need Phong depends on the view and lights
+                split = plan_split(scene, obj, static.key, static.mesh, matrices, view)
             objects.append(
                 ObjectPlan(
                     i,
@@ -310,6 +317,7 @@ class Planner:
                     raster=static.raster,
                     draws=static.draws,
                     clip_planes=static.clip_planes,
+                    split=split,
                 )
             )
         return ScenePlan(scene, view, projection, frame, tuple(objects))
@@ -335,7 +343,7 @@ class Planner:
     def _static(self, scene: Scene, i: int, obj: Object) -> _Static:
         # the key holds which clip planes are enabled for the object
         depends = (*scene.lights, scene.light_model, scene.fog, *scene.clip_planes)
-        values = (scene.shading, mesh_files((obj,)))
+        values = (scene.shading, mesh_files((obj,)), scene.output.phong, scene.output.samples)
         hit = self._statics.get(obj)
         if hit is not None and _same(hit.depends, depends) and hit.values == values:
             return hit
@@ -373,6 +381,8 @@ class Planner:
         if raster is not DEFAULT_RASTER:
             draws = object_draws(raster, key, obj.cull, mesh.edge_corner is not None)
             key = draws[0][1] if draws else key
+        fragment = FragmentOps.of(obj)
+        splits = ineligible(scene, obj, key, mesh, fragment, raster) is None
         static = _Static(
             depends,
             values,
@@ -382,10 +392,11 @@ class Planner:
             uniforms.materials_block(obj),
             uniforms.products_block(scene, obj),
             tuple(textures),
-            FragmentOps.of(obj),
+            fragment,
             raster=raster,
             draws=draws,
             clip_planes=clip_planes,
+            splits=splits,
         )
         self._statics.put(obj, static)
         return static

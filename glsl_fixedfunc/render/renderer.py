@@ -114,17 +114,25 @@ class _GPUMesh:
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer
     vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
+    # Phong drawn split (phong_split.py): the triangles reordered, those drawn
+    # Gouraud first, rewritten when the split changes; its vertex arrays by key
+    split_ibo: moderngl.Buffer | None = None
+    split_vaos: dict[ShaderKey, moderngl.VertexArray] = field(default_factory=dict)
+    split_indices: Any = None  # the array split_ibo holds now
 
     @property
     def nbytes(self) -> int:
-        return int(self.vbo.size + self.ibo.size)
+        return int(self.vbo.size + 2 * self.ibo.size)
 
     def release(self) -> None:
-        for vao in self.vaos.values():
+        for vao in (*self.vaos.values(), *self.split_vaos.values()):
             vao.release()
         self.vaos.clear()
+        self.split_vaos.clear()
         self.vbo.release()
         self.ibo.release()
+        if self.split_ibo is not None:
+            self.split_ibo.release()
 
 
 def _release_context(gl: GLContext, pid: int, thread: int) -> None:
@@ -381,9 +389,10 @@ class Renderer:
     def _evict_vaos(self, key: ShaderKey, prog: moderngl.Program) -> None:
         """Release the vertex arrays of an evicted program (the cache releases it)."""
         for gm in self._meshes.values():
-            vao = gm.vaos.pop(key, None)
-            if vao is not None:
-                vao.release()
+            for vaos in (gm.vaos, gm.split_vaos):
+                vao = vaos.pop(key, None)
+                if vao is not None:
+                    vao.release()
 
     def close(self) -> None:
         """Release every GL object and the context (with it current, then put back
@@ -605,6 +614,52 @@ class Renderer:
             gm.vaos[key] = vao
         return vao
 
+    def _split_vao(
+        self, gm: _GPUMesh, key: ShaderKey, prog: moderngl.Program
+    ) -> moderngl.VertexArray:
+        """The vertex array of ``key`` on the mesh's reordered index buffer."""
+        if gm.split_ibo is None:
+            gm.split_ibo = self.ctx.buffer(reserve=gm.ibo.size)
+        vao = gm.split_vaos.get(key)
+        if vao is None:
+            content = [(gm.vbo, *vertex_format(gm.mesh(), prog))]
+            vao = self.ctx.vertex_array(
+                prog, content, index_buffer=gm.split_ibo, index_element_size=4
+            )
+            gm.split_vaos[key] = vao
+        return vao
+
+    def _draw_split(
+        self, scene: Scene, op: ObjectPlan, phong: moderngl.Program, gm: _GPUMesh
+    ) -> None:
+        """Draw an object whose Phong shading is split (phong_split.py): the
+        triangles that pass with the Gouraud program, the rest with the Phong one,
+        in one index buffer (blocks bound, state set; only the programs differ)."""
+        split = op.split
+        assert split is not None
+        key = replace(op.key, shading="gouraud")  # (with the extra outputs of op.key)
+        prog = self._program(key)
+        for name, value in op.switches.items():
+            if name in prog:
+                prog[name].value = value
+        if op.textures:
+            bind_textures(
+                self._textures, scene, op.index, op.textures, prog, self._gl.max_texture_size
+            )
+        if split.gouraud == split.triangles:  # every triangle: the mesh's own order
+            self._vao(gm, key, prog).render(moderngl.TRIANGLES)
+            return
+        gouraud = self._split_vao(gm, key, prog)
+        if gm.split_indices is not split.indices:
+            assert gm.split_ibo is not None
+            gm.split_ibo.write(split.indices)
+            gm.split_indices = split.indices
+        gouraud.render(moderngl.TRIANGLES, vertices=3 * split.gouraud)
+        rest = 3 * (split.triangles - split.gouraud)
+        self._split_vao(gm, op.key, phong).render(
+            moderngl.TRIANGLES, vertices=rest, first=3 * split.gouraud
+        )
+
     def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, ...]:
         """Object ``i``'s buffers for the OBJECT_BLOCKS, in that order."""
         while len(self._object_ubos) <= i:
@@ -698,7 +753,8 @@ class Renderer:
                 for name, value in op.switches.items():
                     if name in prog:
                         prog[name].value = value
-                vao = self._vao(self._gpu_mesh(op.mesh), op.key, prog)
+                gm = self._gpu_mesh(op.mesh)
+                vao = self._vao(gm, op.key, prog)
                 buffers = self._object_buffers(i)
                 for buf, block in zip(buffers, OBJECT_BLOCKS):
                     data = op.blocks.get(block)
@@ -729,7 +785,10 @@ class Renderer:
                     if rasterized:  # nothing of the previous object's passes stays
                         self._raster_state.reset()
                         rasterized = False
-                    vao.render(moderngl.TRIANGLES)
+                    if op.split is not None and op.split.gouraud:
+                        self._draw_split(scene, op, prog, gm)
+                    else:
+                        vao.render(moderngl.TRIANGLES)
                 else:
                     rasterized = True
                     self._draw_passes(scene, op)

@@ -307,6 +307,14 @@ def call_text(call: Call) -> str:
     for key, value in call.args:
         if isinstance(value, bytes):
             parts.append(f"blob({len(value)})")
+        elif isinstance(value, int) and call.name == "glClear" and key == "mask":
+            bits = (
+                (0x4000, "GL_COLOR_BUFFER_BIT"),
+                (0x100, "GL_DEPTH_BUFFER_BIT"),
+                (0x400, "GL_STENCIL_BUFFER_BIT"),
+                (0x200, "GL_ACCUM_BUFFER_BIT"),
+            )
+            parts.append(" | ".join(n for b, n in bits if value & b) or "0")
         elif isinstance(value, int) and key in _ENUM_ARGS:
             parts.append(enum_name(value))
         elif isinstance(value, float):
@@ -765,6 +773,7 @@ class LegacyState:
         self.light_calls: dict[int, int] = {}
         self.depth = 0
         self.material_call: Call | None = None
+        self.depth_uncleared: Call | None = None
 
     # -------------------------------------------------------- helpers
 
@@ -1110,6 +1119,15 @@ class LegacyState:
                     *here,
                     f"the viewport {self.s['viewport']} is not the whole "
                     f"surface {self.size}: a scene draws into its whole image",
+                )
+            )
+        if self.depth_uncleared is not None and "depth_test" in self.s["caps"]:
+            u = self.depth_uncleared
+            out.append(
+                Unsupported(
+                    u.number,
+                    call_text(u),
+                    "the depth test on a depth buffer this frame did not clear is not reproduced",
                 )
             )
         if self.s["depth_range"] != (0.0, 1.0):
@@ -1651,17 +1669,20 @@ class LegacyState:
         mask = int(call["mask"])
         if not self.recording:
             return
-        full = mask & CLEAR_COLOR and mask & CLEAR_DEPTH
-        if full and 0x0C11 not in self.s["refused_caps"]:
+        if 0x0C11 in self.s["refused_caps"]:
+            self._refuse("a glClear under the scissor test is not reproduced")
+            return
+        if mask & CLEAR_COLOR:
             # everything drawn before is gone: the frame starts here
             self.draws = []
             self.background = tuple(min(1.0, max(0.0, v)) for v in self.s["clear_color"])
+            self.depth_uncleared = None if mask & CLEAR_DEPTH else call
             if self.s["color_mask"] != (True, True, True, True):
                 self._refuse("glClear under a color mask is not reproduced")
-        else:
+        elif mask & CLEAR_DEPTH:
             self._refuse(
-                "a glClear of not both the color and the depth buffer (or under the "
-                "scissor test) is not reproduced: a scene starts from one clear"
+                "a glClear of the depth buffer alone is not reproduced: a scene starts from "
+                "one clear of color and depth"
             )
 
     def _buffer_data(self, call: Call) -> None:

@@ -127,3 +127,29 @@ def test_programs_are_kept_in_a_bounded_cache(own_context, monkeypatch):
         again = ff.program(first, 0)
         assert again is not programs[0] and type(again.mglo).__name__ != "InvalidObject"
         ff.release()
+
+
+def test_every_texture_unit_configuration_draws_as_the_renderer(renderer, own_context, app_draw):
+    """Several texture units, GL_COMBINE, base formats, texgen, the texture matrix
+    and cube maps through FixedFunction in the application's own context: the
+    renderer's pixels exactly (the same programs, blocks and texture parameters),
+    for every texture-unit configuration of the feature matrix in one shading."""
+    from glsl_fixedfunc.verify.feature_matrix import TEXTURE_UNITS, base_scene
+
+    base = base_scene(48)
+    with own_context:
+        ff = FixedFunction(own_context)
+    try:
+        for name, make in TEXTURE_UNITS.items():
+            scene = make(base).with_shading("gouraud")
+            ours = renderer.render(scene).color
+            with own_context:
+                theirs = app_draw(own_context, ff, scene)
+            assert np.array_equal(ours, theirs), name
+        with own_context:
+            units = [o for o in range(len(scene.objects)) if scene.objects[o].textures]
+            bound = ff.textures(scene, units[0])
+            assert len(bound) == len(scene.objects[units[0]].textures)
+    finally:
+        with own_context:
+            ff.release()

@@ -472,3 +472,13 @@ def test_scene_toml_renders_as_the_in_memory_scene(legacy_trace, tmp_path):
     assert np.array_equal(a.depth, b.depth)
     ported = import_frame(trace)
     assert len(ported.objects) == len(from_file.objects)
+
+
+def test_cli_truncated_trace_is_exit_2(legacy_trace, tmp_path):
+    whole = legacy_trace("quadrics").read_bytes()
+    cut = tmp_path / "cut.trace"
+    cut.write_bytes(whole[: len(whole) * 2 // 3])
+    run = _cli(str(cut), "--out", str(tmp_path / "out"))
+    assert run.returncode == 2, run.stderr
+    assert "truncated" in run.stderr
+    assert not (tmp_path / "out").exists()

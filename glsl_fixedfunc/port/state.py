@@ -9,10 +9,11 @@ GL does), the light model, color material, shading, fog, the per-fragment
 state, polygon modes and offsets, clip planes (eye-space equations), widths
 and sizes, texture objects with every level, texture environments and
 matrices. Primitives are split into triangles, segments and points as Mesa
-22.3's llvmpipe splits them (``lp_setup_vbuf.c``: quads (0, 1, 3) (1, 2, 3),
-quad strips (2, 0, 3) (0, 1, 3), polygons (i+1, i+2, 0), strips with the odd
-triangles as (i+1, i, i+2)), each triangle's last vertex its provoking vertex
-under GL's last-vertex convention.
+22.3's llvmpipe splits them, measured against its replay (:func:`split`): quad
+strips (i+2, i, i+3) (i, i+1, i+3), polygons (i+1, i+2, 0), strips with the
+odd triangles as (i+1, i, i+2), quads along (0, 2) when smooth and along
+(1, 3) when flat or compiled into a display list; each triangle's last vertex
+its provoking vertex under GL's last-vertex convention.
 
 Whatever a draw of the frame depends on and the scene format cannot say is an
 :class:`Unsupported` naming the call that set it; nothing is approximated

@@ -65,7 +65,9 @@ def test_loader_gives_a_scene_or_a_scene_error(data, tmp_path_factory):
         scene = parse_scene(data, source="fuzz.toml")
     except SceneError as e:
         text = str(e)
-        assert text.startswith("fuzz.toml: ") and "expected" in text
+        # what was expected, or for a misspelt key the key it is close to
+        close = type(e).__name__ == "UnknownKeyError" and "unknown key; did you mean" in text
+        assert text.startswith("fuzz.toml: ") and ("expected" in text or close)
         return
     assert isinstance(scene, Scene)
 

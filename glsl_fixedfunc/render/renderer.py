@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import sys
 import threading
 import weakref
 from collections.abc import Iterator, Mapping
@@ -133,6 +134,45 @@ class _GPUMesh:
         self.ibo.release()
         if self.split_ibo is not None:
             self.split_ibo.release()
+
+
+class _ReadbackArrays:
+    """The arrays a frame is read back into, per role (color of each dtype, depth,
+    instance, normal): one of the last :data:`KEPT` frames' arrays where nothing
+    but this holder refers to it any more (the Image it went into, and every view
+    of it, are gone), else a new one, which this then holds in place of the
+    oldest. Two, because ``image = renderer.render(scene)`` in a loop still holds
+    the previous frame's Image while the next one is read back.
+
+    Every Image still owns its arrays: one that is alive (or whose array or a view
+    of it is) keeps them from being read into again. What the reuse saves is the
+    kernel's work on fresh memory: a new 512 x 512 RGBA and depth pair is 2 MiB
+    whose pages fault in as the readback first writes them (0.4-0.7 ms a frame on
+    the 2-core benchmark machine, as much as reading the pixels themselves)."""
+
+    KEPT = 2
+    # the holder's list's reference, the loop name's and getrefcount's argument's
+    _UNREFERENCED = 3
+
+    def __init__(self) -> None:
+        self._held: dict[str, list[np.ndarray]] = {}
+
+    def get(self, role: str, shape: tuple[int, ...], dtype: str) -> np.ndarray:
+        held = self._held.setdefault(role, [])
+        for a in held:
+            if (
+                sys.getrefcount(a) == self._UNREFERENCED
+                and a.shape == shape
+                and a.dtype == dtype
+                and a.flags.writeable
+            ):
+                return a
+        a = None  # (the loop's last array is not held here while a new one is made)
+        if len(held) >= self.KEPT:
+            del held[0]  # the oldest, which its Image keeps (or nothing: freed)
+        a = np.empty(shape, dtype)
+        held.append(a)
+        return a
 
 
 def _release_context(gl: GLContext, pid: int, thread: int) -> None:
@@ -258,6 +298,7 @@ class Renderer:
         self._planner = Planner(self.uber, max_plans=MAX_PLANS)
         self._contents: dict[int, bytes] = {}
         self._dead_meshes: list[int] = []
+        self._readback = _ReadbackArrays()
         token = self._gl.activate()  # what follows is made in this context
         try:
             self._textures = TextureCache(self._gl)
@@ -830,12 +871,16 @@ class Renderer:
                 target.fbo.color_attachments[extras],  # type: ignore[arg-type]
                 target.normal_read,  # type: ignore[arg-type]
             )
-        # fresh arrays each frame: the Image owns them, nothing is copied again
+        # arrays the Image owns, nothing is copied again: the last frame's where
+        # nothing holds them any more (_ReadbackArrays), else fresh ones
+        arrays = self._readback
         try:
-            color = np.empty((height, width, 4), dtype=np.uint8 if dtype == "f1" else np.float32)
-            depth = np.empty((height, width), dtype=np.float32)
-            ids = np.empty((height, width), dtype=np.uint16) if instance else None
-            normals = np.empty((height, width, 4), dtype=np.float32) if normal else None
+            color = arrays.get(
+                f"color {dtype}", (height, width, 4), "u1" if dtype == "f1" else "f4"
+            )
+            depth = arrays.get("depth", (height, width), "f4")
+            ids = arrays.get("instance", (height, width), "u2") if instance else None
+            normals = arrays.get("normal", (height, width, 4), "f4") if normal else None
         except MemoryError:
             raise RenderError(f"out of memory for a {width}x{height} image") from None
         read_from.read_into(color, components=4, dtype=dtype)

@@ -174,6 +174,16 @@ def add_cli(sub, name: str, help: str) -> None:  # noqa: ANN001 - argparse's sub
     )
     p.add_argument("--runs", type=int, default=10, help="with --startup: runs of each program")
     p.add_argument(
+        "--claims",
+        action="store_true",
+        help="instead: the lecture's claims (local viewer, two-sided lighting, GL_NORMALIZE "
+        "against GL_RESCALE_NORMAL) timed on Mesa's pipeline and this renderer, vertex- and "
+        "fragment-bound (writes claims.md and claims.png)",
+    )
+    p.add_argument(
+        "--no-chart", action="store_true", help="with --claims: no claims.png (no matplotlib)"
+    )
+    p.add_argument(
         "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
     )
     p.set_defaults(handler=_cmd_bench)
@@ -184,6 +194,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         from .batch import cmd_batch_bench
 
         return cmd_batch_bench(args)
+    if getattr(args, "claims", False):
+        from . import claims
+
+        path = claims.run(args.out, quick=args.quick, chart=not args.no_chart)
+        print(path.read_text(encoding="utf-8"))
+        return 0
     if getattr(args, "startup", False):
         from . import startup
 

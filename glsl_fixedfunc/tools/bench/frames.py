@@ -26,6 +26,12 @@ both see the same load. Times are medians over the frames:
 - ``ours_ms`` = python + draw; ``legacy_ms``: the legacy pipeline's
   ``render`` (its own Python calls included; it has no Phong shading and draws
   Phong rows Gouraud, so Phong rows carry the legacy time of Gouraud shading).
+- measured from outside (:mod:`glsl_fixedfunc.tools.bench.outside`), for the
+  single-sampled rows of a moving camera: ``out_ours_ms``, the renderer in a
+  Python process of its own (the frame's Scene, render, color and depth read
+  back), and ``out_mesa_ms``, a minimal C program drawing the same frames with
+  Mesa's fixed-function pipeline (client arrays, ``glReadPixels`` of color and
+  depth), the two processes frame by frame in turn; ``out_ratio`` = ours / Mesa.
 
 :func:`object_scaling` measures ``python_ms`` of a moving camera against the
 number of objects, :func:`loop_python` the same in a loop of this renderer
@@ -71,6 +77,9 @@ COLUMNS = (
     "ours_ms",
     "legacy_ms",
     "ratio",
+    "out_ours_ms",
+    "out_mesa_ms",
+    "out_ratio",
 )
 
 
@@ -391,9 +400,12 @@ def run_frames(
     progress: Callable[[str], None] | None = None,
     scaling: bool = True,
     sides: Iterable[tuple[int, int]] = (),
+    outside: bool = True,
 ) -> tuple[list[dict[str, Any]], list[tuple[int, float]], dict[str, str], list[dict[str, Any]]]:
     """Measure ``points``, the object scaling and the :func:`side_by_side` runs of
-    ``sides`` ((subdivisions, size) pairs); rows, scaling, notes, side-by-side."""
+    ``sides`` ((subdivisions, size) pairs); rows, scaling, notes, side-by-side.
+    With ``outside``, the single-sampled moving-camera rows are measured from
+    outside too (:func:`_measure_outside`)."""
     from ...errors import FixedFuncError
     from ...render.renderer import Renderer
 
@@ -414,6 +426,8 @@ def run_frames(
             if progress is not None:
                 progress(f"{point.change} {point.shading} s{point.subdivisions} {point.size}px")
             rows.append(measure_point(renderer, legacy, point, frames, warmup))
+            if outside and _outside_point(point):
+                rows[-1].update(_measure_outside(point, frames, warmup, notes))
         side_rows = []
         for sub, size in sides:
             if progress is not None:
@@ -433,6 +447,34 @@ def run_frames(
             legacy.close()
     notes["load"] = _load()
     return rows, scale, notes, side_rows
+
+
+def _outside_point(point: Point) -> bool:
+    return point.change == "camera" and point.samples == 0 and point.antialias == "none"
+
+
+def _measure_outside(
+    point: Point, frames: int, warmup: int, notes: dict[str, str]
+) -> dict[str, Any]:
+    """The out_* columns of ``point``: the renderer and the minimal Mesa program,
+    each in its own process (:mod:`glsl_fixedfunc.tools.bench.outside`); empty,
+    with a note, where the Mesa program cannot be built or run."""
+    from . import outside
+
+    if "outside" in notes and notes["outside"].startswith("not measured"):
+        return {}
+    try:
+        r = outside.measure_gouraud_against_mesa(
+            point.subdivisions, point.size, point.shading, frames, warmup
+        )
+    except (outside.OutsideError, OSError) as e:
+        notes["outside"] = f"not measured: {e}"
+        return {}
+    notes["outside"] = (
+        "out_*: each in a process of its own, frame by frame in turn; the minimal Mesa "
+        f"program (mesa_frames.c, gcc -O2 -lEGL -lGL) on {r['mesa_renderer']}"
+    )
+    return {"out_ours_ms": r["ours_ms"], "out_mesa_ms": r["mesa_ms"], "out_ratio": r["ratio"]}
 
 
 def _load() -> str:
@@ -478,6 +520,11 @@ def ratio_lines(rows: list[dict[str, Any]]) -> list[str]:
                 f"Gouraud / Mesa's pipeline, {r['change']}, {r['triangles']:,} triangles, "
                 f"{r['size']}px: {r['ratio']:.2f}x ({r['ours_ms']:.2f} / {r['legacy_ms']:.2f} ms)"
             )
+            if r.get("out_ratio"):
+                out[-1] += (
+                    f"; from outside against the minimal Mesa program {r['out_ratio']:.2f}x "
+                    f"({r['out_ours_ms']:.2f} / {r['out_mesa_ms']:.2f} ms)"
+                )
     return out
 
 
@@ -489,7 +536,8 @@ def markdown(
 ) -> str:
     head = (
         "| change | shading | triangles | size | samples | antialias | scene ms | python ms "
-        "| draw ms | ours ms | legacy ms | ours / legacy |"
+        "| draw ms | ours ms | legacy ms | ours / legacy | outside: ours ms | outside: Mesa "
+        "program ms | outside: ours / Mesa |"
     )
     lines = [
         "# glsl-fixedfunc bench --frames",
@@ -500,7 +548,8 @@ def markdown(
         *(f"- {k}: {v}" for k, v in notes.items()),
         "",
         head,
-        "| --- | --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| --- | --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: "
+        "| ---: | ---: | ---: |",
     ]
     for r in rows:
         lines.append(
@@ -508,7 +557,8 @@ def markdown(
             f"| {r.get('antialias', 'none')} | {_fmt(r['scene_ms'])} | {_fmt(r['python_ms'])} "
             f"| {_fmt(r['draw_ms'])} "
             f"| {_fmt(r['ours_ms'])} | {_fmt(r['legacy_ms']) or 'n/a'} "
-            f"| {_fmt(r['ratio']) or 'n/a'} |"
+            f"| {_fmt(r['ratio']) or 'n/a'} | {_fmt(r.get('out_ours_ms'))} "
+            f"| {_fmt(r.get('out_mesa_ms'))} | {_fmt(r.get('out_ratio'))} |"
         )
     lines += ["", "## Ratios", "", *(f"- {line}" for line in ratio_lines(rows))]
     if sides:

@@ -436,7 +436,7 @@ def test_uniforms_json_holds_every_unit(textured, tmp_path):
                     want = texels.images[k] if tex.cube is None else texels.images[k][::-1]
                     assert np.array_equal(png[::-1] if image["flip_rows"] else png, want)
                     assert image["level"] == (k if tex.cube is None else 0)
-                wraps, min_f, mag_f, border, *lods = sampling_state(tex)
+                wraps, min_f, mag_f, border, *lods = sampling_state(tex, texels.base_format)
                 p = t["parameters"]
                 assert [t["gl_enums"][p[f"TEXTURE_WRAP_{a}"]] for a in "STR"] == list(wraps)
                 assert t["gl_enums"][p["TEXTURE_MIN_FILTER"]] == min_f

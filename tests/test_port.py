@@ -262,6 +262,79 @@ def test_texture_levels_and_unpack_alignment():
     assert any("level 1" in u.reason for u in ported.unsupported)
 
 
+def _image(fmt: int, pixels: bytes) -> dict:
+    """glTexImage2D's arguments for a 1x1 level 0 of format ``fmt``."""
+    return {"target": 0x0DE1, "level": 0, "internalformat": fmt, "width": 1, "height": 1,
+            "border": 0, "format": fmt, "type": st.UNSIGNED_BYTE, "pixels": pixels}  # fmt: skip
+
+
+def test_texture_units_combine_texgen_and_matrix_per_unit():
+    """glActiveTexture selects the unit glTexEnv (GL_COMBINE and its parameters),
+    glTexGen, glEnable and glMatrixMode(GL_TEXTURE) act on; an eye plane is carried
+    into eye space by the inverse modelview at the glTexGen call."""
+    image = _image(0x1909, b"\x80")
+    fr = frame_of(
+        *CLEAR,
+        ("glBindTexture", {"target": 0x0DE1, "texture": 1}),
+        ("glTexImage2D", image),
+        ("glActiveTexture", {"texture": st.TEXTURE0 + 1}),
+        ("glBindTexture", {"target": 0x0DE1, "texture": 1}),
+        ("glEnable", {"cap": 0x0DE1}),
+        ("glTexEnvi", {"target": 0x2300, "pname": 0x2200, "param": 0x8570}),
+        ("glTexEnvi", {"target": 0x2300, "pname": 0x8571, "param": 0x8574}),  # ADD_SIGNED
+        ("glTexEnvi", {"target": 0x2300, "pname": 0x8581, "param": 0x8577}),  # SRC1 primary
+        ("glTexEnvi", {"target": 0x2300, "pname": 0x8590, "param": 0x0301}),
+        ("glTexEnvf", {"target": 0x2300, "pname": 0x8573, "param": 4.0}),
+        ("glTexEnvf", {"target": 0x2300, "pname": 0x0D1C, "param": 3.0}),  # invalid: ignored
+        ("glMatrixMode", {"mode": st.TEXTURE}),
+        ("glTranslatef", {"x": 0.5, "y": 0.0, "z": 0.0}),
+        ("glMatrixMode", {"mode": st.MODELVIEW}),
+        ("glTranslatef", {"x": 0.0, "y": 0.0, "z": -2.0}),
+        ("glTexGeni", {"coord": 0x2001, "pname": 0x2500, "param": 0x2400}),
+        ("glTexGenfv", {"coord": 0x2001, "pname": 0x2502, "params": (0.0, 0.0, 1.0, 0.0)}),
+        ("glTexGeni", {"coord": 0x2003, "pname": 0x2500, "param": 0x2402}),  # invalid for q
+        ("glEnable", {"cap": 0x0C61}),
+        ("glLoadIdentity", {}),
+        *tri(),
+    )
+    (unit0, unit1) = fr.draws[0].state.units
+    assert unit0 is None and unit1.texture.name == 1
+    env = dict(unit1.env)
+    assert env["mode"] == "combine" and env["combine_rgb"] == "add_signed"
+    assert env["source1_rgb"] == "primary_color" and env["operand0_rgb"] == "one_minus_src_color"
+    assert env["rgb_scale"] == 4.0 and "alpha_scale" not in env
+    assert unit1.matrix[3] == 0.5  # row-major translation of the texture matrix
+    modes = [g[0] for g in unit1.texgen]
+    assert modes == ["none", "eye_linear", "none", "none"]
+    assert unit1.texgen[1][2] == (0.0, 0.0, 1.0, 2.0)  # (0, 0, 1, 0) M^-1 with M = T(0, 0, -2)
+    ported = port_scene(fr)
+    keys = ported.objects[0].textures[1]
+    assert keys["env"] == "combine" and keys["rgb_scale"] == 4.0
+    assert keys["texgen_t"] == "eye_linear" and keys["eye_plane_space"] == "eye"
+    assert keys["eye_plane_t"] == [0.0, 0.0, 1.0, 2.0]
+
+
+def test_units_reading_equal_coordinates_share_a_set():
+    image = _image(0x1907, b"\x80\x80\x80")
+    setup = [("glBindTexture", {"target": 0x0DE1, "texture": 1}), ("glTexImage2D", image)]
+    for u in range(3):
+        setup += [("glActiveTexture", {"texture": st.TEXTURE0 + u}),
+                  ("glBindTexture", {"target": 0x0DE1, "texture": 1}),
+                  ("glEnable", {"cap": 0x0DE1})]  # fmt: skip
+    verts = [("glBegin", {"mode": st.TRIANGLES})]
+    for i in range(3):
+        verts += [("glMultiTexCoord2f", {"target": st.TEXTURE0, "s": float(i), "t": 0.0}),
+                  ("glMultiTexCoord2f", {"target": st.TEXTURE0 + 1, "s": 0.5, "t": float(i)}),
+                  ("glMultiTexCoord2f", {"target": st.TEXTURE0 + 2, "s": float(i), "t": 0.0}),
+                  ("glVertex2f", {"x": float(i % 2), "y": float(i // 2)})]  # fmt: skip
+    verts.append(("glEnd", {}))
+    ported = port_scene(frame_of(*CLEAR, *setup, *verts))
+    obj = ported.objects[0]
+    assert len(obj.uv) == 2  # units 0 and 2 read one set
+    assert [t.get("uv_set", 0) for t in obj.textures] == [0, 1, 0]
+    assert ported.unsupported == []
+
+
 def test_scene_toml_is_readable_and_loads(tmp_path):
     import tomllib
 
@@ -283,7 +356,7 @@ def test_scene_toml_is_readable_and_loads(tmp_path):
 
 # ---------------------------------------------------------------- real programs
 
-PROVEN = ["quadrics", "lists", "textures", "moving_light"]
+PROVEN = ["quadrics", "lists", "textures", "moving_light", "multitexture", "envmaps"]
 
 
 def _proven(report: dict) -> None:
@@ -455,6 +528,34 @@ def test_cli_frame_out_of_range_is_exit_2(legacy_trace, tmp_path):
     run = _cli(str(trace), "--out", str(tmp_path / "out"), "--frame", "7")
     assert run.returncode == 2
     assert "expected a frame number from 0 to 2" in run.stderr
+
+
+def test_texture_units_as_the_scene_says_them(legacy_trace, tmp_path):
+    """multitexture.c: two coordinate sets in one PLY (s t, s1 t1), GL_COMBINE,
+    the formats; envmaps.c: a cube map's six faces, texgen per coordinate."""
+    from glsl_fixedfunc.model.loader import load_scene
+
+    mt = import_frame(legacy_trace("multitexture"))
+    assert mt.unsupported == []
+    first = mt.objects[0]
+    assert len(first.uv) == 2 and first.textures[1]["uv_set"] == 1
+    assert first.textures[1]["env"] == "combine" and first.textures[1]["rgb_scale"] == 2.0
+    assert "uv_set" not in mt.objects[1].textures[1]  # both units read one array: one set
+    formats = {t["format"] for o in mt.objects for t in o.textures if t}
+    assert formats == {"rgb", "luminance", "alpha", "intensity"}
+    clamped = mt.objects[4].textures[0]
+    assert clamped["wrap_s"] == "clamp" and clamped["wrap_t"] == "clamp_to_border"
+    em = import_frame(legacy_trace("envmaps"))
+    assert em.unsupported == []
+    cube = em.objects[1].textures[0]
+    assert cube["_cube"] and cube["texgen_r"] == "reflection_map" and "matrix" in cube
+    assert em.objects[0].textures[0]["texgen_s"] == "sphere_map"
+    plane = em.objects[2].textures[0]
+    assert plane["texgen_s"] == "object_linear" and plane["texgen_t"] == "eye_linear"
+    result = port(legacy_trace("multitexture"), tmp_path / "mt", targets=())
+    scene = load_scene(tmp_path / "mt" / "scene.toml")  # the PLY's set 1 read back
+    assert scene.objects[0].textures[1].uv_set == 1
+    assert result.report["max_lsb"] <= 1
 
 
 def test_scene_toml_renders_as_the_in_memory_scene(legacy_trace, tmp_path):

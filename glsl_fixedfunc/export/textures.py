@@ -215,13 +215,14 @@ def png(image: dict[str, Any]) -> bytes:
     return out.getvalue()
 
 
-def parameters(tex: Texture, target: str) -> dict[str, Any]:
+def parameters(tex: Texture, target: str, fmt: str | None = None) -> dict[str, Any]:
     """glTexParameter per name (without ``GL_``), in the order to set them, as the
     renderer sets them (texture_cache.sampling_state): the wraps (GL_CLAMP as the
     renderer forms it; for OpenGL ES GL_CLAMP_TO_BORDER, emulated on s and t, as
     GL_CLAMP_TO_EDGE: GL_TEXTURE_WRAP_R no 2D texture reads), the filters, the
-    border color (not for OpenGL ES: it has none), the level-of-detail limits."""
-    wraps, min_filter, mag_filter, border, min_lod, max_lod, base, top = sampling_state(tex)
+    border color (not for OpenGL ES: it has none; expanded as the base format ``fmt``
+    expands texels), the level-of-detail limits."""
+    wraps, min_filter, mag_filter, border, min_lod, max_lod, base, top = sampling_state(tex, fmt)
     out: dict[str, Any] = {}
     for name, mode in zip(("S", "T", "R"), wraps):
         if target != "glsl330" and mode == GL_WRAP["clamp_to_border"]:
@@ -264,7 +265,7 @@ def entries(
         )
     out = []
     for unit, tex, texels in units(op):
-        params = parameters(tex, target)
+        params = parameters(tex, target, texels.base_format)
         generate = tex.mipmapped and not texels.explicit_levels
         target_name = "TEXTURE_CUBE_MAP" if texels.target == "cube" else "TEXTURE_2D"
         entry: dict[str, Any] = {
@@ -305,7 +306,9 @@ def entries(
             s, t = emulated.get(unit, (False, False))
             entry["border"] = {
                 "uniforms": {
-                    f"u_border_color{unit}": [float(c) for c in sampling_state(tex)[3]],
+                    f"u_border_color{unit}": [
+                        float(c) for c in sampling_state(tex, texels.base_format)[3]
+                    ],
                     f"u_border_wrap{unit}": [int(s), int(t)],
                 },
                 "in": "the variant's fragment shader: GL_CLAMP_TO_BORDER under nearest "

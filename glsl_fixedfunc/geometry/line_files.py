@@ -184,3 +184,51 @@ def _checked(
         colors,
         faces,
     )
+
+
+def ply_header_properties(path: str) -> dict[str, str]:
+    """The vertex element's properties of the PLY file ``path`` by name, each with
+    its type ("float", "uchar", ...); {} where the header cannot be read."""
+    props: dict[str, str] = {}
+    element = None
+    try:
+        with open(path, "rb") as f:
+            if f.readline().strip() != b"ply":
+                return {}
+            for _ in range(1000):
+                line = f.readline()
+                if not line:
+                    return {}
+                words = line.decode("ascii", "replace").split()
+                if not words:
+                    continue
+                if words[0] == "end_header":
+                    return props
+                if words[0] == "element" and len(words) >= 2:
+                    element = words[1]
+                elif words[0] == "property" and element == "vertex" and len(words) == 3:
+                    props[words[2]] = words[1]
+    except OSError:
+        return {}
+    return {}
+
+
+def ply_vertex_columns(path: str, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The vertex element's columns ``names`` of the PLY file ``path`` (those it
+    has), in the file's vertex order, through trimesh's PLY element reader."""
+    from trimesh.exchange import ply
+
+    try:
+        with open(path, "rb") as f:
+            elements, is_ascii, _ = ply._parse_header(f)
+            (ply._ply_ascii if is_ascii else ply._ply_binary)(elements, f)
+    except Exception as e:  # trimesh's reader raises many kinds for bad files
+        raise _bad(path, f"{type(e).__name__}: {e}") from None
+    data = elements.get("vertex", {}).get("data")
+    out = {}
+    for name in names:
+        if isinstance(data, np.ndarray) and data.dtype.names and name in data.dtype.names:
+            out[name] = np.asarray(data[name]).reshape(-1)
+        elif isinstance(data, dict) and name in data:
+            out[name] = np.asarray(data[name]).reshape(-1)
+    return out

@@ -22,7 +22,12 @@ from ..model.checks import FLOAT32_EXPECTED, fits_float32
 from ..model.inputs import input_file_problem
 from ..model.mesh import Mesh
 from ..model.scene import Object, Primitive
-from .line_files import has_lines_or_points, read_line_data
+from .line_files import (
+    has_lines_or_points,
+    ply_header_properties,
+    ply_vertex_columns,
+    read_line_data,
+)
 
 # trimesh logs a traceback when scipy is missing and it falls back to a slower
 # normal computation; the fallback is fine, the noise is not.
@@ -392,10 +397,41 @@ def _load_mesh(path: str, size: int) -> tuple[Triangles, tuple[FileStamp, ...]]:
             raise MeshError("mesh", "a mesh with at least one triangle, line or point", path)
         return lines, tuple(resolver.stamps)
     tri = triangles_from_trimesh(m, path, path)
+    if path.lower().endswith(".ply"):
+        tri = _ply_extras(path, tri)
     if _is_gltf(path):
         sets, problem = gltf_uv_sets(path, tri.uv)
         tri = replace(tri, uv_sets=sets, uv_sets_problem=problem)
     return tri, tuple(resolver.stamps)
+
+
+def _ply_extras(path: str, tri: Triangles) -> Triangles:
+    """A PLY file's texture coordinate sets 1, 2, ... (vertex properties ``s1 t1``,
+    ``s2 t2``, ... beside set 0's ``s t``), which trimesh does not read; read in
+    the file's vertex order, which trimesh keeps (``process=False``)."""
+    props = ply_header_properties(path)
+    names = []
+    for k in range(1, MAX_UV_SETS):
+        if f"s{k}" not in props or f"t{k}" not in props:
+            break
+        names += [f"s{k}", f"t{k}"]
+    if not names or tri.uv is None:
+        return tri
+    cols = ply_vertex_columns(path, tuple(names))
+    sets = []
+    for k in range(1, len(names) // 2 + 1):
+        a = np.stack([cols[f"s{k}"], cols[f"t{k}"]], axis=1).astype(np.float64)
+        if a.shape[0] != len(tri.vertices):
+            return replace(
+                tri,
+                uv_sets_problem=f"{a.shape[0]} rows of s{k} t{k} for {len(tri.vertices)} vertices",
+            )
+        check_numbers(a, path, "texture coordinates", f"s{k} t{k} row")
+        sets.append(a)
+    return replace(tri, uv_sets=tuple(sets))
+
+
+MAX_UV_SETS = 8
 
 
 def _lines_instead(path: str) -> Triangles | None:

@@ -49,6 +49,7 @@ class PortResult:
     ported: PortedScene
     report: dict[str, Any] | None
     written: list[Path]
+    export_refused: dict[str, str] | None = None  # target -> why its export refused the scene
 
     @property
     def unsupported(self) -> list[Unsupported]:
@@ -157,22 +158,30 @@ def port(
     scene = load_scene(folder / "scene.toml")
     with Renderer() as r:
         image = r.render(scene)
+    from ..errors import SceneError
     from ..export import export_scene
 
+    export_refused: dict[str, str] = {}
     for target in targets:
-        written += export_scene(scene, target, folder / "export" / target)
+        try:
+            written += export_scene(scene, target, folder / "export" / target)
+        except SceneError as e:  # what a target cannot say (GL_CLAMP's border on ES)
+            export_refused[target] = str(e)
     report = None
     if replay:
         from .mesa_replay import replay_frame
 
         mesa = replay_frame(path, ported.frame.swap_call)
         report, extra = _report(ported, scene, image, mesa, path, frame)
+        report["export_refused"] = export_refused
         write_all(extra(folder))
         save_text(folder / "report.json", json.dumps(report, indent=2) + "\n")
         written += [
             folder / n for n in ("mesa.png", "render.png", "diff.png", "report.json", "report.html")
         ]
-    return PortResult(ported, report, written)
+    result = PortResult(ported, report, written)
+    result.export_refused = export_refused
+    return result
 
 
 def _report(
@@ -306,6 +315,8 @@ def _cmd_port(args) -> int:  # noqa: ANN001
         return EXIT_UNSUPPORTED
     for u in result.unsupported:
         print(f"glsl-fixedfunc port: not reproduced: {u.message()}", file=sys.stderr)
+    for target, why in (result.export_refused or {}).items():
+        print(f"glsl-fixedfunc port: no export for {target}: {why}", file=sys.stderr)
     r = result.report or {}
     share = r.get("share_over_1")
     print(

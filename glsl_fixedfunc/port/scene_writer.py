@@ -23,7 +23,16 @@ from typing import Any
 
 import numpy as np
 
-from .state import MAX_LIGHTS, Draw, DrawState, Frame, LightState, TextureObject, Unsupported
+from .state import (
+    COMBINE_DEFAULTS,
+    MAX_LIGHTS,
+    Draw,
+    DrawState,
+    Frame,
+    LightState,
+    TextureObject,
+    Unsupported,
+)
 
 F = np.float32
 IDENTITY16 = tuple(float(v) for v in np.eye(4).ravel())
@@ -38,7 +47,7 @@ class PortedObject:
     vertices: np.ndarray
     normals: np.ndarray
     colors: np.ndarray | None
-    uv: np.ndarray | None
+    uv: list[np.ndarray] | None  # the texture coordinate sets 0, 1, ... (s, t each)
     faces: np.ndarray | None
     lines: np.ndarray | None
     kind: str
@@ -364,34 +373,42 @@ def _object(
             for name, on in zip(("fill", "line", "point"), enables):
                 if on:
                     keys[f"polygon_offset_{name}"] = True
-    # textures
-    units = []
-    uv = None
+    # textures: each unit that reads coordinates reads a set of the mesh; units
+    # whose coordinates are equal share one (as units reading one array do)
+    units: list[dict[str, Any] | None] = []
+    sets: list[np.ndarray] = []
     for u, unit in enumerate(st.units):
-        if unit is None or unit.texture is None or not unit.texture.levels:
+        if unit is None or unit.texture is None or not unit.texture.has_images:
             units.append(None)
             continue
         tc = np.array([v.texcoords[u] for v in vs], np.float64)
-        if u == 0:
-            uv = tc[:, :2]
-        elif uv is None or not np.array_equal(tc[:, :2], uv):
+        gen = [g[0] if g else "none" for g in unit.texgen] or ["none"] * 4
+        if gen[3] == "none" and (tc[:, 3] != 1.0).any():
             refuse(
                 group[0],
-                f"texture unit {u} with coordinates of its own is not reproduced: "
-                "mesh files hold one set of texture coordinates",
+                f"texture unit {u}: texture coordinates with q other than 1 are not "
+                "reproduced: mesh files hold s and t",
             )
-        if (tc[:, 3] != 1.0).any() or (unit.matrix != IDENTITY16 and (tc[:, 2] != 0.0).any()):
+        reads_r = unit.texture.target == "cube" or unit.matrix != IDENTITY16
+        if gen[2] == "none" and reads_r and (tc[:, 2] != 0.0).any():
             refuse(
                 group[0],
-                "texture coordinates with r or q are not reproduced: mesh files hold s and t",
+                f"texture unit {u}: texture coordinates with r other than 0 are not "
+                "reproduced: mesh files hold s and t",
             )
-        unit_keys = _texture_keys(unit, textures, refuse, group[0])
+        unit_keys = _texture_keys(unit, u, textures, refuse, group[0])
+        if gen[0] == "none" or gen[1] == "none":
+            st_ = tc[:, :2]
+            k = next((i for i, known in enumerate(sets) if np.array_equal(known, st_)), len(sets))
+            if k == len(sets):
+                sets.append(st_)
+            if k:
+                unit_keys["uv_set"] = k
         units.append(unit_keys)
     while units and units[-1] is None:
         units.pop()
+    uv = [a.astype(F) for a in sets] if sets else None
     if units:
-        if uv is None:
-            uv = np.array([v.texcoords[0][:2] for v in vs], np.float64)
         if out_colors is not None:
             refuse(
                 group[0],
@@ -408,7 +425,7 @@ def _object(
         positions,
         normals,
         out_colors,
-        uv.astype(F) if uv is not None else None,
+        uv,
         faces,
         lines,
         kind,
@@ -446,21 +463,46 @@ def _material_colors(vs: list) -> tuple[str, np.ndarray] | None:
     return mode, np.array([getattr(m[0], key) for m in mats], np.float64)
 
 
-def _texture_keys(unit: Any, textures: dict, refuse: Any, draw: Draw) -> dict[str, Any]:
+def _texture_keys(unit: Any, index: int, textures: dict, refuse: Any, draw: Draw) -> dict[str, Any]:
     tex: TextureObject = unit.texture
     key = (tex.name, tex.version)
     textures[key] = tex
     p = dict(tex.params)
     env = dict(unit.env)
-    levels = tex.level_map()
-    w0, h0, base, _ = levels[0] if 0 in levels else next(iter(levels.values()))
-    keys: dict[str, Any] = {"_texture": key, "format": base}
     min_filter = p.get("min_filter", "nearest_mipmap_linear")
     mag_filter = p.get("mag_filter", "linear")
-    keys["min_filter"] = min_filter
-    keys["mag_filter"] = mag_filter
+    generated = p.get("generate_mipmap") or p.get("generated") is True
+    if "mipmap" in min_filter and p.get("generated") == "stale" and not p.get("generate_mipmap"):
+        refuse(
+            draw,
+            f"texture {tex.name}: mip levels glGenerateMipmap made from an image "
+            "replaced since are not reproduced (the scene regenerates them)",
+        )
+    if tex.target == "cube":
+        faces = tex.face_map()
+        base = next(iter(faces.values()))[2]
+        keys: dict[str, Any] = {"_texture": key, "_cube": True, "format": base}
+        missing = [k for k in range(6) if (k, 0) not in faces]
+        sizes = {faces[(k, 0)][:2] for k in range(6) if (k, 0) in faces}
+        if missing or len(sizes) != 1 or any(w != h for w, h in sizes):
+            refuse(
+                draw,
+                f"cube map {tex.name} without six square faces of one size (GL draws "
+                "an incomplete cube map as none) is not reproduced",
+            )
+        if "mipmap" in min_filter and not generated:
+            refuse(
+                draw,
+                f"cube map {tex.name}: mip levels uploaded by hand are not reproduced "
+                "(a scene's cube map generates its levels: glGenerateMipmap)",
+            )
+        keys["_levels"] = []
+        return _unit_keys(keys, unit, index, p, env, min_filter, mag_filter, refuse, draw)
+    levels = tex.level_map()
+    w0, h0, base, _ = levels[0] if 0 in levels else next(iter(levels.values()))
+    keys = {"_texture": key, "format": base}
     chain = []
-    if "mipmap" in min_filter and not p.get("generate_mipmap"):
+    if "mipmap" in min_filter and not generated:
         w, h, level = w0, h0, 1
         max_level = p.get("max_level", 1000)
         while (w > 1 or h > 1) and level <= max_level:
@@ -475,7 +517,29 @@ def _texture_keys(unit: Any, textures: dict, refuse: Any, draw: Draw) -> dict[st
             chain.append(level)
             level += 1
     keys["_levels"] = chain
-    for coord in ("s", "t"):
+    return _unit_keys(keys, unit, index, p, env, min_filter, mag_filter, refuse, draw)
+
+
+def _unit_keys(
+    keys: dict[str, Any],
+    unit: Any,
+    index: int,
+    p: dict[str, Any],
+    env: dict[str, Any],
+    min_filter: str,
+    mag_filter: str,
+    refuse: Any,
+    draw: Draw,
+) -> dict[str, Any]:
+    """The keys of a unit after its images: sampling, environment, texgen, matrix;
+    checked as the scene loader checks them (what it refuses, refused here)."""
+    from ..errors import SceneError
+    from ..model.texturing import Texture
+
+    keys["min_filter"] = min_filter
+    keys["mag_filter"] = mag_filter
+    coords = ("s", "t", "r") if keys.get("_cube") else ("s", "t")
+    for coord in coords:
         keys[f"wrap_{coord}"] = p.get(f"wrap_{coord}", "repeat")
     if "border_color" in p:
         keys["border_color"] = list(p["border_color"])
@@ -493,8 +557,30 @@ def _texture_keys(unit: Any, textures: dict, refuse: Any, draw: Draw) -> dict[st
     keys["env"] = env.get("mode", "modulate")
     if env.get("color", (0.0, 0.0, 0.0, 0.0)) != (0.0, 0.0, 0.0, 0.0):
         keys["env_color"] = list(env["color"])
+    if keys["env"] == "combine":
+        for name, default in COMBINE_DEFAULTS.items():
+            if env.get(name, default) != default:
+                keys[name] = env[name]
+    for c, (mode, obj, eye) in zip(("s", "t", "r", "q"), unit.texgen):
+        if mode == "none":
+            continue
+        keys[f"texgen_{c}"] = mode
+        if mode == "object_linear":
+            keys[f"object_plane_{c}"] = [f32(v) for v in obj]
+        elif mode == "eye_linear":
+            keys[f"eye_plane_{c}"] = [f32(v) for v in eye]
+            keys["eye_plane_space"] = "eye"
     if unit.matrix != IDENTITY16:
         keys["matrix"] = _row_major(unit.matrix)
+    given = {k: v for k, v in keys.items() if not k.startswith("_")}
+    given["matrix"] = _row_major(unit.matrix)
+    try:
+        if keys.get("_cube"):
+            Texture(cube=tuple(f"face{k}.png" for k in range(6)), **given)
+        else:
+            Texture(image="level0.png", **given)
+    except (SceneError, TypeError) as e:
+        refuse(draw, f"texture unit {index}: {e}")
     return keys
 
 
@@ -503,7 +589,8 @@ def _texture_keys(unit: Any, textures: dict, refuse: Any, draw: Draw) -> dict[st
 
 def ply_bytes(obj: PortedObject) -> bytes:
     """A binary little-endian PLY of the object's vertices (x y z, nx ny nz, and
-    red green blue alpha or s t where it has them), faces or edges."""
+    red green blue alpha or s t where it has them, with s1 t1, s2 t2, ... for
+    further texture coordinate sets), faces or edges."""
     n = len(obj.vertices)
     props = ["x", "y", "z", "nx", "ny", "nz"]
     header = [
@@ -518,9 +605,12 @@ def ply_bytes(obj: PortedObject) -> bytes:
     if obj.colors is not None:
         header += [f"property uchar {c}" for c in ("red", "green", "blue", "alpha")]
         dtype += [(c, "u1") for c in ("red", "green", "blue", "alpha")]
-    if obj.uv is not None:
-        header += ["property float s", "property float t"]
-        dtype += [("s", "<f4"), ("t", "<f4")]
+    uv_names = []
+    for k in range(len(obj.uv or ())):
+        s_name, t_name = ("s", "t") if k == 0 else (f"s{k}", f"t{k}")
+        uv_names.append((s_name, t_name))
+        header += [f"property float {s_name}", f"property float {t_name}"]
+        dtype += [(s_name, "<f4"), (t_name, "<f4")]
     if obj.faces is not None:
         header += [f"element face {len(obj.faces)}", "property list uchar int vertex_indices"]
     if obj.lines is not None:
@@ -532,9 +622,9 @@ def ply_bytes(obj: PortedObject) -> bytes:
     if obj.colors is not None:
         for i, c in enumerate(("red", "green", "blue", "alpha")):
             rec[c] = obj.colors[:, i]
-    if obj.uv is not None:
-        rec["s"] = obj.uv[:, 0]
-        rec["t"] = obj.uv[:, 1]
+    for (s_name, t_name), a in zip(uv_names, obj.uv or ()):
+        rec[s_name] = a[:, 0]
+        rec[t_name] = a[:, 1]
     out = io.BytesIO()
     out.write(("\n".join(header) + "\n").encode("ascii"))
     out.write(rec.tobytes())
@@ -548,13 +638,18 @@ def ply_bytes(obj: PortedObject) -> bytes:
     return out.getvalue()
 
 
-def level_png(tex: TextureObject, level: int) -> bytes:
+def level_png(tex: TextureObject, level: int, face: int | None = None) -> bytes:
     """One level of a texture object as PNG, top row first (t = 1 at the top), in
-    the channels its base format keeps."""
+    the channels its base format keeps; a cube map's face as cube-map images
+    are stored, the face's row t = 0 (GL's first row) at the top."""
     from PIL import Image as PILImage
 
-    w, h, base, data = tex.level_map()[level]
-    rgba = np.frombuffer(data, np.uint8).reshape(h, w, 4)[::-1]
+    if face is None:
+        w, h, base, data = tex.level_map()[level]
+        rgba = np.frombuffer(data, np.uint8).reshape(h, w, 4)[::-1]
+    else:
+        w, h, base, data = tex.face_map()[(face, level)]
+        rgba = np.frombuffer(data, np.uint8).reshape(h, w, 4)
     if base == "rgb":
         img = PILImage.fromarray(np.ascontiguousarray(rgba[..., :3]), "RGB")
     elif base in ("luminance", "intensity"):
@@ -573,9 +668,19 @@ def texture_files(ported: PortedScene) -> dict[tuple[int, int, int], str]:
     names = {}
     for (name, version), tex in sorted(ported.textures.items()):
         suffix = f"_v{version}" if sum(1 for k in ported.textures if k[0] == name) > 1 else ""
+        if tex.target == "cube":
+            for face, level in tex.face_map():
+                if level == 0:
+                    names[(name, version, -1 - face)] = f"cube{name}{suffix}_{CUBE_NAMES[face]}.png"
+            continue
         for level in tex.level_map():
             names[(name, version, level)] = f"texture{name}{suffix}_level{level}.png"
     return names
+
+
+CUBE_NAMES = ("px", "nx", "py", "ny", "pz", "nz")
+"""The file name of each cube face (GL_TEXTURE_CUBE_MAP_POSITIVE_X, ...); in
+texture_files a face is level -1 - face."""
 
 
 def files(ported: PortedScene) -> dict[str, bytes]:
@@ -588,11 +693,18 @@ def files(ported: PortedScene) -> dict[str, bytes]:
         for unit in obj.textures:
             if unit is not None:
                 n, v = unit["_texture"]
+                if unit.get("_cube"):
+                    used_levels.update((n, v, -1 - k) for k in range(6))
+                    continue
                 used_levels.add((n, v, 0))
                 used_levels.update((n, v, lv) for lv in unit["_levels"])
     for (n, v, lv), fname in tex_names.items():
         if (n, v, lv) in used_levels:
-            out[f"textures/{fname}"] = level_png(ported.textures[(n, v)], lv)
+            tex = ported.textures[(n, v)]
+            if lv < 0:
+                out[f"textures/{fname}"] = level_png(tex, 0, face=-1 - lv)
+            else:
+                out[f"textures/{fname}"] = level_png(tex, lv)
     for i, obj in enumerate(ported.objects):
         out[f"meshes/object{i:03d}.ply"] = ply_bytes(obj)
     out["scene.toml"] = scene_toml(ported, tex_names).encode("utf-8")
@@ -705,7 +817,14 @@ def scene_toml(ported: PortedScene, tex_names: dict[tuple[int, int, int], str]) 
                 n,
                 v,
             ) = unit["_texture"]
-            tkeys = {"image": f"textures/{tex_names[(n, v, 0)]}"}
+            if unit.get("_cube"):
+                tkeys: dict[str, Any] = {
+                    "cube": [
+                        f"textures/{tex_names.get((n, v, -1 - k), 'missing.png')}" for k in range(6)
+                    ]  # fmt: skip
+                }
+            else:
+                tkeys = {"image": f"textures/{tex_names[(n, v, 0)]}"}
             if unit["_levels"]:
                 tkeys["levels"] = [f"textures/{tex_names[(n, v, lv)]}" for lv in unit["_levels"]]
             tkeys.update(unit)
@@ -745,8 +864,17 @@ def to_scene(ported: PortedScene, folder: str | os.PathLike[str]) -> Any:
             faces=obj.faces,
             normals=obj.normals.astype(np.float64),
             colors=obj.colors,
-            uv=obj.uv.astype(np.float64) if obj.uv is not None else None,
+            uv=_uv_arg(obj.uv),
             lines=obj.lines if obj.lines is not None else None,
         )
         objects.append(replace(o, mesh=mesh))
     return replace(scene, objects=tuple(objects))
+
+
+def _uv_arg(sets: list[np.ndarray] | None) -> Any:
+    """Mesh(uv=...) for the texture coordinate sets: one array, or a list of them."""
+    if not sets:
+        return None
+    if len(sets) == 1:
+        return sets[0].astype(np.float64)
+    return [a.astype(np.float64) for a in sets]

@@ -125,6 +125,77 @@ ENV_MODES = {
     0x0104: "add",
     0x8570: "combine",
 }
+COMBINE_FUNCS = {
+    0x1E01: "replace",
+    0x2100: "modulate",
+    0x0104: "add",
+    0x8574: "add_signed",
+    0x8575: "interpolate",
+    0x84E7: "subtract",
+    0x86AE: "dot3_rgb",
+    0x86AF: "dot3_rgba",
+}
+COMBINE_SOURCES = {
+    0x1702: "texture",
+    0x8576: "constant",
+    0x8577: "primary_color",
+    0x8578: "previous",
+    **{0x84C0 + i: f"texture{i}" for i in range(8)},
+}
+COMBINE_OPERANDS = {
+    0x0300: "src_color",
+    0x0301: "one_minus_src_color",
+    0x0302: "src_alpha",
+    0x0303: "one_minus_src_alpha",
+}
+# glTexEnv GL_COMBINE parameters: pname -> (scene key, table of values)
+COMBINE_PARAMS = {
+    0x8571: ("combine_rgb", COMBINE_FUNCS),
+    0x8572: ("combine_alpha", COMBINE_FUNCS),
+    **{0x8580 + i: (f"source{i}_rgb", COMBINE_SOURCES) for i in range(3)},
+    **{0x8588 + i: (f"source{i}_alpha", COMBINE_SOURCES) for i in range(3)},
+    **{0x8590 + i: (f"operand{i}_rgb", COMBINE_OPERANDS) for i in range(3)},
+    **{0x8598 + i: (f"operand{i}_alpha", COMBINE_OPERANDS) for i in range(3)},
+}
+COMBINE_DEFAULTS = {
+    "combine_rgb": "modulate",
+    "combine_alpha": "modulate",
+    "source0_rgb": "texture",
+    "source1_rgb": "previous",
+    "source2_rgb": "constant",
+    "source0_alpha": "texture",
+    "source1_alpha": "previous",
+    "source2_alpha": "constant",
+    "operand0_rgb": "src_color",
+    "operand1_rgb": "src_color",
+    "operand2_rgb": "src_alpha",
+    "operand0_alpha": "src_alpha",
+    "operand1_alpha": "src_alpha",
+    "operand2_alpha": "src_alpha",
+    "rgb_scale": 1.0,
+    "alpha_scale": 1.0,
+}
+TEXGEN_MODES = {
+    0x2400: "eye_linear",
+    0x2401: "object_linear",
+    0x2402: "sphere_map",
+    0x8511: "normal_map",
+    0x8512: "reflection_map",
+}
+TEXGEN_ALLOWED = (  # per coordinate s, t, r, q (GL_INVALID_ENUM otherwise)
+    frozenset(TEXGEN_MODES.values()),
+    frozenset(TEXGEN_MODES.values()),
+    frozenset(TEXGEN_MODES.values()) - {"sphere_map"},
+    frozenset(("eye_linear", "object_linear")),
+)
+TEXGEN_PLANES = (
+    (1.0, 0.0, 0.0, 0.0),
+    (0.0, 1.0, 0.0, 0.0),
+    (0.0, 0.0, 0.0, 0.0),
+    (0.0, 0.0, 0.0, 0.0),
+)
+TEXTURE_2D, TEXTURE_CUBE_MAP = 0x0DE1, 0x8513
+CUBE_FACE_TARGETS = tuple(range(0x8515, 0x851B))  # +X, -X, +Y, -Y, +Z, -Z
 WRAPS = {
     0x2900: "clamp",
     0x2901: "repeat",
@@ -200,11 +271,6 @@ REFUSED_CAPS = {
     0x0B41: ("GL_POLYGON_SMOOTH", "smooth polygons are not reproduced"),
     0x0DE0: ("GL_TEXTURE_1D", "1D textures are not reproduced"),
     0x806F: ("GL_TEXTURE_3D", "3D textures are not reproduced"),
-    0x8513: ("GL_TEXTURE_CUBE_MAP", "cube maps from a trace are not reproduced"),
-    0x0C60: ("GL_TEXTURE_GEN_S", "texture coordinate generation is not reproduced by the port"),
-    0x0C61: ("GL_TEXTURE_GEN_T", "texture coordinate generation is not reproduced by the port"),
-    0x0C62: ("GL_TEXTURE_GEN_R", "texture coordinate generation is not reproduced by the port"),
-    0x0C63: ("GL_TEXTURE_GEN_Q", "texture coordinate generation is not reproduced by the port"),
     0x809E: ("GL_SAMPLE_ALPHA_TO_COVERAGE", "alpha to coverage is not reproduced"),
     0x8458: ("GL_COLOR_SUM", "GL_COLOR_SUM with lighting off is not reproduced"),
     0x864F: ("GL_DEPTH_CLAMP", "depth clamping is not reproduced"),
@@ -268,6 +334,19 @@ def enum_name(value: int) -> str:
         0x0BE2: "GL_BLEND",
         0x0BC0: "GL_ALPHA_TEST",
         0x0DE1: "GL_TEXTURE_2D",
+        0x8513: "GL_TEXTURE_CUBE_MAP",
+        0x0C60: "GL_TEXTURE_GEN_S",
+        0x0C61: "GL_TEXTURE_GEN_T",
+        0x0C62: "GL_TEXTURE_GEN_R",
+        0x0C63: "GL_TEXTURE_GEN_Q",
+        0x8570: "GL_COMBINE",
+        0x2500: "GL_TEXTURE_GEN_MODE",
+        0x2501: "GL_OBJECT_PLANE",
+        0x2502: "GL_EYE_PLANE",
+        0x2000: "GL_S",
+        0x2001: "GL_T",
+        0x2002: "GL_R",
+        0x2003: "GL_Q",
         0x0B20: "GL_LINE_SMOOTH",
         0x0BD0: "GL_DITHER",
         0x8037: "GL_POLYGON_OFFSET_FILL",
@@ -345,6 +424,7 @@ _ENUM_ARGS = {
     "internalformat",
     "plane",
     "texture",
+    "coord",
 }
 
 
@@ -549,12 +629,22 @@ class TextureObject:
     levels: tuple[tuple[int, tuple[int, int, str, bytes]], ...] = ()
     params: tuple[tuple[str, Any], ...] = ()
     version: int = 0
+    target: str = "2d"  # "2d" or "cube", as first bound
+    # a cube map's images: ((face 0..5, level), (width, height, base format, rows))
+    faces: tuple[tuple[tuple[int, int], tuple[int, int, str, bytes]], ...] = ()
 
     def param(self, key: str, default: Any) -> Any:
         return dict(self.params).get(key, default)
 
     def level_map(self) -> dict[int, tuple[int, int, str, bytes]]:
         return dict(self.levels)
+
+    def face_map(self) -> dict[tuple[int, int], tuple[int, int, str, bytes]]:
+        return dict(self.faces)
+
+    @property
+    def has_images(self) -> bool:
+        return bool(self.faces if self.target == "cube" else self.levels)
 
 
 @dataclass(frozen=True)
@@ -565,6 +655,8 @@ class UnitState:
     texture: TextureObject | None
     env: tuple[tuple[str, Any], ...]
     matrix: tuple[float, ...]
+    # per coordinate s, t, r, q: (mode or "none", object plane, eye plane in eye space)
+    texgen: tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -667,6 +759,9 @@ FIELD_GROUPS: dict[str, int] = {
     "units": TEXTURE_BIT,
     "active_unit": TEXTURE_BIT,
     "unit_enables": TEXTURE_BIT | ENABLE_BIT,
+    "cube_enables": TEXTURE_BIT | ENABLE_BIT,
+    "texgen_enables": TEXTURE_BIT | ENABLE_BIT,
+    "texgen": TEXTURE_BIT,
     "caps": ENABLE_BIT,
     "clip_enables": TRANSFORM_BIT | ENABLE_BIT,
     "refused_caps": ENABLE_BIT,
@@ -740,11 +835,18 @@ class LegacyState:
             "units": tuple(_DEFAULT_ENV for _ in range(MAX_UNITS)),
             "active_unit": 0,
             "unit_enables": frozenset(),
+            "cube_enables": frozenset(),
+            "texgen_enables": frozenset(),  # (unit, coordinate 0..3)
+            "texgen": tuple(
+                tuple(("eye_linear", TEXGEN_PLANES[c], TEXGEN_PLANES[c]) for c in range(4))
+                for _ in range(MAX_UNITS)
+            ),
             "caps": frozenset({"dither"}),
             "refused_caps": {},  # cap -> Unsupported; replaced, never mutated
             "refused_state": {},  # what -> Unsupported (non-default state refused)
         }
         self.bindings = [0] * MAX_UNITS  # GL_TEXTURE_BINDING_2D per unit (TEXTURE_BIT too)
+        self.cube_bindings = [0] * MAX_UNITS  # GL_TEXTURE_BINDING_CUBE_MAP per unit
         self.attrib_stack: list[tuple[dict[str, Any], list[int]]] = []
         self.matrices: dict[Any, list[np.ndarray]] = {
             MODELVIEW: [identity()],
@@ -1172,12 +1274,21 @@ class LegacyState:
         units = []
         for u in range(MAX_UNITS):
             tex = None
-            if u in s["unit_enables"]:
+            if u in s["cube_enables"]:  # GL_TEXTURE_CUBE_MAP takes precedence (3.8.15)
+                name = self.cube_bindings[u]
+                tex = self.textures.get(name) or TextureObject(name, target="cube")
+            elif u in s["unit_enables"]:
                 tex = self.textures.get(self.bindings[u]) or TextureObject(self.bindings[u])
             if tex is None:
                 units.append(None)
                 continue
-            units.append(UnitState(tex, s["units"][u], key_of(self.matrices[(TEXTURE, u)][-1])))
+            texgen = tuple(
+                (mode, obj, eye) if (u, c) in s["texgen_enables"] else ("none", (), ())
+                for c, (mode, obj, eye) in enumerate(s["texgen"][u])
+            )
+            units.append(
+                UnitState(tex, s["units"][u], key_of(self.matrices[(TEXTURE, u)][-1]), texgen)
+            )
         while units and units[-1] is None:
             units.pop()
         cull = "none"
@@ -1263,19 +1374,20 @@ class LegacyState:
             e = set(s["clip_enables"])
             (e.add if on else e.discard)(cap - CLIP_PLANE0)
             s["clip_enables"] = frozenset(e)
-        elif cap == 0x0DE1:
-            e = set(s["unit_enables"])
+        elif cap in (TEXTURE_2D, TEXTURE_CUBE_MAP):
+            field = "unit_enables" if cap == TEXTURE_2D else "cube_enables"
+            e = set(s[field])
             (e.add if on else e.discard)(s["active_unit"])
-            s["unit_enables"] = frozenset(e)
+            s[field] = frozenset(e)
+        elif 0x0C60 <= cap <= 0x0C63:
+            e = set(s["texgen_enables"])
+            (e.add if on else e.discard)((s["active_unit"], cap - 0x0C60))
+            s["texgen_enables"] = frozenset(e)
         elif cap in HARMLESS_CAPS:
             pass
         else:
             refused = dict(s["refused_caps"])
-            key = (
-                (cap, s["active_unit"])
-                if cap in (0x0DE0, 0x806F, 0x8513) or 0x0C60 <= cap <= 0x0C63
-                else cap
-            )
+            key = (cap, s["active_unit"]) if cap in (0x0DE0, 0x806F) else cap
             if on:
                 reason = REFUSED_CAPS.get(cap, (None, f"{enum_name(cap)} is not reproduced"))[1]
                 refused[key] = Unsupported(call.number, call_text(call), reason)
@@ -1338,7 +1450,12 @@ class LegacyState:
         elif mask:
             # a group's own enables are saved with it (GL 2.1 table 6.x)
             saved["caps"] = ("partial", mask, self.s["caps"])
-        self.attrib_stack.append((saved, list(self.bindings) if mask & TEXTURE_BIT else []))
+        self.attrib_stack.append(
+            (
+                saved,
+                [list(self.bindings), list(self.cube_bindings)] if mask & TEXTURE_BIT else [],
+            )
+        )
 
     def _pop_attrib(self, call: Call) -> None:
         if not self.attrib_stack:
@@ -1356,7 +1473,7 @@ class LegacyState:
                     (current.add if name in old else current.discard)(name)
             self.s["caps"] = frozenset(current)
         if bindings:
-            self.bindings = bindings
+            self.bindings, self.cube_bindings = bindings
 
     def _light(self, call: Call) -> None:
         i = int(call["light"]) - LIGHT0
@@ -1471,7 +1588,7 @@ class LegacyState:
             return
         if pname == 0x2200:
             mode = ENV_MODES.get(int(params[0]))
-            if mode is None or mode == "combine":
+            if mode is None:
                 self._refuse_state(
                     f"envmode:{self.s['active_unit']}",
                     "this texture environment mode is not reproduced by the port",
@@ -1483,11 +1600,20 @@ class LegacyState:
             self._set_env(
                 "color", tuple(min(1.0, max(0.0, _to_float(v, call.name))) for v in params[:4])
             )
+        elif pname in COMBINE_PARAMS:
+            key, table = COMBINE_PARAMS[pname]
+            value = table.get(int(params[0]))
+            if value is None or (key == "combine_alpha" and value.startswith("dot3")):
+                return  # GL_INVALID_ENUM: nothing changes
+            self._set_env(key, value)
+        elif pname in (0x8573, 0x0D1C):  # GL_RGB_SCALE, GL_ALPHA_SCALE
+            scale = _to_float(params[0], call.name)
+            if scale in (1.0, 2.0, 4.0):  # others: GL_INVALID_VALUE, nothing changes
+                self._set_env("rgb_scale" if pname == 0x8573 else "alpha_scale", scale)
         else:
             self._refuse_state(
                 f"texenv:{pname}",
-                "this glTexEnv parameter is not reproduced "
-                "by the port (GL_COMBINE and its sources are not read)",
+                f"glTexEnv {enum_name(pname)} is not reproduced by the port",
             )
 
     def _set_env(self, key: str, value: Any) -> None:
@@ -1499,19 +1625,34 @@ class LegacyState:
         self.s["units"] = tuple(units)
 
     def _bind_texture(self, call: Call) -> None:
-        if int(call["target"]) != 0x0DE1:
+        target = int(call["target"])
+        name = int(call["texture"])
+        if target == TEXTURE_CUBE_MAP:
+            self.cube_bindings[self.s["active_unit"]] = name
+            if name and name not in self.textures:
+                self.textures[name] = TextureObject(name, target="cube")
+            return
+        if target != TEXTURE_2D:
             self._refuse_state(
-                "bind_target", "textures other than GL_TEXTURE_2D are not reproduced"
+                "bind_target",
+                "textures other than GL_TEXTURE_2D and GL_TEXTURE_CUBE_MAP are not reproduced",
             )
             return
-        self.bindings[self.s["active_unit"]] = int(call["texture"])
+        self.bindings[self.s["active_unit"]] = name
 
-    def _texture(self) -> TextureObject:
-        name = self.bindings[self.s["active_unit"]]
+    def _texture(self, target: int = TEXTURE_2D) -> TextureObject:
+        """The texture object bound to ``target`` (GL_TEXTURE_2D, GL_TEXTURE_CUBE_MAP
+        or a cube face) on the active unit."""
+        u = self.s["active_unit"]
+        if target == TEXTURE_CUBE_MAP or target in CUBE_FACE_TARGETS:
+            name = self.cube_bindings[u]
+            return self.textures.get(name) or TextureObject(name, target="cube")
+        name = self.bindings[u]
         return self.textures.get(name) or TextureObject(name)
 
-    def _tex_parameter(self, call: Call) -> None:
-        if int(call["target"]) != 0x0DE1:
+    def _tex_gen(self, call: Call) -> None:
+        c = int(call["coord"]) - 0x2000
+        if not 0 <= c < 4:
             return
         pname = int(call["pname"])
         params = call.arg("params", None)
@@ -1519,7 +1660,56 @@ class LegacyState:
             params = (call["param"],)
         if not isinstance(params, tuple):
             params = (params,)
-        tex = self._texture()
+        u = self.s["active_unit"]
+        mode, obj, eye = self.s["texgen"][u][c]
+        if pname == 0x2500:
+            m = TEXGEN_MODES.get(int(params[0]))
+            if m is None or m not in TEXGEN_ALLOWED[c]:
+                return  # GL_INVALID_ENUM: nothing changes
+            mode = m
+        elif pname == 0x2501:
+            obj = tuple(_to_float(v, call.name) for v in params[:4])
+        elif pname == 0x2502:
+            # GL carries the eye plane into eye space by the inverse modelview now
+            eq = np.array([float(F(v)) for v in params[:4]], np.float64)
+            inv = np.linalg.inv(self.modelview.astype(np.float64))
+            eye = tuple(float(F(v)) for v in eq @ inv)
+        else:
+            return
+        units = list(self.s["texgen"])
+        coords = list(units[u])
+        coords[c] = (mode, obj, eye)
+        units[u] = tuple(coords)
+        self.s["texgen"] = tuple(units)
+
+    def _generate_mipmap(self, call: Call) -> None:
+        target = int(call["target"])
+        if target not in (TEXTURE_2D, TEXTURE_CUBE_MAP):
+            return
+        tex = self._texture(target)
+        p = dict(tex.params)
+        p["generated"] = True
+        if tex.target == "cube":
+            faces = {k: v for k, v in tex.faces if k[1] == 0}
+            tex = replace(tex, faces=tuple(sorted(faces.items())))
+        else:
+            levels = {k: v for k, v in tex.levels if k == 0}
+            tex = replace(tex, levels=tuple(sorted(levels.items())))
+        self.textures[tex.name] = replace(
+            tex, params=tuple(sorted(p.items())), version=tex.version + 1
+        )
+
+    def _tex_parameter(self, call: Call) -> None:
+        target = int(call["target"])
+        if target not in (TEXTURE_2D, TEXTURE_CUBE_MAP):
+            return
+        pname = int(call["pname"])
+        params = call.arg("params", None)
+        if params is None:
+            params = (call["param"],)
+        if not isinstance(params, tuple):
+            params = (params,)
+        tex = self._texture(target)
         p = dict(tex.params)
         v0 = params[0]
         names = {
@@ -1618,9 +1808,11 @@ class LegacyState:
     def _tex_image(self, call: Call) -> None:
         if int(call["target"]) in (0x8063, 0x8064, 0x8070, 0x851B):  # proxy targets: queries
             return
-        if int(call["target"]) != 0x0DE1:
+        target = int(call["target"])
+        if target != TEXTURE_2D and target not in CUBE_FACE_TARGETS:
             self._refuse_state(
-                "teximage_target", "textures other than GL_TEXTURE_2D are not reproduced"
+                "teximage_target",
+                "textures other than GL_TEXTURE_2D and GL_TEXTURE_CUBE_MAP are not reproduced",
             )
             return
         level, w, h = int(call["level"]), int(call["width"]), int(call["height"])
@@ -1639,20 +1831,32 @@ class LegacyState:
         data = self._unpacked_rows(call, w, h)
         if data is None:
             return
-        tex = self._texture()
-        levels = tex.level_map()
-        levels[level] = (w, h, base, data)
+        tex = self._texture(target)
+        p = dict(tex.params)
+        if p.get("generated") and not p.get("generate_mipmap"):
+            p["generated"] = "stale"  # levels generated from an image since replaced
+        if target in CUBE_FACE_TARGETS:
+            faces = tex.face_map()
+            faces[(target - CUBE_FACE_TARGETS[0], level)] = (w, h, base, data)
+            tex = replace(tex, faces=tuple(sorted(faces.items())))
+        else:
+            levels = tex.level_map()
+            levels[level] = (w, h, base, data)
+            tex = replace(tex, levels=tuple(sorted(levels.items())))
         self.textures[tex.name] = replace(
-            tex, levels=tuple(sorted(levels.items())), version=tex.version + 1
+            tex, params=tuple(sorted(p.items())), version=tex.version + 1
         )
 
     def _tex_sub_image(self, call: Call) -> None:
-        tex = self._texture()
+        target = int(call["target"])
+        tex = self._texture(target)
         level = int(call["level"])
-        levels = tex.level_map()
-        if level not in levels:
+        cube = target in CUBE_FACE_TARGETS
+        key: Any = (target - CUBE_FACE_TARGETS[0], level) if cube else level
+        levels: dict[Any, Any] = tex.face_map() if cube else tex.level_map()
+        if key not in levels:
             return
-        w, h, base, data = levels[level]
+        w, h, base, data = levels[key]
         x, y = int(call["xoffset"]), int(call["yoffset"])
         sw, sh = int(call["width"]), int(call["height"])
         sub = self._unpacked_rows(call, sw, sh)
@@ -1661,9 +1865,16 @@ class LegacyState:
         a = np.frombuffer(data, np.uint8).reshape(h, w, 4).copy()
         b = np.frombuffer(sub, np.uint8).reshape(sh, sw, 4)
         a[y : y + sh, x : x + sw] = b[: max(0, h - y), : max(0, w - x)]
-        levels[level] = (w, h, base, a.tobytes())
+        levels[key] = (w, h, base, a.tobytes())
+        p = dict(tex.params)
+        if p.get("generated") and not p.get("generate_mipmap"):
+            p["generated"] = "stale"
+        field = "faces" if cube else "levels"
         self.textures[tex.name] = replace(
-            tex, levels=tuple(sorted(levels.items())), version=tex.version + 1
+            tex,
+            **{field: tuple(sorted(levels.items()))},
+            params=tuple(sorted(p.items())),
+            version=tex.version + 1,
         )
 
     def _clear(self, call: Call) -> None:
@@ -1927,12 +2138,6 @@ _HARMLESS = frozenset(
         "glClearDepth",
         "glLineStipple",
         "glPolygonStipple",
-        "glTexGeni",
-        "glTexGenf",
-        "glTexGenfv",
-        "glTexGend",
-        "glTexGendv",
-        "glTexGeniv",
         "glPixelTransferf",
         "glPixelTransferi",
         "glPrioritizeTextures",
@@ -2078,6 +2283,14 @@ _HANDLERS: dict[str, Any] = {
     "glTexParameterf": LegacyState._tex_parameter,
     "glTexParameteriv": LegacyState._tex_parameter,
     "glTexParameterfv": LegacyState._tex_parameter,
+    "glTexGeni": LegacyState._tex_gen,
+    "glTexGenf": LegacyState._tex_gen,
+    "glTexGend": LegacyState._tex_gen,
+    "glTexGeniv": LegacyState._tex_gen,
+    "glTexGenfv": LegacyState._tex_gen,
+    "glTexGendv": LegacyState._tex_gen,
+    "glGenerateMipmap": LegacyState._generate_mipmap,
+    "glGenerateMipmapEXT": LegacyState._generate_mipmap,
     "glTexEnvi": LegacyState._tex_env,
     "glTexEnvf": LegacyState._tex_env,
     "glTexEnviv": LegacyState._tex_env,

@@ -85,14 +85,33 @@ def core_wraps(tex: Texture) -> tuple[int, int, int]:
     return tuple(clamp if w == "clamp" else GL_WRAP[w] for w in tex.wraps)  # type: ignore[return-value]
 
 
-def sampling_state(tex: Texture) -> tuple[Any, ...]:
-    """What a texture object holds of ``tex``'s parameters, in one comparable value."""
+def border_in_format(color: tuple[float, ...], fmt: str | None) -> tuple[float, ...]:
+    """The border color as a texture of base format ``fmt`` samples it, expanded
+    as its texels are (:func:`~glsl_fixedfunc.model.texels.as_base_format`):
+    Mesa's state tracker converts GL_TEXTURE_BORDER_COLOR to the base format
+    (``st_translate_color``), luminance (R, R, R, 1), intensity (R, R, R, R), alpha
+    (0, 0, 0, A), rgb (R, G, B, 1), while the texels here are uploaded expanded to
+    RGBA8 (measured: a luminance or intensity texture under GL_CLAMP with a red
+    border differed from Mesa by up to 122 LSB before)."""
+    r, g, b, a = color
+    return {
+        "rgb": (r, g, b, 1.0),
+        "luminance": (r, r, r, 1.0),
+        "luminance_alpha": (r, r, r, a),
+        "intensity": (r, r, r, r),
+        "alpha": (0.0, 0.0, 0.0, a),
+    }.get(fmt or "rgba", (r, g, b, a))
+
+
+def sampling_state(tex: Texture, fmt: str | None = None) -> tuple[Any, ...]:
+    """What a texture object holds of ``tex``'s parameters, in one comparable value
+    (``fmt``: the texture's base internal format, for its border color)."""
     min_filter, mag_filter = tex.filters
     return (
         core_wraps(tex),
         GL_FILTER[min_filter],
         GL_FILTER[mag_filter],
-        clamped_color(tex.border_color),
+        border_in_format(clamped_color(tex.border_color), fmt),
         tex.min_lod,
         tex.max_lod,
         tex.base_level,
@@ -134,7 +153,7 @@ class TextureCache:
         # two objects, as a fixed-function program has them (the parameters are
         # the object's, section 3.8; one object bound to both units would sample
         # both with the parameters set last)
-        state = sampling_state(tex)
+        state = sampling_state(tex, texels.base_format)
         key = (texels.key, state)
         e = self._entries.get(key)
         if e is None:

@@ -140,6 +140,11 @@ def port(
         return PortResult(ported, None, [])
     if not ported.objects:
         raise PortInputError(f"{path}: the chosen frame draws nothing: there is no scene to port")
+    mesa = None
+    if replay:  # before anything is written: a replay that fails leaves no folder
+        from .mesa_replay import replay_frame
+
+        mesa = replay_frame(path, ported.frame.swap_call)
     content = files(ported)
     out_dir = Path(out)
     names = list(content) + ["mesa.png", "render.png", "diff.png", "report.json", "report.html"]
@@ -168,10 +173,7 @@ def port(
         except SceneError as e:  # what a target cannot say (GL_CLAMP's border on ES)
             export_refused[target] = str(e)
     report = None
-    if replay:
-        from .mesa_replay import replay_frame
-
-        mesa = replay_frame(path, ported.frame.swap_call)
+    if mesa is not None:
         report, extra = _report(ported, scene, image, mesa, path, frame)
         report["export_refused"] = export_refused
         write_all(extra(folder))

@@ -36,7 +36,8 @@ def replay_command(trace: Path, frame_call: int, prefix: str) -> list[str]:
     """The command line that snapshots call ``frame_call`` of ``trace`` into ``prefix``."""
     return [
         apitrace_command(), "replay", "--headless", "--call-nos=yes",
-        f"--snapshot-prefix={prefix}", f"--snapshot={frame_call}", os.fspath(trace),
+        f"--snapshot-prefix={prefix}", f"--snapshot={frame_call}",
+        os.path.abspath(trace),  # (the replay runs in a folder of its own)
     ]  # fmt: skip
 
 

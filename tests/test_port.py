@@ -356,7 +356,7 @@ def test_scene_toml_is_readable_and_loads(tmp_path):
 
 # ---------------------------------------------------------------- real programs
 
-PROVEN = ["quadrics", "lists", "textures", "moving_light", "multitexture", "envmaps"]
+PROVEN = ["quadrics", "lists", "textures", "moving_light", "multitexture", "envmaps", "arrays"]
 
 
 def _proven(report: dict) -> None:
@@ -395,7 +395,6 @@ def test_every_frame_of_the_moving_light(legacy_trace, tmp_path):
     ("name", "reason"),
     [
         ("primitives", "glMaterial between the vertices of one primitive"),
-        ("arrays", "per-vertex colors that are not multiples of 1/255"),
     ],
 )
 def test_programs_with_state_the_format_cannot_say(legacy_trace, tmp_path, name, reason):
@@ -556,6 +555,25 @@ def test_texture_units_as_the_scene_says_them(legacy_trace, tmp_path):
     scene = load_scene(tmp_path / "mt" / "scene.toml")  # the PLY's set 1 read back
     assert scene.objects[0].textures[1].uv_set == 1
     assert result.report["max_lsb"] <= 1
+
+
+def test_float_colors_travel_as_floats(legacy_trace, tmp_path):
+    """arrays.c's colors that are not multiples of 1/255: the PLY holds them as
+    float properties, the loaded mesh keeps them as float32 as Mesa has them."""
+    from glsl_fixedfunc.geometry.triangles import load_mesh_file
+    from glsl_fixedfunc.model.loader import load_scene
+
+    result = port(legacy_trace("arrays"), tmp_path / "out", targets=())
+    assert result.unsupported == []
+    floats = [
+        o for o in result.ported.objects if o.colors is not None and o.colors.dtype != np.uint8
+    ]
+    assert floats
+    scene = load_scene(tmp_path / "out" / "scene.toml")
+    i = result.ported.objects.index(floats[0])
+    tri = load_mesh_file(scene.objects[i].mesh)
+    assert np.array_equal(tri.colors.astype(np.float32), floats[0].colors)
+    assert not np.array_equal(np.round(tri.colors * 255) / 255, tri.colors)
 
 
 def test_scene_toml_renders_as_the_in_memory_scene(legacy_trace, tmp_path):

@@ -153,8 +153,10 @@ def _read_ply(path: str) -> LineData:
     c = None
     if all(a is not None for a in rgb):
         alpha = column("vertex", "alpha")
-        channels = [*rgb, alpha if alpha is not None else np.full(len(v), 255)]
-        c = np.stack(channels, axis=1).astype(np.float64) / 255.0
+        floats = np.issubdtype(np.asarray(rgb[0]).dtype, np.floating)
+        one = 1.0 if floats else 255
+        channels = [*rgb, alpha if alpha is not None else np.full(len(v), one)]
+        c = np.stack(channels, axis=1).astype(np.float64) / (1.0 if floats else 255.0)
     lines: list[int] = []
     ends = (column("edge", "vertex1"), column("edge", "vertex2"))
     if ends[0] is not None and ends[1] is not None:

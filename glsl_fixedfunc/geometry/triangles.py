@@ -410,6 +410,8 @@ def _ply_extras(path: str, tri: Triangles) -> Triangles:
     ``s2 t2``, ... beside set 0's ``s t``), which trimesh does not read; read in
     the file's vertex order, which trimesh keeps (``process=False``)."""
     props = ply_header_properties(path)
+    if props.get("red") in FLOAT_TYPES and len(tri.vertices):
+        tri = _ply_float_colors(path, tri)
     names = []
     for k in range(1, MAX_UV_SETS):
         if f"s{k}" not in props or f"t{k}" not in props:
@@ -432,6 +434,26 @@ def _ply_extras(path: str, tri: Triangles) -> Triangles:
 
 
 MAX_UV_SETS = 8
+FLOAT_TYPES = ("float", "float32", "double", "float64")
+"""PLY property types of floating point."""
+
+
+def _ply_float_colors(path: str, tri: Triangles) -> Triangles:
+    """A PLY file's float ``red green blue [alpha]`` as they are (in [0, 1]), where
+    trimesh rounds them to 8 bits: the current color of each vertex as
+    glColorPointer with GL_FLOAT gives it (OpenGL 2.1 table 2.9: no conversion)."""
+    cols = ply_vertex_columns(path, ("red", "green", "blue", "alpha"))
+    if any(c not in cols for c in ("red", "green", "blue")):
+        return tri
+    n = len(tri.vertices)
+    alpha = cols.get("alpha", np.ones(n))
+    c = np.stack([cols["red"], cols["green"], cols["blue"], alpha], axis=1).astype(np.float64)
+    if c.shape[0] != n:
+        return tri
+    check_numbers(c, path, "vertex colors", "color row")
+    if c.min() < 0.0 or c.max() > 1.0:
+        raise MeshError("mesh", "float vertex colors in [0, 1]", path)
+    return replace(tri, colors=c)
 
 
 def _lines_instead(path: str) -> Triangles | None:

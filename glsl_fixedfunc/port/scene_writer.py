@@ -299,13 +299,10 @@ def _object(
         keys["color"] = [f32(v) for v in colors[0]]
         keys["vertex_colors"] = "none"
     else:
-        if not _exact_8bit(colors):
-            refuse(
-                group[0],
-                "per-vertex colors that are not multiples of 1/255 are not "
-                "reproduced exactly: mesh files hold 8-bit colors (rounded to the nearest)",
-            )
-        out_colors = np.clip(np.round(colors * 255.0), 0, 255).astype(np.uint8)
+        if _exact_8bit(colors):
+            out_colors = np.clip(np.round(colors * 255.0), 0, 255).astype(np.uint8)
+        else:  # as given: the PLY holds them as float red, green, blue, alpha
+            out_colors = np.clip(colors, 0.0, 1.0).astype(F)
         keys["vertex_colors"] = "mesh"
     if st.lighting:
         keys["material"] = _material_keys(st.front)
@@ -603,8 +600,9 @@ def ply_bytes(obj: PortedObject) -> bytes:
     cols = [obj.vertices.astype("<f4"), obj.normals.astype("<f4")]
     dtype = [(p, "<f4") for p in props]
     if obj.colors is not None:
-        header += [f"property uchar {c}" for c in ("red", "green", "blue", "alpha")]
-        dtype += [(c, "u1") for c in ("red", "green", "blue", "alpha")]
+        kind, code = ("uchar", "u1") if obj.colors.dtype == np.uint8 else ("float", "<f4")
+        header += [f"property {kind} {c}" for c in ("red", "green", "blue", "alpha")]
+        dtype += [(c, code) for c in ("red", "green", "blue", "alpha")]
     uv_names = []
     for k in range(len(obj.uv or ())):
         s_name, t_name = ("s", "t") if k == 0 else (f"s{k}", f"t{k}")
@@ -859,6 +857,9 @@ def to_scene(ported: PortedScene, folder: str | os.PathLike[str]) -> Any:
     scene = parse_scene(data, base_dir=os.fspath(folder))
     objects = []
     for obj, o in zip(ported.objects, scene.objects):
+        if obj.colors is not None and obj.colors.dtype != np.uint8:
+            objects.append(o)  # float colors: a Mesh holds 8-bit ones, the PLY file floats
+            continue
         mesh = Mesh(
             obj.vertices.astype(np.float64),
             faces=obj.faces,

@@ -172,11 +172,6 @@ BAD = [
         "colors: expected floats in [0, 1] (or uint8)",
     ),
     (
-        lambda: Mesh(np.eye(3), [[0, 1, 2]], colors=np.ones((3, 3)), uv=np.zeros((3, 2))),
-        "colors: expected colors or uv, not both (a mesh has one visual: per-vertex colors or "
-        "texture coordinates)",
-    ),
-    (
         lambda: Mesh(np.eye(3), [[0, 1, 2]], texture=np.zeros((4, 4, 3), np.uint8)),
         "texture: expected texture coordinates (uv) with it (no uv given)",
     ),

@@ -356,7 +356,16 @@ def test_scene_toml_is_readable_and_loads(tmp_path):
 
 # ---------------------------------------------------------------- real programs
 
-PROVEN = ["quadrics", "lists", "textures", "moving_light", "multitexture", "envmaps", "arrays"]
+PROVEN = [
+    "quadrics",
+    "lists",
+    "textures",
+    "moving_light",
+    "multitexture",
+    "envmaps",
+    "arrays",
+    "colored_textures",
+]
 
 
 def _proven(report: dict) -> None:
@@ -555,6 +564,33 @@ def test_texture_units_as_the_scene_says_them(legacy_trace, tmp_path):
     scene = load_scene(tmp_path / "mt" / "scene.toml")  # the PLY's set 1 read back
     assert scene.objects[0].textures[1].uv_set == 1
     assert result.report["max_lsb"] <= 1
+
+
+def test_textured_objects_keep_their_per_vertex_colors(legacy_trace, tmp_path):
+    """colored_textures.c: textured quad strips with glColor per vertex under
+    GL_MODULATE (lit through glColorMaterial, smooth; unlit, flat, glColor3f) and
+    GL_DECAL. The PLY holds colors beside s t, the loaded mesh has both; within
+    1 LSB of apitrace's Mesa replay on 99.9% of pixels, none over 8, same
+    coverage (measured: 0 LSB)."""
+    from glsl_fixedfunc.geometry.triangles import load_mesh_file
+    from glsl_fixedfunc.model.loader import load_scene
+
+    result = port(legacy_trace("colored_textures"), tmp_path / "out", targets=("glsl330",))
+    assert result.unsupported == []
+    _proven(result.report)
+    objects = result.ported.objects
+    assert len(objects) == 3
+    assert all(o.colors is not None and o.uv is not None for o in objects)
+    assert {o.colors.dtype for o in objects} == {np.dtype(np.uint8), np.dtype(np.float32)}
+    scene = load_scene(tmp_path / "out" / "scene.toml")
+    assert scene.objects[0].color_material == "ambient_and_diffuse"
+    assert [o.textures[0].env for o in scene.objects] == ["modulate", "modulate", "decal"]
+    for o, loaded in zip(objects, scene.objects, strict=True):
+        tri = load_mesh_file(loaded.mesh)
+        assert loaded.vertex_colors == "mesh"
+        want = o.colors / 255.0 if o.colors.dtype == np.uint8 else o.colors
+        assert np.array_equal(tri.colors.astype(np.float32), want.astype(np.float32))
+        assert np.array_equal(tri.uv.astype(np.float32), o.uv[0])
 
 
 def test_float_colors_travel_as_floats(legacy_trace, tmp_path):

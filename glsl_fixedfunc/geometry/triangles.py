@@ -529,7 +529,37 @@ def triangles_from_trimesh(m: object, what: str | None, path: str | None = None)
     colors, uv, image = visual_arrays(getattr(m, "visual", None), len(vertices))
     if uv is not None:  # refused as a Mesh refuses the same array
         check_numbers(uv, what, "texture coordinates", "uv row")
+        colors = attribute_colors(m, len(vertices))
     return Triangles(vertices, faces, None, m, path, colors, uv, image)
+
+
+def attribute_colors(m: object, count: int) -> np.ndarray | None:
+    """The per-vertex colors of a textured trimesh, which a TextureVisuals cannot
+    hold: trimesh's OBJ reader (``v x y z r g b`` beside ``vt``) and PLY reader
+    (``red green blue [alpha]`` beside ``s t``, ``u v`` or ``texture_u
+    texture_v``) keep them in ``vertex_attributes["color"]``, as
+    :meth:`~glsl_fixedfunc.model.mesh.Mesh.to_trimesh` does. Converted to 8 bits
+    as a ColorVisuals converts them (floats in [0, 1] rounded), then / 255 as
+    :func:`visual_arrays` gives a ColorVisuals' colors; None where there are none."""
+    attributes = getattr(m, "vertex_attributes", None)
+    try:
+        raw = attributes.get("color") if attributes is not None else None
+    except Exception:
+        return None
+    if raw is None:
+        return None
+    a = np.array(raw)
+    if (
+        a.ndim != 2
+        or a.shape[0] != count
+        or a.shape[1] not in (3, 4)
+        or a.dtype.kind not in "uif"
+        or count == 0
+    ):
+        return None
+    from trimesh.visual.color import to_rgba
+
+    return to_rgba(a).astype(np.float64) / 255.0
 
 
 def visual_arrays(visual: object, count: int) -> tuple[np.ndarray | None, ...]:
@@ -680,8 +710,9 @@ def memory_triangles(mesh: object) -> Triangles:
 
 def _mesh_triangles(mesh: Mesh) -> Triangles:
     """A Mesh's triangles through its Trimesh, with its lines, points and edge
-    flags; a Mesh without faces directly from its arrays (colors / 255 as a
-    trimesh's vertex colors give them, texture coordinates and image as given)."""
+    flags (with both colors and uv, both from the Mesh's arrays); a Mesh without
+    faces directly from its arrays (colors / 255 as a trimesh's vertex colors
+    give them, texture coordinates and image as given)."""
     extra = {
         "lines": mesh.lines,
         "points": mesh.points,
@@ -689,7 +720,12 @@ def _mesh_triangles(mesh: Mesh) -> Triangles:
         "uv_sets": mesh.uv_sets,
     }
     if len(mesh.faces):
-        return replace(triangles_from_trimesh(mesh.to_trimesh(), None), **extra)
+        tri = replace(triangles_from_trimesh(mesh.to_trimesh(), None), **extra)
+        if mesh.colors is not None and mesh.uv is not None:
+            # both: from the Mesh's own arrays, whatever its trimesh holds of them
+            colors = mesh.colors.astype(np.float64) / 255.0
+            tri = replace(tri, colors=colors, uv=np.asarray(mesh.uv, np.float64))
+        return tri
     colors = None if mesh.colors is None else mesh.colors.astype(np.float64) / 255.0
     return Triangles(
         np.asarray(mesh.vertices, np.float64),

@@ -7,7 +7,9 @@ buffers (writing to them raises numpy's "assignment destination is
 read-only"). To draw changed geometry, make a new Mesh. It is drawn through a
 ``trimesh.Trimesh`` built from the arrays (:meth:`Mesh.to_trimesh`), the same
 path a mesh file or a Trimesh given directly takes, so the three give the same
-pixels for the same arrays.
+pixels for the same arrays. A mesh with both per-vertex colors and texture
+coordinates is drawn with both, taken from its own arrays (a trimesh visual holds
+one of them).
 """
 
 from __future__ import annotations
@@ -128,8 +130,11 @@ class Mesh:
       float image converted to [0, 1] and then to 8 bits; a mode that has no
       reading as texels is refused).
 
-    A mesh has one visual, as a trimesh does: colors or texture coordinates, not
-    both. A mesh without faces needs vertices, and is drawn as its lines or
+    Colors and texture coordinates may be given together: each vertex carries its
+    current color (glColorPointer) and its texture coordinates (glTexCoordPointer),
+    and a texture environment such as "modulate" combines the texture with the
+    interpolated (lit or unlit) color, as legacy programs do with glColor per
+    vertex. A mesh without faces needs vertices, and is drawn as its lines or
     points. Equality is identity: GPU buffers are kept per Mesh object, for as long
     as it lives.
     """
@@ -182,12 +187,6 @@ class Mesh:
         if self.normals is not None:
             nv = _array("normals", self.normals, (3,), n, f"an array of shape ({n}, 3)")
             object.__setattr__(self, "normals", _frozen(_finite("normals", nv)))
-        if self.colors is not None and self.uv is not None:
-            raise MeshError(
-                "colors",
-                "colors or uv, not both (a mesh has one visual: per-vertex colors or "
-                "texture coordinates)",
-            )
         if self.colors is not None:
             c = _array("colors", self.colors, (3, 4), n, f"an array of shape ({n}, 3) or ({n}, 4)")
             object.__setattr__(self, "colors", _frozen(_colors8(c)))
@@ -230,22 +229,30 @@ class Mesh:
 
     def to_trimesh(self) -> Any:
         """The ``trimesh.Trimesh`` this mesh is drawn through (made once, sharing the
-        read-only arrays): vertex normals, ColorVisuals or TextureVisuals as given."""
+        read-only arrays): vertex normals, ColorVisuals or TextureVisuals as given.
+        With both colors and uv: a TextureVisuals, and the colors in its
+        ``vertex_attributes["color"]``, where trimesh's OBJ and PLY readers put
+        the colors of a textured mesh (the drawing takes both from the Mesh's own
+        arrays)."""
         cached = self.__dict__.get("_trimesh")
         if cached is not None:
             return cached
         import trimesh
 
         visual = None
-        if self.colors is not None:
-            visual = trimesh.visual.ColorVisuals(vertex_colors=self.colors)
-        elif self.uv is not None:
+        attributes = None
+        if self.uv is not None:
             visual = trimesh.visual.TextureVisuals(uv=self.uv, image=self.texture)
+            if self.colors is not None:
+                attributes = {"color": self.colors}
+        elif self.colors is not None:
+            visual = trimesh.visual.ColorVisuals(vertex_colors=self.colors)
         m = trimesh.Trimesh(
             vertices=self.vertices,
             faces=self.faces,
             vertex_normals=self.normals,
             visual=visual,
+            vertex_attributes=attributes,
             process=False,
             validate=False,
         )

@@ -404,17 +404,9 @@ def _object(
         units.append(unit_keys)
     while units and units[-1] is None:
         units.pop()
+    # a textured object with per-vertex colors keeps both: the PLY holds red green
+    # blue alpha beside s t, and the mesh loaded from it has both
     uv = [a.astype(F) for a in sets] if sets else None
-    if units:
-        if out_colors is not None:
-            refuse(
-                group[0],
-                "a textured object with per-vertex colors is not reproduced: a "
-                "mesh file holds colors or texture coordinates, not both",
-            )
-            out_colors = None
-            keys["vertex_colors"] = "none"
-            keys["color"] = [f32(v) for v in colors[0]]
     faces = np.array(elements, np.int64) if kind == "triangles" else None
     lines = np.array(elements, np.int64) if kind == "lines" else None
     return PortedObject(

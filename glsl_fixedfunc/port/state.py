@@ -1072,6 +1072,20 @@ class LegacyState:
             if face == FRONT_AND_BACK or (face == FRONT) == (side == "front"):
                 self.s[side] = replace(self.s[side], **{n: color for n in names})
 
+    def _untracked(self, materials: tuple[MaterialState, ...]) -> tuple[MaterialState, ...]:
+        """A vertex's materials less what glColorMaterial tracks while it is enabled:
+        those follow the vertex's current color, which the scene's per-vertex colors
+        carry (color_material), so they may differ between the vertices."""
+        if "color_material" not in self.s["caps"]:
+            return materials
+        face, mode = self.s["color_material_mode"]
+        names = ("ambient", "diffuse") if mode == "ambient_and_diffuse" else (mode,)
+        blank = dict.fromkeys(names, ())
+        return tuple(
+            replace(m, **blank) if face == FRONT_AND_BACK or (face == FRONT) == (k == 0) else m
+            for k, m in enumerate(materials)
+        )
+
     def _begin(self, call: Call) -> None:
         self.begin = (int(call["mode"]), call.number)
         self.begin_vertices = []
@@ -1241,8 +1255,8 @@ class LegacyState:
                     *here, "vertices with w != 1 are not reproduced (mesh files hold x, y, z)"
                 )
             )
-        first = verts[0].materials
-        if "lighting" in self.s["caps"] and any(v.materials != first for v in verts):
+        untracked = [self._untracked(v.materials) for v in verts]
+        if "lighting" in self.s["caps"] and any(m != untracked[0] for m in untracked):
             c = self.material_call or c
             out.append(
                 Unsupported(

@@ -80,7 +80,7 @@ class Config:
 def scene_for(config: Config, subdivisions: int, size: int) -> Any:
     """Frame 0 of the frame benchmark's scene in ``config``."""
     from ...model.scene import Primitive
-    from .frames import frame_scene
+    from .frame_scenes import frame_scene
 
     scene = frame_scene(subdivisions, size, config.shading)
     obj = scene.objects[0]
@@ -277,7 +277,7 @@ def measure_gouraud_against_mesa(
 
 def _worker(subdivisions: int, size: int, payload: str) -> int:
     from ...render.renderer import Renderer
-    from .frames import next_scene
+    from .frame_scenes import next_scene
 
     configs = [Config(**c) for c in json.loads(payload)]
     scenes = [scene_for(c, subdivisions, size) for c in configs]

@@ -27,7 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from .frames import FRAMES, WARMUP, _orbit_eye, frame_scene, next_scene
+from .frame_scenes import _orbit_eye, frame_scene, next_scene
+from .frames import FRAMES, WARMUP
 
 
 def _look_at_pose(eye: tuple[float, float, float]) -> np.ndarray:

@@ -17,7 +17,13 @@ import pytest
 
 from glsl_fixedfunc.port import state as st
 from glsl_fixedfunc.port.command import import_frame, port
-from glsl_fixedfunc.port.scene_writer import group_draws, port_scene, scene_toml, texture_files
+from glsl_fixedfunc.port.scene_writer import (
+    f32,
+    group_draws,
+    port_scene,
+    scene_toml,
+    texture_files,
+)
 from glsl_fixedfunc.port.trace import Call, read_calls
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -193,6 +199,108 @@ def test_unsupported_names_the_call_that_set_it():
     assert f.unsupported == []
 
 
+RED, BLUE = (0.8, 0.1, 0.1, 1.0), (0.1, 0.2, 0.9, 1.0)
+AMBIENT, DIFFUSE, SPECULAR, AMBIENT_AND_DIFFUSE = 0x1200, 0x1201, 0x1202, 0x1602
+MATERIAL_REFUSAL = (
+    "glMaterial between the vertices of one primitive is not reproduced exactly: an "
+    "object has one material (--allow-unsupported carries the changing colors as 8-bit "
+    "color-material colors)"
+)
+
+
+def material(pname: int, params: tuple, face: int = st.FRONT_AND_BACK) -> tuple:
+    return ("glMaterialfv", {"face": face, "pname": pname, "params": params})
+
+
+NORMAL = ("glNormal3f", {"nx": 0.0, "ny": 0.0, "nz": 1.0})
+
+
+def lit_strip(first: tuple, second: tuple | list, *before: tuple) -> st.Frame:
+    """A lit triangle strip whose third vertex comes after ``second`` (a call, or
+    a list of them)."""
+    return frame_of(
+        *CLEAR,
+        ("glEnable", {"cap": 0x0B50}),
+        ("glEnable", {"cap": st.LIGHT0}),
+        *before,
+        ("glBegin", {"mode": st.TRIANGLE_STRIP}),
+        NORMAL,
+        first,
+        ("glVertex2f", {"x": 0.0, "y": 0.0}),
+        ("glVertex2f", {"x": 0.0, "y": 1.0}),
+        *(second if isinstance(second, list) else [second]),
+        ("glVertex2f", {"x": 1.0, "y": 0.0}),
+        ("glVertex2f", {"x": 1.0, "y": 1.0}),
+        ("glEnd", {}),
+    )
+
+
+def test_a_strip_of_two_materials_becomes_vertex_colors_and_color_material():
+    f = lit_strip(material(AMBIENT_AND_DIFFUSE, RED), material(AMBIENT_AND_DIFFUSE, BLUE))
+    assert f.unsupported == []
+    (obj,) = port_scene(f).objects
+    assert obj.keys["color_material"] == "ambient_and_diffuse"
+    assert obj.keys["vertex_colors"] == "mesh"
+    assert obj.colors.dtype == np.float32  # 0.1 is no multiple of 1/255: exact floats
+    expected = np.array([RED, RED, BLUE, BLUE], np.float32)
+    assert np.array_equal(obj.colors, expected)
+    assert obj.keys["material"]["specular"] == [0.0, 0.0, 0.0, 1.0]
+    # the diffuse alone, on the front alone (one-sided lighting uses the front)
+    f = lit_strip(material(DIFFUSE, RED, st.FRONT), material(DIFFUSE, BLUE, st.FRONT))
+    assert f.unsupported == []
+    (obj,) = port_scene(f).objects
+    assert obj.keys["color_material"] == "diffuse"
+    assert obj.keys["material"]["ambient"] == [f32(0.2)] * 3 + [1.0]
+    # objects without such changes keep one material and no vertex colors
+    (obj,) = port_scene(lit_strip(NORMAL, NORMAL)).objects
+    assert "color_material" not in obj.keys and obj.colors is None
+
+
+def test_material_changes_one_color_material_mode_cannot_carry_stay_refused():
+    two_side = ("glLightModeli", {"pname": 0x0B52, "param": 1})
+    cases = [
+        # two unrelated properties
+        (material(DIFFUSE, RED), [material(DIFFUSE, BLUE), material(SPECULAR, BLUE)]),
+        # ambient and diffuse changing together but unequal
+        (material(AMBIENT, RED), material(AMBIENT_AND_DIFFUSE, BLUE)),
+    ]
+    for first, second in cases:
+        f = lit_strip(first, second)
+        assert [(u.call, u.reason) for u in f.unsupported] == [(9, MATERIAL_REFUSAL)]
+    # two-sided lighting: the front changes, the back does not
+    f = lit_strip(material(DIFFUSE, RED, st.FRONT), material(DIFFUSE, BLUE, st.FRONT), two_side)
+    assert [u.reason for u in f.unsupported] == [MATERIAL_REFUSAL]
+    # each strip carried (diffuse, then ambient), the object they merge into not
+    half = {DIFFUSE: (0.5, 0.5, 0.5, 1.0), AMBIENT: (0.25, 0.25, 0.25, 1.0)}
+    strips = [
+        c
+        for change in (DIFFUSE, AMBIENT)
+        for c in (
+            ("glBegin", {"mode": st.TRIANGLE_STRIP}),
+            ("glVertex2f", {"x": 0.0, "y": 0.0}),
+            material(change, BLUE),
+            ("glVertex2f", {"x": 0.0, "y": 1.0}),
+            ("glVertex2f", {"x": 1.0, "y": 0.0}),
+            ("glEnd", {}),
+            material(change, half[change]),
+        )
+    ]
+    f = frame_of(
+        *CLEAR,
+        ("glEnable", {"cap": 0x0B50}),
+        ("glEnable", {"cap": st.LIGHT0}),
+        material(DIFFUSE, half[DIFFUSE]),
+        material(AMBIENT, half[AMBIENT]),
+        *strips,
+    )
+    assert f.unsupported == [] and len(group_draws(f.draws)) == 1
+    assert [(u.call, u.reason) for u in port_scene(f).unsupported] == [(8, MATERIAL_REFUSAL)]
+    # under glColorMaterial the vertex colors are taken
+    cm = ("glEnable", {"cap": 0x0B57})
+    f = lit_strip(material(SPECULAR, RED), material(SPECULAR, BLUE), cm)
+    assert [u.reason for u in f.unsupported] == [MATERIAL_REFUSAL]
+
+
 def test_draws_before_the_last_clear_are_gone():
     f = frame_of(*tri(), *CLEAR, *tri(st.TRIANGLES, 6))
     assert len(f.draws) == 1 and len(f.draws[0].elements) == 2
@@ -365,6 +473,7 @@ PROVEN = [
     "envmaps",
     "arrays",
     "colored_textures",
+    "primitives",
 ]
 
 
@@ -398,23 +507,6 @@ def test_every_frame_of_the_moving_light(legacy_trace, tmp_path):
         _proven(result.report)
         positions.append(result.ported.lights[0]["position"])
     assert len({tuple(p) for p in positions}) == 3  # the light moves
-
-
-@pytest.mark.parametrize(
-    ("name", "reason"),
-    [
-        ("primitives", "glMaterial between the vertices of one primitive"),
-    ],
-)
-def test_programs_with_state_the_format_cannot_say(legacy_trace, tmp_path, name, reason):
-    trace = legacy_trace(name)
-    refused = port(trace, tmp_path / "refused", targets=())
-    assert refused.report is None and not (tmp_path / "refused").exists()
-    assert any(reason in u.reason for u in refused.unsupported)
-    # --allow-unsupported: the rest is ported, what was approximated listed; measured
-    allowed = port(trace, tmp_path / "allowed", targets=(), allow_unsupported=True)
-    _proven(allowed.report)
-    assert any(reason in u["reason"] for u in allowed.report["unsupported"])
 
 
 QUAD_PROBE = r"""

@@ -32,6 +32,7 @@ from .state import (
     LightState,
     TextureObject,
     Unsupported,
+    material_as_colors,
 )
 
 F = np.float32
@@ -119,8 +120,10 @@ def port_scene(frame: Frame, view: tuple[float, ...] | None = None) -> PortedSce
     notes: list[str] = []
     draws = frame.draws
 
-    def refuse(draw: Draw, reason: str) -> None:
-        u = Unsupported(draw.calls[0], f"draw at call {draw.calls[-1]}", reason)
+    def refuse(draw: Draw, reason: str | Unsupported) -> None:
+        u = reason
+        if not isinstance(u, Unsupported):
+            u = Unsupported(draw.calls[0], f"draw at call {draw.calls[-1]}", reason)
         if u.message() not in {x.message() for x in unsupported}:
             unsupported.append(u)
 
@@ -287,7 +290,13 @@ def _object(
     keys["normals"] = "mesh"
     keys["lighting"] = st.lighting
     colors_matter = not st.lighting or st.color_material is not None
-    emulated = _material_colors(vs) if st.lighting and st.color_material is None else None
+    emulated = None
+    if st.lighting and st.color_material is None:
+        emulated = _material_colors(vs, dict(st.light_model)["two_side"])
+        change = next((d.material_change for d in group if d.material_change), None)
+        if change is not None and emulated is None:
+            # each primitive's materials are carried so, the merged object's are not
+            refuse(group[0], change)
     if emulated is not None:  # glMaterial changed between vertices: as color material
         mode, values = emulated
         colors = values
@@ -424,32 +433,14 @@ def _object(
     )
 
 
-def _material_colors(vs: list) -> tuple[str, np.ndarray] | None:
+def _material_colors(vs: list, two_side: bool) -> tuple[str, np.ndarray] | None:
     """Where the vertices' materials differ in one color-material mode's colors
-    alone, equal on both faces: (mode, the per-vertex colors)."""
-    mats = [v.materials for v in vs]
-    if all(m == mats[0] for m in mats):
+    alone, on the faces lighting uses: (mode, the per-vertex colors)."""
+    found = material_as_colors([v.materials for v in vs], two_side)
+    if found is None:
         return None
-    names = ("emission", "ambient", "diffuse", "specular")
-    varying = [
-        n
-        for n in names
-        if any(getattr(m[k], n) != getattr(mats[0][k], n) for m in mats for k in (0, 1))
-    ]
-    if any(m[k].shininess != mats[0][k].shininess for m in mats for k in (0, 1)):
-        return None
-    if any(getattr(m[0], n) != getattr(m[1], n) for m in mats for n in varying):
-        return None
-    if varying == ["ambient", "diffuse"]:
-        if any(m[0].ambient != m[0].diffuse for m in mats):
-            return None
-        mode = "ambient_and_diffuse"
-    elif len(varying) == 1:
-        mode = varying[0]
-    else:
-        return None
-    key = "diffuse" if mode == "ambient_and_diffuse" else mode
-    return mode, np.array([getattr(m[0], key) for m in mats], np.float64)
+    mode, colors = found
+    return mode, np.array(colors, np.float64)
 
 
 def _texture_keys(unit: Any, index: int, textures: dict, refuse: Any, draw: Draw) -> dict[str, Any]:

@@ -620,6 +620,58 @@ class MaterialState:
     shininess: float = 0.0
 
 
+MATERIAL_COLORS = ("emission", "ambient", "diffuse", "specular")
+
+
+def lit_faces(two_side: bool) -> tuple[int, ...]:
+    """The faces whose materials lighting uses: the front alone, unless two-sided
+    lighting (section 2.14.1)."""
+    return (0, 1) if two_side else (0,)
+
+
+def materials_vary(materials: list[tuple[MaterialState, MaterialState]], two_side: bool) -> bool:
+    """Whether the materials in force at the vertices differ on a face lighting uses."""
+    faces = lit_faces(two_side)
+    return any(m[k] != materials[0][k] for m in materials for k in faces)
+
+
+def material_as_colors(
+    materials: list[tuple[MaterialState, MaterialState]], two_side: bool
+) -> tuple[str, list[tuple[float, ...]]] | None:
+    """Where the materials in force at the vertices differ, on the faces lighting
+    uses, only in what one glColorMaterial mode tracks (ambient and diffuse equal
+    and changing together: "ambient_and_diffuse"; one color alone: its name), and
+    on both faces alike where both are lit (the scene's color_material sets both),
+    each tracked color in [0, 1] (a mesh's float colors): (the mode, the tracked
+    color at each vertex). None where they differ otherwise (or not at all)."""
+    faces = lit_faces(two_side)
+    first = materials[0]
+    varying = [
+        n
+        for n in MATERIAL_COLORS
+        if any(getattr(m[k], n) != getattr(first[k], n) for m in materials for k in faces)
+    ]
+    if not varying or any(m[k].shininess != first[k].shininess for m in materials for k in faces):
+        return None
+    if len(faces) == 2 and any(
+        getattr(m[0], n) != getattr(m[1], n) for m in materials for n in varying
+    ):
+        return None
+    if varying == ["ambient", "diffuse"]:
+        if any(m[0].ambient != m[0].diffuse for m in materials):
+            return None
+        mode = "ambient_and_diffuse"
+    elif len(varying) == 1:
+        mode = varying[0]
+    else:
+        return None
+    key = "diffuse" if mode == "ambient_and_diffuse" else mode
+    colors = [tuple(getattr(m[0], key)) for m in materials]
+    if any(not 0.0 <= v <= 1.0 for c in colors for v in c):
+        return None
+    return mode, colors
+
+
 @dataclass(frozen=True)
 class TextureObject:
     """A texture object's levels (level -> (width, height, base format, RGBA8
@@ -706,6 +758,10 @@ class Draw:
     elements: list[tuple[int, ...]]
     unsupported: list[Unsupported] = field(default_factory=list)
     view: tuple[float, ...] | None = None
+    # glMaterial between its vertices that per-vertex colors under one
+    # color_material mode carry: the refusal the scene writer makes where the
+    # merged object's vertices cannot be carried so
+    material_change: Unsupported | None = None
 
 
 @dataclass
@@ -876,6 +932,7 @@ class LegacyState:
         self.light_calls: dict[int, int] = {}
         self.depth = 0
         self.material_call: Call | None = None
+        self.material_change: Unsupported | None = None
         self.depth_uncleared: Call | None = None
 
     # -------------------------------------------------------- helpers
@@ -1213,6 +1270,7 @@ class LegacyState:
         state = self._draw_state()
         if state.lighting:  # the material of the draw is its first vertex's
             state = replace(state, front=verts[0].materials[0], back=verts[0].materials[1])
+        self.material_change = None
         draw = Draw(
             calls,
             state,
@@ -1221,6 +1279,7 @@ class LegacyState:
             elements,
             self._draw_refusals(mode, verts, kind),
             key_of(self.matrices[MODELVIEW][0]),
+            self.material_change,
         )
         self.draws.append(draw)
 
@@ -1258,16 +1317,24 @@ class LegacyState:
         untracked = [self._untracked(v.materials) for v in verts]
         if "lighting" in self.s["caps"] and any(m != untracked[0] for m in untracked):
             c = self.material_call or c
-            out.append(
-                Unsupported(
-                    c.number,
-                    call_text(c),
-                    "glMaterial between the vertices of "
-                    "one primitive is not reproduced exactly: an object has one "
-                    "material (--allow-unsupported carries the changing colors "
-                    "as 8-bit color-material colors)",
-                )
+            refusal = Unsupported(
+                c.number,
+                call_text(c),
+                "glMaterial between the vertices of "
+                "one primitive is not reproduced exactly: an object has one "
+                "material (--allow-unsupported carries the changing colors "
+                "as 8-bit color-material colors)",
             )
+            two_side = dict(self.s["light_model"])["two_side"]
+            materials = [v.materials for v in verts]
+            if "color_material" in self.s["caps"]:
+                out.append(refusal)
+            elif not materials_vary(materials, two_side):
+                pass  # the faces that change are not lit
+            elif material_as_colors(materials, two_side) is not None:
+                self.material_change = refusal  # carried as vertex colors + color_material
+            else:
+                out.append(refusal)
         if kind == "triangles" and mode in (QUADS, QUAD_STRIP, POLYGON):
             if self.s["polygon_mode"] != ("fill", "fill"):
                 out.append(

@@ -123,3 +123,12 @@ def legacy_trace(tmp_path_factory):
         return build.traced(name, out)
 
     return trace
+
+
+@pytest.fixture(autouse=True)
+def _stop_kept_batch_workers():
+    """render_many keeps its workers for the next call: none outlive a test."""
+    yield
+    pool = sys.modules.get("glsl_fixedfunc.batch.pool")
+    if pool is not None:
+        pool.close_workers()

@@ -240,7 +240,7 @@ def test_a_worker_that_dies_fails_its_scene_only(tmp_path):
     """A worker killed mid-batch: its scene is reported, a new worker takes over."""
     scenes = [_gold(i).with_size(256, 256) for i in range(24)]
     results = []
-    for k, item in enumerate(render_many(scenes, jobs=2)):
+    for k, item in enumerate(render_many(scenes, jobs=2, keep_workers=False)):
         results.append(item)
         if k == 2:
             victim = multiprocessing.active_children()[0]

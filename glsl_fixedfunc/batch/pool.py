@@ -14,6 +14,17 @@ fails that scene alone and is replaced. Outcomes are yielded in the order of
 the jobs; at most ``WINDOW_PER_WORKER`` jobs per worker run ahead of the
 oldest unfinished one.
 
+With ``keep`` (``render_many``'s default, ``keep_workers=True``) the workers
+outlive the batch: the next batch of this process with as many workers, the
+same devices and backend takes them as they are, their programs compiled, and
+pays no start (measured in docs/SPEED.md: 0.4-0.6 s for two spawned workers
+here). The kept workers are stopped by :func:`close_workers`, at the exit of
+the process (:mod:`atexit`) and after :data:`IDLE_TIMEOUT_S` without a batch;
+a batch that ends by an exception stops its workers as before, and so does a
+batch whose caller stopped asking while scenes were in progress (given 5 s to
+finish them). A batch that starts while another holds the kept workers gets
+workers of its own, stopped when it ends. The batch command keeps none.
+
 The number of workers asked for is a wish: :func:`plan_workers` caps it at the
 number of scenes, at the cores this process may run on and at what the
 available memory holds at :data:`WORKER_MEMORY` a worker.
@@ -21,11 +32,13 @@ available memory holds at :data:`WORKER_MEMORY` a worker.
 
 from __future__ import annotations
 
+import atexit
 import multiprocessing
 import os
 import pickle
 import signal
 import sys
+import threading
 from collections import deque
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
@@ -45,6 +58,8 @@ from .signals import WorkerStopped, blocked, detach_worker
 
 START_METHOD = "spawn"
 WINDOW_PER_WORKER = 4
+IDLE_TIMEOUT_S = 60.0
+"""How long kept workers wait for the next batch before they are stopped."""
 READY_TIMEOUT_S = 120.0
 """How long a new worker may take to import and make its context."""
 RESTARTED_EXIT = 86
@@ -180,10 +195,11 @@ def _serve(
     conn.send(("ready", renderer.info["GL_RENDERER"]))
     with renderer:
         while True:
-            job = conn.recv()
-            if job is None:
+            message = conn.recv()
+            if message is None:
                 break
-            outcome = run_job(renderer, job, options, name)
+            job, batch = message  # the options of the batch the job belongs to
+            outcome = run_job(renderer, job, batch, name)
             try:
                 conn.send(outcome)
             except (pickle.PicklingError, TypeError, AttributeError):  # an exception pickle refuses
@@ -209,6 +225,8 @@ class _Pool:
         self.options = options
         self.devices = devices
         self.threads = llvmpipe_threads(size)
+        self.key = _key(options, size, devices)
+        self.pid = os.getpid()
         self.context = multiprocessing.get_context(START_METHOD)
         self.generations: dict[int, int] = {}
         self.workers: list[_Worker] = []
@@ -291,20 +309,138 @@ class _Pool:
             w.conn.close()
 
 
+def _key(options: BatchOptions, size: int, devices: tuple[int, ...] | None) -> tuple[object, ...]:
+    """What kept workers must match to serve another batch."""
+    env = os.environ.get("LP_NUM_THREADS")
+    return (size, devices, options.backend, llvmpipe_threads(size), env)
+
+
+_lock = threading.Lock()
+_kept: _Pool | None = None  # the kept workers, where there are
+_kept_busy = False  # whether a batch holds them now
+_timer: threading.Timer | None = None
+
+
+def _acquire(options: BatchOptions, size: int, devices: tuple[int, ...] | None) -> _Pool:
+    """The kept workers where they match (started now where none are kept, or
+    where those kept do not match: these are stopped); workers of the batch's
+    own where another batch holds the kept ones."""
+    global _kept, _kept_busy, _timer
+    key = _key(options, size, devices)
+    with _lock:
+        if _timer is not None:
+            _timer.cancel()
+            _timer = None
+        if _kept_busy:
+            return _Pool(options, size, devices)
+        old = _kept
+        if old is not None and (old.key != key or old.pid != os.getpid()):
+            _kept = None
+            if old.pid == os.getpid():
+                old.close()
+        if _kept is None:
+            _kept = _Pool(options, size, devices)
+        else:
+            for w in list(_kept.workers):
+                if not w.process.is_alive():  # it died while idle
+                    _kept.replace(w)
+        _kept.options = options
+        _kept_busy = True
+        return _kept
+
+
+def _release(pool: _Pool) -> None:
+    """Keep ``pool`` for the next batch (where it is the kept one) until
+    :data:`IDLE_TIMEOUT_S` passes without one; stop it otherwise."""
+    global _kept_busy, _timer
+    with _lock:
+        if pool is _kept:
+            _kept_busy = False
+            _timer = threading.Timer(IDLE_TIMEOUT_S, _idle, args=(pool,))
+            _timer.daemon = True
+            _timer.start()
+            return
+    pool.close()
+
+
+def _discard(pool: _Pool) -> None:
+    """``pool`` is no longer to be kept (its batch ended by an exception)."""
+    global _kept, _kept_busy
+    with _lock:
+        if pool is _kept:
+            _kept, _kept_busy = None, False
+
+
+def _idle(pool: _Pool) -> None:
+    global _kept, _timer
+    with _lock:
+        if pool is not _kept or _kept_busy:
+            return
+        _kept, _timer = None, None
+    pool.close()
+
+
+def close_workers() -> None:
+    """Stop the workers kept for later batches (``render_many(...,
+    keep_workers=True)``, the default), each given 5 s to finish; nothing where
+    none are kept. Where a batch holds them now, they stop when it ends."""
+    global _kept, _kept_busy, _timer
+    with _lock:
+        if _timer is not None:
+            _timer.cancel()
+            _timer = None
+        pool, busy = _kept, _kept_busy
+        _kept = None
+        _kept_busy = False
+    if pool is not None and pool.pid == os.getpid() and not busy:
+        pool.close()
+
+
+def worker_pids() -> list[int]:
+    """The process ids of the kept workers (none kept: an empty list)."""
+    with _lock:
+        pool = _kept
+        return [] if pool is None else [w.process.pid or 0 for w in pool.workers]
+
+
+def _forget_after_fork() -> None:
+    """In a forked child the parent's workers are not its own: forget them."""
+    global _kept, _kept_busy, _timer, _lock
+    _kept, _kept_busy, _timer, _lock = None, False, None, threading.Lock()
+
+
+atexit.register(close_workers)
+os.register_at_fork(after_in_child=_forget_after_fork)
+
+
 def run_pool(
-    jobs: Iterator[Job], options: BatchOptions, size: int, *, devices: tuple[int, ...] | None
+    jobs: Iterator[Job],
+    options: BatchOptions,
+    size: int,
+    *,
+    devices: tuple[int, ...] | None,
+    keep: bool = False,
 ) -> Iterator[Outcome]:
-    """The jobs' outcomes in order, run on ``size`` spawned worker processes."""
-    pool = _Pool(options, size, devices)
+    """The jobs' outcomes in order, run on ``size`` spawned worker processes;
+    with ``keep``, on the kept workers, which stay for the next batch."""
+    pool = _acquire(options, size, devices) if keep else _Pool(options, size, devices)
     now = True  # an exception (Ctrl-C from Python, a second signal): stop them at once
+    clean = False
     try:
-        yield from _schedule(pool, jobs, size)
+        yield from _schedule(pool, jobs, len(pool.workers))
         now = False
+        clean = True
     except GeneratorExit:  # the caller stopped asking: the scenes in progress may finish
         now = False
+        clean = not any(w.job is not None for w in pool.workers)
         raise
     finally:
-        pool.close(now)
+        if keep and clean:
+            _release(pool)
+        else:
+            if keep:
+                _discard(pool)
+            pool.close(now)
 
 
 def _schedule(pool: _Pool, jobs: Iterator[Job], size: int) -> Iterator[Outcome]:
@@ -322,10 +458,10 @@ def _schedule(pool: _Pool, jobs: Iterator[Job], size: int) -> Iterator[Outcome]:
             pulled += 1
             w = idle.popleft()
             try:
-                w.conn.send(job)
+                w.conn.send((job, pool.options))
             except OSError:  # it died while idle: a new one takes the job
                 w = pool.replace(w)
-                w.conn.send(job)
+                w.conn.send((job, pool.options))
             w.job = job
         busy = [w for w in pool.workers if w.job is not None]
         if not busy:

@@ -55,6 +55,7 @@ def run_batch(
     notice: Callable[[str], None] | None = None,
     stop: Callable[[], bool] | None = None,
     previous: Mapping[str, Mapping[str, object]] | None = None,
+    keep_workers: bool = False,
 ) -> Iterator[tuple[Job, Outcome]]:
     """Every scene's :class:`Job` and :class:`Outcome`, in the scenes' order.
 
@@ -74,6 +75,8 @@ def run_batch(
     scene (:func:`~glsl_fixedfunc.batch.resume.read_previous`): a scene file whose
     line shows nothing changed (:func:`~glsl_fixedfunc.batch.resume.still_current`)
     is skipped here, without being parsed or sent to a worker.
+    ``keep_workers``: with ``jobs`` > 1, the worker processes stay for the next
+    batch of this process (:func:`~glsl_fixedfunc.batch.pool.close_workers`).
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs: expected a number >= 1, got {jobs!r}")
@@ -126,7 +129,7 @@ def run_batch(
         if why is not None and notice is not None:
             plural = "process" if workers == 1 else "processes"
             notice(f"{workers} worker {plural}, {why}")
-        stream = run_pool(numbered(), options, workers, devices=devices)
+        stream = run_pool(numbered(), options, workers, devices=devices, keep=keep_workers)
     for outcome in merged(stream) if resume else stream:
         job = sent.pop(outcome.index)
         if progress is not None:
@@ -153,6 +156,7 @@ def render_many(
     client: Any = None,
     progress: bool = False,
     scheduler_timeout: float | None = None,
+    keep_workers: bool = True,
     **options: Any,
 ) -> Iterator[tuple[str | os.PathLike[str] | Scene, Image | Written | FixedFuncError]]:
     """Render many scenes, yielding ``(scene, result)`` in the order given.
@@ -168,6 +172,11 @@ def render_many(
     one in bounded time); ``scheduler_timeout``: how long to wait for the client's
     first worker, and for workers while a scene waits, before a
     :class:`~glsl_fixedfunc.batch.cluster.SchedulerError` (seconds, 10 by default).
+    ``keep_workers``: with ``jobs`` > 1, keep the worker processes for the next
+    ``render_many`` of this process with as many workers (no start to pay:
+    they are stopped by :func:`glsl_fixedfunc.batch.pool.close_workers`, at exit
+    and after :data:`~glsl_fixedfunc.batch.pool.IDLE_TIMEOUT_S` idle); False:
+    stop them when this batch ends.
     ``progress``: a progress bar on stderr where it is
     a terminal. Fewer workers than ``jobs`` start where there are fewer scenes,
     cores or memory (a ``RuntimeWarning`` says so). Further keywords: those of
@@ -199,6 +208,7 @@ def render_many(
             devices=devices,
             progress=bar,
             scheduler_timeout=scheduler_timeout,
+            keep_workers=keep_workers,
             notice=lambda text: warnings.warn(f"jobs={jobs}: {text}", RuntimeWarning, stacklevel=4),
         ):
             yield job.scene, _result(outcome)

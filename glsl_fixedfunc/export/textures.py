@@ -102,13 +102,6 @@ def units(op: ObjectPlan) -> list[tuple[int, Texture, UnitTexels]]:
     return out
 
 
-def _linear(tex: Texture) -> bool:
-    """Whether a filter in force reads more than one texel of a level (the
-    renderer's rule for GL_CLAMP, texture_cache.core_wraps)."""
-    min_filter, mag_filter = tex.filters
-    return not min_filter.startswith("nearest") or mag_filter == "linear"
-
-
 def _wrap_key(tex: Texture, coord: str) -> str:
     return f"wrap_{coord}" if getattr(tex, f"wrap_{coord}") is not None else "wrap"
 
@@ -130,7 +123,7 @@ def border_emulated(op: ObjectPlan, target: str) -> dict[int, tuple[bool, bool]]
         return out
     for unit, tex, texels in units(op):
         key = where(op, unit)
-        linear = _linear(tex)
+        linear = tex.linear_filtering
         if texels.target == "cube":
             if linear:
                 raise SceneError(

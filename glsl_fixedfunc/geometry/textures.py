@@ -61,19 +61,6 @@ class TextureImage:
     def height(self) -> int:
         return int(self.pixels.shape[0])
 
-    def check_size(self, limit: int, key: str, file: str | None = None) -> None:
-        """Refuse an image wider or taller than ``limit`` (the context's
-        GL_MAX_TEXTURE_SIZE; section 3.8.1 makes a larger image an error)."""
-        if self.width > limit or self.height > limit:
-            raise SceneError(
-                key,
-                f"an image of at most {limit} x {limit} pixels (this context's "
-                "GL_MAX_TEXTURE_SIZE)",
-                self.source,
-                file=file,
-                detail=f"{self.width} x {self.height}",
-            )
-
 
 def texture_key(obj: Object, tex: Texture | None = None) -> tuple[str, int, int]:
     """(file, mtime_ns, size) of ``obj``'s texture source (``tex``, default unit 0's):
@@ -328,7 +315,8 @@ class UnitTexels:
 
     def check_size(self, limit: int, key: str, file: str | None = None) -> None:
         """Refuse a level 0 wider or taller than ``limit`` (GL_MAX_TEXTURE_SIZE,
-        or GL_MAX_CUBE_MAP_TEXTURE_SIZE for a cube map)."""
+        or GL_MAX_CUBE_MAP_TEXTURE_SIZE for a cube map; section 3.8.1 makes a
+        larger image an error)."""
         if self.width > limit or self.height > limit:
             raise SceneError(
                 key,
@@ -367,7 +355,7 @@ def unit_texels(obj: Object, unit: int) -> UnitTexels:
         return UnitTexels(
             "cube",
             fmt,
-            tuple(as_base_format(f.pixels, fmt) for f in faces),
+            tuple(_in_format(f, fmt) for f in faces),
             ("cube", fmt, *(f.key for f in faces)),
             faces[0].source,
         )
@@ -394,11 +382,19 @@ def unit_texels(obj: Object, unit: int) -> UnitTexels:
     return UnitTexels(
         "2d",
         fmt,
-        tuple(as_base_format(level.pixels, fmt) for level in levels),
+        tuple(_in_format(level, fmt) for level in levels),
         ("2d", fmt, *(level.key for level in levels)),
         base.source,
         explicit_levels=bool(tex.levels),
     )
+
+
+@lru_cache(maxsize=16)
+def _in_format(image: TextureImage, fmt: str) -> np.ndarray:
+    """``image``'s texels as base format ``fmt`` holds them, once per image (an
+    image is one object per file and stamp, :func:`_file_image`): a plan built
+    again, every frame for a scene made anew, converts nothing again."""
+    return as_base_format(image.pixels, fmt)
 
 
 def _relocated(load: Any, key: str) -> TextureImage:

@@ -17,6 +17,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..encoding import MAX_TEXTURE_UNITS
 from ..errors import MeshError
 from ..model.checks import FLOAT32_EXPECTED, fits_float32
 from ..model.inputs import input_file_problem
@@ -77,7 +78,7 @@ class VertexArrays:
         """How many sets of texture coordinates the arrays carry."""
         if self.uv is None:
             return 0
-        return 1 + sum(getattr(self, f"uv{k}") is not None for k in range(1, 8))
+        return 1 + sum(getattr(self, name) is not None for name in UV_FIELDS)
 
     @property
     def vertex_edge_flags(self) -> np.ndarray | None:
@@ -91,6 +92,12 @@ class VertexArrays:
     def triangle_count(self) -> int:
         """The number of triangles drawn (0 for points and lines)."""
         return int(self.indices.shape[0]) if self.mode == "triangles" else 0
+
+
+UV_FIELDS = tuple(f"uv{k}" for k in range(1, MAX_TEXTURE_UNITS))
+"""VertexArrays' fields of texture coordinate sets 1, 2, ... (set 0 is ``uv``): one
+per texture unit after the first, as shading.shaders.ATTRIBUTES reads them."""
+assert all(name in VertexArrays.__dataclass_fields__ for name in UV_FIELDS), "uv1 .. fields"
 
 
 @dataclass(frozen=True, eq=False)
@@ -855,7 +862,7 @@ def _with_edge_flags(tri: Triangles, built: VertexArrays) -> VertexArrays:
         expand(built.uv),
         edge_corner=np.tile(np.eye(3, dtype=np.float32), (count, 1)),
         edge_flags=np.ascontiguousarray(np.repeat(flags, 3, axis=0)),
-        **{f"uv{k}": expand(getattr(built, f"uv{k}")) for k in range(1, 8)},
+        **{name: expand(getattr(built, name)) for name in UV_FIELDS},
     )
     cache[key] = mesh
     return mesh

@@ -6,6 +6,7 @@ choices into its programs (``encoding.py``)."""
 
 from __future__ import annotations
 
+from ..encoding import MAX_TEXTURE_UNITS
 from . import scene, texturing
 
 FOG_MODES = {"linear": "GL_LINEAR", "exp": "GL_EXP", "exp2": "GL_EXP2"}
@@ -83,7 +84,7 @@ COMBINE_FUNCS = {name: f"GL_{name.upper()}" for name in texturing.COMBINE_RGB_FU
 
 COMBINE_SOURCES = {
     "texture": "GL_TEXTURE",
-    **{f"texture{i}": f"GL_TEXTURE{i}" for i in range(8)},
+    **{f"texture{i}": f"GL_TEXTURE{i}" for i in range(MAX_TEXTURE_UNITS)},
     "constant": "GL_CONSTANT",
     "primary_color": "GL_PRIMARY_COLOR",
     "previous": "GL_PREVIOUS",

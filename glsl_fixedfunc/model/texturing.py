@@ -474,6 +474,14 @@ class Texture:
         return (self.min_filter or shorthand[0], self.mag_filter or shorthand[1])
 
     @property
+    def linear_filtering(self) -> bool:
+        """Whether a filter in force reads more than one texel of a level (the
+        minification filter within a level, or the magnification filter, linear):
+        the choice the renderer's drawing of GL_CLAMP turns on."""
+        min_filter, mag_filter = self.filters
+        return not min_filter.startswith("nearest") or mag_filter == "linear"
+
+    @property
     def mipmapped(self) -> bool:
         """Whether the minification filter reads mip levels."""
         return "mipmap" in self.filters[0]

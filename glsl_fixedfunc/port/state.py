@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from ..encoding import MAX_CLIP_PLANES, MAX_LIGHTS, MAX_TEXTURE_UNITS
 from .trace import Call
 
 # ---------------------------------------------------------------- enums
@@ -55,7 +56,7 @@ LIGHT0 = 0x4000
 FRONT, BACK, FRONT_AND_BACK = 0x0404, 0x0405, 0x0408
 TEXTURE0 = 0x84C0
 CLIP_PLANE0 = 0x3000
-MAX_LIGHTS, MAX_CLIP_PLANES, MAX_UNITS = 8, 6, 8
+MAX_UNITS = MAX_TEXTURE_UNITS
 MAX_LIST_NESTING = 64  # GL_MAX_LIST_NESTING
 
 LIGHT_PARAMS = {
@@ -140,7 +141,7 @@ COMBINE_SOURCES = {
     0x8576: "constant",
     0x8577: "primary_color",
     0x8578: "previous",
-    **{0x84C0 + i: f"texture{i}" for i in range(8)},
+    **{0x84C0 + i: f"texture{i}" for i in range(MAX_TEXTURE_UNITS)},
 }
 COMBINE_OPERANDS = {
     0x0300: "src_color",
@@ -278,9 +279,10 @@ REFUSED_CAPS = {
     0x8804: ("GL_FRAGMENT_PROGRAM_ARB", "fragment programs are not reproduced"),
     0x0D80: ("GL_AUTO_NORMAL", "evaluators are not reproduced"),
 }
-for _i in range(8):
+for _i in range(MAX_CLIP_PLANES, MAX_CLIP_PLANES + 8):
     REFUSED_CAPS.setdefault(
-        0x3000 + 6 + _i, (f"GL_CLIP_PLANE{6 + _i}", "more than 6 clip planes are not reproduced")
+        0x3000 + _i,
+        (f"GL_CLIP_PLANE{_i}", f"more than {MAX_CLIP_PLANES} clip planes are not reproduced"),
     )
 
 # array kinds
@@ -1564,11 +1566,7 @@ class LegacyState:
         key = LIGHT_PARAMS.get(pname)
         if key is None:
             return
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         vals = [_to_float(v, call.name) for v in params]
         if key == "position":
             value: Any = transform_point(self.modelview, vals[:4])
@@ -1591,11 +1589,7 @@ class LegacyState:
         names = MATERIAL_PARAMS.get(int(call["pname"]))
         if names is None:
             return
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         vals = [_to_float(v, call.name) for v in params]
         value: Any = vals[0] if names == ("shininess",) else tuple(vals[:4])
         for side in ("front", "back"):
@@ -1604,11 +1598,7 @@ class LegacyState:
 
     def _light_model(self, call: Call) -> None:
         pname = int(call["pname"])
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         vals = [_to_float(v, call.name) for v in params]
         lm = dict(self.s["light_model"])
         if pname == 0x0B53:
@@ -1630,11 +1620,7 @@ class LegacyState:
 
     def _fog(self, call: Call) -> None:
         pname = int(call["pname"])
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         fog = dict(self.s["fog"])
         if pname == 0x0B65:
             fog["mode"] = FOG_MODES.get(int(params[0]), "exp")
@@ -1656,11 +1642,7 @@ class LegacyState:
     def _tex_env(self, call: Call) -> None:
         target = int(call["target"])
         pname = int(call["pname"])
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         if target == 0x8500 and pname == 0x8501:  # GL_TEXTURE_FILTER_CONTROL, LOD bias
             self._set_env("lod_bias", _to_float(params[0], call.name))
             return
@@ -1736,11 +1718,7 @@ class LegacyState:
         if not 0 <= c < 4:
             return
         pname = int(call["pname"])
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         u = self.s["active_unit"]
         mode, obj, eye = self.s["texgen"][u][c]
         if pname == 0x2500:
@@ -1785,11 +1763,7 @@ class LegacyState:
         if target not in (TEXTURE_2D, TEXTURE_CUBE_MAP):
             return
         pname = int(call["pname"])
-        params = call.arg("params", None)
-        if params is None:
-            params = (call["param"],)
-        if not isinstance(params, tuple):
-            params = (params,)
+        params = _params(call)
         tex = self._texture(target)
         p = dict(tex.params)
         v0 = params[0]
@@ -2080,6 +2054,15 @@ def _one(name: str, convert: Any = float) -> Any:
         st.s[name] = convert(call.values)
 
     return handler
+
+
+def _params(call: Call) -> tuple[Any, ...]:
+    """The values of a glFoo{f,i}v call's ``params`` array, or of a glFoo{f,i}
+    call's one ``param``, as a tuple."""
+    params = call.arg("params", None)
+    if params is None:
+        params = (call["param"],)
+    return params if isinstance(params, tuple) else (params,)
 
 
 def _to_float(v: Any, name: str) -> float:

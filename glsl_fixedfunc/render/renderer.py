@@ -679,14 +679,7 @@ class Renderer:
         split = op.split
         assert split is not None
         key = replace(op.key, shading="gouraud")  # (with the extra outputs of op.key)
-        prog = self._program(key)
-        for name, value in op.switches.items():
-            if name in prog:
-                prog[name].value = value
-        if op.textures:
-            bind_textures(
-                self._textures, scene, op.index, op.textures, prog, self._gl.max_texture_size
-            )
+        prog = self._prepared_program(scene, op, key)
         if split.gouraud == split.triangles:  # every triangle: the mesh's own order
             self._vao(gm, key, prog).render(moderngl.TRIANGLES)
             return
@@ -700,6 +693,19 @@ class Renderer:
         self._split_vao(gm, op.key, phong).render(
             moderngl.TRIANGLES, vertices=rest, first=3 * split.gouraud
         )
+
+    def _prepared_program(self, scene: Scene, op: ObjectPlan, key: ShaderKey) -> moderngl.Program:
+        """The program of ``key`` for object ``op``: its switch uniforms set, and its
+        textures bound with each unit's sampler uniform (binder.bind_textures)."""
+        prog = self._program(key)
+        for name, value in op.switches.items():
+            if name in prog:
+                prog[name].value = value
+        if op.textures:
+            bind_textures(
+                self._textures, scene, op.index, op.textures, prog, self._gl.max_texture_size
+            )
+        return prog
 
     def _object_buffers(self, i: int) -> tuple[moderngl.Buffer, ...]:
         """Object ``i``'s buffers for the OBJECT_BLOCKS, in that order."""
@@ -732,14 +738,7 @@ class Renderer:
         if op.raster.line_smooth:
             self._line_smoothing.note(samples)
         for draw, key in op.draws:
-            prog = self._program(key)
-            for name, value in op.switches.items():
-                if name in prog:
-                    prog[name].value = value
-            if op.textures:
-                bind_textures(
-                    self._textures, scene, op.index, op.textures, prog, self._gl.max_texture_size
-                )
+            prog = self._prepared_program(scene, op, key)
             if draw.points:
                 point_uniforms(prog, op.raster, (0, 0, width, height), samples)
             if draw.cull is None:
@@ -790,10 +789,7 @@ class Renderer:
             for i, op in enumerate(plan.objects):
                 if extras:
                     op = _with_outputs(op, instance, to_output)
-                prog = self._program(op.key)
-                for name, value in op.switches.items():
-                    if name in prog:
-                        prog[name].value = value
+                prog = self._prepared_program(scene, op, op.key)
                 gm = self._gpu_mesh(op.mesh)
                 vao = self._vao(gm, op.key, prog)
                 buffers = self._object_buffers(i)
@@ -802,15 +798,6 @@ class Renderer:
                     if data is not None:  # (TextureUnits: textured objects alone)
                         self._write(buf, data)
                         buf.bind_to_uniform_block(std140.BINDING[block])
-                if op.textures:
-                    bind_textures(
-                        self._textures,
-                        scene,
-                        op.index,
-                        op.textures,
-                        prog,
-                        self._gl.max_texture_size,
-                    )
                 ctx.front_face = op.front_face
                 if op.cull == "none":
                     ctx.disable(moderngl.CULL_FACE)

@@ -79,9 +79,7 @@ def core_wraps(tex: Texture) -> tuple[int, int, int]:
     """GL_TEXTURE_WRAP_S, _T and _R as a core-profile context is given them:
     GL_CLAMP as GL_CLAMP_TO_BORDER under a linear filter (the shader clamps the
     coordinate) and as GL_CLAMP_TO_EDGE under a nearest one."""
-    min_filter, mag_filter = tex.filters
-    linear = not min_filter.startswith("nearest") or mag_filter == "linear"
-    clamp = GL_CLAMP_TO_BORDER if linear else GL_CLAMP_TO_EDGE
+    clamp = GL_CLAMP_TO_BORDER if tex.linear_filtering else GL_CLAMP_TO_EDGE
     return tuple(clamp if w == "clamp" else GL_WRAP[w] for w in tex.wraps)  # type: ignore[return-value]
 
 

@@ -75,8 +75,7 @@ class TextureUnitShape:
     @classmethod
     def of(cls, unit: int, tex: Texture, base_format: str) -> TextureUnitShape:
         gen = tex.texgens
-        min_filter, mag_filter = tex.filters
-        linear = not min_filter.startswith("nearest") or mag_filter == "linear"
+        linear = tex.linear_filtering
         return cls(
             index=unit,
             target=tex.target,

@@ -13,6 +13,7 @@ from functools import cache
 from importlib import resources
 from pathlib import Path
 
+from ..encoding import MAX_TEXTURE_UNITS
 from .shader_key import ShaderKey
 
 GLSL_VERSION = "#version 330 core\n"
@@ -43,7 +44,8 @@ ATTRIBUTES = (
     Attribute("in_uv", 3, 2, "uv"),
     Attribute("in_edge_corner", 4, 3, "edge_corner"),
     Attribute("in_edge_flags", 5, 3, "edge_flags"),
-    *(Attribute(f"in_uv{k}", 5 + k, 2, f"uv{k}") for k in range(1, 8)),
+    # texture coordinate sets 1 .. MAX_TEXTURE_UNITS - 1 (set 0 is in_uv)
+    *(Attribute(f"in_uv{k}", 5 + k, 2, f"uv{k}") for k in range(1, MAX_TEXTURE_UNITS)),
 )
 """Every vertex attribute a program may read, with its fixed location. A mesh's
 buffer interleaves, as float32 and in this order, those it has."""

@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from ..encoding import MAX_TEXTURE_UNITS
 from ..errors import FixedFuncError, RenderError
 from ..geometry.textures import unit_texels
 from ..geometry.triangles import VertexArrays, build_mesh
@@ -61,7 +62,7 @@ DATA = (
     "normals",
     "colors",
     "texcoords",
-    *(f"texcoords{k}" for k in range(1, 8)),
+    *(f"texcoords{k}" for k in range(1, MAX_TEXTURE_UNITS)),
     "indices",
     "texels",
     "texture",
